@@ -1,0 +1,48 @@
+# Hummingbird: a Simbody simulator of the AscTec Hummingbird quadrotor of AE483 Homework 2.
+# Modules, dependencies pointing one way: core (Eigen maths) <- model (Simbody) <- host (plugins)
+# <- app (the `hummingbird` command). Controller plugins build against the SDK only.
+cmake_minimum_required(VERSION 3.22)
+project(Hummingbird VERSION 0.1.0 LANGUAGES C CXX Fortran)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Debian's Simbody 3.7 changes StateImpl's layout with NDEBUG and corrupts the heap when its headers
+# are compiled with it (see README, "Known pitfalls"). Release therefore optimizes WITHOUT -DNDEBUG.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG: Simbody 3.7 ABI)" FORCE)
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
+set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
+
+option(HB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Simbody REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(LAPACK REQUIRED)
+find_library(SLICOT_LIBRARY slicot REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+# Warnings as errors on our own targets only.
+set(HB_WARNINGS -Wall -Wextra -Werror -Wno-unused-parameter)
+
+include(GNUInstallDirs)
+enable_testing()
+
+add_subdirectory(src)
+add_subdirectory(plugins)
+add_subdirectory(tests)

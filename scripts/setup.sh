@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Hummingbird builds and runs with, if any is missing.
+# Idempotent and quiet when everything is present; needs root (or sudo) only when it installs.
+# Each package and why it is here is listed in README.md ("Dependencies").
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config   # toolchain
+  libsimbody-dev                     # multibody dynamics (the simulation)
+  libeigen3-dev                      # linear algebra, AutoDiff, matrix exponential (analysis)
+  libyaml-cpp-dev                    # scene files, with line/column marks for errors
+  nlohmann-json3-dev                 # summary.json, plugin config, --json output
+  libcli11-dev                       # command line
+  libboost-dev                       # Boost.Odeint for the hand-derived reference model
+  libslicot-dev liblapack-dev libblas-dev gfortran   # SB02OD, the Riccati solver behind dlqr
+  libgtest-dev libbenchmark-dev      # tests, benchmarks
+  libosmesa6-dev libstb-dev          # headless rendering, PNG writing, text overlay font
+  gnuplot-nox ffmpeg                 # plots, movie
+  valgrind                           # the Simbody heap-safety test
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "setup: installing ${missing[*]}" >&2
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

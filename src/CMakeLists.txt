@@ -1,0 +1,87 @@
+# One library per module; each depends only on those to its left:
+# sdk (C header) <- core (Eigen) <- scene (YAML) <- model (Simbody) <- host (dlopen) <- app.
+
+# The plugin SDK: the C ABI header and the C++ helper for writing plugins.
+add_library(hb_sdk INTERFACE)
+add_library(hummingbird::sdk ALIAS hb_sdk)
+target_include_directories(hb_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hb_sdk INTERFACE nlohmann_json::nlohmann_json)
+set_target_properties(hb_sdk PROPERTIES EXPORT_NAME sdk)
+
+# Core maths, no Simbody: mixer, hand-derived ODE, linearization, dlqr. Also part of the SDK so a
+# user's controller can derive gains the same way lqr_hover does.
+add_library(hb_core STATIC
+  core/mixer.cc
+  core/linearize.cc
+  core/dlqr.cc
+  core/lqr_design.cc)
+add_library(hummingbird::core ALIAS hb_core)
+target_include_directories(hb_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hummingbird>)
+target_link_libraries(hb_core PUBLIC hb_sdk Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
+target_compile_options(hb_core PRIVATE ${HB_WARNINGS})
+set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbird_core)
+
+# Scene files: YAML -> validated Scene, with file/key/line in every error.
+add_library(hb_scene STATIC scene/scene.cc scene/scene_error.cc)
+add_library(hummingbird::scene ALIAS hb_scene)
+target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
+
+# The Simbody model: free body, one Force::Custom per rotor, held input.
+add_library(hb_model STATIC model/simbody_model.cc)
+add_library(hummingbird::model ALIAS hb_model)
+target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES})
+target_include_directories(hb_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
+
+# Controller host: finds, loads and checks plugins; drives them.
+add_library(hb_host STATIC host/plugin_host.cc)
+add_library(hummingbird::host ALIAS hb_host)
+target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_host PRIVATE
+  HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins")
+
+# The hand-derived reference simulation (Boost.Odeint), independent of Simbody.
+
+# The application: run / analyze / compare / plugins.
+add_library(hb_app STATIC
+  app/runner.cc
+  app/analyze.cc
+  app/compare.cc
+  app/outputs.cc
+
+
+  app/signals.cc
+  app/commands.cc)
+add_library(hummingbird::app ALIAS hb_app)
+target_link_libraries(hb_app PUBLIC hb_scene hb_model hb_host nlohmann_json::nlohmann_json)
+target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
+
+add_executable(hummingbird app/main.cc)
+target_link_libraries(hummingbird PRIVATE hb_app CLI11::CLI11)
+target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
+# Plugins are found next to the executable (build/plugins) or in the install prefix.
+set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hb_sdk hb_core EXPORT HummingbirdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY sdk/include/hummingbird DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES core/vehicle.h core/mixer.h core/euler_ode.h core/linearize.h core/dlqr.h core/lqr_design.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hummingbird/core)
+install(EXPORT HummingbirdTargets NAMESPACE Hummingbird::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Hummingbird)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/HummingbirdConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/HummingbirdConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Hummingbird)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/HummingbirdConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/HummingbirdConfig.cmake
+  ${PROJECT_BINARY_DIR}/HummingbirdConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Hummingbird)

@@ -1,0 +1,77 @@
+// `hummingbird run` and `hummingbird plugins`. run: load and check everything that can be bad input
+// (scene, plugin, its config, the output folder) before simulating, so exit 2 never leaves a result.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/outputs.h"
+#include "app/runner.h"
+#include "app/signals.h"
+
+namespace hummingbird {
+
+int cmd_run(const RunArgs& args, const std::string& exe_dir) {
+  Scene scene;
+  std::unique_ptr<ControllerPlugin> plugin;
+  std::unique_ptr<ControllerPlugin::Instance> controller;
+  std::string out;
+  try {
+    scene = load_scene(args.scene);
+    if (!args.controller.empty()) scene.controller.plugin = args.controller;
+    if (args.duration) {
+      const double periods = *args.duration / scene.simulation.dt;
+      if (!(*args.duration > 0) || !std::isfinite(*args.duration) ||
+          std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods))
+        throw InputError("--duration", "", 0, 0,
+                         "expected a positive whole number of control periods dt = " +
+                             format_double(scene.simulation.dt) + " s");
+      scene.simulation.duration = *args.duration;
+    }
+    plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
+    controller = plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    out = args.out.empty() ? "output/" + scene.name : args.out;
+    prepare_output_dir(out);
+  } catch (const InputError& e) {
+    std::cerr << "hummingbird run: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const PluginLoadError& e) {
+    std::cerr << "hummingbird run: " << args.scene << ": controller.plugin: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const OutputError& e) {
+    std::cerr << "hummingbird run: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  install_interrupt_handlers();
+  RunResult result;
+  try {
+    CsvWriter csv(out + "/state.csv");
+    result = simulate(scene, *controller, &csv);
+  } catch (const OutputError& e) {
+    result.status = "output_error";
+    result.message = e.what();
+  }
+  write_json_atomic(out + "/summary.json", summary_json(scene, plugin->name(), result));
+
+  std::printf("%s: %s with %s, %zu samples in %.3f s wall\n", scene.name.c_str(), result.status.c_str(),
+              plugin->name().c_str(), result.trajectory.size(), result.wall_time_s);
+  if (!result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", result.message.c_str());
+  std::printf("outputs: %s/state.csv, %s/summary.json\n", out.c_str(), out.c_str());
+  if (result.status == "interrupted") return 128 + result.signal;
+  return result.ok() ? kExitOk : kExitRunFailed;
+}
+
+int cmd_plugins(const std::string& exe_dir) {
+  const auto found = list_plugins(exe_dir);
+  if (found.empty()) {
+    std::printf("no controller plugins found; searched:\n");
+    for (const auto& d : plugin_search_path(exe_dir)) std::printf("  %s\n", d.c_str());
+    return kExitOk;
+  }
+  for (const auto& p : found)
+    std::printf("%-20s %s\n%-20s   %s\n", p.name.c_str(), p.path.c_str(), "", p.description.c_str());
+  return kExitOk;
+}
+
+}  // namespace hummingbird

@@ -1,0 +1,42 @@
+// The `hummingbird` subcommands. Each returns the process exit status:
+// 0 done, 1 the run stopped abnormally (or a comparison failed), 2 invalid input, 128+N a signal.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace hummingbird {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct RunArgs {
+  std::string scene;
+  std::string out;                    // Default output/<scene name>.
+  std::string controller;             // Overrides the scene's controller.plugin.
+  std::optional<double> duration;     // Overrides simulation.duration.
+  bool frames = true, movie = true, plots = true;
+  bool progress = true;
+};
+int cmd_run(const RunArgs& args, const std::string& exe_dir);
+
+int cmd_plugins(const std::string& exe_dir);
+
+struct AnalyzeArgs {
+  std::string scene;
+  bool json = false;
+};
+int cmd_analyze(const AnalyzeArgs& args);
+
+struct CompareArgs {
+  std::string scene;
+  std::string mode = "replay";  // replay | closed-loop
+  double tolerance = 1e-6;
+  std::string out;
+  std::string controller;
+  bool plots = true;
+};
+int cmd_compare(const CompareArgs& args, const std::string& exe_dir);
+
+}  // namespace hummingbird

@@ -1,0 +1,86 @@
+// The `hummingbird` command: run a scene, analyze its hover LQR, compare Simbody with the hand-derived
+// ODE, list plugins. Only wiring lives here; each subcommand is in its own file.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <climits>
+#include <string>
+
+#include "app/commands.h"
+
+namespace {
+
+std::string exe_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, n);
+  return p.substr(0, p.find_last_of('/'));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace hummingbird;
+  CLI::App app{"Hummingbird: a Simbody quadrotor simulator for AE483 Homework 2"};
+  app.require_subcommand(1);
+
+  RunArgs run;
+  double duration = 0;
+  bool no_frames = false, no_movie = false, no_plots = false, quiet = false;
+  auto* r = app.add_subcommand("run", "simulate a scene; write state.csv, summary.json, frames, movie, plots");
+  r->add_option("scene", run.scene, "scene file (YAML)")->required();
+  r->add_option("--out", run.out, "output folder (default output/<scene name>)");
+  r->add_option("--controller", run.controller, "controller plugin name or path (overrides the scene)");
+  auto* dur = r->add_option("--duration", duration, "flight time in s (overrides the scene)");
+  r->add_flag("--no-frames", no_frames, "do not render frames (and so no movie)");
+  r->add_flag("--no-movie", no_movie, "do not encode movie.mp4");
+  r->add_flag("--no-plots", no_plots, "do not draw the six plots");
+  r->add_flag("--quiet", quiet, "no progress bar");
+
+  AnalyzeArgs analyze;
+  auto* a = app.add_subcommand("analyze", "walk through homework problems 1, 3 and 4 for a scene");
+  a->add_option("scene", analyze.scene, "scene file (YAML)")->required();
+  a->add_flag("--json", analyze.json, "print one JSON object instead of the walk-through");
+
+  CompareArgs compare;
+  bool compare_no_plots = false;
+  auto* c = app.add_subcommand("compare", "check Simbody's flight against the hand-derived Euler-angle ODEs");
+  c->add_option("scene", compare.scene, "scene file (YAML)")->required();
+  c->add_option("--mode", compare.mode, "replay (same inputs) or closed-loop (own controller)")
+      ->check(CLI::IsMember({"replay", "closed-loop"}));
+  c->add_option("--tolerance", compare.tolerance, "largest error allowed in each measure's unit")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--out", compare.out, "output folder (default output/<scene name>-compare)");
+  c->add_option("--controller", compare.controller, "controller plugin name or path (overrides the scene)");
+  c->add_flag("--no-plots", compare_no_plots, "do not draw the error plot");
+
+  app.add_subcommand("plugins", "list the controller plugins found, and where");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  const std::string dir = exe_dir();
+  if (r->parsed()) {
+    if (*dur) run.duration = duration;
+    run.frames = !no_frames;
+    run.movie = !no_movie && !no_frames;
+    run.plots = !no_plots;
+    run.progress = !quiet;
+    return cmd_run(run, dir);
+  }
+  if (a->parsed()) return cmd_analyze(analyze);
+  if (c->parsed()) {
+    compare.plots = !compare_no_plots;
+    return cmd_compare(compare, dir);
+  }
+  return cmd_plugins(dir);
+}

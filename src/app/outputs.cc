@@ -1,0 +1,172 @@
+// state.csv rows are formatted with std::to_chars (shortest round-trip text) and written with one
+// write(2) per row, so a stopped run keeps every whole row and CSV costs little next to Simbody.
+#include "app/outputs.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace hummingbird {
+namespace fs = std::filesystem;
+
+const char* const kStateCsvColumns =
+    "t,o1,o2,o3,theta1,theta2,theta3,v1,v2,v3,w1,w2,w3,u1,u2,u3,u4,sigma1,sigma2,sigma3,sigma4";
+
+void prepare_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw OutputError("output folder '" + dir + "' cannot be created: " +
+                      (ec ? ec.message() : "a file of that name exists"));
+  for (const char* stale : {"state.csv", "summary.json", "summary.json.tmp", "movie.mp4", "frames",
+                            "plots", "compare.csv", "compare.json", "compare.json.tmp"}) {
+    fs::remove_all(fs::path(dir) / stale, ec);
+    if (ec) throw OutputError("output folder '" + dir + "': cannot remove the previous run's '" +
+                              stale + "': " + ec.message());
+  }
+  const std::string probe = (fs::path(dir) / ".write_test").string();
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw OutputError("output folder '" + dir + "' is not writable: " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+std::string format_double(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+CsvWriter::CsvWriter(const std::string& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw OutputError("cannot write '" + path + "': " + std::strerror(errno));
+  const std::string header = std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4\n";
+  if (::write(fd_, header.data(), header.size()) != static_cast<ssize_t>(header.size()))
+    throw OutputError("cannot write '" + path + "': " + std::strerror(errno));
+}
+
+CsvWriter::~CsvWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvWriter::on_sample(const Sample& s) {
+  char row[1024];
+  char* p = row;
+  char* const end = row + sizeof row;
+  auto put = [&](double x) {
+    p = std::to_chars(p, end, x).ptr;
+    *p++ = ',';
+  };
+  put(s.t);
+  for (int i = 0; i < 12; ++i) put(s.x(i));
+  for (int i = 0; i < 4; ++i) put(s.input.u(i));
+  for (int i = 0; i < 4; ++i) put(s.input.sigma(i));
+  for (int i = 0; i < 4; ++i) put(s.input.u_desired(i));
+  p[-1] = '\n';
+  const ssize_t n = p - row;
+  if (::write(fd_, row, n) != n) throw OutputError("cannot write '" + path_ + "': " + std::strerror(errno));
+}
+
+namespace {
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v(i));
+  return j;
+}
+nlohmann::json rows(const Eigen::MatrixXd& M) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) j.push_back(vec(M.row(r).transpose()));
+  return j;
+}
+}  // namespace
+
+nlohmann::json vehicle_json(const Vehicle& v) {
+  nlohmann::json rotors = nlohmann::json::array();
+  for (const Rotor& r : v.rotors)
+    rotors.push_back({{"position", vec(r.position)},
+                      {"axis", vec(r.axis)},
+                      {"spin", r.spin == Spin::kCcw ? "ccw" : "cw"}});
+  return {{"mass", v.m},   {"gravity", v.g},           {"inertia", rows(v.J)}, {"kF", v.kF},
+          {"kM", v.kM},    {"sigma_max", v.sigma_max}, {"rotors", rotors}};
+}
+
+nlohmann::json scene_json(const Scene& s) {
+  nlohmann::json j;
+  j["scene"] = s.path;
+  j["name"] = s.name;
+  j["vehicle"] = vehicle_json(s.vehicle);
+  j["initial_state"] = {{"o", vec(s.x0.segment<3>(kO))},
+                        {"theta", vec(s.x0.segment<3>(kTheta))},
+                        {"v", vec(s.x0.segment<3>(kV))},
+                        {"w", vec(s.x0.segment<3>(kW))}};
+  j["simulation"] = {{"duration", s.simulation.duration},
+                     {"dt", s.simulation.dt},
+                     {"integrator", s.simulation.integrator},
+                     {"accuracy", s.simulation.accuracy}};
+  j["controller_settings"] = {{"plugin", s.controller.plugin},
+                              {"config", nlohmann::json::parse(s.controller.config_json)},
+                              {"time_limit", s.controller.time_limit}};
+  j["limits"] = {{"position", s.limits.position},
+                 {"speed", s.limits.speed},
+                 {"angular_speed", s.limits.angular_speed}};
+  nlohmann::json camera = {{"follow", s.output.camera_follow}};
+  if (s.output.camera_position) camera["position"] = vec(*s.output.camera_position);
+  if (s.output.camera_target) camera["target"] = vec(*s.output.camera_target);
+  j["output"] = {{"fps", s.output.fps}, {"width", s.output.width}, {"height", s.output.height},
+                 {"camera", camera}};
+  return j;
+}
+
+nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r) {
+  nlohmann::json j = scene_json(scene);
+  j["controller"] = controller;
+  j["status"] = r.status;
+  j["message"] = r.message;
+  j["samples"] = r.trajectory.size();
+  j["saturation_fraction"] = r.saturation_fraction;
+  j["integrator_steps"] = r.integrator_steps;
+  j["wall_time_s"] = r.wall_time_s;
+  if (!r.trajectory.empty()) {
+    const Sample& last = r.trajectory.back();
+    double peak_sigma = 0;
+    for (const Sample& s : r.trajectory) peak_sigma = std::max(peak_sigma, s.input.sigma.maxCoeff());
+    // Settling: the first sample after which the vehicle stays within 1 cm of, and every |theta_i|
+    // within 0.01 rad of, where it ends.
+    double settle = last.t;
+    for (auto it = r.trajectory.rbegin(); it != r.trajectory.rend(); ++it) {
+      const bool inside = (it->x.segment<3>(kO) - last.x.segment<3>(kO)).norm() < 0.01 &&
+                          (it->x.segment<3>(kTheta) - last.x.segment<3>(kTheta)).cwiseAbs().maxCoeff() < 0.01;
+      if (!inside) break;
+      settle = it->t;
+    }
+    j["final_state"] = {{"t", last.t},
+                        {"o", vec(last.x.segment<3>(kO))},
+                        {"theta", vec(last.x.segment<3>(kTheta))},
+                        {"v", vec(last.x.segment<3>(kV))},
+                        {"w", vec(last.x.segment<3>(kW))}};
+    j["peak_sigma"] = peak_sigma;
+    j["settle_time_1cm"] = settle;
+  }
+  return j;
+}
+
+void write_json_atomic(const std::string& path, const nlohmann::json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    out.flush();
+    if (!out) throw OutputError("cannot write '" + tmp + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw OutputError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+}
+
+}  // namespace hummingbird

@@ -1,0 +1,97 @@
+// The sample-and-hold loop. Its cost is one controller call, one mixer bound and one Simbody stepTo
+// per period; nothing here allocates per sample except the trajectory's growth.
+#include "app/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "app/signals.h"
+#include "model/simbody_model.h"
+
+namespace hummingbird {
+
+std::string divergence(const State12& x, double t, const DivergenceLimits& limits) {
+  std::ostringstream msg;
+  msg.precision(6);
+  msg << "diverged at t = " << t << " s: ";
+  if (!x.allFinite()) {
+    msg << "the state is not finite";
+    return msg.str();
+  }
+  const double o = x.segment<3>(kO).norm(), v = x.segment<3>(kV).norm(), w = x.segment<3>(kW).norm();
+  if (o > limits.position) {
+    msg << "|o| = " << o << " m exceeds limits.position = " << limits.position << " m";
+  } else if (v > limits.speed) {
+    msg << "|v| = " << v << " m/s exceeds limits.speed = " << limits.speed << " m/s";
+  } else if (w > limits.angular_speed) {
+    msg << "|w| = " << w << " rad/s exceeds limits.angular_speed = " << limits.angular_speed << " rad/s";
+  } else {
+    return "";
+  }
+  return msg.str();
+}
+
+RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, RunObserver* observer,
+                   const std::vector<double>& observe_times) {
+  const auto start = std::chrono::steady_clock::now();
+  const Mixer mixer(scene.vehicle);
+  SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy);
+  model.initialize(scene.x0);
+  controller.reset();
+
+  RunResult r;
+  const double dt = scene.simulation.dt;
+  const long N = scene.simulation.samples() - 1;
+  r.trajectory.reserve(N + 1);
+  std::array<long, 4> clipped{};
+  size_t next_observe = 0;
+
+  for (long i = 0; i <= N; ++i) {
+    const double t = i * dt;
+    Sample s{t, model.state(), {}};
+    if (const std::string d = divergence(s.x, t, scene.limits); !d.empty()) {
+      r.status = "diverged";
+      r.message = d;
+      break;
+    }
+    if (const int sig = interrupt_signal()) {
+      r.status = "interrupted";
+      r.signal = sig;
+      r.message = "interrupted by signal " + std::to_string(sig) + " at t = " + std::to_string(t) + " s";
+      break;
+    }
+    try {
+      s.input = mixer.bound(controller.update(t, s.x));
+    } catch (const ControllerError& e) {
+      r.status = "controller_error";
+      r.message = e.what();
+      break;
+    }
+    for (int k = 0; k < 4; ++k) clipped[k] += s.input.clipped[k];
+    model.hold(s.input.sigma);
+    r.trajectory.push_back(s);
+    if (observer) observer->on_sample(s);
+    if (i == N) break;
+    const double t_next = (i + 1) * dt;
+    // Frames and other observations inside this period see the same held input.
+    while (next_observe < observe_times.size() && observe_times[next_observe] < t_next - 1e-12) {
+      const double to = observe_times[next_observe++];
+      if (to > t + 1e-12) model.advance_to(to);
+      if (observer) observer->on_observe(to, model.state(), model.R_1in0(), s.input.sigma);
+    }
+    model.advance_to(t_next);
+  }
+  // An observation at the very end (t = duration) falls on the last sample.
+  while (r.ok() && observer && next_observe < observe_times.size()) {
+    const double to = observe_times[next_observe++];
+    observer->on_observe(to, model.state(), model.R_1in0(), r.trajectory.back().input.sigma);
+  }
+  const double n = std::max<size_t>(r.trajectory.size(), 1);
+  for (int k = 0; k < 4; ++k) r.saturation_fraction[k] = clipped[k] / n;
+  r.integrator_steps = model.steps_taken();
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace hummingbird

@@ -1,0 +1,51 @@
+// One flight: the sample-and-hold loop that joins the controller, the mixer and the Simbody model.
+// At every control sample t_i = i dt: read the state, stop if it diverged, ask the controller for
+// ubar, bound it through the mixer, hold sigma over [t_i, t_i+1), integrate. Observers see every
+// sample (CSV) and, optionally, the state at extra times inside a period (rendered frames).
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/mixer.h"
+#include "host/plugin_host.h"
+#include "scene/scene.h"
+
+namespace hummingbird {
+
+struct Sample {
+  double t;
+  State12 x;           // State at t.
+  BoundedInput input;  // ubar asked at t, and the s, sigma, u held over [t, t + dt).
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_sample(const Sample&) {}
+  // The state at one of the observe times (R_1^0 from Simbody's quaternion; sigma held then).
+  virtual void on_observe(double t, const State12& x, const Eigen::Matrix3d& R_1in0,
+                          const Eigen::Vector4d& sigma) {}
+};
+
+struct RunResult {
+  std::string status = "completed";  // completed | diverged | controller_error | interrupted
+  std::string message;
+  int signal = 0;                    // The signal that interrupted the run, if any.
+  std::vector<Sample> trajectory;    // Every sample computed (the last one may be the one that failed).
+  std::array<double, 4> saturation_fraction{};  // Share of samples in which s_i was clipped.
+  long integrator_steps = 0;
+  double wall_time_s = 0;
+  bool ok() const { return status == "completed"; }
+};
+
+// observe_times must be increasing and inside [0, duration].
+RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller,
+                   RunObserver* observer = nullptr, const std::vector<double>& observe_times = {});
+
+// The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
+std::string divergence(const State12& x, double t, const DivergenceLimits& limits);
+
+}  // namespace hummingbird

@@ -1,0 +1,23 @@
+// Async-signal-safe: the handler writes one sig_atomic_t.
+#include "app/signals.h"
+
+#include <csignal>
+
+namespace hummingbird {
+namespace {
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
+}  // namespace
+
+void install_interrupt_handlers() {
+  g_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int interrupt_signal() { return g_signal; }
+
+}  // namespace hummingbird

@@ -1,0 +1,178 @@
+// dlopen-based plugin loading with ABI checks, and the search path for plugins given by name.
+#include "host/plugin_host.h"
+
+#include <dirent.h>
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+namespace hummingbird {
+namespace {
+
+constexpr size_t kMessageSize = 1024;
+
+bool is_file(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string message_or(const char* buf, const char* fallback) {
+  return buf[0] ? std::string(buf, strnlen(buf, kMessageSize)) : std::string(fallback);
+}
+
+}  // namespace
+
+std::vector<std::string> plugin_search_path(const std::string& exe_dir) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("HUMMINGBIRD_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string d;
+    while (std::getline(ss, d, ':'))
+      if (!d.empty()) dirs.push_back(d);
+  }
+  dirs.push_back(exe_dir + "/plugins");
+  dirs.push_back(exe_dir);
+  dirs.push_back(exe_dir + "/../lib/hummingbird/plugins");
+  dirs.push_back(HB_INSTALL_PLUGIN_DIR);
+  return dirs;
+}
+
+std::string resolve_plugin(const std::string& name_or_path, const std::string& exe_dir) {
+  if (name_or_path.find('/') != std::string::npos || ends_with(name_or_path, ".so")) {
+    if (!is_file(name_or_path))
+      throw PluginLoadError("controller plugin '" + name_or_path + "': no such file");
+    return name_or_path;
+  }
+  std::string looked;
+  for (const auto& d : plugin_search_path(exe_dir)) {
+    const std::string candidate = d + "/" + name_or_path + ".so";
+    if (is_file(candidate)) return candidate;
+    looked += "\n  " + candidate;
+  }
+  throw PluginLoadError("controller plugin '" + name_or_path + "' not found; looked for:" + looked +
+                        "\n(run `hummingbird plugins` to list the plugins found, or give a path)");
+}
+
+std::vector<PluginInfo> list_plugins(const std::string& exe_dir) {
+  std::vector<PluginInfo> out;
+  std::set<std::string> seen;
+  for (const auto& d : plugin_search_path(exe_dir)) {
+    DIR* dir = ::opendir(d.c_str());
+    if (!dir) continue;
+    std::vector<std::string> files;
+    while (dirent* e = ::readdir(dir)) {
+      const std::string f = e->d_name;
+      if (ends_with(f, ".so")) files.push_back(f);
+    }
+    ::closedir(dir);
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      const std::string stem = f.substr(0, f.size() - 3);
+      if (seen.count(stem)) continue;
+      try {
+        const ControllerPlugin p(d + "/" + f);
+        seen.insert(stem);
+        out.push_back({p.name(), p.path(), p.description()});
+      } catch (const PluginLoadError&) {
+        // Not a controller plugin (or a broken one): `plugins` lists only what `run` could use.
+      }
+    }
+  }
+  return out;
+}
+
+ControllerPlugin::ControllerPlugin(const std::string& path) : path_(path) {
+  handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle_) {
+    const char* err = ::dlerror();
+    throw PluginLoadError("controller plugin '" + path + "' cannot be loaded: " +
+                          (err ? err : "unknown dlopen error"));
+  }
+  ::dlerror();
+  void* sym = ::dlsym(handle_, HB_CONTROLLER_ENTRY_SYMBOL);
+  if (!sym) {
+    ::dlclose(handle_);
+    throw PluginLoadError("controller plugin '" + path + "' has no entry point '" +
+                          HB_CONTROLLER_ENTRY_SYMBOL +
+                          "' (is it a Hummingbird controller? see README, \"Writing a controller\")");
+  }
+  const auto entry = reinterpret_cast<hb_controller_entry_fn>(sym);
+  api_ = entry();
+  std::string problem;
+  if (!api_) {
+    problem = "its entry point returned NULL";
+  } else if (api_->abi_version != HB_CONTROLLER_ABI_VERSION) {
+    problem = "it was built for controller ABI version " + std::to_string(api_->abi_version) +
+              ", this simulator speaks version " + std::to_string(HB_CONTROLLER_ABI_VERSION) +
+              "; rebuild it against this SDK";
+  } else if (api_->struct_size != sizeof(hb_controller_api)) {
+    problem = "its hb_controller_api is " + std::to_string(api_->struct_size) + " bytes, expected " +
+              std::to_string(sizeof(hb_controller_api)) + "; rebuild it against this SDK";
+  } else if (!api_->create || !api_->update || !api_->destroy || !api_->name) {
+    problem = "its descriptor lacks a name or the create, update or destroy function";
+  }
+  if (!problem.empty()) {
+    ::dlclose(handle_);
+    throw PluginLoadError("controller plugin '" + path + "' refused: " + problem);
+  }
+  name_ = api_->name;
+  description_ = api_->description ? api_->description : "";
+}
+
+ControllerPlugin::~ControllerPlugin() {
+  if (handle_) ::dlclose(handle_);
+}
+
+std::unique_ptr<ControllerPlugin::Instance> ControllerPlugin::create(const Vehicle& vehicle,
+                                                                     const std::string& config_json,
+                                                                     double dt) const {
+  const hb_vehicle abi = to_abi(vehicle);
+  char err[kMessageSize] = {0};
+  void* self = api_->create(&abi, config_json.c_str(), dt, err, sizeof err);
+  if (!self)
+    throw PluginLoadError("controller '" + name_ + "' (" + path_ + ") rejected its config: " +
+                          message_or(err, "create() returned NULL without a message"));
+  return std::unique_ptr<Instance>(new Instance(*this, self));
+}
+
+ControllerPlugin::Instance::~Instance() { plugin_.api_->destroy(self_); }
+
+void ControllerPlugin::Instance::reset() {
+  if (!plugin_.api_->reset) return;
+  char err[kMessageSize] = {0};
+  if (plugin_.api_->reset(self_, err, sizeof err) != HB_OK)
+    throw ControllerError("controller '" + plugin_.name_ + "' reset() failed: " +
+                          message_or(err, "no message"));
+}
+
+Eigen::Vector4d ControllerPlugin::Instance::update(double t, const State12& x) {
+  char err[kMessageSize] = {0};
+  double ubar[HB_INPUT_SIZE] = {0, 0, 0, 0};
+  std::ostringstream at;
+  if (plugin_.api_->update(self_, t, x.data(), ubar, err, sizeof err) != HB_OK) {
+    at.precision(6);
+    at << "controller '" << plugin_.name_ << "' update() failed at t = " << t << " s: "
+       << message_or(err, "no message");
+    throw ControllerError(at.str());
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(ubar[i])) {
+      at << "controller '" << plugin_.name_ << "' returned a non-finite ubar" << i + 1 << " = "
+         << ubar[i] << " at t = " << t << " s";
+      throw ControllerError(at.str());
+    }
+  }
+  return Eigen::Vector4d(ubar[0], ubar[1], ubar[2], ubar[3]);
+}
+
+}  // namespace hummingbird

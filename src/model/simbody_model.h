@@ -1,0 +1,50 @@
+// The Hummingbird in Simbody: ground is frame 0 (z down, gravity +z), the vehicle one Body::Rigid on
+// a MobilizedBody::Free, and one Force::Custom element per rotor that applies kF sigma_i^2 a_i at p_i
+// and the reaction torque -/+ kM sigma_i^2 a_i. The spin rates sigma are held in a discrete state
+// variable that the rotor forces read; hold() changes them only between integrator steps.
+// This header carries no Simbody types (pimpl), so only simbody_model.cc pays for Simbody's headers.
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+
+#include "core/euler_ode.h"
+#include "core/vehicle.h"
+
+namespace hummingbird {
+
+class SimbodyModel {
+ public:
+  // integrator: one of kIntegrators' names; accuracy: its relative accuracy.
+  // Throws std::invalid_argument on an unknown integrator.
+  SimbodyModel(const Vehicle& vehicle, const std::string& integrator, double accuracy);
+  ~SimbodyModel();
+  SimbodyModel(const SimbodyModel&) = delete;
+  SimbodyModel& operator=(const SimbodyModel&) = delete;
+
+  // Puts the vehicle at x0 (o, theta ZYX, v in 0, w in 1) at t = 0 with every rotor stopped.
+  void initialize(const State12& x0);
+  // Holds the rotors' spin rates sigma (rad/s) from now until the next hold().
+  void hold(const Eigen::Vector4d& sigma);
+  // Integrates with the held sigma to time t (s), landing exactly on t.
+  void advance_to(double t);
+
+  double time() const;
+  // The state in the homework's coordinates: o (0), theta = ZYX angles of Simbody's rotation,
+  // v (0), w_{0,1} in frame 1.
+  State12 state() const;
+  // R_1^0 as Simbody holds it (from its quaternion), for orientation errors free of Euler angles.
+  Eigen::Matrix3d R_1in0() const;
+  // Accelerations at the current state: v' in frame 0 and w' in frame 1.
+  Eigen::Vector3d vdot_in0() const;
+  Eigen::Vector3d wdot_in1() const;
+  // How many integrator steps have been taken since initialize().
+  long steps_taken() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hummingbird

@@ -1,0 +1,31 @@
+# Tests: GoogleTest units per module, the CLI end to end, the SDK out of tree, Simbody under valgrind.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_subdirectory(faulty_plugins)
+
+function(hb_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${HB_WARNINGS})
+  target_compile_definitions(${name} PRIVATE HB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HB_BUILD_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+hb_test(mixer_test hb_core)
+hb_test(analysis_test hb_core)
+hb_test(scene_test hb_scene)
+hb_test(model_test hb_app)
+add_dependencies(model_test hover_feedforward abi_mismatch wrong_size no_entry create_fails
+  update_error nan_output throws)
+
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME sdk_out_of_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# Debian's Simbody 3.7 corrupts the heap when its headers see NDEBUG: run a real flight under
+# valgrind so any regression of the build flags shows as an invalid write.
+find_program(VALGRIND valgrind)
+if(VALGRIND)
+  add_test(NAME simbody_valgrind COMMAND ${VALGRIND} --error-exitcode=99 --quiet
+    $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --duration 0.3
+    --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-plots --quiet)
+endif()

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# The `hummingbird` command end to end: runs complete and their CSV is well formed, controllers swap
+# without recompiling, and every kind of bad input exits 2 with a message and leaves no result.
+# Usage: cli_test.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$1; src=$2
+hb="$build/hummingbird"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0; passes=0
+ok()   { passes=$((passes+1)); }
+fail() { echo "FAIL: $*"; fails=$((fails+1)); }
+
+# expect_status CODE NAME -- command...: run it, check the exit status, keep stderr in $tmp/err.
+expect_status() {
+  local code=$1 name=$2; shift 3
+  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+  if [ "$got" -ne "$code" ]; then fail "$name: exit $got, expected $code; stderr: $(cat "$tmp/err")"; return 1; fi
+  ok
+}
+# expect_message NAME TEXT: the last command's stderr contains TEXT.
+expect_message() {
+  grep -qF -- "$2" "$tmp/err" && ok || fail "$1: stderr lacks '$2': $(cat "$tmp/err")"
+}
+# expect_no_result NAME DIR: nothing under DIR could pass for a result.
+expect_no_result() {
+  if [ -e "$2/state.csv" ] || [ -e "$2/summary.json" ]; then fail "$1: left a result in $2"; else ok; fi
+}
+
+# --- Runs complete, CSV well formed -------------------------------------------------------------
+for c in hover_feedforward pd_hover lqr_hover; do
+  expect_status 0 "run $c" -- "$hb" run "$src/scenes/hover.yaml" --controller "$c" --out "$tmp/$c" --no-frames --no-plots
+  csv="$tmp/$c/state.csv"
+  head -1 "$csv" | grep -q '^t,o1,o2,o3,theta1,theta2,theta3,v1,v2,v3,w1,w2,w3,u1,u2,u3,u4,sigma1,sigma2,sigma3,sigma4' \
+    && ok || fail "$c: header"
+  # 1001 rows after the header, every row with as many fields as the header, t = i * 0.01.
+  awk -F, 'NR==1{n=NF; next} NF!=n{print "row " NR " has " NF " fields"; exit 1}
+           { if (($1 - (NR-2)*0.01)^2 > 1e-20) { print "row " NR " t=" $1; exit 1 } }
+           END { if (NR != 1002) { print NR-1 " rows"; exit 1 } }' "$csv" && ok || fail "$c: CSV shape"
+  grep -q '"status": "completed"' "$tmp/$c/summary.json" && ok || fail "$c: summary status"
+  grep -q "\"controller\": \"$c\"" "$tmp/$c/summary.json" && ok || fail "$c: summary controller"
+done
+# Swapping the controller changes the flight.
+if cmp -s "$tmp/hover_feedforward/state.csv" "$tmp/pd_hover/state.csv"; then fail "trajectories identical"; else ok; fi
+# The open-loop baseline falls away from the start; pd_hover holds altitude (o3 ends near 0).
+awk -F, 'END{ if ($4 < 5) exit 1 }' "$tmp/hover_feedforward/state.csv" && ok || fail "feedforward should drift down"
+awk -F, 'END{ if ($4 > 0.01 || $4 < -0.01) exit 1 }' "$tmp/pd_hover/state.csv" && ok || fail "pd_hover altitude"
+# The LQR (default) ends at the origin, level.
+awk -F, 'END{ for (i=2;i<=7;i++) if ($i > 1e-3 || $i < -1e-3) exit 1 }' "$tmp/lqr_hover/state.csv" && ok || fail "lqr_hover final state"
+# A plugin given by path works as by name.
+expect_status 0 "plugin by path" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/plugins/pd_hover.so" --out "$tmp/bypath" --no-frames --no-plots
+cmp -s "$tmp/bypath/state.csv" "$tmp/pd_hover/state.csv" && ok || fail "plugin by path differs from by name"
+# `plugins` lists the three shipped ones with where they were found.
+"$hb" plugins >"$tmp/plugins" 2>&1
+for c in hover_feedforward pd_hover lqr_hover; do grep -q "^$c .*$c.so" "$tmp/plugins" && ok || fail "plugins lists $c"; done
+
+# --- Bad input: exit 2, a clear message, no result -----------------------------------------------
+expect_status 2 "missing scene" -- "$hb" run "$tmp/nope.yaml" --out "$tmp/bad1"
+expect_message "missing scene" "nope.yaml: cannot open the scene file"
+expect_no_result "missing scene" "$tmp/bad1"
+
+printf 'vehicle:\n  mass: 0.5\n  kf: 1e-5\n' >"$tmp/typo.yaml"
+expect_status 2 "unknown key" -- "$hb" run "$tmp/typo.yaml" --out "$tmp/bad2"
+expect_message "unknown key" "typo.yaml:3:3: vehicle.kf: unknown key 'kf' (did you mean 'kF'?)"
+expect_no_result "unknown key" "$tmp/bad2"
+
+printf 'controller: {plugin: no_such_controller}\n' >"$tmp/noplugin.yaml"
+expect_status 2 "unknown plugin" -- "$hb" run "$tmp/noplugin.yaml" --out "$tmp/bad3"
+expect_message "unknown plugin" "controller plugin 'no_such_controller' not found"
+expect_no_result "unknown plugin" "$tmp/bad3"
+
+expect_status 2 "not a plugin" -- "$hb" run "$src/scenes/hover.yaml" --controller "$src/tests/faulty_plugins/not_a_plugin.so" --out "$tmp/bad4"
+expect_message "not a plugin" "cannot be loaded"
+expect_no_result "not a plugin" "$tmp/bad4"
+
+expect_status 2 "ABI mismatch" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/abi_mismatch.so" --out "$tmp/bad5"
+expect_message "ABI mismatch" "built for controller ABI version 2, this simulator speaks version 1"
+expect_no_result "ABI mismatch" "$tmp/bad5"
+
+expect_status 2 "no entry point" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/no_entry.so" --out "$tmp/bad6"
+expect_message "no entry point" "has no entry point 'hummingbird_controller'"
+
+printf 'controller:\n  plugin: lqr_hover\n  config: {Q: [1, 2, 3]}\n' >"$tmp/badq.yaml"
+expect_status 2 "plugin rejects config" -- "$hb" run "$tmp/badq.yaml" --out "$tmp/bad7"
+expect_message "plugin rejects config" "rejected its config: config key 'Q' must be a list of 12 finite numbers"
+expect_no_result "plugin rejects config" "$tmp/bad7"
+
+printf 'controller:\n  plugin: pd_hover\n  config: {kp: 3}\n' >"$tmp/badkey.yaml"
+expect_status 2 "plugin unknown config key" -- "$hb" run "$tmp/badkey.yaml" --out "$tmp/bad8"
+expect_message "plugin unknown config key" "unknown config key 'kp'"
+
+expect_status 2 "create fails" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/create_fails.so" --out "$tmp/bad9"
+expect_message "create fails" "gain 'k' must be positive, got -3"
+
+expect_status 2 "bad --duration" -- "$hb" run "$src/scenes/hover.yaml" --duration 0.005 --out "$tmp/bad10"
+expect_message "bad --duration" "whole number of control periods"
+expect_status 2 "unknown option" -- "$hb" run "$src/scenes/hover.yaml" --bogus
+expect_status 2 "no subcommand" -- "$hb"
+
+touch "$tmp/afile"
+expect_status 2 "output not a folder" -- "$hb" run "$src/scenes/hover.yaml" --out "$tmp/afile/sub"
+expect_message "output not a folder" "cannot be created"
+
+# --- A run that fails keeps its rows and says so -------------------------------------------------
+expect_status 1 "controller error" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/update_error.so" --out "$tmp/cerr" --no-frames --no-plots
+expect_message "controller error" "update() failed at t = 0.5 s: sensor timeout"
+grep -q '"status": "controller_error"' "$tmp/cerr/summary.json" && ok || fail "controller error summary"
+[ "$(($(wc -l <"$tmp/cerr/state.csv") - 1))" -eq 50 ] && ok || fail "controller error: 50 rows kept"
+
+# --- Re-running replaces the previous run's files ---------------------------------------------------
+mkdir -p "$tmp/pd_hover/frames" && touch "$tmp/pd_hover/frames/frame_09999.png"
+expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 1 --out "$tmp/pd_hover" --no-frames --no-plots
+[ ! -e "$tmp/pd_hover/frames/frame_09999.png" ] && ok || fail "stale frame survived a rerun"
+[ "$(wc -l <"$tmp/pd_hover/state.csv")" -eq 102 ] && ok || fail "rerun CSV length"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
