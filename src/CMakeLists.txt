@@ -47,19 +47,24 @@ target_compile_definitions(hb_host PRIVATE
   HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins")
 
 # The hand-derived reference simulation (Boost.Odeint), independent of Simbody.
+add_library(hb_reference STATIC reference/reference_sim.cc)
+add_library(hummingbird::reference ALIAS hb_reference)
+target_link_libraries(hb_reference PUBLIC hb_core Boost::boost)
+target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 
 # The application: run / analyze / compare / plugins.
 add_library(hb_app STATIC
   app/runner.cc
   app/analyze.cc
   app/compare.cc
+  app/comparator.cc
   app/outputs.cc
 
 
   app/signals.cc
   app/commands.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_scene hb_model hb_host nlohmann_json::nlohmann_json)
+target_link_libraries(hb_app PUBLIC hb_scene hb_model hb_host hb_reference nlohmann_json::nlohmann_json)
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
 
 add_executable(hummingbird app/main.cc)

@@ -65,6 +65,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"vehicle:\n  inertia: [1, 2]\n", "vehicle.inertia", 2, "diagonal"},
         BadCase{"vehicle:\n  inertia: [1, -2, 3]\n", "vehicle.inertia", 2, "positive-definite"},
         BadCase{"vehicle:\n  inertia: [[1, 0, 0], [0, 1, 2], [0, 2, 1]]\n", "vehicle.inertia", 2, "positive-definite"},
+        BadCase{"vehicle:\n  inertia: [2e-3, 5e-3, 9e-3]\n", "vehicle.inertia", 2, "triangle inequality"},
         BadCase{"vehicle:\n  rotors:\n    - {position: [0.5, 0, 0], axis: [0, 0, -1], spin: ccw}\n",
                 "vehicle.rotors", 3, "exactly 4 rotors"},
         BadCase{"vehicle:\n  rotors:\n"

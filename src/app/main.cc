@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <climits>
+#include <cstdio>
 #include <string>
 
 #include "app/commands.h"
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
   }
 
   const std::string dir = exe_dir();
+  try {
   if (r->parsed()) {
     if (*dur) run.duration = duration;
     run.frames = !no_frames;
@@ -83,4 +85,9 @@ int main(int argc, char** argv) {
     return cmd_compare(compare, dir);
   }
   return cmd_plugins(dir);
+  } catch (const std::exception& e) {
+    // Nothing should reach here; if something does, say what rather than abort.
+    std::fprintf(stderr, "hummingbird: internal error: %s\n", e.what());
+    return kExitRunFailed;
+  }
 }

@@ -49,7 +49,7 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
 
   for (long i = 0; i <= N; ++i) {
     const double t = i * dt;
-    Sample s{t, model.state(), {}};
+    Sample s{t, model.state(), model.R_1in0(), {}};
     if (const std::string d = divergence(s.x, t, scene.limits); !d.empty()) {
       r.status = "diverged";
       r.message = d;

@@ -18,6 +18,7 @@ namespace hummingbird {
 struct Sample {
   double t;
   State12 x;           // State at t.
+  Eigen::Matrix3d R_1in0;  // Orientation at t from Simbody's quaternion (not from theta).
   BoundedInput input;  // ubar asked at t, and the s, sigma, u held over [t, t + dt).
 };
 

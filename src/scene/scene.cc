@@ -177,8 +177,12 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
       r.fail(J, key, "expected the diagonal [J1, J2, J3] or a 3x3 list of rows (kg m^2)");
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(v.J);
-    if (!(es.eigenvalues().minCoeff() > 0))
-      r.fail(J, key, "expected a positive-definite inertia (every eigenvalue > 0)");
+    const Eigen::Vector3d I = es.eigenvalues();  // Principal moments, ascending.
+    if (!(I(0) > 0)) r.fail(J, key, "expected a positive-definite inertia (every eigenvalue > 0)");
+    // A rigid body's principal moments obey the triangle inequality (Simbody refuses others).
+    if (I(0) + I(1) < I(2) * (1 - 1e-12))
+      r.fail(J, key, "expected principal moments that satisfy the triangle inequality J1 + J2 >= J3 "
+                     "(no rigid body has these)");
   }
 
   double arm_length = 0.5;  // l of homework 1d.
@@ -331,9 +335,10 @@ AnalysisSettings read_analysis(const Reader& r, const YAML::Node& n) {
 
 CompareSettings read_compare(const Reader& r, const YAML::Node& n) {
   const std::string k = "compare";
-  r.map(n, k, {"reference_accuracy", "singular_cos_theta2"});
+  r.map(n, k, {"reference_accuracy", "simulation_accuracy", "singular_cos_theta2"});
   CompareSettings c;
   if (n["reference_accuracy"]) c.reference_accuracy = r.positive(n["reference_accuracy"], k + ".reference_accuracy");
+  if (n["simulation_accuracy"]) c.simulation_accuracy = r.positive(n["simulation_accuracy"], k + ".simulation_accuracy");
   if (n["singular_cos_theta2"]) {
     c.singular_cos_theta2 = r.positive(n["singular_cos_theta2"], k + ".singular_cos_theta2");
     if (c.singular_cos_theta2 >= 1)

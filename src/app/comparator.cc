@@ -1,0 +1,86 @@
+// Both sides start from the scene's x0; the reference's state at each sample comes from integrating
+// its own ODE over one period with the period's held s, never from Simbody's state.
+#include "app/comparator.h"
+
+#include "core/mixer.h"
+
+namespace hummingbird {
+
+const std::array<const char*, kMeasures> kMeasureNames = {"position", "attitude", "velocity",
+                                                           "angular_velocity"};
+const std::array<const char*, kMeasures> kMeasureUnits = {"m", "rad", "m/s", "rad/s"};
+
+bool CompareResult::passed() const {
+  if (status != "completed") return false;
+  for (double e : max_error)
+    if (!(e <= tolerance)) return false;
+  return true;
+}
+
+std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::Matrix3d& R_sim,
+                                             const State12& x_ref) {
+  const Eigen::Matrix3d R_ref = R_ZYX(x_ref(kTheta), x_ref(kTheta + 1), x_ref(kTheta + 2));
+  return {(x_sim.segment<3>(kO) - x_ref.segment<3>(kO)).norm(), rotation_angle_between(R_sim, R_ref),
+          (x_sim.segment<3>(kV) - x_ref.segment<3>(kV)).norm(),
+          (x_sim.segment<3>(kW) - x_ref.segment<3>(kW)).norm()};
+}
+
+CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin, const std::string& mode,
+                             double tolerance, const ModelErrors& model_errors) {
+  // Both sides integrate tightly, so what remains is a difference of models, not of step sizes.
+  Scene scene = flown;
+  scene.simulation.accuracy = flown.compare.simulation_accuracy;
+  CompareResult c;
+  c.mode = mode;
+  c.tolerance = tolerance;
+  const auto sim_controller = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  const RunResult sim = simulate(scene, *sim_controller);
+  if (!sim.ok()) {
+    c.status = "sim_failed";
+    c.message = "the Simbody run stopped: " + sim.message;
+  }
+  const ReferenceModel ref(scene.vehicle, scene.compare.reference_accuracy, scene.compare.singular_cos_theta2,
+                           model_errors);
+  const Mixer mixer(scene.vehicle);
+  std::unique_ptr<ControllerPlugin::Instance> ref_controller;
+  if (mode == "closed-loop") {
+    ref_controller = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    ref_controller->reset();
+  }
+  State12 x_ref = scene.x0;
+  for (size_t i = 0; i < sim.trajectory.size(); ++i) {
+    const Sample& s = sim.trajectory[i];
+    CompareRow row{s.t, s.x, x_ref, errors_between(s.x, s.R_1in0, x_ref)};
+    c.rows.push_back(row);
+    for (int k = 0; k < kMeasures; ++k)
+      if (!(row.error[k] <= c.max_error[k])) {  // NaN counts as a new maximum.
+        c.max_error[k] = row.error[k];
+        c.t_max_error[k] = s.t;
+      }
+    if (i + 1 == sim.trajectory.size()) break;
+    Eigen::Vector4d s_held = s.input.s;
+    if (ref_controller) {
+      try {
+        s_held = mixer.bound(ref_controller->update(s.t, x_ref)).s;
+      } catch (const ControllerError& e) {
+        c.status = "sim_failed";
+        c.message = std::string("the reference's controller failed: ") + e.what();
+        break;
+      }
+    }
+    try {
+      x_ref = ref.advance(x_ref, s_held, s.t, sim.trajectory[i + 1].t);
+    } catch (const SingularityReached& e) {
+      c.status = "singular";
+      c.message = e.what();
+      break;
+    } catch (const std::runtime_error& e) {
+      c.status = "sim_failed";
+      c.message = e.what();
+      break;
+    }
+  }
+  return c;
+}
+
+}  // namespace hummingbird

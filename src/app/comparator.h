@@ -1,0 +1,45 @@
+// The comparator: Simbody's flight against the hand-derived Euler-angle ODEs of homework problem 2.
+// replay: the reference gets exactly the s the Simbody run held in each period (isolates dynamics).
+// closed-loop: the reference runs its own instance of the same controller on its own state.
+// At every sample: |do|, |dv|, |dw| and the rotation angle of R_sim^T R_ref; maxima and their times.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "app/runner.h"
+#include "reference/reference_sim.h"
+
+namespace hummingbird {
+
+enum Measure { kPositionError, kAttitudeError, kVelocityError, kAngularVelocityError, kMeasures };
+extern const std::array<const char*, kMeasures> kMeasureNames;  // "position", "attitude", ...
+extern const std::array<const char*, kMeasures> kMeasureUnits;  // "m", "rad", "m/s", "rad/s"
+
+struct CompareRow {
+  double t;
+  State12 x_sim, x_ref;
+  std::array<double, kMeasures> error;
+};
+
+struct CompareResult {
+  std::string mode;
+  std::string status = "completed";  // completed | singular | sim_failed
+  std::string message;
+  double tolerance = 0;
+  std::array<double, kMeasures> max_error{};
+  std::array<double, kMeasures> t_max_error{};
+  std::vector<CompareRow> rows;
+  bool passed() const;
+};
+
+// The errors between a Simbody sample and a reference state.
+std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::Matrix3d& R_sim,
+                                             const State12& x_ref);
+
+// Runs both sides. Throws PluginLoadError when the plugin cannot make a second instance.
+CompareResult compare_flight(const Scene& scene, const ControllerPlugin& plugin, const std::string& mode,
+                             double tolerance, const ModelErrors& errors = {});
+
+}  // namespace hummingbird

@@ -1,0 +1,63 @@
+// Odeint's controlled Dormand-Prince stepper, stepped by hand so that the singularity check runs
+// after every accepted step and a near-singular S(theta) can never stall the integration.
+#include "reference/reference_sim.h"
+
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <string>
+
+#include "core/mixer.h"
+
+namespace hummingbird {
+namespace odeint = boost::numeric::odeint;
+using OdeState = std::array<double, 12>;
+
+// Rejected steps allowed in one control period before the reference gives up.
+constexpr int kMaxRejectedSteps = 100000;
+
+SingularityReached::SingularityReached(double t_, double theta2_)
+    : std::runtime_error("the Euler-angle reference reached |cos theta2| near 0 (theta2 = " +
+                         std::to_string(theta2_) + " rad) at t = " + std::to_string(t_) + " s"),
+      t(t_),
+      theta2(theta2_) {}
+
+ReferenceModel::ReferenceModel(const Vehicle& vehicle, double accuracy, double singular_cos_theta2,
+                               const ModelErrors& errors)
+    : vehicle_(vehicle), accuracy_(accuracy), singular_cos_(singular_cos_theta2), errors_(errors) {
+  Vehicle for_mixer = vehicle;
+  if (errors.flip_kM) for_mixer.kM = -vehicle.kM;
+  W_ = build_W(for_mixer);
+}
+
+State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, double t0, double t1) const {
+  const Input4 u = W_ * s;
+  auto rhs = [&](const OdeState& x, OdeState& dxdt, double) {
+    const State12 xdot = euler_ode<double>(vehicle_, Eigen::Map<const State12>(x.data()), u, errors_);
+    Eigen::Map<State12>(dxdt.data()) = xdot;
+  };
+  auto stepper = odeint::make_controlled<odeint::runge_kutta_dopri5<OdeState>>(accuracy_, accuracy_);
+  OdeState x;
+  Eigen::Map<State12>(x.data()) = x0;
+  double t = t0, h = (t1 - t0) / 4;
+  int rejected = 0;
+  while (t1 - t > 1e-15 * std::max(1.0, std::abs(t1))) {
+    h = std::min(h, t1 - t);
+    if (stepper.try_step(rhs, x, t, h) == odeint::fail) {
+      if (++rejected > kMaxRejectedSteps)
+        throw std::runtime_error("the reference integrator could not meet its tolerance at t = " +
+                                 std::to_string(t) + " s");
+      continue;
+    }
+    if (std::abs(std::cos(x[kTheta + 1])) < singular_cos_) throw SingularityReached(t, x[kTheta + 1]);
+  }
+  return Eigen::Map<const State12>(x.data());
+}
+
+double rotation_angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
+  const Eigen::Matrix3d E = R_a.transpose() * R_b;
+  const Eigen::Vector3d skew(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
+  return std::atan2(0.5 * skew.norm(), 0.5 * (E.trace() - 1));
+}
+
+}  // namespace hummingbird

@@ -1,0 +1,44 @@
+// The hand-derived reference: homework problem 2's twelve ODEs (core/euler_ode.h) integrated with
+// Boost.Odeint's adaptive Dormand-Prince 5(4), with the rotors' s held over each control period and
+// u = W s from the reference's own mixer. It knows nothing of Simbody, so comparing the two compares
+// two independent derivations of the same flight.
+#pragma once
+
+#include <Eigen/Dense>
+#include <stdexcept>
+
+#include "core/euler_ode.h"
+#include "core/vehicle.h"
+
+namespace hummingbird {
+
+// The reference reached the Euler angles' singularity (|cos theta2| below the threshold).
+struct SingularityReached : std::runtime_error {
+  SingularityReached(double t, double theta2);
+  double t, theta2;
+};
+
+class ReferenceModel {
+ public:
+  // accuracy: odeint's absolute and relative error tolerance per step. errors: deliberate mistakes
+  // for the comparator's mutation tests (all off by default).
+  ReferenceModel(const Vehicle& vehicle, double accuracy, double singular_cos_theta2,
+                 const ModelErrors& errors = {});
+
+  // Integrates x from t0 to t1 with s = sigma^2 held. Throws SingularityReached.
+  State12 advance(const State12& x, const Eigen::Vector4d& s, double t0, double t1) const;
+  // u = W s with the reference's W (built from the rotors; kM's sign flipped by the mutation).
+  Eigen::Vector4d input(const Eigen::Vector4d& s) const { return W_ * s; }
+
+ private:
+  Vehicle vehicle_;
+  Eigen::Matrix4d W_;
+  double accuracy_, singular_cos_;
+  ModelErrors errors_;
+};
+
+// Rotation angle of R_a^T R_b (rad), accurate for tiny angles: atan2 of the skew part's norm and
+// (trace - 1) / 2 keeps full relative precision where acos of the trace would lose it below ~1e-8.
+double rotation_angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
+
+}  // namespace hummingbird
