@@ -17,6 +17,8 @@ hb_test(analysis_test hb_core)
 hb_test(scene_test hb_scene)
 hb_test(model_test hb_app)
 hb_test(compare_test hb_app)
+hb_test(lqr_test hb_app)
+add_dependencies(lqr_test lqr_hover)
 add_dependencies(compare_test hover_feedforward lqr_hover)
 add_dependencies(model_test hover_feedforward abi_mismatch wrong_size no_entry create_fails
   update_error nan_output throws)

@@ -112,5 +112,34 @@ expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_ho
 [ ! -e "$tmp/pd_hover/frames/frame_09999.png" ] && ok || fail "stale frame survived a rerun"
 [ "$(wc -l <"$tmp/pd_hover/state.csv")" -eq 102 ] && ok || fail "rerun CSV length"
 
+# --- analyze -------------------------------------------------------------------------------------------
+expect_status 0 "analyze" -- "$hb" analyze "$src/scenes/hover.yaml"
+for phrase in "1b. u = W s" "1c. det W = 2e-22" "1d. Bounding" "3a. Hover" "3b." "3c. dt = 0.01 s, discretization forward_euler" \
+              "Kd =" "closed-loop eigenvalues" "Riccati relative residual"; do
+  grep -qF -- "$phrase" "$tmp/out" && ok || fail "analyze output lacks '$phrase'"
+done
+expect_status 0 "analyze --json" -- "$hb" analyze "$src/scenes/hover.yaml" --json
+keys=$(tr -d ' \n' <"$tmp/out" | grep -o '^{.*}$' >/dev/null && awk '/^  "[A-Za-z_]+":/{gsub(/[":]/,"",$1); print $1}' "$tmp/out" | sort | tr '\n' ' ')
+[ "$keys" = "Ac Ad Bc Bd Kd Qd Rd W W_inv bounding_examples closed_loop_eigenvalues dare_residual det_W discretization dt hover vehicle " ] \
+  && ok || fail "analyze --json keys: $keys"
+printf 'controller:\n  plugin: lqr_hover\n  config: {R: [1, 1, 1, 0]}\n' >"$tmp/badr.yaml"
+expect_status 2 "analyze bad R" -- "$hb" analyze "$tmp/badr.yaml"
+expect_message "analyze bad R" "badr.yaml:3: controller.config: the hover LQR cannot be designed: Rd must be positive definite"
+printf 'controller:\n  plugin: lqr_hover\n  config: {Q: [[1, 2], [3, 4]]}\n' >"$tmp/badq2.yaml"
+expect_status 2 "analyze bad Q" -- "$hb" analyze "$tmp/badq2.yaml"
+expect_message "analyze bad Q" "controller.config: config key 'Q' must be a list of 12 finite numbers"
+
+# --- compare ----------------------------------------------------------------------------------------
+expect_status 0 "compare hover" -- "$hb" compare "$src/scenes/hover.yaml" --out "$tmp/cmp"
+grep -q "verdict: PASSED" "$tmp/out" && ok || fail "compare verdict"
+grep -q '"status": "completed"' "$tmp/cmp/compare.json" && ok || fail "compare.json status"
+expect_status 1 "compare gimbal" -- "$hb" compare "$src/scenes/gimbal.yaml" --out "$tmp/gimbal"
+grep -q "status: singular: the Euler-angle reference reached |cos theta2| near 0" "$tmp/out" && ok || fail "gimbal message"
+grep -q '"status": "singular"' "$tmp/gimbal/compare.json" && ok || fail "gimbal compare.json"
+expect_status 1 "compare 1e-15" -- "$hb" compare "$src/scenes/hover.yaml" --tolerance 1e-15 --out "$tmp/cmp15"
+expect_status 2 "compare bad mode" -- "$hb" compare "$src/scenes/hover.yaml" --mode sideways
+expect_status 2 "compare bad scene" -- "$hb" compare "$tmp/typo.yaml" --out "$tmp/cmpbad"
+expect_no_result "compare bad scene" "$tmp/cmpbad"
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
