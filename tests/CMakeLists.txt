@@ -33,3 +33,4 @@ if(VALGRIND)
     $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --duration 0.3
     --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-plots --quiet)
 endif()
+add_subdirectory(bench)
