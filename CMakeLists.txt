@@ -35,6 +35,8 @@ find_package(LAPACK REQUIRED)
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 # Warnings as errors on our own targets only.

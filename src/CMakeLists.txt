@@ -32,7 +32,7 @@ target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nl
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
 
 # The Simbody model: free body, one Force::Custom per rotor, held input.
-add_library(hb_model STATIC model/simbody_model.cc)
+add_library(hb_model STATIC model/simbody_model.cc model/decorations.cc)
 add_library(hummingbird::model ALIAS hb_model)
 target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES})
 target_include_directories(hb_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
@@ -52,6 +52,13 @@ add_library(hummingbird::reference ALIAS hb_reference)
 target_link_libraries(hb_reference PUBLIC hb_core Boost::boost)
 target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 
+# Offscreen rendering (OSMesa), no Simbody.
+add_library(hb_render STATIC render/renderer.cc)
+add_library(hummingbird::render ALIAS hb_render)
+target_link_libraries(hb_render PUBLIC hb_core PRIVATE PkgConfig::OSMESA)
+target_include_directories(hb_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
+
 # The application: run / analyze / compare / plugins.
 add_library(hb_app STATIC
   app/runner.cc
@@ -62,9 +69,11 @@ add_library(hb_app STATIC
 
 
   app/signals.cc
-  app/commands.cc)
+  app/commands.cc
+  app/media.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_scene hb_model hb_host hb_reference nlohmann_json::nlohmann_json)
+target_link_libraries(hb_app PUBLIC hb_scene hb_model hb_host hb_reference hb_render nlohmann_json::nlohmann_json
+  PRIVATE PNG::PNG Threads::Threads)
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
 
 add_executable(hummingbird app/main.cc)

@@ -91,6 +91,47 @@ TEST(SimbodyModel, ThrustMomentFromPosition) {
   EXPECT_NEAR(m.wdot_in1()(2), -v.kM * s / v.J(2, 2), 1e-10);
 }
 
+// If this fails, what the renderer draws is not where the model is: the hub must sit at o, the arms
+// reach the rotors, and each rotor's disc sits at R p_i + o, brighter the faster it spins.
+TEST(SimbodyModel, DecorationsFollowTheBody) {
+  const Vehicle v = hummingbird();
+  SimbodyModel m(v, "runge_kutta_merson", 1e-9);
+  State12 x0 = State12::Zero();
+  x0.segment<3>(kO) = Eigen::Vector3d(1, 2, -3);
+  x0.segment<3>(kTheta) = Eigen::Vector3d(0.3, -0.2, 0.1);
+  m.initialize(x0);
+  m.hold(Eigen::Vector4d(1000, 0, 500, 0));
+  const std::vector<Primitive> d = m.decorations();
+  int boxes = 0, discs = 0, frames = 0, arms = 0;
+  const Eigen::Matrix3d R = m.R_1in0();
+  for (const Primitive& p : d) {
+    if (p.kind == Primitive::Kind::kBox) {
+      ++boxes;
+      EXPECT_LT((p.X_0D.translation() - x0.segment<3>(kO)).norm(), 1e-12);
+    } else if (p.kind == Primitive::Kind::kFrame) {
+      ++frames;
+    } else if (p.kind == Primitive::Kind::kCylinder && p.size(0) < 0.05) {
+      ++arms;
+    } else if (p.kind == Primitive::Kind::kCylinder) {
+      // Which rotor: the nearest rotor position.
+      int best = 0;
+      for (int i = 0; i < 4; ++i)
+        if ((p.X_0D.translation() - (R * v.rotors[i].position + x0.segment<3>(kO))).norm() <
+            (p.X_0D.translation() - (R * v.rotors[best].position + x0.segment<3>(kO))).norm())
+          best = i;
+      EXPECT_LT((p.X_0D.translation() - (R * v.rotors[best].position + x0.segment<3>(kO))).norm(), 0.02);
+      const double brightness = p.color.maxCoeff();
+      const double expected[4] = {1.0, 0.25, 0.625, 0.25};  // sigma / sigma_max = 1, 0, 0.5, 0.
+      EXPECT_NEAR(brightness, expected[best], 1e-12);
+      ++discs;
+    }
+  }
+  EXPECT_EQ(boxes, 1);
+  EXPECT_EQ(frames, 1);
+  EXPECT_EQ(arms, 4);
+  EXPECT_EQ(discs, 4);
+}
+
 Scene level_scene(const std::string& plugin) {
   Scene s;
   s.path = "(test)";

@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "app/commands.h"
+#include "app/media.h"
 #include "app/outputs.h"
 #include "app/runner.h"
 #include "app/signals.h"
@@ -45,19 +48,63 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
 
   install_interrupt_handlers();
   RunResult result;
+  // One observer writes the CSV, the other keeps the state at each frame time for rendering.
+  struct Both : RunObserver {
+    CsvWriter* csv;
+    FrameRecorder* frames;
+    void on_sample(const Sample& s) override { csv->on_sample(s); }
+    void on_observe(double t, const State12& x, const Eigen::Vector4d& sigma,
+                    const std::vector<Primitive>& d) override {
+      if (frames) frames->on_observe(t, x, sigma, d);
+    }
+  };
+  FrameRecorder recorder;
+  const bool render = args.frames || args.movie;
   try {
     CsvWriter csv(out + "/state.csv");
-    result = simulate(scene, *controller, &csv);
+    Both both;
+    both.csv = &csv;
+    both.frames = render ? &recorder : nullptr;
+    result = simulate(scene, *controller, &both,
+                      render ? FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps)
+                             : std::vector<double>{});
   } catch (const OutputError& e) {
     result.status = "output_error";
     result.message = e.what();
   }
-  write_json_atomic(out + "/summary.json", summary_json(scene, plugin->name(), result));
+
+  // Frames, movie and plots show whatever was flown, also when the run stopped early.
+  std::vector<std::string> warnings;
+  MediaResult media;
+  const bool progress = args.progress && ::isatty(STDERR_FILENO);
+  if (render && !recorder.frames().empty() && result.status != "interrupted") {
+    try {
+      media = render_frames(scene, recorder.frames(), out, {args.frames, args.movie, progress});
+      warnings = media.warnings;
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string("rendering failed: ") + e.what());
+    }
+  }
+  if (args.plots && result.status != "interrupted") {
+    const auto w = write_plots(scene, out);
+    warnings.insert(warnings.end(), w.begin(), w.end());
+  }
+  nlohmann::json summary = summary_json(scene, plugin->name(), result);
+  summary["frames"] = media.frames_written;
+  summary["movie"] = media.movie_written;
+  summary["warnings"] = warnings;
+  summary["render_wall_time_s"] = media.wall_time_s;
+  write_json_atomic(out + "/summary.json", summary);
+  for (const auto& w : warnings) std::fprintf(stderr, "hummingbird run: warning: %s\n", w.c_str());
 
   std::printf("%s: %s with %s, %zu samples in %.3f s wall\n", scene.name.c_str(), result.status.c_str(),
               plugin->name().c_str(), result.trajectory.size(), result.wall_time_s);
   if (!result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", result.message.c_str());
-  std::printf("outputs: %s/state.csv, %s/summary.json\n", out.c_str(), out.c_str());
+  std::printf("outputs: %s/state.csv, %s/summary.json", out.c_str(), out.c_str());
+  if (media.frames_written) std::printf(", %s/frames/ (%d frames)", out.c_str(), media.frames_written);
+  if (media.movie_written) std::printf(", %s/movie.mp4", out.c_str());
+  if (args.plots && on_path("gnuplot")) std::printf(", %s/plots/", out.c_str());
+  std::printf("\n");
   if (result.status == "interrupted") return 128 + result.signal;
   return result.ok() ? kExitOk : kExitRunFailed;
 }

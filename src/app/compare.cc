@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "app/comparator.h"
+#include "app/media.h"
 #include "app/outputs.h"
 
 namespace hummingbird {
@@ -58,6 +59,9 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     j[std::string("t_max_") + kMeasureNames[k] + "_error"] = c.t_max_error[k];
   }
   write_json_atomic(out + "/compare.json", j);
+  if (args.plots)
+    for (const auto& w : write_compare_plot(out, c.tolerance))
+      std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
 
   std::printf("compare %s (%s, %s) against the hand-derived Euler-angle ODEs, tolerance %g\n",
               scene.name.c_str(), c.mode.c_str(), plugin->name().c_str(), c.tolerance);

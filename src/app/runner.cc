@@ -78,14 +78,14 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
     while (next_observe < observe_times.size() && observe_times[next_observe] < t_next - 1e-12) {
       const double to = observe_times[next_observe++];
       if (to > t + 1e-12) model.advance_to(to);
-      if (observer) observer->on_observe(to, model.state(), model.R_1in0(), s.input.sigma);
+      if (observer) observer->on_observe(to, model.state(), s.input.sigma, model.decorations());
     }
     model.advance_to(t_next);
   }
   // An observation at the very end (t = duration) falls on the last sample.
   while (r.ok() && observer && next_observe < observe_times.size()) {
     const double to = observe_times[next_observe++];
-    observer->on_observe(to, model.state(), model.R_1in0(), r.trajectory.back().input.sigma);
+    observer->on_observe(to, model.state(), r.trajectory.back().input.sigma, model.decorations());
   }
   const double n = std::max<size_t>(r.trajectory.size(), 1);
   for (int k = 0; k < 4; ++k) r.saturation_fraction[k] = clipped[k] / n;

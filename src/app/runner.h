@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/mixer.h"
+#include "core/primitive.h"
 #include "host/plugin_host.h"
 #include "scene/scene.h"
 
@@ -26,9 +27,9 @@ class RunObserver {
  public:
   virtual ~RunObserver() = default;
   virtual void on_sample(const Sample&) {}
-  // The state at one of the observe times (R_1^0 from Simbody's quaternion; sigma held then).
-  virtual void on_observe(double t, const State12& x, const Eigen::Matrix3d& R_1in0,
-                          const Eigen::Vector4d& sigma) {}
+  // The state at one of the observe times (sigma: held then), with what the model draws there.
+  virtual void on_observe(double t, const State12& x, const Eigen::Vector4d& sigma,
+                          const std::vector<Primitive>& decorations) {}
 };
 
 struct RunResult {

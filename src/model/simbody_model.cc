@@ -7,7 +7,10 @@
 
 #include <Simbody.h>
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "model/decorations.h"
 
 namespace hummingbird {
 namespace {
@@ -18,13 +21,26 @@ using SimTK::Vec4;
 Vec3 to_simtk(const Eigen::Vector3d& v) { return Vec3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d to_eigen(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
+// Colours of the drawn vehicle; the hub's magenta is unique in the scene (the renderer test finds it).
+const Vec3 kHubColor(0.85, 0.1, 0.85);
+const Vec3 kArmColor(0.55, 0.55, 0.6);
+const Vec3 kCcwColor(0.15, 0.45, 1.0);
+const Vec3 kCwColor(1.0, 0.5, 0.05);
+constexpr double kRotorDiscRadius = 0.1;  // m: the Hummingbird's 8-inch propellers.
+
+// A rotation taking the shape's y axis (Simbody's cylinder axis) onto direction d.
+SimTK::Rotation y_onto(const Vec3& d) { return SimTK::Rotation(SimTK::UnitVec3(d), SimTK::YAxis); }
+
 // One rotor: thrust kF sigma^2 a at p, reaction torque (-1 CCW / +1 CW) kM sigma^2 a, both given in
 // frame 1 and applied to the body in ground (frame 0) coordinates.
 class RotorForce : public SimTK::Force::Custom::Implementation {
  public:
   RotorForce(const SimTK::MobilizedBody& body, const SimTK::Measure_<Vec4>::Variable& sigma, int index,
-             const Rotor& rotor, double kF, double kM)
+             const Rotor& rotor, double kF, double kM, double sigma_max)
       : body_(body),
+        ccw_(rotor.spin == Spin::kCcw),
+        sigma_max_(sigma_max),
+        axis_in1_(to_simtk(rotor.axis)),
         sigma_(sigma),
         index_(index),
         p_in1_(to_simtk(rotor.position)),
@@ -42,8 +58,24 @@ class RotorForce : public SimTK::Force::Custom::Implementation {
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
+  // The rotor's disc at p_i, normal to a_i, its colour by spin and its brightness by sigma_i/sigma_max.
+  void calcDecorativeGeometryAndAppend(const SimTK::State& state, SimTK::Stage stage,
+                                       SimTK::Array_<SimTK::DecorativeGeometry>& geometry) const override {
+    if (stage != SimTK::Stage::Position) return;
+    const double level = std::min(1.0, std::max(0.0, sigma_.getValue(state)[index_] / sigma_max_));
+    const SimTK::Transform X_GD =
+        body_.getBodyTransform(state) * SimTK::Transform(y_onto(axis_in1_), p_in1_ + 0.015 * axis_in1_);
+    SimTK::DecorativeCylinder disc(kRotorDiscRadius, 0.006);
+    disc.setTransform(X_GD);
+    disc.setColor((0.25 + 0.75 * level) * (ccw_ ? kCcwColor : kCwColor));
+    geometry.push_back(disc);
+  }
+
  private:
   SimTK::MobilizedBody body_;
+  bool ccw_;
+  double sigma_max_;
+  Vec3 axis_in1_;
   SimTK::Measure_<Vec4>::Variable sigma_;
   int index_;
   Vec3 p_in1_;
@@ -95,7 +127,17 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
   // Changing sigma invalidates Dynamics: forces are recomputed, positions and velocities are not.
   m.sigma = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
   for (int i = 0; i < 4; ++i)
-    SimTK::Force::Custom(m.forces, new RotorForce(m.body, m.sigma, i, v.rotors[i], v.kF, v.kM));
+    SimTK::Force::Custom(m.forces, new RotorForce(m.body, m.sigma, i, v.rotors[i], v.kF, v.kM, v.sigma_max));
+  // The vehicle's look: a hub, an arm to each rotor, and the body axes (x red, y green, z blue).
+  m.matter.setShowDefaultGeometry(false);
+  m.body.addBodyDecoration(SimTK::Transform(), SimTK::DecorativeBrick(Vec3(0.07, 0.07, 0.025)).setColor(kHubColor));
+  for (const Rotor& r : v.rotors) {
+    const Vec3 p = to_simtk(r.position);
+    if (p.norm() < 1e-9) continue;
+    m.body.addBodyDecoration(SimTK::Transform(y_onto(p), p / 2),
+                             SimTK::DecorativeCylinder(0.012, p.norm() / 2).setColor(kArmColor));
+  }
+  m.body.addBodyDecoration(SimTK::Transform(), SimTK::DecorativeFrame(0.25));
   m.system.realizeTopology();
   m.integ = make_integrator(integrator, m.system);
 }
@@ -171,6 +213,22 @@ Eigen::Vector3d SimbodyModel::wdot_in1() const {
   const SimTK::State& s = impl_->realized(SimTK::Stage::Acceleration);
   const SimTK::Rotation& R = impl_->body.getBodyRotation(s);
   return to_eigen(~R * impl_->body.getBodyAngularAcceleration(s));
+}
+
+std::vector<Primitive> SimbodyModel::decorations() const {
+  const Impl& m = *impl_;
+  const SimTK::State& s = m.realized(SimTK::Stage::Position);
+  SimTK::Array_<SimTK::DecorativeGeometry> geometry;
+  // Body decorations are reported at Topology, state-dependent ones (the rotor discs) at Position.
+  for (SimTK::Stage stage = SimTK::Stage::Topology; stage <= SimTK::Stage::Position; stage = stage.next())
+    m.system.calcDecorativeGeometryAndAppend(s, stage, geometry);
+  std::vector<Primitive> out;
+  for (const SimTK::DecorativeGeometry& g : geometry) {
+    // Body decorations are given in their body's frame; force decorations already in ground (body 0).
+    const SimTK::MobilizedBody& b = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(g.getBodyId()));
+    append_primitives(g, b.getBodyTransform(s), out);
+  }
+  return out;
 }
 
 long SimbodyModel::steps_taken() const { return impl_->integ->getNumStepsTaken() - impl_->steps_at_init; }

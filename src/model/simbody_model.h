@@ -8,8 +8,10 @@
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/euler_ode.h"
+#include "core/primitive.h"
 #include "core/vehicle.h"
 
 namespace hummingbird {
@@ -39,6 +41,9 @@ class SimbodyModel {
   // Accelerations at the current state: v' in frame 0 and w' in frame 1.
   Eigen::Vector3d vdot_in0() const;
   Eigen::Vector3d wdot_in1() const;
+  // Everything the model carries to be drawn (the vehicle's body decorations and each rotor's disc,
+  // shaded by sigma_i / sigma_max), placed in frame 0 at the current state.
+  std::vector<Primitive> decorations() const;
   // How many integrator steps have been taken since initialize().
   long steps_taken() const;
 

@@ -1,0 +1,325 @@
+// Frame rendering runs on the calling thread while a worker thread encodes PNGs and a pipe feeds
+// ffmpeg, so the two cores of a small machine are both busy. Plots are a gnuplot script on a pipe.
+#include "app/media.h"
+
+#include <png.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "app/outputs.h"
+
+namespace hummingbird {
+namespace fs = std::filesystem;
+
+// PNG frames waiting for the encoder at most; rendering waits beyond this (bounded memory).
+constexpr size_t kMaxQueuedFrames = 8;
+
+std::vector<double> FrameRecorder::frame_times(double duration, double fps) {
+  std::vector<double> t;
+  const long n = static_cast<long>(std::floor(duration * fps + 1e-9));
+  for (long k = 0; k <= n; ++k) t.push_back(k / fps);
+  return t;
+}
+
+void FrameRecorder::on_observe(double t, const State12& x, const Eigen::Vector4d& sigma,
+                               const std::vector<Primitive>& decorations) {
+  frames_.push_back({t, x, sigma, decorations});
+}
+
+Eigen::Vector3d scene_target(const Scene& scene) {
+  const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json);
+  if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3 && c["o_des"][0].is_number())
+    return {c["o_des"][0].get<double>(), c["o_des"][1].get<double>(), c["o_des"][2].get<double>()};
+  return Eigen::Vector3d::Zero();
+}
+
+Camera scene_camera(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                    const Eigen::Vector3d& target) {
+  const double aspect = double(scene.output.width) / scene.output.height;
+  std::vector<Eigen::Vector3d> points{target};
+  for (const auto& f : frames) points.push_back(f.x.segment<3>(kO));
+  double arm = 0;
+  for (const Rotor& r : scene.vehicle.rotors) arm = std::max(arm, r.position.norm());
+  Camera c = frame_points(points, arm + 0.15, aspect);
+  if (scene.output.camera_target) c.target = *scene.output.camera_target;
+  if (scene.output.camera_position) c.eye = *scene.output.camera_position;
+  return c;
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::stringstream ss(path);
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && ::access((dir + "/" + program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    throw std::runtime_error("libpng failed writing '" + path + "'");
+  }
+  png_init_io(png, f);
+  png_set_compression_level(png, 1);  // Speed over size: frames are intermediate output.
+  png_set_filter(png, 0, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<size_t>(y) * width * 3));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+namespace {
+
+// One worker that writes queued frames as PNG files, in order.
+class PngWriter {
+ public:
+  PngWriter(int width, int height) : width_(width), height_(height), thread_([this] { run(); }) {}
+  ~PngWriter() { finish(); }
+  void push(std::string path, std::vector<uint8_t> rgb) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    space_.wait(lock, [&] { return queue_.size() < kMaxQueuedFrames; });
+    queue_.emplace_back(std::move(path), std::move(rgb));
+    ready_.notify_one();
+  }
+  // Waits for every queued frame; rethrows the first error.
+  void finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+      ready_.notify_one();
+    }
+    if (thread_.joinable()) thread_.join();
+    if (!error_.empty()) throw std::runtime_error(error_);
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      std::pair<std::string, std::vector<uint8_t>> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [&] { return done_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+        space_.notify_one();
+      }
+      try {
+        if (error_.empty()) write_png(job.first, job.second, width_, height_);
+      } catch (const std::exception& e) {
+        error_ = e.what();
+      }
+    }
+  }
+  int width_, height_;
+  std::mutex mutex_;
+  std::condition_variable ready_, space_;
+  std::deque<std::pair<std::string, std::vector<uint8_t>>> queue_;
+  bool done_ = false;
+  std::string error_;
+  std::thread thread_;
+};
+
+void progress_bar(const char* what, int done, int total) {
+  const int width = 40, filled = total ? width * done / total : width;
+  std::fprintf(stderr, "\r%s [%.*s%*s] %d/%d", what, filled, "########################################",
+               width - filled, "", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                          const std::string& dir, const MediaOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  MediaResult result;
+  const int W = scene.output.width, H = scene.output.height;
+  const std::string frames_dir = dir + "/frames";
+  fs::create_directories(frames_dir);
+
+  FILE* ffmpeg = nullptr;
+  if (options.movie) {
+    if (on_path("ffmpeg")) {
+      std::ostringstream cmd;
+      cmd << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << W << "x" << H
+          << " -r " << scene.output.fps << " -i - -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p "
+          << shell_quote(dir + "/movie.mp4");
+      ffmpeg = ::popen(cmd.str().c_str(), "w");
+      if (!ffmpeg) result.warnings.push_back("could not start ffmpeg; no movie.mp4 (the frames are there)");
+    } else {
+      result.warnings.push_back("ffmpeg is not on PATH; no movie.mp4 (the frames are there)");
+    }
+  }
+
+  Renderer renderer(W, H);
+  const Eigen::Vector3d target = scene_target(scene);
+  const Camera camera = scene_camera(scene, frames, target);
+  Grid grid;
+  // The grid lies on the plane of the lowest point of the flight (largest z), a little below it.
+  double z_floor = target.z();
+  Eigen::Vector3d lo = target, hi = target;
+  for (const auto& f : frames) {
+    z_floor = std::max(z_floor, f.x(kO + 2));
+    lo = lo.cwiseMin(f.x.segment<3>(kO));
+    hi = hi.cwiseMax(f.x.segment<3>(kO));
+  }
+  grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z_floor + 0.3);
+  grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
+  grid.spacing = grid.half_extent > 20 ? 5.0 : grid.half_extent > 5 ? 1.0 : 0.25;
+  renderer.set_grid(grid);
+
+  std::unique_ptr<PngWriter> png;
+  if (options.frames) png = std::make_unique<PngWriter>(W, H);
+  FrameContent content;
+  content.target = target;
+  std::vector<uint8_t> rgb;
+  char name[64], overlay[160];
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const auto& f = frames[k];
+    content.primitives = f.decorations;
+    content.path.push_back(f.x.segment<3>(kO));
+    std::snprintf(overlay, sizeof overlay, "%s   t = %6.3f s", scene.name.c_str(), f.t);
+    content.overlay = {overlay};
+    std::snprintf(overlay, sizeof overlay, "o = (%+.3f, %+.3f, %+.3f) m   sigma = (%.0f, %.0f, %.0f, %.0f) rad/s",
+                  f.x(0), f.x(1), f.x(2), f.sigma(0), f.sigma(1), f.sigma(2), f.sigma(3));
+    content.overlay.push_back(overlay);
+    renderer.set_camera(camera);
+    renderer.draw(content);
+    renderer.read_rgb(rgb);
+    if (ffmpeg && std::fwrite(rgb.data(), 1, rgb.size(), ffmpeg) != rgb.size()) {
+      result.warnings.push_back("ffmpeg stopped reading frames; movie.mp4 is incomplete");
+      ::pclose(ffmpeg);
+      ffmpeg = nullptr;
+      fs::remove(dir + "/movie.mp4");
+    }
+    if (png) {
+      std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
+      png->push(frames_dir + name, rgb);
+      ++result.frames_written;
+    }
+    if (options.progress) progress_bar("rendering", static_cast<int>(k + 1), static_cast<int>(frames.size()));
+  }
+  if (png) png->finish();
+  if (ffmpeg) {
+    const int status = ::pclose(ffmpeg);
+    result.movie_written = status == 0;
+    if (!result.movie_written) {
+      result.warnings.push_back("ffmpeg failed (status " + std::to_string(status) + "); no movie.mp4");
+      fs::remove(dir + "/movie.mp4");
+    }
+  }
+  if (!options.frames) fs::remove_all(frames_dir);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+namespace {
+
+std::string run_gnuplot(const std::string& script) {
+  FILE* gp = ::popen("gnuplot 2>&1", "w");
+  if (!gp) return "could not start gnuplot";
+  std::fwrite(script.data(), 1, script.size(), gp);
+  const int status = ::pclose(gp);
+  return status == 0 ? "" : "gnuplot failed (status " + std::to_string(status) + ")";
+}
+
+}  // namespace
+
+std::vector<std::string> write_plots(const Scene& scene, const std::string& dir) {
+  if (!on_path("gnuplot")) return {"gnuplot is not on PATH; no plots"};
+  fs::create_directories(dir + "/plots");
+  struct Plot {
+    const char* file;
+    const char* title;
+    const char* ylabel;
+    std::vector<std::pair<int, const char*>> columns;  // 1-based CSV column, legend.
+  };
+  const std::vector<Plot> plots = {
+      {"position", "Position o_1^0", "position (m)", {{2, "o_1"}, {3, "o_2"}, {4, "o_3 (down)"}}},
+      {"orientation", "Orientation: ZYX Euler angles", "angle (rad)",
+       {{5, "theta_1 (yaw, about z)"}, {6, "theta_2 (pitch, about y)"}, {7, "theta_3 (roll, about x)"}}},
+      {"velocity", "Linear velocity v_{0,1}^0", "velocity (m/s)", {{8, "v_1"}, {9, "v_2"}, {10, "v_3"}}},
+      {"angular_velocity", "Angular velocity w_{0,1}^1", "angular velocity (rad/s)",
+       {{11, "w_1"}, {12, "w_2"}, {13, "w_3"}}},
+      {"input", "Input u (achieved, after bounding)", "u_1..u_3 (N m), u_4 (N)",
+       {{14, "u_1 (N m)"}, {15, "u_2 (N m)"}, {16, "u_3 (N m)"}, {17, "u_4 (N)"}}},
+      {"spin_rates", "Propeller spin rates", "spin rate (rad/s)",
+       {{18, "sigma_1"}, {19, "sigma_2"}, {20, "sigma_3"}, {21, "sigma_4"}}},
+  };
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
+     << "set datafile separator ','\nset key outside right top\nset grid\n"
+     << "set xlabel 'time t (s)'\n";
+  for (const Plot& p : plots) {
+    gp << "set output " << shell_quote(dir + "/plots/" + p.file + ".png") << "\n"
+       << "set title '" << p.title << " - " << scene.name << "' noenhanced\n"
+       << "set ylabel '" << p.ylabel << "'\n";
+    if (std::string(p.file) == "spin_rates")
+      gp << "set yrange [-0.05*" << scene.vehicle.sigma_max << ":1.08*" << scene.vehicle.sigma_max << "]\n";
+    else
+      gp << "set autoscale y\n";
+    // u and sigma are held over each period: draw them as steps.
+    const bool held = std::string(p.file) == "input" || std::string(p.file) == "spin_rates";
+    gp << "plot ";
+    for (size_t i = 0; i < p.columns.size(); ++i)
+      gp << (i ? ", " : "") << shell_quote(dir + "/state.csv") << " using 1:" << p.columns[i].first
+         << " skip 1 with " << (held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
+    if (std::string(p.file) == "spin_rates")
+      gp << ", " << scene.vehicle.sigma_max << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
+    gp << "\n";
+  }
+  const std::string err = run_gnuplot(gp.str());
+  if (!err.empty()) return {err + "; the plots may be incomplete"};
+  return {};
+}
+
+std::vector<std::string> write_compare_plot(const std::string& dir, double tolerance) {
+  if (!on_path("gnuplot")) return {"gnuplot is not on PATH; no error plot"};
+  fs::create_directories(dir + "/plots");
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
+     << "set datafile separator ','\nset key outside right top\nset grid\nset logscale y\n"
+     << "set format y '10^{%L}'\nset xlabel 'time t (s)'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
+     << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
+     << "set output " << shell_quote(dir + "/plots/compare_errors.png") << "\n"
+     << "f(x) = x > 0 ? x : 1/0\n"
+     << "plot ";
+  const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)", "|{/Symbol D}w| (rad/s)"};
+  for (int k = 0; k < 4; ++k)
+    gp << (k ? ", " : "") << shell_quote(dir + "/compare.csv") << " using 1:(f($" << 26 + k
+       << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
+  gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
+  const std::string err = run_gnuplot(gp.str());
+  if (!err.empty()) return {err};
+  return {};
+}
+
+}  // namespace hummingbird

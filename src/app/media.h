@@ -1,0 +1,65 @@
+// The homework's movie and plots: frames rendered offscreen at t = k / fps from the Simbody run,
+// DIR/frames/frame_00000.png..., DIR/movie.mp4 (H.264, yuv420p, by ffmpeg when on PATH) and the six
+// plots of problem 4 drawn by gnuplot from state.csv. Missing ffmpeg or gnuplot: a warning, the rest
+// goes on.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/runner.h"
+#include "render/renderer.h"
+
+namespace hummingbird {
+
+// Collects the state and decorations at each frame time during the run.
+class FrameRecorder : public RunObserver {
+ public:
+  struct Frame {
+    double t;
+    State12 x;
+    Eigen::Vector4d sigma;
+    std::vector<Primitive> decorations;
+  };
+  // The frame times k / fps, k = 0 .. floor(duration * fps), both ends included.
+  static std::vector<double> frame_times(double duration, double fps);
+  void on_observe(double t, const State12& x, const Eigen::Vector4d& sigma,
+                  const std::vector<Primitive>& decorations) override;
+  const std::vector<Frame>& frames() const { return frames_; }
+
+ private:
+  std::vector<Frame> frames_;
+};
+
+// The camera of the scene (output.camera), or one framing every frame's position and the target.
+Camera scene_camera(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                    const Eigen::Vector3d& target);
+// The hover target drawn in frames: controller.config.o_des when given, else the origin.
+Eigen::Vector3d scene_target(const Scene& scene);
+
+struct MediaOptions {
+  bool frames = true, movie = true;
+  bool progress = false;  // A progress bar on stderr.
+};
+struct MediaResult {
+  int frames_written = 0;
+  bool movie_written = false;
+  std::vector<std::string> warnings;
+  double wall_time_s = 0;
+};
+// Renders every recorded frame to DIR/frames (PNG, encoded on a worker thread) and, when ffmpeg is on
+// PATH, streams them to DIR/movie.mp4. Throws std::runtime_error when rendering or writing fails.
+MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                          const std::string& dir, const MediaOptions& options);
+
+// The six plots of homework problem 4 from DIR/state.csv into DIR/plots. Returns warnings.
+std::vector<std::string> write_plots(const Scene& scene, const std::string& dir);
+// The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
+std::vector<std::string> write_compare_plot(const std::string& dir, double tolerance);
+
+// Whether an executable of this name is on PATH.
+bool on_path(const std::string& program);
+// Writes RGB pixels (rows top to bottom) as a PNG, fast compression. Throws std::runtime_error.
+void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height);
+
+}  // namespace hummingbird
