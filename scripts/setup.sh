@@ -14,7 +14,7 @@ packages=(
   libboost-dev                       # Boost.Odeint for the hand-derived reference model
   libslicot-dev liblapack-dev libblas-dev gfortran   # SB02OD, the Riccati solver behind dlqr
   libgtest-dev libbenchmark-dev      # tests, benchmarks
-  libosmesa6-dev libstb-dev          # headless rendering, PNG writing, text overlay font
+  libosmesa6-dev libpng-dev libstb-dev   # headless rendering, PNG frames, overlay font
   gnuplot-nox ffmpeg                 # plots, movie
   valgrind                           # the Simbody heap-safety test
 )

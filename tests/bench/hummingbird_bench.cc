@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "app/comparator.h"
+#include "app/media.h"
 #include "app/outputs.h"
 #include "app/runner.h"
 #include "core/lqr_design.h"
@@ -78,6 +79,46 @@ void BM_CompareHoverReplay(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_CompareHoverReplay)->Unit(benchmark::kMillisecond)->MinTime(2);
+
+// Render one 1280x720 frame of the hover flight and encode it as PNG on this thread (the app overlaps
+// the two on two threads; see BM_RenderFramesPipelined).
+void BM_RenderAndEncodeFrame(benchmark::State& st) {
+  Fixture f;
+  auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
+  FrameRecorder rec;
+  simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
+  Renderer r(f.scene.output.width, f.scene.output.height);
+  r.set_camera(scene_camera(f.scene, rec.frames(), scene_target(f.scene)));
+  FrameContent content;
+  std::vector<uint8_t> rgb;
+  const std::string path = std::filesystem::temp_directory_path() / "hb_bench_frame.png";
+  size_t k = 0;
+  for (auto _ : st) {
+    const auto& fr = rec.frames()[k++ % rec.frames().size()];
+    content.primitives = fr.decorations;
+    content.path.push_back(fr.x.segment<3>(kO));
+    content.overlay = {"hover   t = 0.000 s"};
+    r.draw(content);
+    r.read_rgb(rgb);
+    write_png(path, rgb, r.width(), r.height());
+  }
+  st.counters["frames_per_s"] = benchmark::Counter(st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderAndEncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The app's frame pipeline as `run` uses it: render on this thread, PNG on a worker, no movie.
+void BM_RenderFramesPipelined(benchmark::State& st) {
+  Fixture f;
+  auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
+  FrameRecorder rec;
+  simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
+  const std::string dir = std::filesystem::temp_directory_path() / "hb_bench_frames";
+  for (auto _ : st) render_frames(f.scene, rec.frames(), dir, {true, false, false});
+  st.counters["frames_per_s"] =
+      benchmark::Counter(double(st.iterations()) * rec.frames().size(), benchmark::Counter::kIsRate);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_RenderFramesPipelined)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
 
 }  // namespace
 }  // namespace hummingbird
