@@ -2,6 +2,7 @@
 // in the hand-derived model is caught on the tumble scene, a 1e-15 tolerance fails, gimbal lock is
 // reported as such, and compare.json's maxima are the errors recomputed from compare.csv.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -108,7 +109,7 @@ std::vector<std::vector<double>> read_csv(const std::string& path, std::vector<s
 
 // If this fails, compare.json reports maxima other than the errors in its own compare.csv.
 TEST(CompareCommand, JsonMaximaMatchCsv) {
-  const std::string out = std::filesystem::temp_directory_path() / "hb_compare_test";
+  const std::string out = std::filesystem::temp_directory_path() / ("hb_compare_test_" + std::to_string(::getpid()));
   CompareArgs args;
   args.scene = kScenes + "tumble.yaml";
   args.out = out;

@@ -4,6 +4,8 @@
 // plots exist.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -63,7 +65,8 @@ std::string ffprobe(const std::string& args) {
 class RenderedRun : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    out_ = fs::temp_directory_path() / "hb_render_test";
+    // Each CTest process runs its own copy of this fixture: give each its own folder.
+    out_ = fs::temp_directory_path() / ("hb_render_test_" + std::to_string(::getpid()));
     RunArgs args;
     args.scene = kHover;
     args.out = out_;
@@ -71,6 +74,7 @@ class RenderedRun : public testing::Test {
     args.progress = false;
     status_ = cmd_run(args, HB_BUILD_DIR);
   }
+  static void TearDownTestSuite() { fs::remove_all(out_); }
   static std::string out_;
   static int status_;
 };
