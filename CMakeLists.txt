@@ -20,6 +20,10 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (
 set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
 
 option(HB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HB_FUZZ "Build only the libFuzzer scene target (needs clang)" OFF)
+if(HB_FUZZ)
+  set(HB_SANITIZE ON)
+endif()
 if(HB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -44,6 +48,13 @@ set(HB_WARNINGS -Wall -Wextra -Werror -Wno-unused-parameter)
 
 include(GNUInstallDirs)
 enable_testing()
+
+if(HB_FUZZ)
+  # Only the fuzzer is built from this tree (`--target scene_fuzzer`): the scene loader and core maths.
+  add_subdirectory(src)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(src)
 add_subdirectory(plugins)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace hummingbird {
 namespace {
 
@@ -98,7 +100,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"controller:\n  config: 3\n", "controller.config", 2, "mapping"},
         BadCase{"output:\n  width: 641\n", "output", 2, "even width"},
         BadCase{"bogus: 1\n", "bogus", 1, "unknown key"},
+        BadCase{"controller:\n  config: {k: \"\xae\"}\n", "controller.config", 2, "UTF-8"},
         BadCase{"", "", 0, "empty"}));
+
+// If this fails, an input the fuzzer once crashed the loader with is no longer handled: each file in
+// tests/fuzz/regressions must load or be refused with an InputError, nothing else.
+TEST(Scene, FuzzRegressions) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(HB_SOURCE_DIR) + "/tests/fuzz/regressions")) {
+    ++n;
+    try {
+      load_scene(e.path().string());
+    } catch (const InputError&) {
+    }
+  }
+  EXPECT_GT(n, 0);
+}
 
 }  // namespace
 }  // namespace hummingbird

@@ -2,6 +2,7 @@
 // (scene, plugin, its config, the output folder) before simulating, so exit 2 never leaves a result.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include <unistd.h>
@@ -65,9 +66,19 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
     Both both;
     both.csv = &csv;
     both.frames = render ? &recorder : nullptr;
+    // A controller that hangs: its summary is written from the watchdog, then the process ends.
+    const std::string controller_name = plugin->name();
+    const HangHandler on_hang = [&](const RunResult& so_far, const std::string& message) {
+      nlohmann::json summary = summary_json(scene, controller_name, so_far);
+      summary["message"] = "controller '" + controller_name + "': " + message;
+      write_json_atomic(out + "/summary.json", summary);
+      std::fprintf(stderr, "hummingbird run: controller '%s': %s\n", controller_name.c_str(), message.c_str());
+      std::_Exit(kExitRunFailed);
+    };
     result = simulate(scene, *controller, &both,
                       render ? FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps)
-                             : std::vector<double>{});
+                             : std::vector<double>{},
+                      on_hang);
   } catch (const OutputError& e) {
     result.status = "output_error";
     result.message = e.what();

@@ -2,9 +2,13 @@
 // per period; nothing here allocates per sample except the trajectory's growth.
 #include "app/runner.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "app/signals.h"
 #include "model/simbody_model.h"
@@ -32,8 +36,50 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
   return msg.str();
 }
 
+namespace {
+
+// Watches one controller call at a time: arm() before update(), disarm() after; if a call outlives
+// the limit, the handler runs on the watchdog's thread. Arming costs two atomic stores.
+class Watchdog {
+ public:
+  Watchdog(double limit_s, std::function<void()> on_expire)
+      : limit_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit_s))),
+        poll_(std::min(limit_ / 10, Clock::duration(std::chrono::milliseconds(20)))),
+        on_expire_(std::move(on_expire)),
+        thread_([this] { watch(); }) {}
+  ~Watchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  void arm() { armed_at_.store(Clock::now().time_since_epoch().count(), std::memory_order_release); }
+  void disarm() { armed_at_.store(0, std::memory_order_release); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void watch() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, poll_, [&] { return stop_; })) {
+      const auto since = armed_at_.load(std::memory_order_acquire);
+      if (since != 0 && Clock::now().time_since_epoch().count() - since > limit_.count()) on_expire_();
+    }
+  }
+  Clock::duration limit_, poll_;
+  std::function<void()> on_expire_;
+  std::atomic<Clock::rep> armed_at_{0};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
 RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, RunObserver* observer,
-                   const std::vector<double>& observe_times) {
+                   const std::vector<double>& observe_times, const HangHandler& on_hang) {
   const auto start = std::chrono::steady_clock::now();
   const Mixer mixer(scene.vehicle);
   SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy);
@@ -46,6 +92,21 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
   r.trajectory.reserve(N + 1);
   std::array<long, 4> clipped{};
   size_t next_observe = 0;
+  double t_now = 0;
+  std::unique_ptr<Watchdog> watchdog;
+  if (on_hang) {
+    watchdog = std::make_unique<Watchdog>(scene.controller.time_limit, [&] {
+      // The run's thread is stuck inside the plugin, so r is not changing under us.
+      RunResult so_far = r;
+      so_far.status = "controller_error";
+      std::ostringstream msg;
+      msg << "controller update() did not return within controller.time_limit = " << scene.controller.time_limit
+          << " s at t = " << t_now << " s";
+      so_far.message = msg.str();
+      so_far.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      on_hang(so_far, so_far.message);
+    });
+  }
 
   for (long i = 0; i <= N; ++i) {
     const double t = i * dt;
@@ -62,8 +123,13 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
       break;
     }
     try {
-      s.input = mixer.bound(controller.update(t, s.x));
+      t_now = t;
+      if (watchdog) watchdog->arm();
+      const Eigen::Vector4d ubar = controller.update(t, s.x);
+      if (watchdog) watchdog->disarm();
+      s.input = mixer.bound(ubar);
     } catch (const ControllerError& e) {
+      if (watchdog) watchdog->disarm();
       r.status = "controller_error";
       r.message = e.what();
       break;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,15 @@ struct RunResult {
   bool ok() const { return status == "completed"; }
 };
 
-// observe_times must be increasing and inside [0, duration].
+// Called from a watchdog thread when one controller update() has not returned within
+// controller.time_limit: gets the run so far and a message; it must end the process (it cannot
+// return the stuck thread to the run).
+using HangHandler = std::function<void(const RunResult& so_far, const std::string& message)>;
+
+// observe_times must be increasing and inside [0, duration]. Without on_hang no watchdog runs.
 RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller,
-                   RunObserver* observer = nullptr, const std::vector<double>& observe_times = {});
+                   RunObserver* observer = nullptr, const std::vector<double>& observe_times = {},
+                   const HangHandler& on_hang = nullptr);
 
 // The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits);

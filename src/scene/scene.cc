@@ -269,7 +269,11 @@ ControllerSettings read_controller(const Reader& r, const YAML::Node& n) {
   if (n["plugin"]) c.plugin = r.string(n["plugin"], k + ".plugin");
   if (const YAML::Node cfg = n["config"]) {
     if (!cfg.IsMap() && !cfg.IsNull()) r.fail(cfg, k + ".config", "expected a mapping (or nothing)");
-    c.config_json = cfg.IsMap() ? to_json(cfg).dump() : "{}";
+    try {
+      c.config_json = cfg.IsMap() ? to_json(cfg).dump() : "{}";
+    } catch (const nlohmann::json::exception&) {
+      r.fail(cfg, k + ".config", "expected UTF-8 text in every key and value");
+    }
     c.config_line = cfg.Mark().line + 1;
   }
   if (n["time_limit"]) c.time_limit = r.positive(n["time_limit"], k + ".time_limit");
