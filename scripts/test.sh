@@ -1,7 +1,26 @@
 #!/usr/bin/env bash
-# Set up, build, and run the whole CTest suite; exits non-zero when any test fails.
+# Set up, build, and run the whole test suite; exits non-zero when any test fails.
+#   1 the CTest suite on the Release build (build/)
+#   2 the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/),
+#     less the valgrind test (valgrind and ASan do not mix)
+#   3 the scene fuzzer (clang, libFuzzer + ASan + UBSan) for HB_FUZZ_SECONDS (default 30) seconds
+# scripts/test.sh --quick runs step 1 only.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+jobs=$(nproc)
 "$root/scripts/build.sh"
-cd "$root/build"
-ctest -j"$(nproc)" --output-on-failure --timeout 600
+echo "== tests (Release) =="
+(cd "$root/build" && ctest -j"$jobs" --output-on-failure --timeout 600)
+[ "${1:-}" = "--quick" ] && exit 0
+
+echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer =="
+cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Release -DHB_SANITIZE=ON >/dev/null
+cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
+(cd "$root/build-asan" &&
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+  LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ctest -j"$jobs" --output-on-failure --timeout 900 -E simbody_valgrind)
+
+echo "== scene fuzzer, ${HB_FUZZ_SECONDS:-30} s =="
+"$root/tests/fuzz/run_fuzzer.sh" "${HB_FUZZ_SECONDS:-30}"

@@ -106,6 +106,53 @@ expect_message "controller error" "update() failed at t = 0.5 s: sensor timeout"
 grep -q '"status": "controller_error"' "$tmp/cerr/summary.json" && ok || fail "controller error summary"
 [ "$(($(wc -l <"$tmp/cerr/state.csv") - 1))" -eq 50 ] && ok || fail "controller error: 50 rows kept"
 
+# Each runtime fault: exit 1, the plugin and what it did named, summary.json says so, rows kept.
+fault() { # NAME PLUGIN MESSAGE ROWS
+  expect_status 1 "$1" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/$2.so" --out "$tmp/$2" --no-frames --no-plots
+  expect_message "$1" "$3"
+  grep -q '"status": "controller_error"' "$tmp/$2/summary.json" && ok || fail "$1: summary status"
+  grep -qF "$3" "$tmp/$2/summary.json" && ok || fail "$1: summary message"
+  [ "$(($(wc -l <"$tmp/$2/state.csv") - 1))" -eq "$4" ] && ok || fail "$1: $4 rows kept, got $(($(wc -l <"$tmp/$2/state.csv") - 1))"
+}
+fault "NaN from update" nan_output "controller 'nan_output' returned a non-finite ubar3 = nan at t = 0.25 s" 25
+fault "exception from update" throws "controller 'throws' update() failed at t = 0.3 s: matrix not invertible in my observer" 30
+printf 'controller: {time_limit: 0.3}\nsimulation: {duration: 2}\n' >"$tmp/slow.yaml"
+start=$(date +%s)
+expect_status 1 "hanging update" -- "$hb" run "$tmp/slow.yaml" --controller "$build/tests/faulty_plugins/slow.so" --out "$tmp/slow" --no-frames --no-plots
+[ $(( $(date +%s) - start )) -lt 10 ] && ok || fail "hanging update: the run was not stopped by the time limit"
+expect_message "hanging update" "controller 'slow': controller update() did not return within controller.time_limit = 0.3 s at t = 0.2 s"
+grep -q '"status": "controller_error"' "$tmp/slow/summary.json" && ok || fail "hanging update: summary"
+[ "$(($(wc -l <"$tmp/slow/state.csv") - 1))" -eq 20 ] && ok || fail "hanging update: 20 rows kept"
+
+# --- Divergence: the run stops at the sample, names time, quantity and value ---------------------
+printf 'initial_state: {theta_deg: [0, 40, 0]}\ncontroller: {plugin: hover_feedforward}\nlimits: {speed: 2}\n' >"$tmp/div.yaml"
+expect_status 1 "divergence" -- "$hb" run "$tmp/div.yaml" --out "$tmp/div" --no-frames --no-plots
+expect_message "divergence" "m/s exceeds limits.speed = 2 m/s"
+grep -q '"status": "diverged"' "$tmp/div/summary.json" && ok || fail "divergence summary"
+grep -q 'diverged at t = ' "$tmp/div/summary.json" && ok || fail "divergence message names the time"
+
+# --- Signals: SIGINT / SIGTERM finish the sample, say interrupted, exit 130 / 143; SIGKILL never
+# leaves a summary that says completed. ---------------------------------------------------------------
+printf 'simulation: {duration: 5000}\n' >"$tmp/long.yaml"
+for sig in INT TERM; do
+  "$hb" run "$tmp/long.yaml" --out "$tmp/sig$sig" --no-frames --no-plots >/dev/null 2>"$tmp/err" &
+  pid=$!
+  sleep 1.5; kill -$sig $pid; wait $pid; got=$?
+  want=$([ $sig = INT ] && echo 130 || echo 143)
+  [ "$got" -eq "$want" ] && ok || fail "SIG$sig: exit $got, expected $want"
+  grep -q '"status": "interrupted"' "$tmp/sig$sig/summary.json" && ok || fail "SIG$sig: summary status"
+  # Only whole rows: every line has 25 fields and the file ends with a newline.
+  awk -F, 'NF != 25 { exit 1 }' "$tmp/sig$sig/state.csv" && [ "$(tail -c1 "$tmp/sig$sig/state.csv" | od -An -c | tr -d ' ')" = '\n' ] \
+    && ok || fail "SIG$sig: partial row in state.csv"
+  [ "$(wc -l <"$tmp/sig$sig/state.csv")" -gt 100 ] && ok || fail "SIG$sig: rows were not kept"
+done
+cp "$tmp/sigINT/summary.json" "$tmp/old_summary.json"
+"$hb" run "$tmp/long.yaml" --out "$tmp/sigINT" --no-frames --no-plots >/dev/null 2>&1 &
+pid=$!
+sleep 1.5; kill -KILL $pid; wait $pid 2>/dev/null
+if [ -e "$tmp/sigINT/summary.json" ]; then fail "SIGKILL: a summary.json was left (the previous run's was not removed)"; else ok; fi
+[ "$(wc -l <"$tmp/sigINT/state.csv")" -gt 100 ] && ok || fail "SIGKILL: rows were not kept"
+
 # --- Re-running replaces the previous run's files ---------------------------------------------------
 mkdir -p "$tmp/pd_hover/frames" && touch "$tmp/pd_hover/frames/frame_09999.png"
 expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 1 --out "$tmp/pd_hover" --no-frames --no-plots

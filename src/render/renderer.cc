@@ -175,7 +175,9 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), wid
 }
 
 Renderer::~Renderer() {
-  if (impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+  if (!impl_->ctx) return;
+  for (GLuint id : {impl_->cylinder, impl_->sphere, impl_->cube, impl_->cone}) glDeleteLists(id, 1);
+  OSMesaDestroyContext(impl_->ctx);
 }
 
 void Renderer::set_camera(const Camera& camera) {
