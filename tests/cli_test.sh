@@ -68,6 +68,10 @@ expect_status 2 "unknown plugin" -- "$hb" run "$tmp/noplugin.yaml" --out "$tmp/b
 expect_message "unknown plugin" "controller plugin 'no_such_controller' not found"
 expect_no_result "unknown plugin" "$tmp/bad3"
 
+expect_status 2 "plugin path missing" -- "$hb" run "$src/scenes/hover.yaml" --controller "$tmp/nowhere/my.so" --out "$tmp/bad3b"
+expect_message "plugin path missing" "controller plugin '$tmp/nowhere/my.so': no such file"
+expect_no_result "plugin path missing" "$tmp/bad3b"
+
 expect_status 2 "not a plugin" -- "$hb" run "$src/scenes/hover.yaml" --controller "$src/tests/faulty_plugins/not_a_plugin.so" --out "$tmp/bad4"
 expect_message "not a plugin" "cannot be loaded"
 expect_no_result "not a plugin" "$tmp/bad4"
@@ -83,6 +87,14 @@ printf 'controller:\n  plugin: lqr_hover\n  config: {Q: [1, 2, 3]}\n' >"$tmp/bad
 expect_status 2 "plugin rejects config" -- "$hb" run "$tmp/badq.yaml" --out "$tmp/bad7"
 expect_message "plugin rejects config" "rejected its config: config key 'Q' must be a list of 12 finite numbers"
 expect_no_result "plugin rejects config" "$tmp/bad7"
+
+printf 'controller:\n  plugin: lqr_hover\n  config: {Q: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, -1]}\n' >"$tmp/negq.yaml"
+expect_status 2 "LQR Q indefinite" -- "$hb" run "$tmp/negq.yaml" --out "$tmp/bad7b"
+expect_message "LQR Q indefinite" "Qd must be positive semidefinite"
+printf 'controller:\n  plugin: lqr_hover\n  config: {R: [1, 1, 1, 0]}\n' >"$tmp/zeror.yaml"
+expect_status 2 "LQR R singular" -- "$hb" run "$tmp/zeror.yaml" --out "$tmp/bad7c"
+expect_message "LQR R singular" "Rd must be positive definite"
+expect_no_result "LQR R singular" "$tmp/bad7c"
 
 printf 'controller:\n  plugin: pd_hover\n  config: {kp: 3}\n' >"$tmp/badkey.yaml"
 expect_status 2 "plugin unknown config key" -- "$hb" run "$tmp/badkey.yaml" --out "$tmp/bad8"
