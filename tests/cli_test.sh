@@ -192,6 +192,13 @@ expect_message "analyze bad Q" "controller.config: config key 'Q' must be a list
 expect_status 0 "compare hover" -- "$hb" compare "$src/scenes/hover.yaml" --out "$tmp/cmp"
 grep -q "verdict: PASSED" "$tmp/out" && ok || fail "compare verdict"
 grep -q '"status": "completed"' "$tmp/cmp/compare.json" && ok || fail "compare.json status"
+if command -v gnuplot >/dev/null; then
+  [ "$(stat -c %s "$tmp/cmp/plots/compare_errors.png" 2>/dev/null || echo 0)" -gt 10000 ] && ok || fail "compare error plot"
+fi
+# output.camera: follow renders (and keeps the vehicle in the middle of the frame).
+printf 'output: {camera: follow, width: 320, height: 240, fps: 10}\nsimulation: {duration: 0.5}\n' >"$tmp/follow.yaml"
+expect_status 0 "camera follow" -- "$hb" run "$tmp/follow.yaml" --out "$tmp/follow" --no-movie --no-plots
+[ "$(ls "$tmp/follow/frames" | wc -l)" -eq 6 ] && ok || fail "camera follow: 6 frames"
 expect_status 1 "compare gimbal" -- "$hb" compare "$src/scenes/gimbal.yaml" --out "$tmp/gimbal"
 grep -q "status: singular: the Euler-angle reference reached |cos theta2| near 0" "$tmp/out" && ok || fail "gimbal message"
 grep -q '"status": "singular"' "$tmp/gimbal/compare.json" && ok || fail "gimbal compare.json"

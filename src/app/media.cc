@@ -24,6 +24,8 @@ namespace fs = std::filesystem;
 
 // PNG frames waiting for the encoder at most; rendering waits beyond this (bounded memory).
 constexpr size_t kMaxQueuedFrames = 8;
+// Distance of the camera from the vehicle with output.camera: follow (m).
+constexpr double kFollowDistance = 3.0;
 
 std::vector<double> FrameRecorder::frame_times(double duration, double fps) {
   std::vector<double> t;
@@ -211,7 +213,16 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     std::snprintf(overlay, sizeof overlay, "o = (%+.3f, %+.3f, %+.3f) m   sigma = (%.0f, %.0f, %.0f, %.0f) rad/s",
                   f.x(0), f.x(1), f.x(2), f.sigma(0), f.sigma(1), f.sigma(2), f.sigma(3));
     content.overlay.push_back(overlay);
-    renderer.set_camera(camera);
+    if (scene.output.camera_follow) {
+      // Follow: keep the framing direction and a fixed distance, centred on the vehicle.
+      Camera follow = camera;
+      const Eigen::Vector3d offset = (camera.eye - camera.target).normalized() * kFollowDistance;
+      follow.target = f.x.segment<3>(kO);
+      follow.eye = follow.target + offset;
+      renderer.set_camera(follow);
+    } else {
+      renderer.set_camera(camera);
+    }
     renderer.draw(content);
     renderer.read_rgb(rgb);
     if (ffmpeg && std::fwrite(rgb.data(), 1, rgb.size(), ffmpeg) != rgb.size()) {
