@@ -10,18 +10,17 @@
 #include "app/commands.h"
 #include "app/media.h"
 #include "app/outputs.h"
+#include "app/prepare.h"
 #include "app/runner.h"
 #include "app/signals.h"
 
 namespace hummingbird {
 
-int cmd_run(const RunArgs& args, const std::string& exe_dir) {
-  Scene scene;
-  std::unique_ptr<ControllerPlugin> plugin;
-  std::unique_ptr<ControllerPlugin::Instance> controller;
-  std::string out;
+bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
+  const std::string who = std::string("hummingbird ") + args.command + ": ";
   try {
-    scene = load_scene(args.scene);
+    p->scene = load_scene(args.scene);
+    Scene& scene = p->scene;
     if (!args.controller.empty()) scene.controller.plugin = args.controller;
     if (args.duration) {
       const double periods = *args.duration / scene.simulation.dt;
@@ -32,20 +31,29 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
                              format_double(scene.simulation.dt) + " s");
       scene.simulation.duration = *args.duration;
     }
-    plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
-    controller = plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
-    out = args.out.empty() ? "output/" + scene.name : args.out;
-    prepare_output_dir(out);
+    p->plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
+    p->controller = p->plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    p->out = args.out.empty() ? "output/" + scene.name + args.out_suffix : args.out;
+    prepare_output_dir(p->out);
+    return true;
   } catch (const InputError& e) {
-    std::cerr << "hummingbird run: " << e.what() << "\n";
-    return kExitBadInput;
+    std::cerr << who << e.what() << "\n";
   } catch (const PluginLoadError& e) {
-    std::cerr << "hummingbird run: " << args.scene << ": controller.plugin: " << e.what() << "\n";
-    return kExitBadInput;
+    std::cerr << who << args.scene << ": controller.plugin: " << e.what() << "\n";
   } catch (const OutputError& e) {
-    std::cerr << "hummingbird run: " << e.what() << "\n";
-    return kExitBadInput;
+    std::cerr << who << e.what() << "\n";
   }
+  return false;
+}
+
+int cmd_run(const RunArgs& args, const std::string& exe_dir) {
+  Prepared prep;
+  if (!prepare({"run", args.scene, args.controller, args.duration, args.out, ""}, exe_dir, &prep))
+    return kExitBadInput;
+  const Scene& scene = prep.scene;
+  const std::string& out = prep.out;
+  ControllerPlugin::Instance* controller = prep.controller.get();
+  const ControllerPlugin* plugin = prep.plugin.get();
 
   install_interrupt_handlers();
   RunResult result;

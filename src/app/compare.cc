@@ -8,30 +8,17 @@
 #include "app/comparator.h"
 #include "app/media.h"
 #include "app/outputs.h"
+#include "app/prepare.h"
 
 namespace hummingbird {
 
 int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
-  Scene scene;
-  std::unique_ptr<ControllerPlugin> plugin;
-  std::string out;
-  try {
-    scene = load_scene(args.scene);
-    if (!args.controller.empty()) scene.controller.plugin = args.controller;
-    plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
-    plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);  // Config check.
-    out = args.out.empty() ? "output/" + scene.name + "-compare" : args.out;
-    prepare_output_dir(out);
-  } catch (const InputError& e) {
-    std::cerr << "hummingbird compare: " << e.what() << "\n";
+  Prepared prep;
+  if (!prepare({"compare", args.scene, args.controller, std::nullopt, args.out, "-compare"}, exe_dir, &prep))
     return kExitBadInput;
-  } catch (const PluginLoadError& e) {
-    std::cerr << "hummingbird compare: " << args.scene << ": controller.plugin: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const OutputError& e) {
-    std::cerr << "hummingbird compare: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const Scene& scene = prep.scene;
+  const std::string& out = prep.out;
+  const ControllerPlugin* plugin = prep.plugin.get();
 
   const CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance);
 
