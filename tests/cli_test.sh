@@ -49,6 +49,11 @@ awk -F, 'END{ for (i=2;i<=7;i++) if ($i > 1e-3 || $i < -1e-3) exit 1 }' "$tmp/lq
 # A plugin given by path works as by name.
 expect_status 0 "plugin by path" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/plugins/pd_hover.so" --out "$tmp/bypath" --no-frames --no-plots
 cmp -s "$tmp/bypath/state.csv" "$tmp/pd_hover/state.csv" && ok || fail "plugin by path differs from by name"
+# $HUMMINGBIRD_PLUGIN_PATH is searched for plugins given by name.
+mkdir -p "$tmp/myplugins" && cp "$build/plugins/pd_hover.so" "$tmp/myplugins/my_pd.so"
+HUMMINGBIRD_PLUGIN_PATH="$tmp/nothing:$tmp/myplugins" expect_status 0 "plugin path env" -- \
+  "$hb" run "$src/scenes/hover.yaml" --controller my_pd --duration 1 --out "$tmp/envplugin" --no-frames --no-plots
+HUMMINGBIRD_PLUGIN_PATH="$tmp/myplugins" "$hb" plugins | grep -q "^pd_hover .*$tmp/myplugins/my_pd.so" && ok || fail "plugins lists the env path"
 # `plugins` lists the three shipped ones with where they were found.
 "$hb" plugins >"$tmp/plugins" 2>&1
 for c in hover_feedforward pd_hover lqr_hover; do grep -q "^$c .*$c.so" "$tmp/plugins" && ok || fail "plugins lists $c"; done

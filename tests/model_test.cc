@@ -151,6 +151,21 @@ TEST(Runner, FeedforwardHoverStaysPut) {
   for (const Sample& s : r.trajectory) ASSERT_LT(s.x.norm(), 1e-9) << "t = " << s.t;
 }
 
+// If this fails, a non-finite state or one beyond a limit is not named with its time and value.
+TEST(Runner, DivergenceNamesQuantityAndValue) {
+  const DivergenceLimits limits;
+  State12 x = State12::Zero();
+  EXPECT_EQ(divergence(x, 1.0, limits), "");
+  x(kV + 1) = 150;
+  EXPECT_EQ(divergence(x, 2.5, limits), "diverged at t = 2.5 s: |v| = 150 m/s exceeds limits.speed = 100 m/s");
+  x(kV + 1) = 0;
+  x(kW) = std::nan("");
+  EXPECT_EQ(divergence(x, 3, limits), "diverged at t = 3 s: the state is not finite");
+  x(kW) = 0;
+  x(kO) = -2000;
+  EXPECT_NE(divergence(x, 0, limits).find("|o| = 2000 m exceeds limits.position = 1000 m"), std::string::npos);
+}
+
 // If this fails, the host accepts a plugin of another ABI version or struct size, or says nothing
 // useful about it.
 TEST(PluginHost, RefusesAbiMismatch) {
