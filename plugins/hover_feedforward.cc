@@ -7,8 +7,7 @@ namespace {
 
 class HoverFeedforward {
  public:
-  HoverFeedforward(const hb_vehicle& vehicle, const nlohmann::json& config, double /*dt*/)
-  {
+  HoverFeedforward(const hb_vehicle& vehicle, const nlohmann::json& config, double /*dt*/) {
     const hummingbird::sdk::ConfigReader cfg(config, {"ubar"});
     const auto u = cfg.numbers("ubar", 4, {0, 0, 0, vehicle.mass * vehicle.gravity});
     for (int i = 0; i < 4; ++i) ubar_[i] = u[i];

@@ -19,7 +19,8 @@ class LqrHover {
   }
   void reset() {}
   void update(double /*t*/, const double* x, double* ubar) {
-    const hummingbird::State12 e = hummingbird::hover_error(Eigen::Map<const hummingbird::State12>(x), x_des_);
+    const hummingbird::State12 e =
+        hummingbird::hover_error(Eigen::Map<const hummingbird::State12>(x), x_des_);
     const Eigen::Vector4d u = u_hover_ - Kd_ * e;
     for (int i = 0; i < 4; ++i) ubar[i] = u(i);
   }
@@ -32,4 +33,5 @@ class LqrHover {
 
 }  // namespace
 
-HUMMINGBIRD_CONTROLLER(LqrHover, "lqr_hover", "discrete LQR about hover (homework 4): ubar = u_hover - Kd (x - x_des)")
+HUMMINGBIRD_CONTROLLER(LqrHover, "lqr_hover",
+                       "discrete LQR about hover (homework 4): ubar = u_hover - Kd (x - x_des)")

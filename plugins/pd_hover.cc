@@ -14,14 +14,15 @@ class PdHover {
  public:
   PdHover(const hb_vehicle& v, const nlohmann::json& config, double /*dt*/)
       : m_(v.mass), g_(v.gravity), J_{v.inertia[0], v.inertia[4], v.inertia[8]} {
-    const hummingbird::sdk::ConfigReader cfg(config, {"kp_att", "kd_att", "kp_yaw", "kd_yaw", "kp_z", "kd_z", "z_des"});
+    const hummingbird::sdk::ConfigReader cfg(
+        config, {"kp_att", "kd_att", "kp_yaw", "kd_yaw", "kp_z", "kd_z", "z_des"});
     kp_att_ = cfg.number("kp_att", 100);  // 1/s^2: natural frequency 10 rad/s.
     kd_att_ = cfg.number("kd_att", 14);   // 1/s: damping ratio 0.7.
     kp_yaw_ = cfg.number("kp_yaw", 25);
     kd_yaw_ = cfg.number("kd_yaw", 10);
-    kp_z_ = cfg.number("kp_z", 4);        // 1/s^2: natural frequency 2 rad/s.
-    kd_z_ = cfg.number("kd_z", 4);        // 1/s: critically damped.
-    z_des_ = cfg.number("z_des", 0);      // m, o3 of the target (z down).
+    kp_z_ = cfg.number("kp_z", 4);    // 1/s^2: natural frequency 2 rad/s.
+    kd_z_ = cfg.number("kd_z", 4);    // 1/s: critically damped.
+    z_des_ = cfg.number("z_des", 0);  // m, o3 of the target (z down).
   }
   void reset() {}
   void update(double /*t*/, const double* x, double* ubar) {

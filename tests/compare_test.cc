@@ -87,7 +87,8 @@ TEST(Comparator, GimbalLockIsReportedSingular) {
 // If this fails, the attitude measure cannot resolve tiny angles (acos of the trace would give 0).
 TEST(Comparator, AttitudeErrorResolvesTinyAngles) {
   const Eigen::Matrix3d R = R_ZYX(0.3, -0.2, 0.1);
-  const Eigen::Matrix3d R2 = R * Eigen::AngleAxisd(1e-11, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R2 =
+      R * Eigen::AngleAxisd(1e-11, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   EXPECT_NEAR(rotation_angle_between(R, R2), 1e-11, 1e-15);
   EXPECT_NEAR(rotation_angle_between(R, R), 0, 1e-16);
 }
@@ -109,7 +110,8 @@ std::vector<std::vector<double>> read_csv(const std::string& path, std::vector<s
 
 // If this fails, compare.json reports maxima other than the errors in its own compare.csv.
 TEST(CompareCommand, JsonMaximaMatchCsv) {
-  const std::string out = std::filesystem::temp_directory_path() / ("hb_compare_test_" + std::to_string(::getpid()));
+  const std::string out =
+      std::filesystem::temp_directory_path() / ("hb_compare_test_" + std::to_string(::getpid()));
   CompareArgs args;
   args.scene = kScenes + "tumble.yaml";
   args.out = out;

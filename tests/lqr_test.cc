@@ -84,7 +84,8 @@ TEST(HoverLqr, RefusesBadSettings) {
   std::string asym = R"({"Q": [)";
   for (int r = 0; r < 12; ++r) {
     asym += "[";
-    for (int c = 0; c < 12; ++c) asym += std::string(c ? "," : "") + (r == c ? "1" : (r == 0 && c == 1 ? "0.5" : "0"));
+    for (int c = 0; c < 12; ++c)
+      asym += std::string(c ? "," : "") + (r == c ? "1" : (r == 0 && c == 1 ? "0.5" : "0"));
     asym += r < 11 ? "]," : "]";
   }
   asym += "]}";

@@ -157,13 +157,15 @@ TEST(Runner, DivergenceNamesQuantityAndValue) {
   State12 x = State12::Zero();
   EXPECT_EQ(divergence(x, 1.0, limits), "");
   x(kV + 1) = 150;
-  EXPECT_EQ(divergence(x, 2.5, limits), "diverged at t = 2.5 s: |v| = 150 m/s exceeds limits.speed = 100 m/s");
+  EXPECT_EQ(divergence(x, 2.5, limits),
+            "diverged at t = 2.5 s: |v| = 150 m/s exceeds limits.speed = 100 m/s");
   x(kV + 1) = 0;
   x(kW) = std::nan("");
   EXPECT_EQ(divergence(x, 3, limits), "diverged at t = 3 s: the state is not finite");
   x(kW) = 0;
   x(kO) = -2000;
-  EXPECT_NE(divergence(x, 0, limits).find("|o| = 2000 m exceeds limits.position = 1000 m"), std::string::npos);
+  EXPECT_NE(divergence(x, 0, limits).find("|o| = 2000 m exceeds limits.position = 1000 m"),
+            std::string::npos);
 }
 
 // If this fails, the host accepts a plugin of another ABI version or struct size, or says nothing
@@ -196,9 +198,14 @@ TEST(PluginHost, RefusesNonPlugins) {
 // If this fails, a controller's runtime failure is not turned into a named error with its time.
 TEST(PluginHost, RuntimeFaultsStopTheRun) {
   const std::string dir = std::string(HB_BUILD_DIR) + "/tests/faulty_plugins/";
-  struct Case { const char* plugin; const char* message; double t; };
-  for (const Case& k : {Case{"update_error", "sensor timeout", 0.5}, Case{"nan_output", "non-finite ubar3", 0.25},
-                        Case{"throws", "matrix not invertible", 0.3}}) {
+  struct Case {
+    const char* plugin;
+    const char* message;
+    double t;
+  };
+  for (const Case& k :
+       {Case{"update_error", "sensor timeout", 0.5}, Case{"nan_output", "non-finite ubar3", 0.25},
+        Case{"throws", "matrix not invertible", 0.3}}) {
     const Scene scene = level_scene(k.plugin);
     const ControllerPlugin p(dir + k.plugin + ".so");
     auto c = p.create(scene.vehicle, "{}", scene.simulation.dt);

@@ -3,7 +3,6 @@
 // camera's projection of the simulated position says, the movie has the right length, and the six
 // plots exist.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdio>
@@ -97,7 +96,9 @@ TEST_F(RenderedRun, FramesCountSizeAndDecode) {
     const uint8_t* bg = im.rgb.data() + (static_cast<size_t>(im.h / 2) * im.w + 5) * 3;
     size_t differ = 0;
     for (size_t i = 0; i < im.rgb.size(); i += 3)
-      differ += std::abs(im.rgb[i] - bg[0]) + std::abs(im.rgb[i + 1] - bg[1]) + std::abs(im.rgb[i + 2] - bg[2]) > 30;
+      differ +=
+          std::abs(im.rgb[i] - bg[0]) + std::abs(im.rgb[i + 1] - bg[1]) + std::abs(im.rgb[i + 2] - bg[2]) >
+          30;
     EXPECT_GT(differ, 2000u) << name;
   }
 }
@@ -123,8 +124,8 @@ TEST_F(RenderedRun, HubFollowsProjectedTrajectory) {
     const Eigen::Vector2d seen = hub_centroid(decode(out_ + name));
     const Eigen::Vector2d expected = renderer.project(rec.frames()[k].x.segment<3>(kO));
     ASSERT_GE(seen.x(), 0) << "no hub in " << name;
-    EXPECT_LT((seen - expected).norm(), 3.0) << name << ": hub at " << seen.transpose() << ", projected "
-                                             << expected.transpose();
+    EXPECT_LT((seen - expected).norm(), 3.0)
+        << name << ": hub at " << seen.transpose() << ", projected " << expected.transpose();
     if (k == 0) first = seen;
     last = seen;
   }
@@ -137,9 +138,10 @@ TEST_F(RenderedRun, MovieMatchesFrames) {
   ASSERT_EQ(status_, kExitOk);
   const std::string movie = out_ + "/movie.mp4";
   ASSERT_TRUE(fs::exists(movie));
-  const std::string info = ffprobe("-count_frames -select_streams v:0 -show_entries "
-                                   "stream=codec_name,pix_fmt,nb_read_frames,r_frame_rate -of default=nw=1 '" +
-                                   movie + "'");
+  const std::string info = ffprobe(
+      "-count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,pix_fmt,nb_read_frames,r_frame_rate -of default=nw=1 '" +
+      movie + "'");
   EXPECT_NE(info.find("codec_name=h264"), std::string::npos) << info;
   EXPECT_NE(info.find("pix_fmt=yuv420p"), std::string::npos) << info;
   EXPECT_NE(info.find("nb_read_frames=31"), std::string::npos) << info;

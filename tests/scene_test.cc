@@ -66,7 +66,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"vehicle:\n  sigma_max: 0\n", "vehicle.sigma_max", 2, "positive"},
         BadCase{"vehicle:\n  inertia: [1, 2]\n", "vehicle.inertia", 2, "diagonal"},
         BadCase{"vehicle:\n  inertia: [1, -2, 3]\n", "vehicle.inertia", 2, "positive-definite"},
-        BadCase{"vehicle:\n  inertia: [[1, 0, 0], [0, 1, 2], [0, 2, 1]]\n", "vehicle.inertia", 2, "positive-definite"},
+        BadCase{"vehicle:\n  inertia: [[1, 0, 0], [0, 1, 2], [0, 2, 1]]\n", "vehicle.inertia", 2,
+                "positive-definite"},
         BadCase{"vehicle:\n  inertia: [2e-3, 5e-3, 9e-3]\n", "vehicle.inertia", 2, "triangle inequality"},
         BadCase{"vehicle:\n  rotors:\n    - {position: [0.5, 0, 0], axis: [0, 0, -1], spin: ccw}\n",
                 "vehicle.rotors", 3, "exactly 4 rotors"},
@@ -90,7 +91,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "vehicle.rotors[0].spin", 3, "one of ccw, cw"},
         BadCase{"vehicle:\n  mass: 50\n", "vehicle", 2, "cannot hover"},
         BadCase{"initial_state:\n  o: [1, 2]\n", "initial_state.o", 2, "list of 3 numbers"},
-        BadCase{"initial_state:\n  theta: [0, 1.5707963267948966, 0]\n", "initial_state.theta", 2, "singularity"},
+        BadCase{"initial_state:\n  theta: [0, 1.5707963267948966, 0]\n", "initial_state.theta", 2,
+                "singularity"},
         BadCase{"simulation:\n  dt: 0\n", "simulation.dt", 2, "positive"},
         BadCase{"simulation:\n  duration: -5\n", "simulation.duration", 2, "positive"},
         BadCase{"simulation:\n  duration: .inf\n", "simulation.duration", 2, "finite"},
@@ -107,7 +109,8 @@ INSTANTIATE_TEST_SUITE_P(
 // tests/fuzz/regressions must load or be refused with an InputError, nothing else.
 TEST(Scene, FuzzRegressions) {
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(HB_SOURCE_DIR) + "/tests/fuzz/regressions")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(HB_SOURCE_DIR) + "/tests/fuzz/regressions")) {
     ++n;
     try {
       load_scene(e.path().string());

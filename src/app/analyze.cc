@@ -125,20 +125,25 @@ int cmd_analyze(const AnalyzeArgs& args) {
     return kExitOk;
   }
 
-  std::printf("Scene %s (%s): m = %g kg, g = %g m/s^2, kF = %g N/(rad/s)^2, kM = %g N m/(rad/s)^2, "
-              "sigma_max = %g rad/s\n\n", scene.name.c_str(), scene.path.c_str(), v.m, v.g, v.kF, v.kM,
-              v.sigma_max);
+  std::printf(
+      "Scene %s (%s): m = %g kg, g = %g m/s^2, kF = %g N/(rad/s)^2, kM = %g N m/(rad/s)^2, "
+      "sigma_max = %g rad/s\n\n",
+      scene.name.c_str(), scene.path.c_str(), v.m, v.g, v.kF, v.kM, v.sigma_max);
   std::printf("1b. u = W s, s = sigma^2 (rows: u1 u2 u3 torque in frame 1 [N m], u4 thrust along -z1 [N])\n");
   print_matrix("W", mixer.W(), "[N m or N per (rad/s)^2]");
   double l;
   if (is_plus_layout(v, &l))
-    std::printf("  plus layout with l = %g m: W = [[0, -l kF, 0, l kF], [l kF, 0, -l kF, 0],\n"
-                "                                 [kM, -kM, kM, -kM], [kF, kF, kF, kF]]\n", l);
+    std::printf(
+        "  plus layout with l = %g m: W = [[0, -l kF, 0, l kF], [l kF, 0, -l kF, 0],\n"
+        "                                 [kM, -kM, kM, -kM], [kF, kF, kF, kF]]\n",
+        l);
   std::printf("\n1c. det W = %.6g (relative to its columns' norms: %.3g)\n", mixer.W().determinant(),
               relative_det(mixer.W()));
   if (is_plus_layout(v, &l))
-    std::printf("  for the plus layout det W = 8 l^2 kF^3 kM = %.6g, non-zero since l, kF, kM > 0,\n"
-                "  so W is invertible and u can be treated as the input.\n", 8 * l * l * std::pow(v.kF, 3) * v.kM);
+    std::printf(
+        "  for the plus layout det W = 8 l^2 kF^3 kM = %.6g, non-zero since l, kF, kM > 0,\n"
+        "  so W is invertible and u can be treated as the input.\n",
+        8 * l * l * std::pow(v.kF, 3) * v.kM);
   print_matrix("W^-1", mixer.W_inv());
   std::printf("\n1d. Bounding, s in [0, sigma_max^2] = [0, %g]:\n", v.s_max());
   for (const auto& ubar : scene.analysis.bounding_examples) {
@@ -150,8 +155,9 @@ int cmd_analyze(const AnalyzeArgs& args) {
     print_vector("u = W s", b.u, "(N m, N m, N m, N)");
     std::printf("\n");
   }
-  std::printf("1e. f^0 = R_1^0 (0, 0, -u4) + (0, 0, m g)   [N]\n"
-              "    tau^1 = (u1, u2, u3)                     [N m]\n\n");
+  std::printf(
+      "1e. f^0 = R_1^0 (0, 0, -u4) + (0, 0, m g)   [N]\n"
+      "    tau^1 = (u1, u2, u3)                     [N m]\n\n");
   std::printf("3a. Hover with zero yaw (theta = 0, v = w = 0): u = (0, 0, 0, m g)\n");
   print_vector("u", design.hover.u, "(N m, N m, N m, N)");
   print_vector("s", design.hover.bounded.s, "(rad/s)^2");
@@ -160,7 +166,8 @@ int cmd_analyze(const AnalyzeArgs& args) {
   std::printf("3b. x = (o, theta, v, w), u = (u1..u4); linearized about hover\n");
   print_matrix("Ac", design.continuous.Ac);
   print_matrix("Bc", design.continuous.Bc);
-  std::printf("\n3c. dt = %g s, discretization %s\n", scene.simulation.dt, to_string(settings.discretization).c_str());
+  std::printf("\n3c. dt = %g s, discretization %s\n", scene.simulation.dt,
+              to_string(settings.discretization).c_str());
   print_matrix("Ad", design.discrete.Ad);
   print_matrix("Bd", design.discrete.Bd);
   std::printf("\n4. dlqr(Ad, Bd, Qd, Rd)\n");

@@ -1,13 +1,14 @@
 // `hummingbird run` and `hummingbird plugins`. run: load and check everything that can be bad input
 // (scene, plugin, its config, the output folder) before simulating, so exit 2 never leaves a result.
+#include "app/commands.h"
+
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 
-#include <unistd.h>
-
-#include "app/commands.h"
 #include "app/media.h"
 #include "app/outputs.h"
 #include "app/prepare.h"
@@ -80,7 +81,8 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
       nlohmann::json summary = summary_json(scene, controller_name, so_far);
       summary["message"] = "controller '" + controller_name + "': " + message;
       write_json_atomic(out + "/summary.json", summary);
-      std::fprintf(stderr, "hummingbird run: controller '%s': %s\n", controller_name.c_str(), message.c_str());
+      std::fprintf(stderr, "hummingbird run: controller '%s': %s\n", controller_name.c_str(),
+                   message.c_str());
       std::_Exit(kExitRunFailed);
     };
     result = simulate(scene, *controller, &both,

@@ -13,9 +13,9 @@ constexpr int kExitBadInput = 2;
 
 struct RunArgs {
   std::string scene;
-  std::string out;                    // Default output/<scene name>.
-  std::string controller;             // Overrides the scene's controller.plugin.
-  std::optional<double> duration;     // Overrides simulation.duration.
+  std::string out;                 // Default output/<scene name>.
+  std::string controller;          // Overrides the scene's controller.plugin.
+  std::optional<double> duration;  // Overrides simulation.duration.
   bool frames = true, movie = true, plots = true;
   bool progress = true;
 };

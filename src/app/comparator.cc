@@ -7,7 +7,7 @@
 namespace hummingbird {
 
 const std::array<const char*, kMeasures> kMeasureNames = {"position", "attitude", "velocity",
-                                                           "angular_velocity"};
+                                                          "angular_velocity"};
 const std::array<const char*, kMeasures> kMeasureUnits = {"m", "rad", "m/s", "rad/s"};
 
 bool CompareResult::passed() const {

@@ -38,9 +38,14 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   }
   csv.close();
 
-  nlohmann::json j = {{"mode", c.mode}, {"tolerance", c.tolerance}, {"passed", c.passed()},
-                      {"status", c.status}, {"message", c.message}, {"scene", scene.path},
-                      {"controller", plugin->name()}, {"samples", c.rows.size()}};
+  nlohmann::json j = {{"mode", c.mode},
+                      {"tolerance", c.tolerance},
+                      {"passed", c.passed()},
+                      {"status", c.status},
+                      {"message", c.message},
+                      {"scene", scene.path},
+                      {"controller", plugin->name()},
+                      {"samples", c.rows.size()}};
   for (int k = 0; k < kMeasures; ++k) {
     j[std::string("max_") + kMeasureNames[k] + "_error"] = c.max_error[k];
     j[std::string("t_max_") + kMeasureNames[k] + "_error"] = c.t_max_error[k];

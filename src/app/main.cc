@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   RunArgs run;
   double duration = 0;
   bool no_frames = false, no_movie = false, no_plots = false, quiet = false;
-  auto* r = app.add_subcommand("run", "simulate a scene; write state.csv, summary.json, frames, movie, plots");
+  auto* r =
+      app.add_subcommand("run", "simulate a scene; write state.csv, summary.json, frames, movie, plots");
   r->add_option("scene", run.scene, "scene file (YAML)")->required();
   r->add_option("--out", run.out, "output folder (default output/<scene name>)");
   r->add_option("--controller", run.controller, "controller plugin name or path (overrides the scene)");
@@ -71,20 +72,20 @@ int main(int argc, char** argv) {
 
   const std::string dir = exe_dir();
   try {
-  if (r->parsed()) {
-    if (*dur) run.duration = duration;
-    run.frames = !no_frames;
-    run.movie = !no_movie && !no_frames;
-    run.plots = !no_plots;
-    run.progress = !quiet;
-    return cmd_run(run, dir);
-  }
-  if (a->parsed()) return cmd_analyze(analyze);
-  if (c->parsed()) {
-    compare.plots = !compare_no_plots;
-    return cmd_compare(compare, dir);
-  }
-  return cmd_plugins(dir);
+    if (r->parsed()) {
+      if (*dur) run.duration = duration;
+      run.frames = !no_frames;
+      run.movie = !no_movie && !no_frames;
+      run.plots = !no_plots;
+      run.progress = !quiet;
+      return cmd_run(run, dir);
+    }
+    if (a->parsed()) return cmd_analyze(analyze);
+    if (c->parsed()) {
+      compare.plots = !compare_no_plots;
+      return cmd_compare(compare, dir);
+    }
+    return cmd_plugins(dir);
   } catch (const std::exception& e) {
     // Nothing should reach here; if something does, say what rather than abort.
     std::fprintf(stderr, "hummingbird: internal error: %s\n", e.what());

@@ -210,8 +210,9 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     content.path.push_back(f.x.segment<3>(kO));
     std::snprintf(overlay, sizeof overlay, "%s   t = %6.3f s", scene.name.c_str(), f.t);
     content.overlay = {overlay};
-    std::snprintf(overlay, sizeof overlay, "o = (%+.3f, %+.3f, %+.3f) m   sigma = (%.0f, %.0f, %.0f, %.0f) rad/s",
-                  f.x(0), f.x(1), f.x(2), f.sigma(0), f.sigma(1), f.sigma(2), f.sigma(3));
+    std::snprintf(overlay, sizeof overlay,
+                  "o = (%+.3f, %+.3f, %+.3f) m   sigma = (%.0f, %.0f, %.0f, %.0f) rad/s", f.x(0), f.x(1),
+                  f.x(2), f.sigma(0), f.sigma(1), f.sigma(2), f.sigma(3));
     content.overlay.push_back(overlay);
     if (scene.output.camera_follow) {
       // Follow: keep the framing direction and a fixed distance, centred on the vehicle.
@@ -275,14 +276,22 @@ std::vector<std::string> write_plots(const Scene& scene, const std::string& dir)
   };
   const std::vector<Plot> plots = {
       {"position", "Position o_1^0", "position (m)", {{2, "o_1"}, {3, "o_2"}, {4, "o_3 (down)"}}},
-      {"orientation", "Orientation: ZYX Euler angles", "angle (rad)",
+      {"orientation",
+       "Orientation: ZYX Euler angles",
+       "angle (rad)",
        {{5, "theta_1 (yaw, about z)"}, {6, "theta_2 (pitch, about y)"}, {7, "theta_3 (roll, about x)"}}},
       {"velocity", "Linear velocity v_{0,1}^0", "velocity (m/s)", {{8, "v_1"}, {9, "v_2"}, {10, "v_3"}}},
-      {"angular_velocity", "Angular velocity w_{0,1}^1", "angular velocity (rad/s)",
+      {"angular_velocity",
+       "Angular velocity w_{0,1}^1",
+       "angular velocity (rad/s)",
        {{11, "w_1"}, {12, "w_2"}, {13, "w_3"}}},
-      {"input", "Input u (achieved, after bounding)", "u_1..u_3 (N m), u_4 (N)",
+      {"input",
+       "Input u (achieved, after bounding)",
+       "u_1..u_3 (N m), u_4 (N)",
        {{14, "u_1 (N m)"}, {15, "u_2 (N m)"}, {16, "u_3 (N m)"}, {17, "u_4 (N)"}}},
-      {"spin_rates", "Propeller spin rates", "spin rate (rad/s)",
+      {"spin_rates",
+       "Propeller spin rates",
+       "spin rate (rad/s)",
        {{18, "sigma_1"}, {19, "sigma_2"}, {20, "sigma_3"}, {21, "sigma_4"}}},
   };
   std::ostringstream gp;
@@ -304,7 +313,8 @@ std::vector<std::string> write_plots(const Scene& scene, const std::string& dir)
       gp << (i ? ", " : "") << shell_quote(dir + "/state.csv") << " using 1:" << p.columns[i].first
          << " skip 1 with " << (held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
     if (std::string(p.file) == "spin_rates")
-      gp << ", " << scene.vehicle.sigma_max << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
+      gp << ", " << scene.vehicle.sigma_max
+         << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
     gp << "\n";
   }
   const std::string err = run_gnuplot(gp.str());
@@ -323,7 +333,8 @@ std::vector<std::string> write_compare_plot(const std::string& dir, double toler
      << "set output " << shell_quote(dir + "/plots/compare_errors.png") << "\n"
      << "f(x) = x > 0 ? x : 1/0\n"
      << "plot ";
-  const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)", "|{/Symbol D}w| (rad/s)"};
+  const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
+                         "|{/Symbol D}w| (rad/s)"};
   for (int k = 0; k < 4; ++k)
     gp << (k ? ", " : "") << shell_quote(dir + "/compare.csv") << " using 1:(f($" << 26 + k
        << ")) skip 1 with lines lw 2 title '" << names[k] << "'";

@@ -22,13 +22,14 @@ void prepare_output_dir(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw OutputError("output folder '" + dir + "' cannot be created: " +
-                      (ec ? ec.message() : "a file of that name exists"));
-  for (const char* stale : {"state.csv", "summary.json", "summary.json.tmp", "movie.mp4", "frames",
-                            "plots", "compare.csv", "compare.json", "compare.json.tmp"}) {
+    throw OutputError("output folder '" + dir +
+                      "' cannot be created: " + (ec ? ec.message() : "a file of that name exists"));
+  for (const char* stale : {"state.csv", "summary.json", "summary.json.tmp", "movie.mp4", "frames", "plots",
+                            "compare.csv", "compare.json", "compare.json.tmp"}) {
     fs::remove_all(fs::path(dir) / stale, ec);
-    if (ec) throw OutputError("output folder '" + dir + "': cannot remove the previous run's '" +
-                              stale + "': " + ec.message());
+    if (ec)
+      throw OutputError("output folder '" + dir + "': cannot remove the previous run's '" + stale +
+                        "': " + ec.message());
   }
   const std::string probe = (fs::path(dir) / ".write_test").string();
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -92,8 +93,8 @@ nlohmann::json vehicle_json(const Vehicle& v) {
     rotors.push_back({{"position", vec(r.position)},
                       {"axis", vec(r.axis)},
                       {"spin", r.spin == Spin::kCcw ? "ccw" : "cw"}});
-  return {{"mass", v.m},   {"gravity", v.g},           {"inertia", rows(v.J)}, {"kF", v.kF},
-          {"kM", v.kM},    {"sigma_max", v.sigma_max}, {"rotors", rotors}};
+  return {{"mass", v.m}, {"gravity", v.g},           {"inertia", rows(v.J)}, {"kF", v.kF},
+          {"kM", v.kM},  {"sigma_max", v.sigma_max}, {"rotors", rotors}};
 }
 
 nlohmann::json scene_json(const Scene& s) {
@@ -112,14 +113,13 @@ nlohmann::json scene_json(const Scene& s) {
   j["controller_settings"] = {{"plugin", s.controller.plugin},
                               {"config", nlohmann::json::parse(s.controller.config_json)},
                               {"time_limit", s.controller.time_limit}};
-  j["limits"] = {{"position", s.limits.position},
-                 {"speed", s.limits.speed},
-                 {"angular_speed", s.limits.angular_speed}};
+  j["limits"] = {
+      {"position", s.limits.position}, {"speed", s.limits.speed}, {"angular_speed", s.limits.angular_speed}};
   nlohmann::json camera = {{"follow", s.output.camera_follow}};
   if (s.output.camera_position) camera["position"] = vec(*s.output.camera_position);
   if (s.output.camera_target) camera["target"] = vec(*s.output.camera_target);
-  j["output"] = {{"fps", s.output.fps}, {"width", s.output.width}, {"height", s.output.height},
-                 {"camera", camera}};
+  j["output"] = {
+      {"fps", s.output.fps}, {"width", s.output.width}, {"height", s.output.height}, {"camera", camera}};
   return j;
 }
 

@@ -16,15 +16,15 @@ struct Prepared {
   Scene scene;
   std::unique_ptr<ControllerPlugin> plugin;
   std::unique_ptr<ControllerPlugin::Instance> controller;  // Created from the scene's config.
-  std::string out;                                          // The output folder, ready and empty.
+  std::string out;                                         // The output folder, ready and empty.
 };
 
 struct PrepareArgs {
-  const char* command;                // "run" or "compare", for messages.
+  const char* command;  // "run" or "compare", for messages.
   std::string scene;
-  std::string controller;             // Overrides controller.plugin when not empty.
-  std::optional<double> duration;     // Overrides simulation.duration.
-  std::string out;                    // Default: output/<scene name><out_suffix>.
+  std::string controller;          // Overrides controller.plugin when not empty.
+  std::optional<double> duration;  // Overrides simulation.duration.
+  std::string out;                 // Default: output/<scene name><out_suffix>.
   std::string out_suffix;
 };
 

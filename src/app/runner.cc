@@ -100,8 +100,8 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
       RunResult so_far = r;
       so_far.status = "controller_error";
       std::ostringstream msg;
-      msg << "controller update() did not return within controller.time_limit = " << scene.controller.time_limit
-          << " s at t = " << t_now << " s";
+      msg << "controller update() did not return within controller.time_limit = "
+          << scene.controller.time_limit << " s at t = " << t_now << " s";
       so_far.message = msg.str();
       so_far.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       on_hang(so_far, so_far.message);

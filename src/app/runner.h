@@ -19,9 +19,9 @@ namespace hummingbird {
 
 struct Sample {
   double t;
-  State12 x;           // State at t.
+  State12 x;               // State at t.
   Eigen::Matrix3d R_1in0;  // Orientation at t from Simbody's quaternion (not from theta).
-  BoundedInput input;  // ubar asked at t, and the s, sigma, u held over [t, t + dt).
+  BoundedInput input;      // ubar asked at t, and the s, sigma, u held over [t, t + dt).
 };
 
 class RunObserver {
@@ -36,8 +36,8 @@ class RunObserver {
 struct RunResult {
   std::string status = "completed";  // completed | diverged | controller_error | interrupted
   std::string message;
-  int signal = 0;                    // The signal that interrupted the run, if any.
-  std::vector<Sample> trajectory;    // Every sample computed (the last one may be the one that failed).
+  int signal = 0;                  // The signal that interrupted the run, if any.
+  std::vector<Sample> trajectory;  // Every sample computed (the last one may be the one that failed).
   std::array<double, 4> saturation_fraction{};  // Share of samples in which s_i was clipped.
   long integrator_steps = 0;
   double wall_time_s = 0;

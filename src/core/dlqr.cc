@@ -9,14 +9,13 @@
 extern "C" {
 // SLICOT 5.0 (libslicot-dev). Every argument by pointer, column-major arrays, the six CHARACTER
 // lengths last (gfortran's hidden-length convention).
-void sb02od_(const char* dico, const char* jobb, const char* fact, const char* uplo,
-             const char* jobl, const char* sort, const int* n, const int* m, const int* p,
-             const double* a, const int* lda, const double* b, const int* ldb, const double* q,
-             const int* ldq, const double* r, const int* ldr, const double* l, const int* ldl,
-             double* rcond, double* x, const int* ldx, double* alfar, double* alfai, double* beta,
-             double* s, const int* lds, double* t, const int* ldt, double* u, const int* ldu,
-             const double* tol, int* iwork, double* dwork, const int* ldwork, int* bwork,
-             int* info, size_t, size_t, size_t, size_t, size_t, size_t);
+void sb02od_(const char* dico, const char* jobb, const char* fact, const char* uplo, const char* jobl,
+             const char* sort, const int* n, const int* m, const int* p, const double* a, const int* lda,
+             const double* b, const int* ldb, const double* q, const int* ldq, const double* r,
+             const int* ldr, const double* l, const int* ldl, double* rcond, double* x, const int* ldx,
+             double* alfar, double* alfai, double* beta, double* s, const int* lds, double* t, const int* ldt,
+             double* u, const int* ldu, const double* tol, int* iwork, double* dwork, const int* ldwork,
+             int* bwork, int* info, size_t, size_t, size_t, size_t, size_t, size_t);
 }
 
 namespace hummingbird {
@@ -39,9 +38,8 @@ void check_symmetric(const Eigen::MatrixXd& M, const char* name) {
 
 }  // namespace
 
-double dare_relative_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                              const Eigen::MatrixXd& P) {
+double dare_relative_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                              const Eigen::MatrixXd& R, const Eigen::MatrixXd& P) {
   const Eigen::MatrixXd AtPA = A.transpose() * P * A;
   const Eigen::MatrixXd AtPB = A.transpose() * P * B;
   const Eigen::MatrixXd G = R + B.transpose() * P * B;
@@ -65,8 +63,8 @@ bool is_stabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   return true;
 }
 
-Eigen::MatrixXd dare_slicot(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                            const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+Eigen::MatrixXd dare_slicot(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                            const Eigen::MatrixXd& R) {
   const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols()), p = n;
   const int n2m = 2 * n + m, n2 = 2 * n;
   const Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, m);
@@ -77,29 +75,43 @@ Eigen::MatrixXd dare_slicot(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   std::vector<int> iwork(std::max({1, m, n2})), bwork(n2);
   double rcond = 0, tol = 0;  // tol <= 0: SLICOT's default (machine epsilon based).
   int info = 0;
-  sb02od_("D", "B", "N", "U", "Z", "S", &n, &m, &p, A.data(), &n, B.data(), &n, Q.data(), &n,
-          R.data(), &m, L.data(), &n, &rcond, X.data(), &n, alfar.data(), alfai.data(),
-          beta.data(), S.data(), &n2m, T.data(), &n2m, U.data(), &n2, &tol, iwork.data(),
-          dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
+  sb02od_("D", "B", "N", "U", "Z", "S", &n, &m, &p, A.data(), &n, B.data(), &n, Q.data(), &n, R.data(), &m,
+          L.data(), &n, &rcond, X.data(), &n, alfar.data(), alfai.data(), beta.data(), S.data(), &n2m,
+          T.data(), &n2m, U.data(), &n2, &tol, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1,
+          1, 1, 1, 1);
   if (info != 0) {
     std::ostringstream msg;
     msg << "SLICOT SB02OD failed (INFO = " << info << "): ";
     switch (info) {
-      case 1: msg << "the symplectic pencil is singular"; break;
-      case 2: msg << "the QZ algorithm failed"; break;
-      case 3: msg << "reordering the eigenvalues failed"; break;
-      case 4: msg << "the eigenvalues changed after reordering (ill-conditioned)"; break;
-      case 5: msg << "the number of stable eigenvalues is not n (not stabilizable/detectable)"; break;
-      case 6: msg << "the Riccati solution is singular (no stabilizing solution)"; break;
-      default: msg << "invalid argument " << -info; break;
+      case 1:
+        msg << "the symplectic pencil is singular";
+        break;
+      case 2:
+        msg << "the QZ algorithm failed";
+        break;
+      case 3:
+        msg << "reordering the eigenvalues failed";
+        break;
+      case 4:
+        msg << "the eigenvalues changed after reordering (ill-conditioned)";
+        break;
+      case 5:
+        msg << "the number of stable eigenvalues is not n (not stabilizable/detectable)";
+        break;
+      case 6:
+        msg << "the Riccati solution is singular (no stabilizing solution)";
+        break;
+      default:
+        msg << "invalid argument " << -info;
+        break;
     }
     throw LqrError(msg.str());
   }
   return 0.5 * (X + X.transpose());
 }
 
-Eigen::MatrixXd dare_doubling(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R, int* iterations) {
+Eigen::MatrixXd dare_doubling(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                              const Eigen::MatrixXd& R, int* iterations) {
   // Structure-preserving doubling (Chu, Fan, Lin 2005) for X = A' X (I + G X)^-1 A + H with
   // G = B R^-1 B', H = Q: A_{k+1} = A_k (I + G_k H_k)^-1 A_k, G_{k+1} = G_k + A_k (I + G_k H_k)^-1
   // G_k A_k', H_{k+1} = H_k + A_k' H_k (I + G_k H_k)^-1 A_k; H_k converges to X quadratically.
@@ -108,8 +120,8 @@ Eigen::MatrixXd dare_doubling(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B
   Eigen::MatrixXd Ak = A, Gk = B * R.ldlt().solve(B.transpose()), Hk = Q;
   for (int k = 1; k <= kDoublingMaxIterations; ++k) {
     const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + Gk * Hk);
-    const Eigen::MatrixXd WiA = W.solve(Ak);           // (I + G H)^-1 A
-    const Eigen::MatrixXd WiG = W.solve(Gk);           // (I + G H)^-1 G
+    const Eigen::MatrixXd WiA = W.solve(Ak);  // (I + G H)^-1 A
+    const Eigen::MatrixXd WiG = W.solve(Gk);  // (I + G H)^-1 G
     const Eigen::MatrixXd Hn = Hk + Ak.transpose() * Hk * WiA;
     const Eigen::MatrixXd Gn = Gk + Ak * WiG * Ak.transpose();
     Ak = Ak * WiA;
@@ -157,8 +169,8 @@ DlqrResult dlqr(const Eigen::MatrixXd& Ad, const Eigen::MatrixXd& Bd, const Eige
   r.relative_difference = (r.P - r.P_doubling).norm() / std::max(r.P.norm(), 1e-300);
   if (!(r.relative_difference <= kDareAgreement)) {
     std::ostringstream msg;
-    msg << "the two Riccati solvers disagree: ||P_slicot - P_doubling|| / ||P|| = "
-        << r.relative_difference << " > " << kDareAgreement;
+    msg << "the two Riccati solvers disagree: ||P_slicot - P_doubling|| / ||P|| = " << r.relative_difference
+        << " > " << kDareAgreement;
     throw LqrError(msg.str());
   }
   const Eigen::MatrixXd BtP = Bd.transpose() * r.P;

@@ -60,7 +60,7 @@ Eigen::Matrix<T, 3, 3> S_ZYX(const T& t2, const T& t3) {
   using std::sin;
   const T c2 = cos(t2), s2 = sin(t2), c3 = cos(t3), s3 = sin(t3);
   Eigen::Matrix<T, 3, 3> S;
-  S << T(0), s3, c3,       //
+  S << T(0), s3, c3,            //
       T(0), c2 * c3, -c2 * s3,  //
       c2, s2 * s3, s2 * c3;
   return S / c2;
@@ -76,8 +76,7 @@ Vec12<T> euler_ode(const Vehicle& p, const Vec12<T>& x, const Eigen::Matrix<T, 4
   const T& t2 = x(kTheta + 1);
   const T& t3 = x(kTheta + 2);
 
-  const Eigen::Matrix<T, 3, 3> R =
-      err.R_in_xyz ? R_XYZ_mistake<T>(t1, t2, t3) : R_ZYX<T>(t1, t2, t3);
+  const Eigen::Matrix<T, 3, 3> R = err.R_in_xyz ? R_XYZ_mistake<T>(t1, t2, t3) : R_ZYX<T>(t1, t2, t3);
   Eigen::Matrix<T, 3, 3> S = S_ZYX<T>(t2, t3);
   if (err.transpose_S) S.transposeInPlace();
 

@@ -6,8 +6,7 @@
 
 namespace hummingbird {
 
-HoverPoint hover_point(const Vehicle& vehicle, const Mixer& mixer, const Eigen::Vector3d& o_des,
-                       double yaw) {
+HoverPoint hover_point(const Vehicle& vehicle, const Mixer& mixer, const Eigen::Vector3d& o_des, double yaw) {
   HoverPoint h;
   h.x.setZero();
   h.x.segment<3>(kO) = o_des;

@@ -8,12 +8,12 @@
 namespace hummingbird {
 
 // Bryson's rule: the excursion of each quantity we would accept at the limit of good behaviour.
-constexpr double kAcceptablePosition = 0.3;        // m, o1..o3.
-constexpr double kAcceptableAngle = 0.3;           // rad, theta1..theta3.
-constexpr double kAcceptableSpeed = 1.0;           // m/s, v1..v3.
-constexpr double kAcceptableRate = 3.0;            // rad/s, w1..w3.
-constexpr double kAcceptableTorque = 0.1;          // N m, u1..u3.
-constexpr double kAcceptableThrustChange = 2.0;    // N, u4 about m g.
+constexpr double kAcceptablePosition = 0.3;      // m, o1..o3.
+constexpr double kAcceptableAngle = 0.3;         // rad, theta1..theta3.
+constexpr double kAcceptableSpeed = 1.0;         // m/s, v1..v3.
+constexpr double kAcceptableRate = 3.0;          // rad/s, w1..w3.
+constexpr double kAcceptableTorque = 0.1;        // N m, u1..u3.
+constexpr double kAcceptableThrustChange = 2.0;  // N, u4 about m g.
 
 LqrSettings default_lqr_settings() {
   LqrSettings s;

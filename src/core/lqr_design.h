@@ -13,8 +13,8 @@
 namespace hummingbird {
 
 struct LqrSettings {
-  Eigen::MatrixXd Qd;  // 12x12, state weight.
-  Eigen::MatrixXd Rd;  // 4x4, input weight.
+  Eigen::MatrixXd Qd;                               // 12x12, state weight.
+  Eigen::MatrixXd Rd;                               // 4x4, input weight.
   Eigen::Vector3d o_des = Eigen::Vector3d::Zero();  // Target position in frame 0 (m).
   double yaw = 0;                                   // Target theta1 (rad).
   Discretization discretization = Discretization::kForwardEuler;

@@ -14,11 +14,11 @@ namespace hummingbird {
 Eigen::Matrix4d build_W(const Vehicle& vehicle);
 
 struct BoundedInput {
-  Eigen::Vector4d u_desired;  // ubar, what the controller asked for.
-  Eigen::Vector4d s_desired;  // sbar = W^-1 ubar.
-  Eigen::Vector4d s;          // sbar clipped to [0, sigma_max^2] ((rad/s)^2).
-  Eigen::Vector4d sigma;      // sqrt(s) (rad/s).
-  Eigen::Vector4d u;          // W s, the input actually achieved.
+  Eigen::Vector4d u_desired;      // ubar, what the controller asked for.
+  Eigen::Vector4d s_desired;      // sbar = W^-1 ubar.
+  Eigen::Vector4d s;              // sbar clipped to [0, sigma_max^2] ((rad/s)^2).
+  Eigen::Vector4d sigma;          // sqrt(s) (rad/s).
+  Eigen::Vector4d u;              // W s, the input actually achieved.
   std::array<bool, 4> clipped{};  // Whether s_i differs from sbar_i.
 };
 

@@ -9,7 +9,20 @@
 namespace hummingbird {
 
 struct Primitive {
-  enum class Kind { kBox, kCylinder, kSphere, kEllipsoid, kLine, kArrow, kFrame, kCircle, kCone, kTorus, kPoint, kText };
+  enum class Kind {
+    kBox,
+    kCylinder,
+    kSphere,
+    kEllipsoid,
+    kLine,
+    kArrow,
+    kFrame,
+    kCircle,
+    kCone,
+    kTorus,
+    kPoint,
+    kText
+  };
   Kind kind = Kind::kBox;
   Eigen::Isometry3d X_0D = Eigen::Isometry3d::Identity();  // Shape frame in frame 0.
   Eigen::Vector3d size = Eigen::Vector3d::Ones();  // Box: half-lengths; cylinder: (radius, half-height, -)
@@ -19,9 +32,9 @@ struct Primitive {
                                                    // torus: (ring radius, tube radius, -).
   Eigen::Vector3d p1 = Eigen::Vector3d::Zero();    // Line/arrow: end points in frame 0.
   Eigen::Vector3d p2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d color{0.7, 0.7, 0.7};            // RGB in [0, 1].
+  Eigen::Vector3d color{0.7, 0.7, 0.7};  // RGB in [0, 1].
   double opacity = 1;
-  double line_width = 1;                           // Pixels.
+  double line_width = 1;  // Pixels.
   bool wireframe = false;
   std::string text;
 };

@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 #include <sstream>
 
@@ -95,8 +95,8 @@ ControllerPlugin::ControllerPlugin(const std::string& path) : path_(path) {
   handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle_) {
     const char* err = ::dlerror();
-    throw PluginLoadError("controller plugin '" + path + "' cannot be loaded: " +
-                          (err ? err : "unknown dlopen error"));
+    throw PluginLoadError("controller plugin '" + path +
+                          "' cannot be loaded: " + (err ? err : "unknown dlopen error"));
   }
   ::dlerror();
   void* sym = ::dlsym(handle_, HB_CONTROLLER_ENTRY_SYMBOL);
@@ -151,8 +151,8 @@ void ControllerPlugin::Instance::reset() {
   if (!plugin_.api_->reset) return;
   char err[kMessageSize] = {0};
   if (plugin_.api_->reset(self_, err, sizeof err) != HB_OK)
-    throw ControllerError("controller '" + plugin_.name_ + "' reset() failed: " +
-                          message_or(err, "no message"));
+    throw ControllerError("controller '" + plugin_.name_ +
+                          "' reset() failed: " + message_or(err, "no message"));
 }
 
 Eigen::Vector4d ControllerPlugin::Instance::update(double t, const State12& x) {
@@ -161,14 +161,14 @@ Eigen::Vector4d ControllerPlugin::Instance::update(double t, const State12& x) {
   std::ostringstream at;
   if (plugin_.api_->update(self_, t, x.data(), ubar, err, sizeof err) != HB_OK) {
     at.precision(6);
-    at << "controller '" << plugin_.name_ << "' update() failed at t = " << t << " s: "
-       << message_or(err, "no message");
+    at << "controller '" << plugin_.name_ << "' update() failed at t = " << t
+       << " s: " << message_or(err, "no message");
     throw ControllerError(at.str());
   }
   for (int i = 0; i < 4; ++i) {
     if (!std::isfinite(ubar[i])) {
-      at << "controller '" << plugin_.name_ << "' returned a non-finite ubar" << i + 1 << " = "
-         << ubar[i] << " at t = " << t << " s";
+      at << "controller '" << plugin_.name_ << "' returned a non-finite ubar" << i + 1 << " = " << ubar[i]
+         << " at t = " << t << " s";
       throw ControllerError(at.str());
     }
   }

@@ -25,8 +25,8 @@ struct ControllerError : std::runtime_error {
 };
 
 struct PluginInfo {
-  std::string name;         // As the plugin reports it.
-  std::string path;         // Where it was found.
+  std::string name;  // As the plugin reports it.
+  std::string path;  // Where it was found.
   std::string description;
 };
 

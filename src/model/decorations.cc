@@ -32,7 +32,8 @@ class ToPrimitives : public SimTK::DecorativeGeometryImplementation {
     add(g, Primitive::Kind::kBox).size = scaled(g, g.getHalfLengths());
   }
   void implementCylinderGeometry(const SimTK::DecorativeCylinder& g) override {
-    add(g, Primitive::Kind::kCylinder).size = scaled(g, SimTK::Vec3(g.getRadius(), g.getHalfHeight(), g.getRadius()));
+    add(g, Primitive::Kind::kCylinder).size =
+        scaled(g, SimTK::Vec3(g.getRadius(), g.getHalfHeight(), g.getRadius()));
   }
   void implementCircleGeometry(const SimTK::DecorativeCircle& g) override {
     add(g, Primitive::Kind::kCircle).size = scaled(g, SimTK::Vec3(g.getRadius()));

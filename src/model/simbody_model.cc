@@ -130,7 +130,8 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
     SimTK::Force::Custom(m.forces, new RotorForce(m.body, m.sigma, i, v.rotors[i], v.kF, v.kM, v.sigma_max));
   // The vehicle's look: a hub, an arm to each rotor, and the body axes (x red, y green, z blue).
   m.matter.setShowDefaultGeometry(false);
-  m.body.addBodyDecoration(SimTK::Transform(), SimTK::DecorativeBrick(Vec3(0.07, 0.07, 0.025)).setColor(kHubColor));
+  m.body.addBodyDecoration(SimTK::Transform(),
+                           SimTK::DecorativeBrick(Vec3(0.07, 0.07, 0.025)).setColor(kHubColor));
   for (const Rotor& r : v.rotors) {
     const Vec3 p = to_simtk(r.position);
     if (p.norm() < 1e-9) continue;
@@ -147,12 +148,12 @@ SimbodyModel::~SimbodyModel() = default;
 void SimbodyModel::initialize(const State12& x0) {
   Impl& m = *impl_;
   SimTK::State state = m.system.getDefaultState();
-  const SimTK::Rotation R(SimTK::BodyRotationSequence, x0(kTheta), SimTK::ZAxis, x0(kTheta + 1),
-                          SimTK::YAxis, x0(kTheta + 2), SimTK::XAxis);
+  const SimTK::Rotation R(SimTK::BodyRotationSequence, x0(kTheta), SimTK::ZAxis, x0(kTheta + 1), SimTK::YAxis,
+                          x0(kTheta + 2), SimTK::XAxis);
   m.body.setQToFitTransform(state, SimTK::Transform(R, to_simtk(x0.segment<3>(kO))));
   // The Free mobilizer's u is (w, v) in the parent (ground) frame.
-  m.body.setUToFitVelocity(state, SimTK::SpatialVec(R * to_simtk(x0.segment<3>(kW)),
-                                                    to_simtk(x0.segment<3>(kV))));
+  m.body.setUToFitVelocity(state,
+                           SimTK::SpatialVec(R * to_simtk(x0.segment<3>(kW)), to_simtk(x0.segment<3>(kV))));
   m.sigma.setValue(state, Vec4(0));
   m.integ->setAccuracy(m.accuracy);
   m.integ->setAllowInterpolation(false);  // stepTo lands on each sample; no interpolated states.
@@ -174,8 +175,8 @@ void SimbodyModel::advance_to(double t) {
   while (m.integ->getTime() < t) {
     const SimTK::Integrator::SuccessfulStepStatus status = m.integ->stepTo(t, t);
     if (status == SimTK::Integrator::EndOfSimulation)
-      throw std::runtime_error("Simbody's integrator ended the simulation at t = " +
-                               std::to_string(m.integ->getTime()) + " s");
+      throw std::runtime_error(
+          "Simbody's integrator ended the simulation at t = " + std::to_string(m.integ->getTime()) + " s");
   }
 }
 

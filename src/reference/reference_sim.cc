@@ -45,8 +45,8 @@ State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, dou
     h = std::min(h, t1 - t);
     if (stepper.try_step(rhs, x, t, h) == odeint::fail) {
       if (++rejected > kMaxRejectedSteps)
-        throw std::runtime_error("the reference integrator could not meet its tolerance at t = " +
-                                 std::to_string(t) + " s");
+        throw std::runtime_error(
+            "the reference integrator could not meet its tolerance at t = " + std::to_string(t) + " s");
       continue;
     }
     if (std::abs(std::cos(x[kTheta + 1])) < singular_cos_) throw SingularityReached(t, x[kTheta + 1]);

@@ -15,7 +15,7 @@
 namespace hummingbird {
 namespace {
 
-constexpr int kSegments = 24;                     // Around cylinders, discs and spheres.
+constexpr int kSegments = 24;  // Around cylinders, discs and spheres.
 const Eigen::Vector3d kBackground(0.96, 0.97, 0.99);
 const Eigen::Vector3d kGridColor(0.78, 0.8, 0.84);
 const Eigen::Vector3d kPathColor(0.9, 0.75, 0.05);
@@ -350,7 +350,8 @@ void Renderer::draw(const FrameContent& content) {
     glEnableClientState(GL_VERTEX_ARRAY);
     color(Eigen::Vector3d(0.15, 0.15, 0.2));
     for (const std::string& line : content.overlay) {
-      const int quads = stb_easy_font_print(8, y, const_cast<char*>(line.c_str()), nullptr, buffer, sizeof buffer);
+      const int quads =
+          stb_easy_font_print(8, y, const_cast<char*>(line.c_str()), nullptr, buffer, sizeof buffer);
       glVertexPointer(2, GL_FLOAT, 16, buffer);
       glDrawArrays(GL_QUADS, 0, quads * 4);
       y += 12;

@@ -16,9 +16,9 @@
 namespace hummingbird {
 
 struct Camera {
-  Eigen::Vector3d eye{-2, -2, -2};   // Frame 0 (m).
-  Eigen::Vector3d target{0, 0, 0};   // Frame 0 (m).
-  Eigen::Vector3d up{0, 0, -1};      // Frame 0 is z down.
+  Eigen::Vector3d eye{-2, -2, -2};  // Frame 0 (m).
+  Eigen::Vector3d target{0, 0, 0};  // Frame 0 (m).
+  Eigen::Vector3d up{0, 0, -1};     // Frame 0 is z down.
   double fov_y_deg = 40;
 };
 

@@ -14,9 +14,9 @@
 
 namespace hummingbird {
 
-const std::vector<std::string> kIntegrators = {"runge_kutta_merson", "runge_kutta_3",
-                                               "runge_kutta_feldberg", "verlet", "semi_explicit_euler2",
-                                               "cpodes"};
+const std::vector<std::string> kIntegrators = {"runge_kutta_merson",   "runge_kutta_3",
+                                               "runge_kutta_feldberg", "verlet",
+                                               "semi_explicit_euler2", "cpodes"};
 
 // duration / dt must be this close to a whole number of control periods.
 constexpr double kWholePeriodsTolerance = 1e-9;
@@ -40,8 +40,7 @@ class Reader {
     throw InputError(file_, key, line, col, msg);
   }
 
-  void map(const YAML::Node& n, const std::string& key,
-           const std::vector<std::string>& allowed) const {
+  void map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) const {
     if (!n.IsMap()) fail(n, key, "expected a mapping of keys to values");
     for (const auto& kv : n) {
       const std::string k = kv.first.Scalar();
@@ -86,8 +85,7 @@ class Reader {
     if (!n.IsSequence() || n.size() != count)
       fail(n, key, "expected a list of " + std::to_string(count) + " numbers");
     std::vector<double> out;
-    for (size_t i = 0; i < count; ++i)
-      out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < count; ++i) out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
     return out;
   }
 
@@ -119,9 +117,7 @@ class Reader {
     fail(n, key, msg);
   }
 
-  static std::string join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
+  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
   const std::string& file() const { return file_; }
 
@@ -167,8 +163,7 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
   if (const YAML::Node J = n["inertia"]) {
     const std::string key = "vehicle.inertia";
     if (J.IsSequence() && J.size() == 3 && J[0].IsSequence()) {
-      for (int i = 0; i < 3; ++i)
-        v.J.row(i) = r.vec3(J[i], key + "[" + std::to_string(i) + "]").transpose();
+      for (int i = 0; i < 3; ++i) v.J.row(i) = r.vec3(J[i], key + "[" + std::to_string(i) + "]").transpose();
       if ((v.J - v.J.transpose()).norm() > 1e-12 * v.J.norm())
         r.fail(J, key, "expected a symmetric 3x3 matrix");
     } else if (J.IsSequence() && J.size() == 3) {
@@ -181,8 +176,9 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
     if (!(I(0) > 0)) r.fail(J, key, "expected a positive-definite inertia (every eigenvalue > 0)");
     // A rigid body's principal moments obey the triangle inequality (Simbody refuses others).
     if (I(0) + I(1) < I(2) * (1 - 1e-12))
-      r.fail(J, key, "expected principal moments that satisfy the triangle inequality J1 + J2 >= J3 "
-                     "(no rigid body has these)");
+      r.fail(J, key,
+             "expected principal moments that satisfy the triangle inequality J1 + J2 >= J3 "
+             "(no rigid body has these)");
   }
 
   double arm_length = 0.5;  // l of homework 1d.
@@ -322,8 +318,7 @@ AnalysisSettings read_analysis(const Reader& r, const YAML::Node& n) {
   AnalysisSettings a;
   a.bounding_examples = {Eigen::Vector4d(0, 0, 0, 5), Eigen::Vector4d(0.50, -0.50, 0.05, 5)};
   if (n["discretization"])
-    a.discretization = r.choice(n["discretization"], k + ".discretization", {"forward_euler", "zoh"}) ==
-                               "zoh"
+    a.discretization = r.choice(n["discretization"], k + ".discretization", {"forward_euler", "zoh"}) == "zoh"
                            ? Discretization::kZeroOrderHold
                            : Discretization::kForwardEuler;
   if (const YAML::Node ex = n["bounding_examples"]) {
@@ -341,8 +336,10 @@ CompareSettings read_compare(const Reader& r, const YAML::Node& n) {
   const std::string k = "compare";
   r.map(n, k, {"reference_accuracy", "simulation_accuracy", "singular_cos_theta2"});
   CompareSettings c;
-  if (n["reference_accuracy"]) c.reference_accuracy = r.positive(n["reference_accuracy"], k + ".reference_accuracy");
-  if (n["simulation_accuracy"]) c.simulation_accuracy = r.positive(n["simulation_accuracy"], k + ".simulation_accuracy");
+  if (n["reference_accuracy"])
+    c.reference_accuracy = r.positive(n["reference_accuracy"], k + ".reference_accuracy");
+  if (n["simulation_accuracy"])
+    c.simulation_accuracy = r.positive(n["simulation_accuracy"], k + ".simulation_accuracy");
   if (n["singular_cos_theta2"]) {
     c.singular_cos_theta2 = r.positive(n["singular_cos_theta2"], k + ".singular_cos_theta2");
     if (c.singular_cos_theta2 >= 1)
@@ -370,14 +367,16 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   }
   if (root.IsNull()) throw InputError(path, "", 0, 0, "the scene is empty; see scenes/hover.yaml");
   try {
-    r.map(root, "", {"name", "vehicle", "initial_state", "simulation", "controller", "limits",
-                     "output", "analysis", "compare"});
+    r.map(root, "",
+          {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
+           "compare"});
     Scene s;
     s.path = path;
     s.name = root["name"] ? r.string(root["name"], "name") : stem(path);
     for (char c : s.name)
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-        r.fail(root["name"], "name", "expected letters, digits, '_', '-' or '.' (it names the output folder)");
+        r.fail(root["name"], "name",
+               "expected letters, digits, '_', '-' or '.' (it names the output folder)");
     s.vehicle = read_vehicle(r, root["vehicle"] ? root["vehicle"] : YAML::Node(YAML::NodeType::Map));
     if (root["initial_state"]) s.x0 = read_initial_state(r, root["initial_state"]);
     if (std::abs(std::cos(s.x0(kTheta + 1))) < 1e-9)

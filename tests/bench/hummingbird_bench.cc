@@ -51,7 +51,8 @@ BENCHMARK(BM_HoverRunWithCsv)->Unit(benchmark::kMillisecond)->MinTime(2);
 
 void BM_HoverLqrDesign(benchmark::State& st) {
   const Scene s = load_scene(kHover);
-  for (auto _ : st) benchmark::DoNotOptimize(design_hover_lqr(s.vehicle, s.simulation.dt, default_lqr_settings()));
+  for (auto _ : st)
+    benchmark::DoNotOptimize(design_hover_lqr(s.vehicle, s.simulation.dt, default_lqr_settings()));
 }
 BENCHMARK(BM_HoverLqrDesign)->Unit(benchmark::kMillisecond);
 

@@ -53,13 +53,13 @@ typedef struct hb_rotor {
 } hb_rotor;
 
 typedef struct hb_vehicle {
-  double mass;          /* m (kg) */
-  double gravity;       /* g (m/s^2), along +z of frame 0 */
-  double inertia[9];    /* J in frame 1, row-major 3x3 (kg m^2) */
-  double kF;            /* thrust coefficient (N/(rad/s)^2) */
-  double kM;            /* reaction-torque coefficient (N m/(rad/s)^2) */
-  double sigma_max;     /* largest rotor spin rate (rad/s) */
-  double W[16];         /* the mixer u = W s, row-major 4x4, built by the host from the rotors */
+  double mass;       /* m (kg) */
+  double gravity;    /* g (m/s^2), along +z of frame 0 */
+  double inertia[9]; /* J in frame 1, row-major 3x3 (kg m^2) */
+  double kF;         /* thrust coefficient (N/(rad/s)^2) */
+  double kM;         /* reaction-torque coefficient (N m/(rad/s)^2) */
+  double sigma_max;  /* largest rotor spin rate (rad/s) */
+  double W[16];      /* the mixer u = W s, row-major 4x4, built by the host from the rotors */
   hb_rotor rotors[HB_ROTOR_COUNT];
 } hb_vehicle;
 
@@ -78,8 +78,8 @@ typedef struct hb_controller_api {
   int (*reset)(void* self, char* error, size_t error_size);
   /* One control sample: state x at time t (s) in, desired input ubar out. Returns HB_OK, or HB_ERROR
    * with a message in error. */
-  int (*update)(void* self, double t, const double x[HB_STATE_SIZE], double ubar[HB_INPUT_SIZE],
-                char* error, size_t error_size);
+  int (*update)(void* self, double t, const double x[HB_STATE_SIZE], double ubar[HB_INPUT_SIZE], char* error,
+                size_t error_size);
   void (*destroy)(void* self);
 } hb_controller_api;
 

@@ -74,8 +74,8 @@ class ConfigReader {
 
  private:
   static std::vector<double> list(const nlohmann::json& v, const std::string& key, size_t n) {
-    const std::string expected = "config key '" + key + "' must be a list of " + std::to_string(n) +
-                                 " finite numbers";
+    const std::string expected =
+        "config key '" + key + "' must be a list of " + std::to_string(n) + " finite numbers";
     if (!v.is_array() || v.size() != n) throw std::invalid_argument(expected);
     std::vector<double> out;
     for (const auto& e : v) {
@@ -97,8 +97,7 @@ inline void write_error(char* error, size_t size, const char* text) {
 template <class Controller>
 void* create(const hb_vehicle* vehicle, const char* config_json, double dt, char* error, size_t size) {
   try {
-    const nlohmann::json config =
-        nlohmann::json::parse(config_json && *config_json ? config_json : "{}");
+    const nlohmann::json config = nlohmann::json::parse(config_json && *config_json ? config_json : "{}");
     return new Controller(*vehicle, config, dt);
   } catch (const std::exception& e) {
     write_error(error, size, e.what());
@@ -158,9 +157,8 @@ hb_controller_api make_api(const char* name, const char* description) {
 }  // namespace hummingbird::sdk
 
 // Defines the plugin's one exported entry point for the class Controller.
-#define HUMMINGBIRD_CONTROLLER(Controller, name, description)                       \
-  extern "C" HB_EXPORT const hb_controller_api* hummingbird_controller(void) {      \
-    static const hb_controller_api api =                                            \
-        ::hummingbird::sdk::make_api<Controller>(name, description);                \
-    return &api;                                                                    \
+#define HUMMINGBIRD_CONTROLLER(Controller, name, description)                                         \
+  extern "C" HB_EXPORT const hb_controller_api* hummingbird_controller(void) {                        \
+    static const hb_controller_api api = ::hummingbird::sdk::make_api<Controller>(name, description); \
+    return &api;                                                                                      \
   }
