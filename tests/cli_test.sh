@@ -151,10 +151,17 @@ grep -q 'diverged at t = ' "$tmp/div/summary.json" && ok || fail "divergence mes
 # --- Signals: SIGINT / SIGTERM finish the sample, say interrupted, exit 130 / 143; SIGKILL never
 # leaves a summary that says completed. ---------------------------------------------------------------
 printf 'simulation: {duration: 5000}\n' >"$tmp/long.yaml"
+# Waits (up to 30 s) until the run in DIR has written 200 rows, so the signal lands mid-flight.
+wait_rows() {
+  for _ in $(seq 300); do
+    [ -f "$1/state.csv" ] && [ "$(wc -l <"$1/state.csv")" -gt 200 ] && return
+    sleep 0.1
+  done
+}
 for sig in INT TERM; do
   "$hb" run "$tmp/long.yaml" --out "$tmp/sig$sig" --no-frames --no-plots >/dev/null 2>"$tmp/err" &
   pid=$!
-  sleep 1.5; kill -$sig $pid; wait $pid; got=$?
+  wait_rows "$tmp/sig$sig"; kill -$sig $pid; wait $pid; got=$?
   want=$([ $sig = INT ] && echo 130 || echo 143)
   [ "$got" -eq "$want" ] && ok || fail "SIG$sig: exit $got, expected $want"
   grep -q '"status": "interrupted"' "$tmp/sig$sig/summary.json" && ok || fail "SIG$sig: summary status"
@@ -163,12 +170,13 @@ for sig in INT TERM; do
     && ok || fail "SIG$sig: partial row in state.csv"
   [ "$(wc -l <"$tmp/sig$sig/state.csv")" -gt 100 ] && ok || fail "SIG$sig: rows were not kept"
 done
-cp "$tmp/sigINT/summary.json" "$tmp/old_summary.json"
-"$hb" run "$tmp/long.yaml" --out "$tmp/sigINT" --no-frames --no-plots >/dev/null 2>&1 &
+# A folder holding a finished run's summary: the killed run must not leave it looking completed.
+mkdir -p "$tmp/sigKILL" && cp "$tmp/lqr_hover/summary.json" "$tmp/sigKILL/summary.json"
+"$hb" run "$tmp/long.yaml" --out "$tmp/sigKILL" --no-frames --no-plots >/dev/null 2>&1 &
 pid=$!
-sleep 1.5; kill -KILL $pid; wait $pid 2>/dev/null
-if [ -e "$tmp/sigINT/summary.json" ]; then fail "SIGKILL: a summary.json was left (the previous run's was not removed)"; else ok; fi
-[ "$(wc -l <"$tmp/sigINT/state.csv")" -gt 100 ] && ok || fail "SIGKILL: rows were not kept"
+wait_rows "$tmp/sigKILL"; kill -KILL $pid; wait $pid 2>/dev/null
+if grep -qs '"status": "completed"' "$tmp/sigKILL/summary.json"; then fail "SIGKILL: a summary.json says completed"; else ok; fi
+[ "$(wc -l <"$tmp/sigKILL/state.csv")" -gt 200 ] && ok || fail "SIGKILL: rows were not kept"
 
 # --- Re-running replaces the previous run's files ---------------------------------------------------
 mkdir -p "$tmp/pd_hover/frames" && touch "$tmp/pd_hover/frames/frame_09999.png"
