@@ -34,6 +34,6 @@ find_program(VALGRIND valgrind)
 if(VALGRIND)
   add_test(NAME simbody_valgrind COMMAND ${VALGRIND} --error-exitcode=99 --quiet
     $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --duration 0.3
-    --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-plots --quiet)
+    --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-movie --no-plots --quiet)
 endif()
 add_subdirectory(bench)

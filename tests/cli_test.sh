@@ -28,7 +28,7 @@ expect_no_result() {
 
 # --- Runs complete, CSV well formed -------------------------------------------------------------
 for c in hover_feedforward pd_hover lqr_hover; do
-  expect_status 0 "run $c" -- "$hb" run "$src/scenes/hover.yaml" --controller "$c" --out "$tmp/$c" --no-frames --no-plots
+  expect_status 0 "run $c" -- "$hb" run "$src/scenes/hover.yaml" --controller "$c" --out "$tmp/$c" --no-frames --no-movie --no-plots
   csv="$tmp/$c/state.csv"
   head -1 "$csv" | grep -q '^t,o1,o2,o3,theta1,theta2,theta3,v1,v2,v3,w1,w2,w3,u1,u2,u3,u4,sigma1,sigma2,sigma3,sigma4' \
     && ok || fail "$c: header"
@@ -47,12 +47,12 @@ awk -F, 'END{ if ($4 > 0.01 || $4 < -0.01) exit 1 }' "$tmp/pd_hover/state.csv" &
 # The LQR (default) ends at the origin, level.
 awk -F, 'END{ for (i=2;i<=7;i++) if ($i > 1e-3 || $i < -1e-3) exit 1 }' "$tmp/lqr_hover/state.csv" && ok || fail "lqr_hover final state"
 # A plugin given by path works as by name.
-expect_status 0 "plugin by path" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/plugins/pd_hover.so" --out "$tmp/bypath" --no-frames --no-plots
+expect_status 0 "plugin by path" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/plugins/pd_hover.so" --out "$tmp/bypath" --no-frames --no-movie --no-plots
 cmp -s "$tmp/bypath/state.csv" "$tmp/pd_hover/state.csv" && ok || fail "plugin by path differs from by name"
 # $HUMMINGBIRD_PLUGIN_PATH is searched for plugins given by name.
 mkdir -p "$tmp/myplugins" && cp "$build/plugins/pd_hover.so" "$tmp/myplugins/my_pd.so"
 HUMMINGBIRD_PLUGIN_PATH="$tmp/nothing:$tmp/myplugins" expect_status 0 "plugin path env" -- \
-  "$hb" run "$src/scenes/hover.yaml" --controller my_pd --duration 1 --out "$tmp/envplugin" --no-frames --no-plots
+  "$hb" run "$src/scenes/hover.yaml" --controller my_pd --duration 1 --out "$tmp/envplugin" --no-frames --no-movie --no-plots
 HUMMINGBIRD_PLUGIN_PATH="$tmp/myplugins" "$hb" plugins | grep -q "^pd_hover .*$tmp/myplugins/my_pd.so" && ok || fail "plugins lists the env path"
 # `plugins` lists the three shipped ones with where they were found.
 "$hb" plugins >"$tmp/plugins" 2>&1
@@ -118,14 +118,14 @@ expect_status 2 "output not a folder" -- "$hb" run "$src/scenes/hover.yaml" --ou
 expect_message "output not a folder" "cannot be created"
 
 # --- A run that fails keeps its rows and says so -------------------------------------------------
-expect_status 1 "controller error" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/update_error.so" --out "$tmp/cerr" --no-frames --no-plots
+expect_status 1 "controller error" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/update_error.so" --out "$tmp/cerr" --no-frames --no-movie --no-plots
 expect_message "controller error" "update() failed at t = 0.5 s: sensor timeout"
 grep -q '"status": "controller_error"' "$tmp/cerr/summary.json" && ok || fail "controller error summary"
 [ "$(($(wc -l <"$tmp/cerr/state.csv") - 1))" -eq 50 ] && ok || fail "controller error: 50 rows kept"
 
 # Each runtime fault: exit 1, the plugin and what it did named, summary.json says so, rows kept.
 fault() { # NAME PLUGIN MESSAGE ROWS
-  expect_status 1 "$1" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/$2.so" --out "$tmp/$2" --no-frames --no-plots
+  expect_status 1 "$1" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/$2.so" --out "$tmp/$2" --no-frames --no-movie --no-plots
   expect_message "$1" "$3"
   grep -q '"status": "controller_error"' "$tmp/$2/summary.json" && ok || fail "$1: summary status"
   grep -qF "$3" "$tmp/$2/summary.json" && ok || fail "$1: summary message"
@@ -135,7 +135,7 @@ fault "NaN from update" nan_output "controller 'nan_output' returned a non-finit
 fault "exception from update" throws "controller 'throws' update() failed at t = 0.3 s: matrix not invertible in my observer" 30
 printf 'controller: {time_limit: 0.3}\nsimulation: {duration: 2}\n' >"$tmp/slow.yaml"
 start=$(date +%s)
-expect_status 1 "hanging update" -- "$hb" run "$tmp/slow.yaml" --controller "$build/tests/faulty_plugins/slow.so" --out "$tmp/slow" --no-frames --no-plots
+expect_status 1 "hanging update" -- "$hb" run "$tmp/slow.yaml" --controller "$build/tests/faulty_plugins/slow.so" --out "$tmp/slow" --no-frames --no-movie --no-plots
 [ $(( $(date +%s) - start )) -lt 10 ] && ok || fail "hanging update: the run was not stopped by the time limit"
 expect_message "hanging update" "controller 'slow': controller update() did not return within controller.time_limit = 0.3 s at t = 0.2 s"
 grep -q '"status": "controller_error"' "$tmp/slow/summary.json" && ok || fail "hanging update: summary"
@@ -143,7 +143,7 @@ grep -q '"status": "controller_error"' "$tmp/slow/summary.json" && ok || fail "h
 
 # --- Divergence: the run stops at the sample, names time, quantity and value ---------------------
 printf 'initial_state: {theta_deg: [0, 40, 0]}\ncontroller: {plugin: hover_feedforward}\nlimits: {speed: 2}\n' >"$tmp/div.yaml"
-expect_status 1 "divergence" -- "$hb" run "$tmp/div.yaml" --out "$tmp/div" --no-frames --no-plots
+expect_status 1 "divergence" -- "$hb" run "$tmp/div.yaml" --out "$tmp/div" --no-frames --no-movie --no-plots
 expect_message "divergence" "m/s exceeds limits.speed = 2 m/s"
 grep -q '"status": "diverged"' "$tmp/div/summary.json" && ok || fail "divergence summary"
 grep -q 'diverged at t = ' "$tmp/div/summary.json" && ok || fail "divergence message names the time"
@@ -159,7 +159,7 @@ wait_rows() {
   done
 }
 for sig in INT TERM; do
-  "$hb" run "$tmp/long.yaml" --out "$tmp/sig$sig" --no-frames --no-plots >/dev/null 2>"$tmp/err" &
+  "$hb" run "$tmp/long.yaml" --out "$tmp/sig$sig" --no-frames --no-movie --no-plots >/dev/null 2>"$tmp/err" &
   pid=$!
   wait_rows "$tmp/sig$sig"; kill -$sig $pid; wait $pid; got=$?
   want=$([ $sig = INT ] && echo 130 || echo 143)
@@ -172,7 +172,7 @@ for sig in INT TERM; do
 done
 # A folder holding a finished run's summary: the killed run must not leave it looking completed.
 mkdir -p "$tmp/sigKILL" && cp "$tmp/lqr_hover/summary.json" "$tmp/sigKILL/summary.json"
-"$hb" run "$tmp/long.yaml" --out "$tmp/sigKILL" --no-frames --no-plots >/dev/null 2>&1 &
+"$hb" run "$tmp/long.yaml" --out "$tmp/sigKILL" --no-frames --no-movie --no-plots >/dev/null 2>&1 &
 pid=$!
 wait_rows "$tmp/sigKILL"; kill -KILL $pid; wait $pid 2>/dev/null
 if grep -qs '"status": "completed"' "$tmp/sigKILL/summary.json"; then fail "SIGKILL: a summary.json says completed"; else ok; fi
@@ -180,7 +180,7 @@ if grep -qs '"status": "completed"' "$tmp/sigKILL/summary.json"; then fail "SIGK
 
 # --- Re-running replaces the previous run's files ---------------------------------------------------
 mkdir -p "$tmp/pd_hover/frames" && touch "$tmp/pd_hover/frames/frame_09999.png"
-expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 1 --out "$tmp/pd_hover" --no-frames --no-plots
+expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 1 --out "$tmp/pd_hover" --no-frames --no-movie --no-plots
 [ ! -e "$tmp/pd_hover/frames/frame_09999.png" ] && ok || fail "stale frame survived a rerun"
 [ "$(wc -l <"$tmp/pd_hover/state.csv")" -eq 102 ] && ok || fail "rerun CSV length"
 

@@ -17,7 +17,7 @@ CM
 cmake -S "$tmp/my_controller" -B "$tmp/my_build" -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
 cmake --build "$tmp/my_build" >/dev/null
 "$tmp/prefix/bin/hummingbird" run "$src/scenes/hover.yaml" --controller "$tmp/my_build/my_pd.so" \
-  --out "$tmp/out" --duration 2 --no-frames --no-plots
+  --out "$tmp/out" --duration 2 --no-frames --no-movie --no-plots
 grep -q '"status": "completed"' "$tmp/out/summary.json"
 # The installed hummingbird finds the installed plugins by name.
 "$tmp/prefix/bin/hummingbird" plugins | grep -q "^lqr_hover .*$tmp/prefix"

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   r->add_option("--out", run.out, "output folder (default output/<scene name>)");
   r->add_option("--controller", run.controller, "controller plugin name or path (overrides the scene)");
   auto* dur = r->add_option("--duration", duration, "flight time in s (overrides the scene)");
-  r->add_flag("--no-frames", no_frames, "do not render frames (and so no movie)");
+  r->add_flag("--no-frames", no_frames, "do not write frames/ (the movie is still made unless --no-movie)");
   r->add_flag("--no-movie", no_movie, "do not encode movie.mp4");
   r->add_flag("--no-plots", no_plots, "do not draw the six plots");
   r->add_flag("--quiet", quiet, "no progress bar");
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     if (r->parsed()) {
       if (*dur) run.duration = duration;
       run.frames = !no_frames;
-      run.movie = !no_movie && !no_frames;
+      run.movie = !no_movie;
       run.plots = !no_plots;
       run.progress = !quiet;
       return cmd_run(run, dir);
