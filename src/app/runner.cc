@@ -146,7 +146,15 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
       if (to > t + 1e-12) model.advance_to(to);
       if (observer) observer->on_observe(to, model.state(), s.input.sigma, model.decorations());
     }
-    model.advance_to(t_next);
+    try {
+      model.advance_to(t_next);
+    } catch (const std::exception& e) {
+      // Simbody gave up (for example a state so violent no step meets the accuracy): stop here.
+      r.status = "diverged";
+      r.message = "Simbody's integrator failed between t = " + std::to_string(t) + " s and " +
+                  std::to_string(t_next) + " s: " + e.what();
+      break;
+    }
   }
   // An observation at the very end (t = duration) falls on the last sample.
   while (r.ok() && observer && next_observe < observe_times.size()) {
