@@ -68,6 +68,12 @@ class Reader {
     return x;
   }
 
+  // Reads map[name] into *out when the key is present, as a positive number; keeps the default otherwise.
+  void positive_if_given(const YAML::Node& map, const std::string& prefix, const char* name,
+                         double* out) const {
+    if (const YAML::Node v = map[name]) *out = positive(v, join(prefix, name));
+  }
+
   double non_negative(const YAML::Node& n, const std::string& key) const {
     const double x = number(n, key);
     if (x < 0) fail(n, key, "expected a number >= 0, got " + n.Scalar());
@@ -153,11 +159,11 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
   const std::string k = "vehicle";
   r.map(n, k, {"mass", "gravity", "inertia", "kF", "kM", "sigma_max", "rotors", "arm_length"});
   Vehicle v;
-  if (n["mass"]) v.m = r.positive(n["mass"], "vehicle.mass");
+  r.positive_if_given(n, k, "mass", &v.m);
   if (n["gravity"]) v.g = r.non_negative(n["gravity"], "vehicle.gravity");
-  if (n["kF"]) v.kF = r.positive(n["kF"], "vehicle.kF");
-  if (n["kM"]) v.kM = r.positive(n["kM"], "vehicle.kM");
-  if (n["sigma_max"]) v.sigma_max = r.positive(n["sigma_max"], "vehicle.sigma_max");
+  r.positive_if_given(n, k, "kF", &v.kF);
+  r.positive_if_given(n, k, "kM", &v.kM);
+  r.positive_if_given(n, k, "sigma_max", &v.sigma_max);
 
   v.J = Eigen::Vector3d(3.65e-3, 3.68e-3, 7.03e-3).asDiagonal();
   if (const YAML::Node J = n["inertia"]) {
@@ -182,7 +188,7 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
   }
 
   double arm_length = 0.5;  // l of homework 1d.
-  if (n["arm_length"]) arm_length = r.positive(n["arm_length"], "vehicle.arm_length");
+  r.positive_if_given(n, k, "arm_length", &arm_length);
   v.rotors = plus_layout(arm_length);
   if (const YAML::Node rotors = n["rotors"]) {
     const std::string key = "vehicle.rotors";
@@ -241,8 +247,8 @@ SimulationSettings read_simulation(const Reader& r, const YAML::Node& n) {
   const std::string k = "simulation";
   r.map(n, k, {"duration", "dt", "integrator", "accuracy"});
   SimulationSettings s;
-  if (n["duration"]) s.duration = r.positive(n["duration"], k + ".duration");
-  if (n["dt"]) s.dt = r.positive(n["dt"], k + ".dt");
+  r.positive_if_given(n, k, "duration", &s.duration);
+  r.positive_if_given(n, k, "dt", &s.dt);
   if (n["integrator"]) s.integrator = r.choice(n["integrator"], k + ".integrator", kIntegrators);
   if (n["accuracy"]) {
     s.accuracy = r.positive(n["accuracy"], k + ".accuracy");
@@ -272,7 +278,7 @@ ControllerSettings read_controller(const Reader& r, const YAML::Node& n) {
     }
     c.config_line = cfg.Mark().line + 1;
   }
-  if (n["time_limit"]) c.time_limit = r.positive(n["time_limit"], k + ".time_limit");
+  r.positive_if_given(n, k, "time_limit", &c.time_limit);
   return c;
 }
 
@@ -280,9 +286,9 @@ DivergenceLimits read_limits(const Reader& r, const YAML::Node& n) {
   const std::string k = "limits";
   r.map(n, k, {"position", "speed", "angular_speed"});
   DivergenceLimits l;
-  if (n["position"]) l.position = r.positive(n["position"], k + ".position");
-  if (n["speed"]) l.speed = r.positive(n["speed"], k + ".speed");
-  if (n["angular_speed"]) l.angular_speed = r.positive(n["angular_speed"], k + ".angular_speed");
+  r.positive_if_given(n, k, "position", &l.position);
+  r.positive_if_given(n, k, "speed", &l.speed);
+  r.positive_if_given(n, k, "angular_speed", &l.angular_speed);
   return l;
 }
 
@@ -290,7 +296,7 @@ OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   const std::string k = "output";
   r.map(n, k, {"fps", "width", "height", "camera"});
   OutputSettings o;
-  if (n["fps"]) o.fps = r.positive(n["fps"], k + ".fps");
+  r.positive_if_given(n, k, "fps", &o.fps);
   if (o.fps > 1000) r.fail(n["fps"], k + ".fps", "expected at most 1000 frames per second");
   if (n["width"]) o.width = r.positive_int(n["width"], k + ".width", 7680);
   if (n["height"]) o.height = r.positive_int(n["height"], k + ".height", 4320);

@@ -56,21 +56,21 @@ void BM_HoverLqrDesign(benchmark::State& st) {
 }
 BENCHMARK(BM_HoverLqrDesign)->Unit(benchmark::kMillisecond);
 
-void BM_RiccatiSlicot(benchmark::State& st) {
+// One Riccati solver on the hover scene's Ad, Bd, Qd, Rd.
+template <Eigen::MatrixXd (*Solve)(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&,
+                                   const Eigen::MatrixXd&)>
+void BM_Riccati(benchmark::State& st) {
   const Scene s = load_scene(kHover);
   const LqrSettings q = default_lqr_settings();
   const HoverLqr h = design_hover_lqr(s.vehicle, s.simulation.dt, q);
-  for (auto _ : st) benchmark::DoNotOptimize(dare_slicot(h.discrete.Ad, h.discrete.Bd, q.Qd, q.Rd));
+  for (auto _ : st) benchmark::DoNotOptimize(Solve(h.discrete.Ad, h.discrete.Bd, q.Qd, q.Rd));
 }
-BENCHMARK(BM_RiccatiSlicot)->Unit(benchmark::kMicrosecond);
-
-void BM_RiccatiDoubling(benchmark::State& st) {
-  const Scene s = load_scene(kHover);
-  const LqrSettings q = default_lqr_settings();
-  const HoverLqr h = design_hover_lqr(s.vehicle, s.simulation.dt, q);
-  for (auto _ : st) benchmark::DoNotOptimize(dare_doubling(h.discrete.Ad, h.discrete.Bd, q.Qd, q.Rd));
+Eigen::MatrixXd doubling(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                         const Eigen::MatrixXd& R) {
+  return dare_doubling(A, B, Q, R);
 }
-BENCHMARK(BM_RiccatiDoubling)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Riccati<dare_slicot>)->Name("BM_RiccatiSlicot")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Riccati<doubling>)->Name("BM_RiccatiDoubling")->Unit(benchmark::kMicrosecond);
 
 void BM_CompareHoverReplay(benchmark::State& st) {
   Fixture f;
