@@ -49,6 +49,12 @@ awk -F, 'END{ for (i=2;i<=7;i++) if ($i > 1e-3 || $i < -1e-3) exit 1 }' "$tmp/lq
 # A plugin given by path works as by name.
 expect_status 0 "plugin by path" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/plugins/pd_hover.so" --out "$tmp/bypath" --no-frames --no-movie --no-plots
 cmp -s "$tmp/bypath/state.csv" "$tmp/pd_hover/state.csv" && ok || fail "plugin by path differs from by name"
+# Rendering peeks at copies of the state: the flight (state.csv) is the same with or without frames.
+expect_status 0 "run with frames" -- "$hb" run "$src/scenes/hover.yaml" --duration 2 --out "$tmp/withframes" --no-movie --no-plots --quiet
+expect_status 0 "run without frames" -- "$hb" run "$src/scenes/hover.yaml" --duration 2 --out "$tmp/noframes" --no-frames --no-movie --no-plots
+cmp -s "$tmp/withframes/state.csv" "$tmp/noframes/state.csv" && ok || fail "state.csv differs when frames are rendered"
+[ "$(ls "$tmp/withframes/frames" | wc -l)" -eq 61 ] && ok || fail "61 frames for 2 s at 30 fps"
+
 # $HUMMINGBIRD_PLUGIN_PATH is searched for plugins given by name.
 mkdir -p "$tmp/myplugins" && cp "$build/plugins/pd_hover.so" "$tmp/myplugins/my_pd.so"
 HUMMINGBIRD_PLUGIN_PATH="$tmp/nothing:$tmp/myplugins" expect_status 0 "plugin path env" -- \

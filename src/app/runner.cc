@@ -140,11 +140,12 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
     if (observer) observer->on_sample(s);
     if (i == N) break;
     const double t_next = (i + 1) * dt;
-    // Frames and other observations inside this period see the same held input.
+    // Frames and other observations inside this period see the same held input; they peek at a copy
+    // of the state, so the run's own integration is the same with or without them.
     while (next_observe < observe_times.size() && observe_times[next_observe] < t_next - 1e-12) {
       const double to = observe_times[next_observe++];
-      if (to > t + 1e-12) model.advance_to(to);
-      if (observer) observer->on_observe(to, model.state(), s.input.sigma, model.decorations());
+      const SimbodyModel::Snapshot snap = model.peek(to > t + 1e-12 ? to : t);
+      if (observer) observer->on_observe(to, snap.x, s.input.sigma, snap.decorations);
     }
     try {
       model.advance_to(t_next);

@@ -107,11 +107,15 @@ struct SimbodyModel::Impl {
   double accuracy;
   long steps_at_init = 0;
 
-  const SimTK::State& realized(SimTK::Stage stage) const {
-    const SimTK::State& s = integ->getState();
+  std::unique_ptr<SimTK::Integrator> probe;  // Integrates copies for peek(), never the run itself.
+
+  const SimTK::State& realized(SimTK::Stage stage) const { return realized(integ->getState(), stage); }
+  const SimTK::State& realized(const SimTK::State& s, SimTK::Stage stage) const {
     system.realize(s, stage);
     return s;
   }
+  State12 state_of(const SimTK::State& s) const;
+  std::vector<Primitive> decorations_of(const SimTK::State& s) const;
 };
 
 SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, double accuracy)
@@ -141,6 +145,7 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
   m.body.addBodyDecoration(SimTK::Transform(), SimTK::DecorativeFrame(0.25));
   m.system.realizeTopology();
   m.integ = make_integrator(integrator, m.system);
+  m.probe = make_integrator(integrator, m.system);
 }
 
 SimbodyModel::~SimbodyModel() = default;
@@ -155,9 +160,11 @@ void SimbodyModel::initialize(const State12& x0) {
   m.body.setUToFitVelocity(state,
                            SimTK::SpatialVec(R * to_simtk(x0.segment<3>(kW)), to_simtk(x0.segment<3>(kV))));
   m.sigma.setValue(state, Vec4(0));
-  m.integ->setAccuracy(m.accuracy);
-  m.integ->setAllowInterpolation(false);  // stepTo lands on each sample; no interpolated states.
-  m.integ->setProjectEveryStep(false);
+  for (SimTK::Integrator* i : {m.integ.get(), m.probe.get()}) {
+    i->setAccuracy(m.accuracy);
+    i->setAllowInterpolation(false);  // stepTo lands on each sample; no interpolated states.
+    i->setProjectEveryStep(false);
+  }
   m.integ->initialize(state);
   m.steps_at_init = m.integ->getNumStepsTaken();
 }
@@ -182,9 +189,11 @@ void SimbodyModel::advance_to(double t) {
 
 double SimbodyModel::time() const { return impl_->integ->getTime(); }
 
-State12 SimbodyModel::state() const {
-  const Impl& m = *impl_;
-  const SimTK::State& s = m.realized(SimTK::Stage::Velocity);
+State12 SimbodyModel::state() const { return impl_->state_of(impl_->integ->getState()); }
+
+State12 SimbodyModel::Impl::state_of(const SimTK::State& state) const {
+  const Impl& m = *this;
+  const SimTK::State& s = m.realized(state, SimTK::Stage::Velocity);
   const SimTK::Rotation& R = m.body.getBodyRotation(s);
   const Vec3 theta = R.convertThreeAxesRotationToThreeAngles(SimTK::BodyRotationSequence, SimTK::ZAxis,
                                                              SimTK::YAxis, SimTK::XAxis);
@@ -217,8 +226,25 @@ Eigen::Vector3d SimbodyModel::wdot_in1() const {
 }
 
 std::vector<Primitive> SimbodyModel::decorations() const {
+  return impl_->decorations_of(impl_->integ->getState());
+}
+
+SimbodyModel::Snapshot SimbodyModel::peek(double t) const {
   const Impl& m = *impl_;
-  const SimTK::State& s = m.realized(SimTK::Stage::Position);
+  const SimTK::State& now = m.integ->getState();
+  if (t <= now.getTime()) return {m.state_of(now), m.decorations_of(now)};
+  // A copy of the run's state, integrated with the same held input and settings; the run's own
+  // integrator (and so every later sample) is untouched.
+  m.probe->initialize(now);
+  while (m.probe->getTime() < t)
+    if (m.probe->stepTo(t, t) == SimTK::Integrator::EndOfSimulation) break;
+  const SimTK::State& s = m.probe->getState();
+  return {m.state_of(s), m.decorations_of(s)};
+}
+
+std::vector<Primitive> SimbodyModel::Impl::decorations_of(const SimTK::State& state) const {
+  const Impl& m = *this;
+  const SimTK::State& s = m.realized(state, SimTK::Stage::Position);
   SimTK::Array_<SimTK::DecorativeGeometry> geometry;
   // Body decorations are reported at Topology, state-dependent ones (the rotor discs) at Position.
   for (SimTK::Stage stage = SimTK::Stage::Topology; stage <= SimTK::Stage::Position; stage = stage.next())

@@ -44,6 +44,14 @@ class SimbodyModel {
   // Everything the model carries to be drawn (the vehicle's body decorations and each rotor's disc,
   // shaded by sigma_i / sigma_max), placed in frame 0 at the current state.
   std::vector<Primitive> decorations() const;
+  // The state and decorations at time t within the current period (t >= time()), from a copy of the
+  // run's state integrated with the held input. The run itself is not advanced or changed, so a run's
+  // samples are the same whether or not anything peeks into it.
+  struct Snapshot {
+    State12 x;
+    std::vector<Primitive> decorations;
+  };
+  Snapshot peek(double t) const;
   // How many integrator steps have been taken since initialize().
   long steps_taken() const;
 
