@@ -10,8 +10,14 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=$(nproc)
 "$root/scripts/build.sh"
 echo "== tests (Release) =="
-(cd "$root/build" && ctest -j"$jobs" --output-on-failure --timeout 600)
-[ "${1:-}" = "--quick" ] && exit 0
+(cd "$root/build" && ctest -j"$jobs" --output-on-failure --timeout 600 | tee "$root/build/ctest.log")
+# "N tests passed" from a ctest log (ctest prints "100% tests passed, 0 tests failed out of N").
+count() { sed -n 's/.*tests passed, \([0-9]*\) tests failed out of \([0-9]*\).*/\2 \1/p' "$1" | tail -1; }
+if [ "${1:-}" = "--quick" ]; then
+  read -r total failed < <(count "$root/build/ctest.log")
+  echo "release: $((total - failed)) passed, $failed failed"
+  exit 0
+fi
 
 echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer =="
 cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Release -DHB_SANITIZE=ON >/dev/null
@@ -20,7 +26,13 @@ cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
   LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest -j"$jobs" --output-on-failure --timeout 900 -E simbody_valgrind)
+  ctest -j"$jobs" --output-on-failure --timeout 900 -E simbody_valgrind | tee "$root/build-asan/ctest.log")
 
 echo "== scene fuzzer, ${HB_FUZZ_SECONDS:-30} s =="
 "$root/tests/fuzz/run_fuzzer.sh" "${HB_FUZZ_SECONDS:-30}"
+
+# One closing line for the whole run: both suites' tests, and the fuzzer as one more (it passed, or
+# set -e would have stopped us above).
+read -r t1 f1 < <(count "$root/build/ctest.log")
+read -r t2 f2 < <(count "$root/build-asan/ctest.log")
+echo "all: $((t1 - f1 + t2 - f2 + 1)) passed, $((f1 + f2)) failed"
