@@ -54,6 +54,7 @@ Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near, double
 }
 
 void color(const Eigen::Vector3d& c, double alpha = 1) { glColor4d(c.x(), c.y(), c.z(), alpha); }
+void vertex(const Eigen::Vector3d& v) { glVertex3dv(v.data()); }
 
 // Unit cylinder: radius 1, y from -1 to 1, with caps.
 void build_cylinder() {
@@ -103,7 +104,7 @@ void build_cube() {
     const Eigen::Vector3d B = N.cross(A);
     for (const auto& [sa, sb] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
       const Eigen::Vector3d v = N + sa * A + sb * B;
-      glVertex3d(v.x(), v.y(), v.z());
+      vertex(v);
     }
   }
   glEnd();
@@ -226,7 +227,7 @@ void Renderer::draw(const FrameContent& content) {
     glLineWidth(2.5f);
     color(kPathColor);
     glBegin(GL_LINE_STRIP);
-    for (const auto& p : content.path) glVertex3d(p.x(), p.y(), p.z());
+    for (const auto& p : content.path) vertex(p);
     glEnd();
   }
   if (content.target) {
@@ -237,31 +238,32 @@ void Renderer::draw(const FrameContent& content) {
     for (int k = 0; k < 3; ++k) {
       Eigen::Vector3d d = Eigen::Vector3d::Zero();
       d(k) = 0.08;
-      glVertex3d((t - d).x(), (t - d).y(), (t - d).z());
-      glVertex3d((t + d).x(), (t + d).y(), (t + d).z());
+      vertex(t - d);
+      vertex(t + d);
     }
-    glVertex3d(t.x(), t.y(), t.z());
-    glVertex3d(t.x(), t.y(), g.center.z());
+    vertex(t);
+    vertex(Eigen::Vector3d(t.x(), t.y(), g.center.z()));
     glEnd();
   }
 
-  // The model's primitives.
+  // The model's primitives: lines, points and frames unlit, solids lit.
   for (const Primitive& p : content.primitives) {
     using K = Primitive::Kind;
     glLineWidth(static_cast<float>(p.line_width));
-    if (p.kind == K::kLine || p.kind == K::kPoint || p.kind == K::kFrame || p.kind == K::kText) {
+    if (p.kind == K::kLine || p.kind == K::kArrow || p.kind == K::kPoint || p.kind == K::kFrame ||
+        p.kind == K::kText) {
       glDisable(GL_LIGHTING);
-      if (p.kind == K::kLine) {
+      if (p.kind == K::kLine || p.kind == K::kArrow) {  // An arrow is drawn as its shaft.
         color(p.color, p.opacity);
         glBegin(GL_LINES);
-        glVertex3d(p.p1.x(), p.p1.y(), p.p1.z());
-        glVertex3d(p.p2.x(), p.p2.y(), p.p2.z());
+        vertex(p.p1);
+        vertex(p.p2);
         glEnd();
       } else if (p.kind == K::kPoint) {
         glPointSize(4);
         color(p.color, p.opacity);
         glBegin(GL_POINTS);
-        glVertex3d(p.p1.x(), p.p1.y(), p.p1.z());
+        vertex(p.p1);
         glEnd();
       } else if (p.kind == K::kFrame) {
         // Body axes triad: x red, y green, z blue.
@@ -271,10 +273,8 @@ void Renderer::draw(const FrameContent& content) {
           Eigen::Vector3d c = Eigen::Vector3d::Zero();
           c(k) = 0.9;
           color(c);
-          const Eigen::Vector3d o = p.X_0D.translation();
-          const Eigen::Vector3d e = o + p.X_0D.linear().col(k) * p.size(0);
-          glVertex3d(o.x(), o.y(), o.z());
-          glVertex3d(e.x(), e.y(), e.z());
+          vertex(p.X_0D.translation());
+          vertex(p.X_0D.translation() + p.X_0D.linear().col(k) * p.size(0));
         }
         glEnd();
       }
@@ -283,50 +283,37 @@ void Renderer::draw(const FrameContent& content) {
     glEnable(GL_LIGHTING);
     color(p.color, p.opacity);
     glPushMatrix();
-    if (p.kind == K::kArrow) {
-      const Eigen::Vector3d d = p.p2 - p.p1;
-      if (d.norm() > 1e-12) {
-        glDisable(GL_LIGHTING);
-        glBegin(GL_LINES);
-        glVertex3d(p.p1.x(), p.p1.y(), p.p1.z());
-        glVertex3d(p.p2.x(), p.p2.y(), p.p2.z());
-        glEnd();
-      }
-      glPopMatrix();
-      continue;
-    }
     multiply(p.X_0D);
     glPolygonMode(GL_FRONT_AND_BACK, p.wireframe ? GL_LINE : GL_FILL);
+    // One of the unit meshes, scaled to the primitive's size in its own frame.
+    auto mesh = [](GLuint list, double sx, double sy, double sz) {
+      glScaled(sx, sy, sz);
+      glCallList(list);
+    };
+    const Eigen::Vector3d& d = p.size;
     switch (p.kind) {
       case K::kBox:
-        glScaled(p.size.x(), p.size.y(), p.size.z());
-        glCallList(impl_->cube);
+        mesh(impl_->cube, d.x(), d.y(), d.z());
         break;
       case K::kCylinder:
-        glScaled(p.size.x(), p.size.y(), p.size.z());
-        glCallList(impl_->cylinder);
+        mesh(impl_->cylinder, d.x(), d.y(), d.z());
         break;
       case K::kSphere:
-        glScaled(p.size.x(), p.size.x(), p.size.x());
-        glCallList(impl_->sphere);
+        mesh(impl_->sphere, d.x(), d.x(), d.x());
         break;
       case K::kEllipsoid:
-        glScaled(p.size.x(), p.size.y(), p.size.z());
-        glCallList(impl_->sphere);
+        mesh(impl_->sphere, d.x(), d.y(), d.z());
         break;
       case K::kCircle:  // A flat disc in the shape's xy plane.
         glRotated(90, 1, 0, 0);
-        glScaled(p.size.x(), 1e-4, p.size.x());
-        glCallList(impl_->cylinder);
+        mesh(impl_->cylinder, d.x(), 1e-4, d.x());
         break;
       case K::kCone:
-        glScaled(p.size.x(), p.size.y(), p.size.x());
-        glCallList(impl_->cone);
+        mesh(impl_->cone, d.x(), d.y(), d.x());
         break;
       case K::kTorus:  // Drawn as a flat ring: close enough for a marker.
         glRotated(90, 1, 0, 0);
-        glScaled(p.size.x(), p.size.y(), p.size.x());
-        glCallList(impl_->cylinder);
+        mesh(impl_->cylinder, d.x(), d.y(), d.x());
         break;
       default:
         break;
