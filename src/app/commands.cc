@@ -106,8 +106,10 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
       warnings.push_back(std::string("rendering failed: ") + e.what());
     }
   }
+  bool plots_written = false;
   if (args.plots && result.status != "interrupted") {
     const auto w = write_plots(scene, out);
+    plots_written = w.empty();
     warnings.insert(warnings.end(), w.begin(), w.end());
   }
   nlohmann::json summary = summary_json(scene, plugin->name(), result);
@@ -124,7 +126,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   std::printf("outputs: %s/state.csv, %s/summary.json", out.c_str(), out.c_str());
   if (media.frames_written) std::printf(", %s/frames/ (%d frames)", out.c_str(), media.frames_written);
   if (media.movie_written) std::printf(", %s/movie.mp4", out.c_str());
-  if (args.plots && on_path("gnuplot")) std::printf(", %s/plots/", out.c_str());
+  if (plots_written) std::printf(", %s/plots/", out.c_str());
   std::printf("\n");
   if (result.status == "interrupted") return 128 + result.signal;
   return result.ok() ? kExitOk : kExitRunFailed;

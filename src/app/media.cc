@@ -255,24 +255,34 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
 
 namespace {
 
-std::string run_gnuplot(const std::string& script) {
+// Runs gnuplot on DIR/plots with the look every plot shares, then body. what names the output in the
+// warning when gnuplot is missing or fails.
+std::vector<std::string> gnuplot(const std::string& dir, const std::string& body, const std::string& what) {
+  if (!on_path("gnuplot")) return {"gnuplot is not on PATH; no " + what};
+  fs::create_directories(dir + "/plots");
+  const std::string script =
+      "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
+      "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n" +
+      body;
   FILE* gp = ::popen("gnuplot 2>&1", "w");
-  if (!gp) return "could not start gnuplot";
+  if (!gp) return {"could not start gnuplot; no " + what};
   std::fwrite(script.data(), 1, script.size(), gp);
   const int status = ::pclose(gp);
-  return status == 0 ? "" : "gnuplot failed (status " + std::to_string(status) + ")";
+  if (status != 0)
+    return {"gnuplot failed (status " + std::to_string(status) + "); the " + what + " may be incomplete"};
+  return {};
 }
 
 }  // namespace
 
 std::vector<std::string> write_plots(const Scene& scene, const std::string& dir) {
-  if (!on_path("gnuplot")) return {"gnuplot is not on PATH; no plots"};
-  fs::create_directories(dir + "/plots");
   struct Plot {
     const char* file;
     const char* title;
     const char* ylabel;
     std::vector<std::pair<int, const char*>> columns;  // 1-based CSV column, legend.
+    bool held = false;          // u and sigma are held over each period: drawn as steps.
+    bool sigma_limits = false;  // Draw 0 and sigma_max, and fix the y range around them.
   };
   const std::vector<Plot> plots = {
       {"position", "Position o_1^0", "position (m)", {{2, "o_1"}, {3, "o_2"}, {4, "o_3 (down)"}}},
@@ -288,47 +298,42 @@ std::vector<std::string> write_plots(const Scene& scene, const std::string& dir)
       {"input",
        "Input u (achieved, after bounding)",
        "u_1..u_3 (N m), u_4 (N)",
-       {{14, "u_1 (N m)"}, {15, "u_2 (N m)"}, {16, "u_3 (N m)"}, {17, "u_4 (N)"}}},
+       {{14, "u_1 (N m)"}, {15, "u_2 (N m)"}, {16, "u_3 (N m)"}, {17, "u_4 (N)"}},
+       true},
       {"spin_rates",
        "Propeller spin rates",
        "spin rate (rad/s)",
-       {{18, "sigma_1"}, {19, "sigma_2"}, {20, "sigma_3"}, {21, "sigma_4"}}},
+       {{18, "sigma_1"}, {19, "sigma_2"}, {20, "sigma_3"}, {21, "sigma_4"}},
+       true,
+       true},
   };
+  const double sigma_max = scene.vehicle.sigma_max;
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
-     << "set datafile separator ','\nset key outside right top\nset grid\n"
-     << "set xlabel 'time t (s)'\n";
   for (const Plot& p : plots) {
     gp << "set output " << shell_quote(dir + "/plots/" + p.file + ".png") << "\n"
        << "set title '" << p.title << " - " << scene.name << "' noenhanced\n"
        << "set ylabel '" << p.ylabel << "'\n";
-    if (std::string(p.file) == "spin_rates")
-      gp << "set yrange [-0.05*" << scene.vehicle.sigma_max << ":1.08*" << scene.vehicle.sigma_max << "]\n";
+    if (p.sigma_limits)
+      gp << "set yrange [-0.05*" << sigma_max << ":1.08*" << sigma_max << "]\n";
     else
       gp << "set autoscale y\n";
-    // u and sigma are held over each period: draw them as steps.
-    const bool held = std::string(p.file) == "input" || std::string(p.file) == "spin_rates";
     gp << "plot ";
     for (size_t i = 0; i < p.columns.size(); ++i)
       gp << (i ? ", " : "") << shell_quote(dir + "/state.csv") << " using 1:" << p.columns[i].first
-         << " skip 1 with " << (held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
-    if (std::string(p.file) == "spin_rates")
-      gp << ", " << scene.vehicle.sigma_max
+         << " skip 1 with " << (p.held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
+    if (p.sigma_limits)
+      gp << ", " << sigma_max
          << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
     gp << "\n";
   }
-  const std::string err = run_gnuplot(gp.str());
-  if (!err.empty()) return {err + "; the plots may be incomplete"};
-  return {};
+  return gnuplot(dir, gp.str(), "plots");
 }
 
 std::vector<std::string> write_compare_plot(const std::string& dir, double tolerance) {
-  if (!on_path("gnuplot")) return {"gnuplot is not on PATH; no error plot"};
-  fs::create_directories(dir + "/plots");
+  // compare.csv: t, 12 simulated and 12 reference state columns, then the four errors.
+  constexpr int kFirstErrorColumn = 1 + 2 * 12 + 1;
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
-     << "set datafile separator ','\nset key outside right top\nset grid\nset logscale y\n"
-     << "set format y '10^{%L}'\nset xlabel 'time t (s)'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
+  gp << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
      << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
      << "set output " << shell_quote(dir + "/plots/compare_errors.png") << "\n"
      << "f(x) = x > 0 ? x : 1/0\n"
@@ -336,12 +341,10 @@ std::vector<std::string> write_compare_plot(const std::string& dir, double toler
   const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
                          "|{/Symbol D}w| (rad/s)"};
   for (int k = 0; k < 4; ++k)
-    gp << (k ? ", " : "") << shell_quote(dir + "/compare.csv") << " using 1:(f($" << 26 + k
+    gp << (k ? ", " : "") << shell_quote(dir + "/compare.csv") << " using 1:(f($" << kFirstErrorColumn + k
        << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
   gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
-  const std::string err = run_gnuplot(gp.str());
-  if (!err.empty()) return {err};
-  return {};
+  return gnuplot(dir, gp.str(), "error plot");
 }
 
 }  // namespace hummingbird
