@@ -160,7 +160,8 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
   // An observation at the very end (t = duration) falls on the last sample.
   while (r.ok() && observer && next_observe < observe_times.size()) {
     const double to = observe_times[next_observe++];
-    observer->on_observe(to, model.state(), r.trajectory.back().input.sigma, model.decorations());
+    const SimbodyModel::Snapshot snap = model.peek(model.time());
+    observer->on_observe(to, snap.x, r.trajectory.back().input.sigma, snap.decorations);
   }
   const double n = std::max<size_t>(r.trajectory.size(), 1);
   for (int k = 0; k < 4; ++k) r.saturation_fraction[k] = clipped[k] / n;
