@@ -197,6 +197,8 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
   grid.spacing = grid.half_extent > 20 ? 5.0 : grid.half_extent > 5 ? 1.0 : 0.25;
   renderer.set_grid(grid);
+  renderer.set_camera(camera);  // Fixed for the whole movie unless it follows the vehicle.
+  const Eigen::Vector3d follow_offset = (camera.eye - camera.target).normalized() * kFollowDistance;
 
   std::unique_ptr<PngWriter> png;
   if (options.frames) png = std::make_unique<PngWriter>(W, H);
@@ -217,12 +219,9 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     if (scene.output.camera_follow) {
       // Follow: keep the framing direction and a fixed distance, centred on the vehicle.
       Camera follow = camera;
-      const Eigen::Vector3d offset = (camera.eye - camera.target).normalized() * kFollowDistance;
       follow.target = f.x.segment<3>(kO);
-      follow.eye = follow.target + offset;
+      follow.eye = follow.target + follow_offset;
       renderer.set_camera(follow);
-    } else {
-      renderer.set_camera(camera);
     }
     renderer.draw(content);
     renderer.read_rgb(rgb);
