@@ -2,7 +2,7 @@
 # Modules, dependencies pointing one way: core (Eigen maths) <- model (Simbody) <- host (plugins)
 # <- app (the `hummingbird` command). Controller plugins build against the SDK only.
 cmake_minimum_required(VERSION 3.22)
-project(Hummingbird VERSION 0.1.0 LANGUAGES C CXX Fortran)
+project(Hummingbird VERSION 0.2.0 LANGUAGES C CXX Fortran)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -42,6 +42,18 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+# The version every summary.json and compare.json records: the project's, and the commit when built
+# from a git clone (so two results can be told apart by the build that made them).
+set(HB_VERSION_STRING "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
+    OUTPUT_VARIABLE HB_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(HB_GIT_COMMIT)
+    set(HB_VERSION_STRING "${PROJECT_VERSION}+g${HB_GIT_COMMIT}")
+  endif()
+endif()
 
 # Warnings as errors on our own targets only.
 set(HB_WARNINGS -Wall -Wextra -Werror -Wno-unused-parameter)

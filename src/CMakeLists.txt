@@ -1,5 +1,5 @@
 # One library per module; each depends only on those to its left:
-# sdk (C header) <- core (Eigen) <- scene (YAML) <- model (Simbody) <- host (dlopen) <- app.
+# sdk (C header) <- core (Eigen) <- scene (YAML) <- model (Simbody) <- host (dlopen) <- flight <- app.
 
 # The plugin SDK: the C ABI header and the C++ helper for writing plugins.
 add_library(hb_sdk INTERFACE)
@@ -59,21 +59,27 @@ target_link_libraries(hb_render PUBLIC hb_core PRIVATE PkgConfig::OSMESA)
 target_include_directories(hb_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
 
-# The application: run / analyze / compare / plugins.
+# One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
+# Writes no files; `run`, `compare` and sweeps all stand on it.
+add_library(hb_flight STATIC flight/flight.cc flight/stop.cc)
+add_library(hummingbird::flight ALIAS hb_flight)
+target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads)
+target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
+
+# The application: run / analyze / compare / plugins, and everything they write.
 add_library(hb_app STATIC
-  app/runner.cc
   app/analyze.cc
+  app/child_process.cc
   app/compare.cc
   app/comparator.cc
+  app/output_folder.cc
   app/outputs.cc
-
-
-  app/signals.cc
   app/commands.cc
   app/media.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_scene hb_model hb_host hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_reference hb_render nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
+target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
 
 add_executable(hummingbird app/main.cc)

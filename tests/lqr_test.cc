@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/runner.h"
+#include "flight/flight.h"
 #include "core/lqr_design.h"
 
 namespace hummingbird {
@@ -44,7 +44,7 @@ TEST(HoverLqr, SettlesFromProblem4InitialState) {
   const ControllerPlugin p(resolve_plugin("lqr_hover", HB_BUILD_DIR));
   auto c = p.create(s.vehicle, s.controller.config_json, s.simulation.dt);
   const RunResult r = simulate(s, *c);
-  ASSERT_EQ(r.status, "completed");
+  ASSERT_EQ(r.outcome, Outcome::kCompleted);
   bool clipped_at_start = false;
   for (bool b : r.trajectory.front().input.clipped) clipped_at_start |= b;
   EXPECT_TRUE(clipped_at_start);
@@ -99,7 +99,7 @@ TEST(HoverLqr, ZohDesignAlsoSettles) {
   const ControllerPlugin p(resolve_plugin("lqr_hover", HB_BUILD_DIR));
   auto c = p.create(s.vehicle, s.controller.config_json, s.simulation.dt);
   const RunResult r = simulate(s, *c);
-  ASSERT_EQ(r.status, "completed");
+  ASSERT_EQ(r.outcome, Outcome::kCompleted);
   EXPECT_LT(r.trajectory.back().x.segment<3>(kO).norm(), 1e-3);
 }
 

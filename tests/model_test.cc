@@ -2,7 +2,7 @@
 // yaw torque and the rotors' reaction-torque signs. Also the full loop through the plugin host.
 #include <gtest/gtest.h>
 
-#include "app/runner.h"
+#include "flight/flight.h"
 #include "core/mixer.h"
 #include "host/plugin_host.h"
 #include "model/simbody_model.h"
@@ -146,7 +146,7 @@ TEST(Runner, FeedforwardHoverStaysPut) {
   const ControllerPlugin p(resolve_plugin(scene.controller.plugin, HB_BUILD_DIR));
   auto c = p.create(scene.vehicle, "{}", scene.simulation.dt);
   const RunResult r = simulate(scene, *c);
-  ASSERT_EQ(r.status, "completed");
+  ASSERT_EQ(r.outcome, Outcome::kCompleted);
   ASSERT_EQ(r.trajectory.size(), 1001u);
   for (const Sample& s : r.trajectory) ASSERT_LT(s.x.norm(), 1e-9) << "t = " << s.t;
 }
@@ -210,7 +210,7 @@ TEST(PluginHost, RuntimeFaultsStopTheRun) {
     const ControllerPlugin p(dir + k.plugin + ".so");
     auto c = p.create(scene.vehicle, "{}", scene.simulation.dt);
     const RunResult r = simulate(scene, *c);
-    EXPECT_EQ(r.status, "controller_error") << k.plugin;
+    EXPECT_EQ(r.outcome, Outcome::kControllerError) << k.plugin;
     EXPECT_NE(r.message.find(k.message), std::string::npos) << r.message;
     // Every sample before the failure was kept.
     EXPECT_EQ(r.trajectory.size(), static_cast<size_t>(std::lround(k.t / 0.01))) << k.plugin;

@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "app/outputs.h"
+#include "app/prepare.h"
 #include "core/lqr_design.h"
 #include "scene/scene.h"
 
@@ -61,12 +62,12 @@ bool is_plus_layout(const Vehicle& v, double* l) {
 
 }  // namespace
 
-int cmd_analyze(const AnalyzeArgs& args) {
+int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
   Scene scene;
   LqrSettings settings;
   HoverLqr design;
   try {
-    scene = load_scene(args.scene);
+    scene = load_scene(find_scene(args.scene, exe_dir));
     nlohmann::json config = nlohmann::json::object();
     if (scene.controller.plugin == "lqr_hover") config = nlohmann::json::parse(scene.controller.config_json);
     try {

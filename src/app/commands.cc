@@ -1,5 +1,8 @@
 // `hummingbird run` and `hummingbird plugins`. run: load and check everything that can be bad input
 // (scene, plugin, its config, the output folder) before simulating, so exit 2 never leaves a result.
+// Then the flight, the frames and movie, the plots and summary.json are all written into a staging
+// folder that is put in place at the end: the output folder holds either the previous result or
+// this one, whole.
 #include "app/commands.h"
 
 #include <unistd.h>
@@ -7,40 +10,104 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "app/media.h"
 #include "app/outputs.h"
 #include "app/prepare.h"
-#include "app/runner.h"
-#include "app/signals.h"
+#include "flight/flight.h"
+#include "flight/stop.h"
 
 namespace hummingbird {
+namespace fs = std::filesystem;
+
+std::string find_scene(const std::string& path, const std::string& exe_dir) {
+  std::error_code ec;
+  if (path.empty() || path[0] == '/' || fs::exists(path, ec)) return path;
+  const fs::path installed = fs::path(exe_dir) / ".." / "share" / "hummingbird" / path;
+  if (fs::is_regular_file(installed, ec)) {
+    const std::string p = installed.lexically_normal().string();
+    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed scene %s\n", path.c_str(), p.c_str());
+    return p;
+  }
+  return path;
+}
+
+std::string folder_safe(const std::string& name) {
+  std::string out;
+  for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
+  return out.empty() ? "controller" : out;
+}
+
+namespace {
+
+// As simulation.duration allows (scene.cc): 1e7 samples is about 1 GB of state.csv.
+constexpr long kMaxSamples = 10'000'000;
+
+// The --duration override, checked as simulation.duration is (a whole number of periods, at most
+// kMaxSamples samples), in floating point before anything is converted to an integer.
+void apply_duration(Scene* scene, double duration) {
+  const double dt = scene->simulation.dt;
+  const double periods = duration / dt;
+  const std::string expect = "expected a positive whole number of control periods dt = " + format_double(dt) +
+                             " s, at most " + std::to_string(kMaxSamples - 1) + " periods";
+  if (!(duration > 0) || !std::isfinite(duration) || !(periods + 1 <= double(kMaxSamples)))
+    throw InputError("--duration", "", 0, 0, expect + ", got " + format_double(duration));
+  if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods))
+    throw InputError("--duration", "", 0, 0, expect + ", got " + format_double(duration));
+  scene->simulation.duration = duration;
+}
+
+// The number of frames a run will render, refused beyond kMaxFrames.
+void check_frame_count(const Scene& scene, bool duration_overridden) {
+  const double frames = std::floor(scene.simulation.duration * scene.output.fps + 1e-9) + 1;
+  if (frames > kMaxFrames)
+    throw InputError(scene.path, "output.fps", 0, 0,
+                     std::string("duration x fps asks for ") + format_double(frames) + " frames" +
+                         (duration_overridden ? " (with --duration)" : "") + "; at most " +
+                         format_double(kMaxFrames) +
+                         " are rendered (10 minutes at 30 frames/s): lower output.fps or the duration, or pass "
+                         "--no-frames --no-movie");
+}
+
+}  // namespace
 
 bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   const std::string who = std::string("hummingbird ") + args.command + ": ";
+  // Where a plugin problem is blamed: the option that named it, or the scene's key.
+  std::string plugin_key;
   try {
     p->scene = load_scene(args.scene);
     Scene& scene = p->scene;
+    const std::string scene_plugin = scene.controller.plugin;
+    plugin_key = args.controller.empty() ? scene.path + ": controller.plugin: " : "--controller: ";
     if (!args.controller.empty()) scene.controller.plugin = args.controller;
-    if (args.duration) {
-      const double periods = *args.duration / scene.simulation.dt;
-      if (!(*args.duration > 0) || !std::isfinite(*args.duration) ||
-          std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods))
-        throw InputError("--duration", "", 0, 0,
-                         "expected a positive whole number of control periods dt = " +
-                             format_double(scene.simulation.dt) + " s");
-      scene.simulation.duration = *args.duration;
-    }
+    if (args.duration) apply_duration(&scene, *args.duration);
+    if (args.frames) check_frame_count(scene, args.duration.has_value());
     p->plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
-    p->controller = p->plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
-    p->out = args.out.empty() ? "output/" + scene.name + args.out_suffix : args.out;
-    prepare_output_dir(p->out);
+    try {
+      p->controller = p->plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    } catch (const PluginLoadError& e) {
+      // create() refuses only its config: blame controller.config, at its line.
+      std::cerr << who << scene.path;
+      if (scene.controller.config_line > 0) std::cerr << ":" << scene.controller.config_line;
+      std::cerr << ": controller.config: " << e.what() << "\n";
+      return false;
+    }
+    std::string out = args.out;
+    if (out.empty()) {
+      out = "output/" + scene.name;
+      // Another controller than the scene's gets its own folder, so it never replaces the scene's.
+      if (!args.controller.empty() && args.controller != scene_plugin) out += "-" + folder_safe(p->plugin->name());
+      out += args.out_suffix;
+    }
+    p->folder = std::make_unique<OutputFolder>(out, args.command, args.force, args.writes);
     return true;
   } catch (const InputError& e) {
     std::cerr << who << e.what() << "\n";
   } catch (const PluginLoadError& e) {
-    std::cerr << who << args.scene << ": controller.plugin: " << e.what() << "\n";
+    std::cerr << who << plugin_key << e.what() << "\n";
   } catch (const OutputError& e) {
     std::cerr << who << e.what() << "\n";
   }
@@ -49,14 +116,45 @@ bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
 
 int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   Prepared prep;
-  if (!prepare({"run", args.scene, args.controller, args.duration, args.out, ""}, exe_dir, &prep))
-    return kExitBadInput;
+  PrepareArgs pa{"run", find_scene(args.scene, exe_dir), args.controller, args.duration, args.out, "", args.force,
+                 args.frames || args.movie, {"state.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
+  if (!prepare(pa, exe_dir, &prep)) return kExitBadInput;
   const Scene& scene = prep.scene;
-  const std::string& out = prep.out;
+  OutputFolder& folder = *prep.folder;
+  const std::string& shown = folder.shown();
+  const std::string out = folder.staging();
   ControllerPlugin::Instance* controller = prep.controller.get();
-  const ControllerPlugin* plugin = prep.plugin.get();
+  const std::string controller_name = prep.plugin->name();
 
-  install_interrupt_handlers();
+  std::unique_ptr<ReservedJson> summary_file;
+  std::unique_ptr<CsvWriter> csv;
+  try {
+    summary_file = std::make_unique<ReservedJson>(out, "summary.json");
+    csv = std::make_unique<CsvWriter>(out + "/state.csv");
+  } catch (const OutputError& e) {
+    std::cerr << "hummingbird run: output folder '" << shown << "': " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  // Writes summary.json and puts the folder in place; false (with the message printed) when the
+  // summary cannot be written, in which case nothing is put in place.
+  auto finish = [&](nlohmann::json summary) {
+    try {
+      summary_file->write(summary);
+    } catch (const OutputError& e) {
+      std::fprintf(stderr, "hummingbird run: %s; nothing was put in place, '%s' is as before\n", e.what(),
+                   shown.c_str());
+      return false;
+    }
+    try {
+      for (const auto& w : folder.commit()) std::fprintf(stderr, "hummingbird run: warning: %s\n", w.c_str());
+    } catch (const OutputError& e) {
+      std::fprintf(stderr, "hummingbird run: %s\n", e.what());
+      return false;
+    }
+    return true;
+  };
+
   RunResult result;
   // One observer writes the CSV, the other keeps the state at each frame time for rendering.
   struct Both : RunObserver {
@@ -70,66 +168,88 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   };
   FrameRecorder recorder;
   const bool render = args.frames || args.movie;
-  try {
-    CsvWriter csv(out + "/state.csv");
-    Both both;
-    both.csv = &csv;
-    both.frames = render ? &recorder : nullptr;
-    // A controller that hangs: its summary is written from the watchdog, then the process ends.
-    const std::string controller_name = plugin->name();
-    const HangHandler on_hang = [&](const RunResult& so_far, const std::string& message) {
-      nlohmann::json summary = summary_json(scene, controller_name, so_far);
-      summary["message"] = "controller '" + controller_name + "': " + message;
-      write_json_atomic(out + "/summary.json", summary);
-      std::fprintf(stderr, "hummingbird run: controller '%s': %s\n", controller_name.c_str(),
-                   message.c_str());
-      std::_Exit(kExitRunFailed);
-    };
-    result = simulate(scene, *controller, &both,
-                      render ? FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps)
-                             : std::vector<double>{},
-                      on_hang);
-  } catch (const OutputError& e) {
-    result.status = "output_error";
-    result.message = e.what();
-  }
+  Both both;
+  both.csv = csv.get();
+  both.frames = render ? &recorder : nullptr;
+  // A controller stuck in update() (past its time limit, or after a stop request): the summary is
+  // written from the watchdog's thread, the folder put in place, then the process ends.
+  const StuckHandler on_stuck = [&](const RunResult& so_far) {
+    nlohmann::json summary = summary_json(scene, controller_name, so_far);
+    summary["stage"] = "flight";
+    summary["message"] = so_far.signal ? so_far.message : "controller '" + controller_name + "': " + so_far.message;
+    std::fprintf(stderr, "hummingbird run: %s\n", summary["message"].get<std::string>().c_str());
+    const bool ok = finish(summary);
+    (void)ok;
+    std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
+  };
+  result = simulate(scene, *controller, &both,
+                    render ? FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps)
+                           : std::vector<double>{},
+                    on_stuck);
+  csv.reset();
 
-  // Frames, movie and plots show whatever was flown, also when the run stopped early.
+  // Frames, movie and plots show whatever was flown, also when the run stopped early; not after a
+  // stop request or a write error.
+  Outcome outcome = result.outcome;
+  std::string message = result.message, stage = result.ok() ? "" : "flight";
+  int signal = result.signal;
   std::vector<std::string> warnings;
   MediaResult media;
   const bool progress = args.progress && ::isatty(STDERR_FILENO);
-  if (render && !recorder.frames().empty() && result.status != "interrupted") {
+  const bool go_on = [&] { return outcome != Outcome::kInterrupted && outcome != Outcome::kOutputError; }();
+  if (go_on && render && !recorder.frames().empty()) {
     try {
       media = render_frames(scene, recorder.frames(), out, {args.frames, args.movie, progress});
       warnings = media.warnings;
+      if (media.stop_signal) {
+        outcome = Outcome::kInterrupted;
+        signal = media.stop_signal;
+        stage = media.stage;
+        message = stop_message(signal, "while " + media.stage + " frames, after " +
+                                           std::to_string(media.frames_written) + " frames");
+      } else if (!media.error.empty()) {
+        outcome = Outcome::kOutputError;
+        stage = media.stage;
+        message = media.error;
+      }
     } catch (const std::exception& e) {
       warnings.push_back(std::string("rendering failed: ") + e.what());
     }
   }
   bool plots_written = false;
-  if (args.plots && result.status != "interrupted") {
-    const auto w = write_plots(scene, out);
-    plots_written = w.empty();
-    warnings.insert(warnings.end(), w.begin(), w.end());
+  if (args.plots && outcome != Outcome::kInterrupted && outcome != Outcome::kOutputError) {
+    const PlotResult p = write_plots(scene, out);
+    if (p.stop_signal) {
+      outcome = Outcome::kInterrupted;
+      signal = p.stop_signal;
+      stage = "plotting";
+      message = stop_message(signal, "while plotting");
+    }
+    plots_written = p.warnings.empty() && !p.stop_signal;
+    warnings.insert(warnings.end(), p.warnings.begin(), p.warnings.end());
   }
-  nlohmann::json summary = summary_json(scene, plugin->name(), result);
+  RunResult final_result = result;
+  final_result.outcome = outcome;
+  final_result.message = message;
+  nlohmann::json summary = summary_json(scene, controller_name, final_result);
+  if (!stage.empty()) summary["stage"] = stage;
   summary["frames"] = media.frames_written;
   summary["movie"] = media.movie_written;
   summary["warnings"] = warnings;
   summary["render_wall_time_s"] = media.wall_time_s;
-  write_json_atomic(out + "/summary.json", summary);
   for (const auto& w : warnings) std::fprintf(stderr, "hummingbird run: warning: %s\n", w.c_str());
+  if (!final_result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", message.c_str());
+  if (!finish(summary)) return kExitRunFailed;
 
-  std::printf("%s: %s with %s, %zu samples in %.3f s wall\n", scene.name.c_str(), result.status.c_str(),
-              plugin->name().c_str(), result.trajectory.size(), result.wall_time_s);
-  if (!result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", result.message.c_str());
-  std::printf("outputs: %s/state.csv, %s/summary.json", out.c_str(), out.c_str());
-  if (media.frames_written) std::printf(", %s/frames/ (%d frames)", out.c_str(), media.frames_written);
-  if (media.movie_written) std::printf(", %s/movie.mp4", out.c_str());
-  if (plots_written) std::printf(", %s/plots/", out.c_str());
+  std::printf("%s: %s with %s, %zu samples in %.3f s wall\n", scene.name.c_str(), to_string(outcome),
+              controller_name.c_str(), result.trajectory.size(), result.wall_time_s);
+  std::printf("outputs: %s/state.csv, %s/summary.json", shown.c_str(), shown.c_str());
+  if (media.frames_written) std::printf(", %s/frames/ (%d frames)", shown.c_str(), media.frames_written);
+  if (media.movie_written) std::printf(", %s/movie.mp4", shown.c_str());
+  if (plots_written) std::printf(", %s/plots/", shown.c_str());
   std::printf("\n");
-  if (result.status == "interrupted") return 128 + result.signal;
-  return result.ok() ? kExitOk : kExitRunFailed;
+  if (outcome == Outcome::kInterrupted) return 128 + signal;
+  return final_result.ok() ? kExitOk : kExitRunFailed;
 }
 
 int cmd_plugins(const std::string& exe_dir) {

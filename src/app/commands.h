@@ -1,5 +1,6 @@
 // The `hummingbird` subcommands. Each returns the process exit status:
 // 0 done, 1 the run stopped abnormally (or a comparison failed), 2 invalid input, 128+N a signal.
+// Each installs the stop handlers (flight/stop.h) first.
 #pragma once
 
 #include <optional>
@@ -18,6 +19,7 @@ struct RunArgs {
   std::optional<double> duration;  // Overrides simulation.duration.
   bool frames = true, movie = true, plots = true;
   bool progress = true;
+  bool force = false;  // Write beside files an earlier run did not write (they are left untouched).
 };
 int cmd_run(const RunArgs& args, const std::string& exe_dir);
 
@@ -27,7 +29,7 @@ struct AnalyzeArgs {
   std::string scene;
   bool json = false;
 };
-int cmd_analyze(const AnalyzeArgs& args);
+int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir);
 
 struct CompareArgs {
   std::string scene;
@@ -36,6 +38,7 @@ struct CompareArgs {
   std::string out;
   std::string controller;
   bool plots = true;
+  bool force = false;
 };
 int cmd_compare(const CompareArgs& args, const std::string& exe_dir);
 

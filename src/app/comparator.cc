@@ -3,6 +3,7 @@
 #include "app/comparator.h"
 
 #include "core/mixer.h"
+#include "flight/stop.h"
 
 namespace hummingbird {
 
@@ -26,7 +27,8 @@ std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::
 }
 
 CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin, const std::string& mode,
-                             double tolerance, const ModelErrors& model_errors) {
+                             double tolerance, const ModelErrors& model_errors,
+                             const CompareStuckHandler& on_stuck) {
   // Both sides integrate tightly, so what remains is a difference of models, not of step sizes.
   Scene scene = flown;
   scene.simulation.accuracy = flown.compare.simulation_accuracy;
@@ -34,7 +36,22 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   c.mode = mode;
   c.tolerance = tolerance;
   const auto sim_controller = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
-  const RunResult sim = simulate(scene, *sim_controller);
+  StuckHandler sim_stuck;
+  if (on_stuck)
+    sim_stuck = [&](const RunResult& so_far) {
+      CompareResult stuck = c;
+      stuck.status = so_far.signal ? "interrupted" : "sim_failed";
+      stuck.signal = so_far.signal;
+      stuck.message = "the Simbody run stopped: " + so_far.message;
+      on_stuck(stuck);
+    };
+  const RunResult sim = simulate(scene, *sim_controller, nullptr, {}, sim_stuck);
+  if (sim.outcome == Outcome::kInterrupted) {
+    c.status = "interrupted";
+    c.signal = sim.signal;
+    c.message = sim.message + " (Simbody's side)";
+    return c;
+  }
   if (!sim.ok()) {
     c.status = "sim_failed";
     c.message = "the Simbody run stopped: " + sim.message;
@@ -47,8 +64,24 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
     ref_controller = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
     ref_controller->reset();
   }
+  std::unique_ptr<ControllerWatchdog> watchdog;
+  if (on_stuck && ref_controller)
+    watchdog = std::make_unique<ControllerWatchdog>(scene.controller.time_limit, [&](const std::string& m, int sig) {
+      CompareResult stuck = c;
+      stuck.status = sig ? "interrupted" : "sim_failed";
+      stuck.signal = sig;
+      stuck.message = "the reference's controller: " + m;
+      on_stuck(stuck);
+    });
+  const std::function<bool()> should_stop = [] { return stop_signal() != 0; };
   State12 x_ref = scene.x0;
   for (size_t i = 0; i < sim.trajectory.size(); ++i) {
+    if (const int sig = stop_signal()) {
+      c.status = "interrupted";
+      c.signal = sig;
+      c.message = stop_message(sig, "while integrating the reference, at t = " + std::to_string(sim.trajectory[i].t) + " s");
+      break;
+    }
     const Sample& s = sim.trajectory[i];
     CompareRow row{s.t, s.x, x_ref, errors_between(s.x, s.R_1in0, x_ref)};
     c.rows.push_back(row);
@@ -61,15 +94,23 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
     Eigen::Vector4d s_held = s.input.s;
     if (ref_controller) {
       try {
+        if (watchdog) watchdog->arm(s.t);
         s_held = mixer.bound(ref_controller->update(s.t, x_ref)).s;
+        if (watchdog) watchdog->disarm();
       } catch (const ControllerError& e) {
+        if (watchdog) watchdog->disarm();
         c.status = "sim_failed";
         c.message = std::string("the reference's controller failed: ") + e.what();
         break;
       }
     }
     try {
-      x_ref = ref.advance(x_ref, s_held, s.t, sim.trajectory[i + 1].t);
+      x_ref = ref.advance(x_ref, s_held, s.t, sim.trajectory[i + 1].t, should_stop);
+    } catch (const ReferenceStopped& e) {
+      c.status = "interrupted";
+      c.signal = stop_signal();
+      c.message = stop_message(c.signal, std::string("while integrating the reference: ") + e.what());
+      break;
     } catch (const SingularityReached& e) {
       c.status = "singular";
       c.message = e.what();

@@ -5,10 +5,11 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
-#include "app/runner.h"
+#include "flight/flight.h"
 #include "reference/reference_sim.h"
 
 namespace hummingbird {
@@ -25,7 +26,8 @@ struct CompareRow {
 
 struct CompareResult {
   std::string mode;
-  std::string status = "completed";  // completed | singular | sim_failed
+  std::string status = "completed";  // completed | singular | sim_failed | interrupted
+  int signal = 0;                    // The stop request's signal when interrupted.
   std::string message;
   double tolerance = 0;
   std::array<double, kMeasures> max_error{};
@@ -38,8 +40,15 @@ struct CompareResult {
 std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::Matrix3d& R_sim,
                                              const State12& x_ref);
 
-// Runs both sides. Throws PluginLoadError when the plugin cannot make a second instance.
+// Called from the watchdog's thread when a controller call (on either side) is stuck past
+// controller.time_limit, or after a stop request; gets the comparison so far and must end the process.
+using CompareStuckHandler = std::function<void(const CompareResult& so_far)>;
+
+// Runs both sides, honouring stop requests (flight/stop.h) on both. With on_stuck, every controller
+// call on both sides is held to controller.time_limit. Throws PluginLoadError when the plugin cannot
+// make a second instance.
 CompareResult compare_flight(const Scene& scene, const ControllerPlugin& plugin, const std::string& mode,
-                             double tolerance, const ModelErrors& errors = {});
+                             double tolerance, const ModelErrors& errors = {},
+                             const CompareStuckHandler& on_stuck = nullptr);
 
 }  // namespace hummingbird

@@ -1,7 +1,8 @@
 // `hummingbird compare`: runs the comparator, prints the four maxima and the verdict, and writes
-// DIR/compare.csv (t, both states, the four errors) and DIR/compare.json.
+// DIR/compare.csv (t, both states, the four errors) and DIR/compare.json, staged and put in place
+// at the end like `run`'s results.
 #include <cstdio>
-#include <fstream>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/commands.h"
@@ -11,49 +12,108 @@
 #include "app/prepare.h"
 
 namespace hummingbird {
+namespace {
 
-int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
-  Prepared prep;
-  if (!prepare({"compare", args.scene, args.controller, std::nullopt, args.out, "-compare"}, exe_dir, &prep))
-    return kExitBadInput;
-  const Scene& scene = prep.scene;
-  const std::string& out = prep.out;
-  const ControllerPlugin* plugin = prep.plugin.get();
-
-  const CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance);
-
-  std::ofstream csv(out + "/compare.csv");
-  csv << "t";
-  for (const char* side : {"sim", "ref"})
-    for (const char* q : {"o1", "o2", "o3", "theta1", "theta2", "theta3", "v1", "v2", "v3", "w1", "w2", "w3"})
-      csv << "," << q << "_" << side;
-  for (int k = 0; k < kMeasures; ++k) csv << "," << kMeasureNames[k] << "_error";
-  csv << "\n";
-  for (const CompareRow& r : c.rows) {
-    csv << format_double(r.t);
-    for (int i = 0; i < 12; ++i) csv << "," << format_double(r.x_sim(i));
-    for (int i = 0; i < 12; ++i) csv << "," << format_double(r.x_ref(i));
-    for (double e : r.error) csv << "," << format_double(e);
-    csv << "\n";
-  }
-  csv.close();
-
-  nlohmann::json j = {{"mode", c.mode},
+nlohmann::json compare_json(const CompareResult& c, const Scene& scene, const std::string& controller) {
+  nlohmann::json j = {{"version", version()},
+                      {"mode", c.mode},
                       {"tolerance", c.tolerance},
                       {"passed", c.passed()},
                       {"status", c.status},
                       {"message", c.message},
                       {"scene", scene.path},
-                      {"controller", plugin->name()},
+                      {"controller", controller},
                       {"samples", c.rows.size()}};
   for (int k = 0; k < kMeasures; ++k) {
     j[std::string("max_") + kMeasureNames[k] + "_error"] = c.max_error[k];
     j[std::string("t_max_") + kMeasureNames[k] + "_error"] = c.t_max_error[k];
   }
-  write_json_atomic(out + "/compare.json", j);
-  if (args.plots)
-    for (const auto& w : write_compare_plot(out, c.tolerance))
-      std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
+  return j;
+}
+
+// compare.csv, a whole row at a time. Throws OutputError.
+void write_compare_csv(const std::string& path, const CompareResult& c) {
+  std::string header = "t";
+  for (const char* side : {"sim", "ref"})
+    for (const char* q : {"o1", "o2", "o3", "theta1", "theta2", "theta3", "v1", "v2", "v3", "w1", "w2", "w3"})
+      header += std::string(",") + q + "_" + side;
+  for (int k = 0; k < kMeasures; ++k) header += std::string(",") + kMeasureNames[k] + "_error";
+  RowFile csv(path, header + "\n");
+  std::string row;
+  for (const CompareRow& r : c.rows) {
+    row = format_double(r.t);
+    for (int i = 0; i < 12; ++i) row += "," + format_double(r.x_sim(i));
+    for (int i = 0; i < 12; ++i) row += "," + format_double(r.x_ref(i));
+    for (double e : r.error) row += "," + format_double(e);
+    row += "\n";
+    csv.write_row(row.data(), row.size());
+  }
+}
+
+}  // namespace
+
+int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
+  Prepared prep;
+  PrepareArgs pa{"compare",  find_scene(args.scene, exe_dir), args.controller, std::nullopt, args.out, "-compare",
+                 args.force, false, {"compare.csv", "compare.json", "plots/"}};
+  if (!prepare(pa, exe_dir, &prep)) return kExitBadInput;
+  const Scene& scene = prep.scene;
+  OutputFolder& folder = *prep.folder;
+  const std::string& shown = folder.shown();
+  const std::string out = folder.staging();
+  const ControllerPlugin* plugin = prep.plugin.get();
+  std::unique_ptr<ReservedJson> json_file;
+  try {
+    json_file = std::make_unique<ReservedJson>(out, "compare.json");
+  } catch (const OutputError& e) {
+    std::cerr << "hummingbird compare: output folder '" << shown << "': " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  // Writes compare.json and puts the folder in place; false (message printed) when it cannot.
+  auto finish = [&](const nlohmann::json& j) {
+    try {
+      json_file->write(j);
+      for (const auto& w : folder.commit()) std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
+      return true;
+    } catch (const OutputError& e) {
+      std::fprintf(stderr, "hummingbird compare: %s; nothing was put in place, '%s' is as before\n", e.what(),
+                   shown.c_str());
+      return false;
+    }
+  };
+
+  // A controller stuck past controller.time_limit (or after a stop request) on either side.
+  const CompareStuckHandler on_stuck = [&](const CompareResult& so_far) {
+    std::fprintf(stderr, "hummingbird compare: %s\n", so_far.message.c_str());
+    try {
+      write_compare_csv(out + "/compare.csv", so_far);
+    } catch (const OutputError& e) {
+      std::fprintf(stderr, "hummingbird compare: %s\n", e.what());
+    }
+    finish(compare_json(so_far, scene, plugin->name()));
+    std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
+  };
+  CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance, {}, on_stuck);
+
+  bool output_failed = false;
+  try {
+    write_compare_csv(out + "/compare.csv", c);
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "hummingbird compare: %s\n", e.what());
+    c.status = "output_error";
+    c.message = e.what();
+    output_failed = true;
+  }
+  if (args.plots && !output_failed && c.status != "interrupted") {
+    const PlotResult p = write_compare_plot(out, c.tolerance);
+    for (const auto& w : p.warnings) std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
+    if (p.stop_signal) {
+      c.status = "interrupted";
+      c.signal = p.stop_signal;
+      c.message = stop_message(p.stop_signal, "while plotting");
+    }
+  }
+  if (!finish(compare_json(c, scene, plugin->name()))) return kExitRunFailed;
 
   std::printf("compare %s (%s, %s) against the hand-derived Euler-angle ODEs, tolerance %g\n",
               scene.name.c_str(), c.mode.c_str(), plugin->name().c_str(), c.tolerance);
@@ -63,7 +123,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
                 kMeasureUnits[k], c.max_error[k] <= c.tolerance ? "ok" : "FAIL");
   if (c.status != "completed") std::printf("  status: %s: %s\n", c.status.c_str(), c.message.c_str());
   std::printf("verdict: %s\noutputs: %s/compare.csv, %s/compare.json\n", c.passed() ? "PASSED" : "FAILED",
-              out.c_str(), out.c_str());
+              shown.c_str(), shown.c_str());
+  if (c.status == "interrupted") return 128 + c.signal;
   return c.passed() ? kExitOk : kExitRunFailed;
 }
 

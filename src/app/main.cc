@@ -8,6 +8,8 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/outputs.h"
+#include "flight/stop.h"
 
 namespace {
 
@@ -23,7 +25,10 @@ std::string exe_dir() {
 
 int main(int argc, char** argv) {
   using namespace hummingbird;
+  // Stop requests are recorded from the first moment; SIGPIPE never kills the program.
+  install_stop_handlers();
   CLI::App app{"Hummingbird: a Simbody quadrotor simulator for AE483 Homework 2"};
+  app.set_version_flag("--version", std::string("hummingbird ") + version());
   app.require_subcommand(1);
 
   RunArgs run;
@@ -39,6 +44,9 @@ int main(int argc, char** argv) {
   r->add_flag("--no-movie", no_movie, "do not encode movie.mp4");
   r->add_flag("--no-plots", no_plots, "do not draw the six plots");
   r->add_flag("--quiet", quiet, "no progress bar");
+  r->add_flag("--force", run.force,
+              "write into a folder that holds other files (they are left untouched; only an earlier run's "
+              "own files are replaced)");
 
   AnalyzeArgs analyze;
   auto* a = app.add_subcommand("analyze", "walk through homework problems 1, 3 and 4 for a scene");
@@ -56,6 +64,7 @@ int main(int argc, char** argv) {
   c->add_option("--out", compare.out, "output folder (default output/<scene name>-compare)");
   c->add_option("--controller", compare.controller, "controller plugin name or path (overrides the scene)");
   c->add_flag("--no-plots", compare_no_plots, "do not draw the error plot");
+  c->add_flag("--force", compare.force, "write into a folder that holds other files (left untouched)");
 
   app.add_subcommand("plugins", "list the controller plugins found, and where");
 
@@ -64,6 +73,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
@@ -80,7 +91,7 @@ int main(int argc, char** argv) {
       run.progress = !quiet;
       return cmd_run(run, dir);
     }
-    if (a->parsed()) return cmd_analyze(analyze);
+    if (a->parsed()) return cmd_analyze(analyze, dir);
     if (c->parsed()) {
       compare.plots = !compare_no_plots;
       return cmd_compare(compare, dir);

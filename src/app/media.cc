@@ -3,10 +3,15 @@
 #include "app/media.h"
 
 #include <png.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -17,7 +22,9 @@
 #include <sstream>
 #include <thread>
 
+#include "app/child_process.h"
 #include "app/outputs.h"
+#include "flight/stop.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -70,15 +77,17 @@ bool on_path(const std::string& program) {
 }
 
 void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  FILE* f = std::fopen(path.c_str(), "wbe");
+  if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
+    const int err = errno;
     std::fclose(f);
-    throw std::runtime_error("libpng failed writing '" + path + "'");
+    throw std::runtime_error("cannot write '" + path + "': " + (err ? std::strerror(err) : "libpng failed"));
   }
+  errno = 0;
   png_init_io(png, f);
   png_set_compression_level(png, 1);  // Speed over size: frames are intermediate output.
   png_set_filter(png, 0, PNG_FILTER_SUB);
@@ -89,32 +98,49 @@ void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int wid
     png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<size_t>(y) * width * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) throw std::runtime_error("cannot write '" + path + "'");
+  const bool flushed = std::fflush(f) == 0 && !std::ferror(f);
+  const int err = errno;
+  if (std::fclose(f) != 0 || !flushed)
+    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(flushed ? errno : err));
 }
 
 namespace {
 
-// One worker that writes queued frames as PNG files, in order.
+// One worker that writes queued frames as PNG files, in order. Its thread does not take SIGINT or
+// SIGTERM (they go to the thread that polls for them). The first write error is kept; frames after
+// it are dropped.
 class PngWriter {
  public:
-  PngWriter(int width, int height) : width_(width), height_(height), thread_([this] { run(); }) {}
+  PngWriter(int width, int height) : width_(width), height_(height) {
+    sigset_t block, old;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, &old);
+    thread_ = std::thread([this] { run(); });
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  }
   ~PngWriter() { finish(); }
-  void push(std::string path, std::vector<uint8_t> rgb) {
+  // False once a write has failed (error() says why).
+  bool push(std::string path, std::vector<uint8_t> rgb) {
     std::unique_lock<std::mutex> lock(mutex_);
-    space_.wait(lock, [&] { return queue_.size() < kMaxQueuedFrames; });
+    space_.wait(lock, [&] { return queue_.size() < kMaxQueuedFrames || !error_.empty(); });
+    if (!error_.empty()) return false;
     queue_.emplace_back(std::move(path), std::move(rgb));
     ready_.notify_one();
+    return true;
   }
-  // Waits for every queued frame; rethrows the first error.
-  void finish() {
+  // Waits for every queued frame; returns the first error, or "".
+  std::string finish() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       done_ = true;
       ready_.notify_one();
     }
     if (thread_.joinable()) thread_.join();
-    if (!error_.empty()) throw std::runtime_error(error_);
+    return error_;
   }
+  int written() const { return written_; }
 
  private:
   void run() {
@@ -128,10 +154,19 @@ class PngWriter {
         queue_.pop_front();
         space_.notify_one();
       }
+      std::string failed;
       try {
-        if (error_.empty()) write_png(job.first, job.second, width_, height_);
+        write_png(job.first, job.second, width_, height_);
       } catch (const std::exception& e) {
-        error_ = e.what();
+        failed = e.what();
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (failed.empty()) {
+        ++written_;
+      } else if (error_.empty()) {
+        error_ = failed;
+        queue_.clear();
+        space_.notify_all();
       }
     }
   }
@@ -141,6 +176,7 @@ class PngWriter {
   std::deque<std::pair<std::string, std::vector<uint8_t>>> queue_;
   bool done_ = false;
   std::string error_;
+  int written_ = 0;
   std::thread thread_;
 };
 
@@ -151,13 +187,17 @@ void progress_bar(const char* what, int done, int total) {
   if (done == total) std::fprintf(stderr, "\n");
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 }  // namespace
+
+double grid_spacing(double half_extent) {
+  const double wanted = std::max(0.25, 2 * half_extent / kMaxGridLines);
+  double decade = std::pow(10.0, std::floor(std::log10(wanted)));
+  for (;;) {
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * decade >= wanted * (1 - 1e-12)) return m * decade;
+    decade *= 10;
+  }
+}
 
 MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
                           const std::string& dir, const MediaOptions& options) {
@@ -165,17 +205,44 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   MediaResult result;
   const int W = scene.output.width, H = scene.output.height;
   const std::string frames_dir = dir + "/frames";
-  fs::create_directories(frames_dir);
+  std::error_code ec;
+  if (options.frames && (!fs::create_directories(frames_dir, ec) && ec)) {
+    result.error = "cannot create '" + frames_dir + "': " + ec.message();
+    result.stage = "rendering";
+    return result;
+  }
 
-  FILE* ffmpeg = nullptr;
+  // ffmpeg gets argv directly (no shell) and runs in dir, so the output name is a plain relative
+  // one that it cannot take for an option. It writes movie.partial.mp4, renamed when complete.
+  const char* kPartialMovie = "movie.partial.mp4";
+  std::unique_ptr<ChildProcess> ffmpeg;
+  auto ffmpeg_failed = [&](const std::string& what) {
+    std::string msg = "ffmpeg " + what;
+    if (ffmpeg) {
+      ffmpeg->finish();
+      msg += " (" + ffmpeg->how_it_ended() + ")";
+      if (!ffmpeg->output().empty()) msg += ": " + ffmpeg->output();
+      ffmpeg.reset();
+    }
+    result.warnings.push_back(msg + "; no movie.mp4 (the rest of the run goes on)");
+    fs::remove(fs::path(dir) / kPartialMovie, ec);
+  };
   if (options.movie) {
     if (on_path("ffmpeg")) {
-      std::ostringstream cmd;
-      cmd << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << W << "x" << H
-          << " -r " << scene.output.fps << " -i - -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p "
-          << shell_quote(dir + "/movie.mp4");
-      ffmpeg = ::popen(cmd.str().c_str(), "w");
-      if (!ffmpeg) result.warnings.push_back("could not start ffmpeg; no movie.mp4 (the frames are there)");
+      char fps[32];
+      std::snprintf(fps, sizeof fps, "%.17g", scene.output.fps);
+      try {
+        ffmpeg = std::make_unique<ChildProcess>(
+            std::vector<std::string>{"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y", "-f",
+                                     "rawvideo", "-pix_fmt", "rgb24", "-s",
+                                     std::to_string(W) + "x" + std::to_string(H), "-r", fps, "-i", "pipe:0",
+                                     "-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt",
+                                     "yuv420p", "-f", "mp4", kPartialMovie},
+            dir);
+      } catch (const std::exception& e) {
+        result.warnings.push_back(std::string("could not start ffmpeg: ") + e.what() +
+                                  "; no movie.mp4 (the frames are there)");
+      }
     } else {
       result.warnings.push_back("ffmpeg is not on PATH; no movie.mp4 (the frames are there)");
     }
@@ -195,7 +262,7 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   }
   grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z_floor + 0.3);
   grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
-  grid.spacing = grid.half_extent > 20 ? 5.0 : grid.half_extent > 5 ? 1.0 : 0.25;
+  grid.spacing = grid_spacing(grid.half_extent);
   renderer.set_grid(grid);
   renderer.set_camera(camera);  // Fixed for the whole movie unless it follows the vehicle.
   const Eigen::Vector3d follow_offset = (camera.eye - camera.target).normalized() * kFollowDistance;
@@ -207,8 +274,19 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   std::vector<uint8_t> rgb;
   char name[64], overlay[160];
   for (size_t k = 0; k < frames.size(); ++k) {
+    if (const int sig = stop_signal()) {
+      result.stop_signal = sig;
+      result.stage = "rendering";
+      break;
+    }
     const auto& f = frames[k];
     content.primitives = f.decorations;
+    // The path so far, thinned to at most kMaxPathPoints so a long flight draws in bounded time.
+    if (content.path.size() >= kMaxPathPoints) {
+      std::vector<Eigen::Vector3d> thin;
+      for (size_t i = 0; i < content.path.size(); i += 2) thin.push_back(content.path[i]);
+      content.path.swap(thin);
+    }
     content.path.push_back(f.x.segment<3>(kO));
     std::snprintf(overlay, sizeof overlay, "%s   t = %6.3f s", scene.name.c_str(), f.t);
     content.overlay = {overlay};
@@ -225,56 +303,88 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     }
     renderer.draw(content);
     renderer.read_rgb(rgb);
-    if (ffmpeg && std::fwrite(rgb.data(), 1, rgb.size(), ffmpeg) != rgb.size()) {
-      result.warnings.push_back("ffmpeg stopped reading frames; movie.mp4 is incomplete");
-      ::pclose(ffmpeg);
-      ffmpeg = nullptr;
-      fs::remove(dir + "/movie.mp4");
+    if (ffmpeg) {
+      const ChildProcess::Result w = ffmpeg->write(rgb.data(), rgb.size());
+      if (w == ChildProcess::Result::kStopped) {
+        result.stop_signal = stop_signal();
+        result.stage = "encoding";
+        break;
+      }
+      if (w == ChildProcess::Result::kFailed) ffmpeg_failed("stopped reading frames");
     }
     if (png) {
       std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
-      png->push(frames_dir + name, rgb);
-      ++result.frames_written;
+      if (!png->push(frames_dir + name, rgb)) break;
     }
     if (options.progress) progress_bar("rendering", static_cast<int>(k + 1), static_cast<int>(frames.size()));
   }
-  if (png) png->finish();
+  if (png) {
+    result.error = png->finish();
+    result.frames_written = png->written();
+    if (!result.error.empty()) result.stage = "rendering";
+  }
   if (ffmpeg) {
-    const int status = ::pclose(ffmpeg);
-    result.movie_written = status == 0;
-    if (!result.movie_written) {
-      result.warnings.push_back("ffmpeg failed (status " + std::to_string(status) + "); no movie.mp4");
-      fs::remove(dir + "/movie.mp4");
+    if (result.stop_signal || !result.error.empty()) {
+      ffmpeg.reset();  // Ends it and waits for it.
+      fs::remove(fs::path(dir) / kPartialMovie, ec);
+    } else {
+      const ChildProcess::Result done = ffmpeg->finish();
+      if (done == ChildProcess::Result::kStopped) {
+        result.stop_signal = stop_signal();
+        result.stage = "encoding";
+        fs::remove(fs::path(dir) / kPartialMovie, ec);
+      } else if (done == ChildProcess::Result::kFailed) {
+        ffmpeg_failed("failed");
+      } else {
+        fs::rename(fs::path(dir) / kPartialMovie, fs::path(dir) / "movie.mp4", ec);
+        result.movie_written = !ec;
+        if (ec) result.warnings.push_back("cannot rename the movie into place: " + ec.message());
+      }
     }
   }
-  if (!options.frames) fs::remove_all(frames_dir);
+  if (!options.frames) fs::remove_all(frames_dir, ec);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
 namespace {
 
-// Runs gnuplot on DIR/plots with the look every plot shares, then body. what names the output in the
-// warning when gnuplot is missing or fails.
-std::vector<std::string> gnuplot(const std::string& dir, const std::string& body, const std::string& what) {
-  if (!on_path("gnuplot")) return {"gnuplot is not on PATH; no " + what};
-  fs::create_directories(dir + "/plots");
+// Runs gnuplot in DIR with the look every plot shares, then body. The script names files only
+// relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
+// parser. what names the output in the warning when gnuplot is missing or fails.
+PlotResult gnuplot(const std::string& dir, const std::string& body, const std::string& what) {
+  PlotResult r;
+  if (!on_path("gnuplot")) {
+    r.warnings.push_back("gnuplot is not on PATH; no " + what);
+    return r;
+  }
+  std::error_code ec;
+  fs::create_directories(dir + "/plots", ec);
   const std::string script =
       "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
       "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n" +
       body;
-  FILE* gp = ::popen("gnuplot 2>&1", "w");
-  if (!gp) return {"could not start gnuplot; no " + what};
-  std::fwrite(script.data(), 1, script.size(), gp);
-  const int status = ::pclose(gp);
-  if (status != 0)
-    return {"gnuplot failed (status " + std::to_string(status) + "); the " + what + " may be incomplete"};
-  return {};
+  try {
+    ChildProcess gp({"gnuplot"}, dir);
+    ChildProcess::Result res = gp.write(script.data(), script.size());
+    if (res == ChildProcess::Result::kOk) res = gp.finish();
+    if (res == ChildProcess::Result::kStopped) {
+      r.stop_signal = stop_signal();
+    } else if (res == ChildProcess::Result::kFailed) {
+      gp.finish();
+      r.warnings.push_back("gnuplot failed (" + gp.how_it_ended() + ")" +
+                           (gp.output().empty() ? "" : ": " + gp.output()) + "; the " + what +
+                           " may be incomplete");
+    }
+  } catch (const std::exception& e) {
+    r.warnings.push_back(std::string("could not start gnuplot: ") + e.what() + "; no " + what);
+  }
+  return r;
 }
 
 }  // namespace
 
-std::vector<std::string> write_plots(const Scene& scene, const std::string& dir) {
+PlotResult write_plots(const Scene& scene, const std::string& dir) {
   struct Plot {
     const char* file;
     const char* title;
@@ -309,7 +419,7 @@ std::vector<std::string> write_plots(const Scene& scene, const std::string& dir)
   const double sigma_max = scene.vehicle.sigma_max;
   std::ostringstream gp;
   for (const Plot& p : plots) {
-    gp << "set output " << shell_quote(dir + "/plots/" + p.file + ".png") << "\n"
+    gp << "set output 'plots/" << p.file << ".png'\n"
        << "set title '" << p.title << " - " << scene.name << "' noenhanced\n"
        << "set ylabel '" << p.ylabel << "'\n";
     if (p.sigma_limits)
@@ -318,7 +428,7 @@ std::vector<std::string> write_plots(const Scene& scene, const std::string& dir)
       gp << "set autoscale y\n";
     gp << "plot ";
     for (size_t i = 0; i < p.columns.size(); ++i)
-      gp << (i ? ", " : "") << shell_quote(dir + "/state.csv") << " using 1:" << p.columns[i].first
+      gp << (i ? ", " : "") << "'state.csv' using 1:" << p.columns[i].first
          << " skip 1 with " << (p.held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
     if (p.sigma_limits)
       gp << ", " << sigma_max
@@ -328,19 +438,19 @@ std::vector<std::string> write_plots(const Scene& scene, const std::string& dir)
   return gnuplot(dir, gp.str(), "plots");
 }
 
-std::vector<std::string> write_compare_plot(const std::string& dir, double tolerance) {
+PlotResult write_compare_plot(const std::string& dir, double tolerance) {
   // compare.csv: t, 12 simulated and 12 reference state columns, then the four errors.
   constexpr int kFirstErrorColumn = 1 + 2 * 12 + 1;
   std::ostringstream gp;
   gp << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
      << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
-     << "set output " << shell_quote(dir + "/plots/compare_errors.png") << "\n"
+     << "set output 'plots/compare_errors.png'\n"
      << "f(x) = x > 0 ? x : 1/0\n"
      << "plot ";
   const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
                          "|{/Symbol D}w| (rad/s)"};
   for (int k = 0; k < 4; ++k)
-    gp << (k ? ", " : "") << shell_quote(dir + "/compare.csv") << " using 1:(f($" << kFirstErrorColumn + k
+    gp << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
        << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
   gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
   return gnuplot(dir, gp.str(), "error plot");

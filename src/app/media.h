@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/runner.h"
+#include "flight/flight.h"
 #include "render/renderer.h"
 
 namespace hummingbird {
@@ -44,18 +44,36 @@ struct MediaOptions {
 struct MediaResult {
   int frames_written = 0;
   bool movie_written = false;
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;  // ffmpeg missing or failing: the rest goes on.
   double wall_time_s = 0;
+  int stop_signal = 0;     // A stop request ended rendering (the frames so far are kept).
+  std::string stage;       // Where it stopped or failed: "rendering" or "encoding".
+  std::string error;       // A frame could not be written (a full disk): the run fails.
 };
-// Renders every recorded frame to DIR/frames (PNG, encoded on a worker thread) and, when ffmpeg is on
-// PATH, streams them to DIR/movie.mp4. Throws std::runtime_error when rendering or writing fails.
+// The most frames a run renders (10 minutes at 30 frames/s); more is refused as bad input.
+constexpr double kMaxFrames = 18000;
+// Largest number of grid lines drawn in each direction; the spacing grows to keep within it.
+constexpr int kMaxGridLines = 100;
+// Points of the flown path drawn at most (older points are thinned out evenly).
+constexpr size_t kMaxPathPoints = 4000;
+
+// Renders every recorded frame to DIR/frames (PNG, encoded on a worker thread) and, when ffmpeg is
+// on PATH, streams them to DIR/movie.mp4 (written as movie.partial.mp4 and renamed when complete).
+// Never throws for a write error or a stop: both are reported in the result.
 MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
                           const std::string& dir, const MediaOptions& options);
 
-// The six plots of homework problem 4 from DIR/state.csv into DIR/plots. Returns warnings.
-std::vector<std::string> write_plots(const Scene& scene, const std::string& dir);
+struct PlotResult {
+  std::vector<std::string> warnings;
+  int stop_signal = 0;  // A stop request ended gnuplot.
+};
+// The six plots of homework problem 4 from DIR/state.csv into DIR/plots.
+PlotResult write_plots(const Scene& scene, const std::string& dir);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
-std::vector<std::string> write_compare_plot(const std::string& dir, double tolerance);
+PlotResult write_compare_plot(const std::string& dir, double tolerance);
+// The grid spacing (m) for a ground grid of this half extent: 1, 2 or 5 times a power of ten, the
+// smallest that draws at most kMaxGridLines lines in each direction (and at least 0.25 m).
+double grid_spacing(double half_extent);
 
 // Whether an executable of this name is on PATH.
 bool on_path(const std::string& program);

@@ -18,25 +18,7 @@ namespace fs = std::filesystem;
 const char* const kStateCsvColumns =
     "t,o1,o2,o3,theta1,theta2,theta3,v1,v2,v3,w1,w2,w3,u1,u2,u3,u4,sigma1,sigma2,sigma3,sigma4";
 
-void prepare_output_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw OutputError("output folder '" + dir +
-                      "' cannot be created: " + (ec ? ec.message() : "a file of that name exists"));
-  for (const char* stale : {"state.csv", "summary.json", "summary.json.tmp", "movie.mp4", "frames", "plots",
-                            "compare.csv", "compare.json", "compare.json.tmp"}) {
-    fs::remove_all(fs::path(dir) / stale, ec);
-    if (ec)
-      throw OutputError("output folder '" + dir + "': cannot remove the previous run's '" + stale +
-                        "': " + ec.message());
-  }
-  const std::string probe = (fs::path(dir) / ".write_test").string();
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw OutputError("output folder '" + dir + "' is not writable: " + std::strerror(errno));
-  ::close(fd);
-  ::unlink(probe.c_str());
-}
+const char* version() { return HB_VERSION; }
 
 std::string format_double(double x) {
   char buf[32];
@@ -44,17 +26,39 @@ std::string format_double(double x) {
   return std::string(buf, res.ptr);
 }
 
-CsvWriter::CsvWriter(const std::string& path) : path_(path) {
+RowFile::RowFile(const std::string& path, const std::string& header) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError("cannot write '" + path + "': " + std::strerror(errno));
-  const std::string header = std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4\n";
-  if (::write(fd_, header.data(), header.size()) != static_cast<ssize_t>(header.size()))
-    throw OutputError("cannot write '" + path + "': " + std::strerror(errno));
+  write_row(header.data(), header.size());
 }
 
-CsvWriter::~CsvWriter() {
+RowFile::~RowFile() {
   if (fd_ >= 0) ::close(fd_);
 }
+
+void RowFile::write_row(const char* data, size_t size) {
+  if (fd_ < 0) throw OutputError("cannot write '" + path_ + "': the file was closed after an error");
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd_, data + done, size - done);
+    if (n > 0) {
+      done += static_cast<size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    const int err = n < 0 ? errno : ENOSPC;
+    // Cut a partial row back, so the file ends with the last whole row.
+    const bool cut = done == 0 || ::ftruncate(fd_, size_) == 0;
+    ::close(fd_);
+    fd_ = -1;
+    throw OutputError("cannot write '" + path_ + "': " + std::strerror(err) +
+                      (cut ? "" : " (and its last, partial row could not be removed)"));
+  }
+  size_ += static_cast<off_t>(size);
+}
+
+CsvWriter::CsvWriter(const std::string& path)
+    : file_(path, std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4\n") {}
 
 void CsvWriter::on_sample(const Sample& s) {
   char row[1024];
@@ -70,8 +74,51 @@ void CsvWriter::on_sample(const Sample& s) {
   for (int i = 0; i < 4; ++i) put(s.input.sigma(i));
   for (int i = 0; i < 4; ++i) put(s.input.u_desired(i));
   p[-1] = '\n';
-  const ssize_t n = p - row;
-  if (::write(fd_, row, n) != n) throw OutputError("cannot write '" + path_ + "': " + std::strerror(errno));
+  file_.write_row(row, p - row);
+}
+
+ReservedJson::ReservedJson(const std::string& dir, const std::string& name)
+    : tmp_(dir + "/." + name + ".reserved"), path_(dir + "/" + name) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw OutputError("cannot write '" + path_ + "': " + std::strerror(errno));
+  const int err = ::posix_fallocate(fd_, 0, kReservedBytes);
+  if (err != 0 && err != EOPNOTSUPP && err != EINVAL) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+    fd_ = -1;
+    throw OutputError("cannot reserve space for '" + path_ + "': " + std::strerror(err));
+  }
+}
+
+ReservedJson::~ReservedJson() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void ReservedJson::write(const nlohmann::json& j) {
+  if (fd_ < 0) throw OutputError("cannot write '" + path_ + "': already written or failed");
+  const std::string text = j.dump(2) + "\n";
+  size_t done = 0;
+  int err = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::pwrite(fd_, text.data() + done, text.size() - done, static_cast<off_t>(done));
+    if (n > 0) {
+      done += static_cast<size_t>(n);
+    } else if (!(n < 0 && errno == EINTR)) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+  }
+  if (!err && ::ftruncate(fd_, static_cast<off_t>(text.size())) != 0) err = errno;
+  if (::close(fd_) != 0 && !err) err = errno;
+  fd_ = -1;
+  if (!err && ::rename(tmp_.c_str(), path_.c_str()) != 0) err = errno;
+  if (err) {
+    ::unlink(tmp_.c_str());
+    throw OutputError("cannot write '" + path_ + "': " + std::strerror(err));
+  }
 }
 
 namespace {
@@ -125,8 +172,9 @@ nlohmann::json scene_json(const Scene& s) {
 
 nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r) {
   nlohmann::json j = scene_json(scene);
+  j["version"] = version();
   j["controller"] = controller;
-  j["status"] = r.status;
+  j["status"] = to_string(r.outcome);
   j["message"] = r.message;
   j["samples"] = r.trajectory.size();
   j["saturation_fraction"] = r.saturation_fraction;
@@ -154,19 +202,6 @@ nlohmann::json summary_json(const Scene& scene, const std::string& controller, c
     j["settle_time_1cm"] = settle;
   }
   return j;
-}
-
-void write_json_atomic(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) throw OutputError("cannot write '" + tmp + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw OutputError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
 }
 
 }  // namespace hummingbird

@@ -1,44 +1,77 @@
 // What a run leaves in its output folder: state.csv (one row per control sample, flushed as written)
-// and summary.json (the resolved scene and the result, written to a temporary file and renamed).
-// prepare_output_dir() clears a previous run's files so no stale result can be mistaken for this one.
+// and summary.json (the resolved scene and the result). Every write is checked: a CSV row is written
+// whole or not at all (a short write on a full disk is cut back), and the summary's space is
+// reserved before the flight so it can be written when the disk has filled up during the run.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
-#include "app/runner.h"
+#include "flight/flight.h"
 
 namespace hummingbird {
 
-// The output folder cannot be created or written: bad input, exit 2.
+// The output folder cannot be created or written (exit 2 before the flight, exit 1 during it).
 struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Creates dir, removes the files and folders a previous run or compare left, checks it is writable.
-void prepare_output_dir(const std::string& dir);
+// The program's version, as every summary.json and compare.json records it.
+const char* version();
 
 // The CSV header's fixed start (further columns follow).
 extern const char* const kStateCsvColumns;
 
-class CsvWriter : public RunObserver {
+// A CSV file written a row at a time with one write(2) each: a row is in the file whole or not at
+// all. A failed or short write (a full disk) is cut back to the last whole row and throws
+// OutputError naming the file and the error.
+class RowFile {
  public:
-  explicit CsvWriter(const std::string& path);  // Throws OutputError.
-  ~CsvWriter() override;
-  void on_sample(const Sample& s) override;
+  RowFile(const std::string& path, const std::string& header);  // Throws OutputError.
+  ~RowFile();
+  RowFile(const RowFile&) = delete;
+  RowFile& operator=(const RowFile&) = delete;
+  void write_row(const char* data, size_t size);  // data ends with '\n'.
+  const std::string& path() const { return path_; }
 
  private:
   int fd_ = -1;
+  off_t size_ = 0;  // Bytes of whole rows written.
   std::string path_;
+};
+
+// state.csv: one row per control sample.
+class CsvWriter : public RunObserver {
+ public:
+  explicit CsvWriter(const std::string& path);  // Throws OutputError.
+  void on_sample(const Sample& s) override;
+
+ private:
+  RowFile file_;
+};
+
+// A JSON result file whose space is taken on the disk before the work starts: open() allocates
+// kReservedBytes in a hidden file (.NAME.reserved) in dir, write() fills it, cuts it to size and
+// renames it to NAME. Without write() the destructor removes it, so no temporary file is left.
+class ReservedJson {
+ public:
+  static constexpr size_t kReservedBytes = 256 * 1024;
+  ReservedJson(const std::string& dir, const std::string& name);  // Throws OutputError.
+  ~ReservedJson();
+  ReservedJson(const ReservedJson&) = delete;
+  ReservedJson& operator=(const ReservedJson&) = delete;
+  void write(const nlohmann::json& j);  // Throws OutputError; at most once.
+
+ private:
+  std::string tmp_, path_;
+  int fd_ = -1;
 };
 
 nlohmann::json vehicle_json(const Vehicle& v);
 nlohmann::json scene_json(const Scene& scene);  // Everything, defaults filled in.
 nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r);
 
-// Writes path.tmp, then renames it to path, so a reader never sees half a file.
-void write_json_atomic(const std::string& path, const nlohmann::json& j);
 
 // Shortest text that reads back to the same double.
 std::string format_double(double x);

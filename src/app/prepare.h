@@ -1,12 +1,16 @@
 // What `run` and `compare` both do before simulating: load the scene, apply command-line overrides,
-// load the controller plugin, let it check its config, and make the output folder ready. Every
-// failure is bad input: one message on stderr naming the file, key and line, and exit status 2.
+// load the controller plugin, let it check its config, and open the output folder (locked, checked
+// to hold nothing but this command's earlier results, with a fresh staging folder to write into).
+// Every failure is bad input: one message on stderr naming the file, key and line, and exit status 2,
+// and the output folder is left as it was.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "app/output_folder.h"
 #include "host/plugin_host.h"
 #include "scene/scene.h"
 
@@ -16,19 +20,30 @@ struct Prepared {
   Scene scene;
   std::unique_ptr<ControllerPlugin> plugin;
   std::unique_ptr<ControllerPlugin::Instance> controller;  // Created from the scene's config.
-  std::string out;                                         // The output folder, ready and empty.
+  std::unique_ptr<OutputFolder> folder;                     // Write into folder->staging().
 };
 
 struct PrepareArgs {
-  const char* command;  // "run" or "compare", for messages.
+  const char* command;  // "run" or "compare": messages and the output folder's manifest.
   std::string scene;
   std::string controller;          // Overrides controller.plugin when not empty.
   std::optional<double> duration;  // Overrides simulation.duration.
-  std::string out;                 // Default: output/<scene name><out_suffix>.
+  std::string out;                 // Default: output/<scene name>[-<controller>]<out_suffix>.
   std::string out_suffix;
+  bool force = false;              // Write beside files this command did not write.
+  bool frames = false;             // Frames will be rendered: the frame count is capped.
+  std::vector<std::string> writes;  // Top-level names the command writes (see OutputFolder).
 };
 
 // Returns false after printing the message when anything is bad input.
 bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p);
+
+// A scene path as given, or, when it is relative and does not exist, the installed copy
+// (<exe_dir>/../share/hummingbird/<path>, so `scenes/hover.yaml` works from any folder).
+std::string find_scene(const std::string& path, const std::string& exe_dir);
+
+// The default output folder's name part for a controller given on the command line: its name with
+// anything but letters, digits, '_', '-' and '.' replaced by '_'.
+std::string folder_safe(const std::string& name);
 
 }  // namespace hummingbird

@@ -164,6 +164,7 @@ void SimbodyModel::initialize(const State12& x0) {
     i->setAccuracy(m.accuracy);
     i->setAllowInterpolation(false);  // stepTo lands on each sample; no interpolated states.
     i->setProjectEveryStep(false);
+    i->setInternalStepLimit(kStepsPerCall);  // stepTo returns after this many, so stops are seen.
   }
   m.integ->initialize(state);
   m.steps_at_init = m.integ->getNumStepsTaken();
@@ -175,16 +176,32 @@ void SimbodyModel::hold(const Eigen::Vector4d& s) {
   m.integ->reinitialize(SimTK::Stage::Dynamics, false);
 }
 
-void SimbodyModel::advance_to(double t) {
-  Impl& m = *impl_;
+namespace {
+
+// Steps integ to t in chunks, asking should_stop between them; false when it said stop.
+bool step_to(SimTK::Integrator& integ, double t, const std::function<bool()>& should_stop) {
+  const long start = integ.getNumStepsTaken();
   // t is both the report time and a scheduled event time, so the last step ends exactly on it.
   // After (re)initialization the first call only reports StartOfContinuousInterval, so loop.
-  while (m.integ->getTime() < t) {
-    const SimTK::Integrator::SuccessfulStepStatus status = m.integ->stepTo(t, t);
+  while (integ.getTime() < t) {
+    if (should_stop && should_stop()) return false;
+    const SimTK::Integrator::SuccessfulStepStatus status = integ.stepTo(t, t);
     if (status == SimTK::Integrator::EndOfSimulation)
-      throw std::runtime_error(
-          "Simbody's integrator ended the simulation at t = " + std::to_string(m.integ->getTime()) + " s");
+      throw std::runtime_error("Simbody's integrator ended the simulation at t = " +
+                               std::to_string(integ.getTime()) + " s");
+    if (integ.getNumStepsTaken() - start > SimbodyModel::kMaxStepsPerPeriod)
+      throw std::runtime_error("Simbody's integrator needed more than " +
+                               std::to_string(SimbodyModel::kMaxStepsPerPeriod) +
+                               " steps for one control period (at t = " + std::to_string(integ.getTime()) +
+                               " s): the accuracy cannot be met at this state");
   }
+  return true;
+}
+
+}  // namespace
+
+bool SimbodyModel::advance_to(double t, const std::function<bool()>& should_stop) {
+  return step_to(*impl_->integ, t, should_stop);
 }
 
 double SimbodyModel::time() const { return impl_->integ->getTime(); }
@@ -229,15 +246,14 @@ std::vector<Primitive> SimbodyModel::decorations() const {
   return impl_->decorations_of(impl_->integ->getState());
 }
 
-SimbodyModel::Snapshot SimbodyModel::peek(double t) const {
+SimbodyModel::Snapshot SimbodyModel::peek(double t, const std::function<bool()>& should_stop) const {
   const Impl& m = *impl_;
   const SimTK::State& now = m.integ->getState();
   if (t <= now.getTime()) return {m.state_of(now), m.decorations_of(now)};
   // A copy of the run's state, integrated with the same held input and settings; the run's own
   // integrator (and so every later sample) is untouched.
   m.probe->initialize(now);
-  while (m.probe->getTime() < t)
-    if (m.probe->stepTo(t, t) == SimTK::Integrator::EndOfSimulation) break;
+  step_to(*m.probe, t, should_stop);
   const SimTK::State& s = m.probe->getState();
   return {m.state_of(s), m.decorations_of(s)};
 }

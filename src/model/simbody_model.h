@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,8 +30,13 @@ class SimbodyModel {
   void initialize(const State12& x0);
   // Holds the rotors' spin rates sigma (rad/s) from now until the next hold().
   void hold(const Eigen::Vector4d& sigma);
-  // Integrates with the held sigma to time t (s), landing exactly on t.
-  void advance_to(double t);
+  // Integrates with the held sigma to time t (s), landing exactly on t. Simbody is stepped in chunks
+  // of at most kStepsPerCall steps so that should_stop (when given) is asked between them; returns
+  // false, somewhere short of t, when it said stop. Throws std::runtime_error when Simbody gives up or
+  // one period needs more than kMaxStepsPerPeriod steps (an accuracy or a state no step can meet).
+  bool advance_to(double t, const std::function<bool()>& should_stop = {});
+  static constexpr int kStepsPerCall = 200;
+  static constexpr long kMaxStepsPerPeriod = 200000;
 
   double time() const;
   // The state in the homework's coordinates: o (0), theta = ZYX angles of Simbody's rotation,
@@ -51,7 +57,8 @@ class SimbodyModel {
     State12 x;
     std::vector<Primitive> decorations;
   };
-  Snapshot peek(double t) const;
+  // should_stop and the step budget work as for advance_to(); a stopped peek returns the state reached.
+  Snapshot peek(double t, const std::function<bool()>& should_stop = {}) const;
   // How many integrator steps have been taken since initialize().
   long steps_taken() const;
 

@@ -30,7 +30,8 @@ ReferenceModel::ReferenceModel(const Vehicle& vehicle, double accuracy, double s
   W_ = build_W(for_mixer);
 }
 
-State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, double t0, double t1) const {
+State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, double t0, double t1,
+                                const std::function<bool()>& should_stop) const {
   const Input4 u = W_ * s;
   auto rhs = [&](const OdeState& x, OdeState& dxdt, double) {
     const State12 xdot = euler_ode<double>(vehicle_, Eigen::Map<const State12>(x.data()), u, errors_);
@@ -41,7 +42,13 @@ State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, dou
   Eigen::Map<State12>(x.data()) = x0;
   double t = t0, h = (t1 - t0) / 4;
   int rejected = 0;
+  long tries = 0;
   while (t1 - t > 1e-15 * std::max(1.0, std::abs(t1))) {
+    if (++tries % kStopCheckEvery == 0 && should_stop && should_stop())
+      throw ReferenceStopped("the reference was stopped at t = " + std::to_string(t) + " s");
+    if (tries > kMaxTriesPerPeriod)
+      throw std::runtime_error("the reference integrator needed more than " + std::to_string(kMaxTriesPerPeriod) +
+                               " steps for one control period at t = " + std::to_string(t) + " s");
     h = std::min(h, t1 - t);
     if (stepper.try_step(rhs, x, t, h) == odeint::fail) {
       if (++rejected > kMaxRejectedSteps)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <stdexcept>
 
 #include "core/euler_ode.h"
@@ -18,6 +19,11 @@ struct SingularityReached : std::runtime_error {
   double t, theta2;
 };
 
+// advance() was asked to stop (should_stop said so) before reaching t1.
+struct ReferenceStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class ReferenceModel {
  public:
   // accuracy: odeint's absolute and relative error tolerance per step. errors: deliberate mistakes
@@ -25,8 +31,13 @@ class ReferenceModel {
   ReferenceModel(const Vehicle& vehicle, double accuracy, double singular_cos_theta2,
                  const ModelErrors& errors = {});
 
-  // Integrates x from t0 to t1 with s = sigma^2 held. Throws SingularityReached.
-  State12 advance(const State12& x, const Eigen::Vector4d& s, double t0, double t1) const;
+  // Integrates x from t0 to t1 with s = sigma^2 held. Throws SingularityReached; std::runtime_error
+  // when one period needs more than kMaxTriesPerPeriod step attempts; ReferenceStopped when
+  // should_stop (asked every kStopCheckEvery attempts) says so.
+  State12 advance(const State12& x, const Eigen::Vector4d& s, double t0, double t1,
+                  const std::function<bool()>& should_stop = {}) const;
+  static constexpr long kMaxTriesPerPeriod = 1'000'000;
+  static constexpr int kStopCheckEvery = 1000;
   // u = W s with the reference's W (built from the rotors; kM's sign flipped by the mutation).
   Eigen::Vector4d input(const Eigen::Vector4d& s) const { return W_ * s; }
 

@@ -10,7 +10,7 @@
 #include "app/comparator.h"
 #include "app/media.h"
 #include "app/outputs.h"
-#include "app/runner.h"
+#include "flight/flight.h"
 #include "core/lqr_design.h"
 
 namespace hummingbird {

@@ -1,0 +1,190 @@
+// posix_spawnp with pipes; non-blocking writes and reads multiplexed with poll(2), so neither a
+// slow child nor a stop request can block the program.
+#include "app/child_process.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cctype>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+#include "flight/stop.h"
+
+extern char** environ;
+
+namespace hummingbird {
+namespace {
+constexpr int kPollMs = 50;
+}
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& cwd) {
+  int in[2], out[2];
+  if (::pipe2(in, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (::pipe2(out, O_CLOEXEC) != 0) {
+    ::close(in[0]);
+    ::close(in[1]);
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, in[0], 0);
+  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, out[1], 2);
+  posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  // We ignore SIGPIPE and catch SIGINT/SIGTERM; the child starts with the defaults.
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGPIPE);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const int rc = ::posix_spawnp(&pid_, args[0], &fa, &attr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  ::close(in[0]);
+  ::close(out[1]);
+  in_ = in[1];
+  out_ = out[0];
+  if (rc != 0) {
+    pid_ = -1;
+    ::close(in_);
+    ::close(out_);
+    in_ = out_ = -1;
+    throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  }
+  ::fcntl(in_, F_SETFL, O_NONBLOCK);
+  ::fcntl(out_, F_SETFL, O_NONBLOCK);
+}
+
+ChildProcess::~ChildProcess() {
+  if (in_ >= 0) ::close(in_);
+  end();
+  if (out_ >= 0) ::close(out_);
+}
+
+bool ChildProcess::drain(int timeout_ms) {
+  if (out_ < 0) return false;
+  pollfd p{out_, POLLIN, 0};
+  if (::poll(&p, 1, timeout_ms) <= 0) return true;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(out_, buf, sizeof buf);
+    if (n > 0) {
+      output_.append(buf, static_cast<size_t>(n));
+      if (output_.size() > kMaxOutput) output_.erase(0, output_.size() - kMaxOutput);
+      continue;
+    }
+    if (n == 0) {
+      ::close(out_);
+      out_ = -1;
+      return false;
+    }
+    return true;  // EAGAIN (nothing more now) or EINTR.
+  }
+}
+
+ChildProcess::Result ChildProcess::write(const void* data, size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    if (stop_signal()) return Result::kStopped;
+    if (in_ < 0) return Result::kFailed;
+    const ssize_t n = ::write(in_, p, size);
+    if (n > 0) {
+      p += n;
+      size -= static_cast<size_t>(n);
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
+      // The pipe is full: wait until the child reads, or prints, or a stop arrives.
+      pollfd fds[2] = {{in_, POLLOUT, 0}, {out_, POLLIN, 0}};
+      ::poll(fds, out_ >= 0 ? 2 : 1, kPollMs);
+      drain(0);
+      continue;
+    }
+    // EPIPE: the child closed its stdin or exited.
+    ::close(in_);
+    in_ = -1;
+    return Result::kFailed;
+  }
+  drain(0);
+  return Result::kOk;
+}
+
+ChildProcess::Result ChildProcess::finish() {
+  if (in_ >= 0) {
+    ::close(in_);
+    in_ = -1;
+  }
+  while (!exited_) {
+    if (stop_signal()) {
+      end();
+      return Result::kStopped;
+    }
+    drain(kPollMs);
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      exited_ = true;
+      status_ = status;
+    } else if (r < 0 && errno != EINTR) {
+      exited_ = true;
+      status_ = -1;
+    }
+  }
+  while (drain(0)) {
+  }
+  return WIFEXITED(status_) && WEXITSTATUS(status_) == 0 ? Result::kOk : Result::kFailed;
+}
+
+void ChildProcess::end() {
+  if (pid_ < 0 || exited_) return;
+  ::kill(pid_, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_ || (r < 0 && errno != EINTR)) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid_, SIGKILL);
+      while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+      }
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  exited_ = true;
+  status_ = status;
+}
+
+std::string ChildProcess::output() const {
+  size_t b = 0, e = output_.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(output_[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(output_[e - 1]))) --e;
+  return output_.substr(b, e - b);
+}
+
+std::string ChildProcess::how_it_ended() const {
+  if (!exited_) return "still running";
+  if (WIFEXITED(status_)) return "exit status " + std::to_string(WEXITSTATUS(status_));
+  if (WIFSIGNALED(status_)) return "killed by signal " + std::to_string(WTERMSIG(status_));
+  return "ended";
+}
+
+}  // namespace hummingbird

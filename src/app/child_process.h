@@ -1,0 +1,46 @@
+// A helper program (ffmpeg, gnuplot) run without a shell: argv is passed as is, so no path or name
+// is ever parsed by a shell or taken for an option. Its stdin is a pipe we write to, its stdout and
+// stderr are captured (the last kMaxOutput bytes, for warnings). Every wait polls stop_signal(): a
+// stop request ends the child (SIGTERM, then SIGKILL) and returns kStopped within about 0.1 s.
+// A child that stops reading is a kFailed result, never a SIGPIPE (flight/stop.h ignores it).
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace hummingbird {
+
+class ChildProcess {
+ public:
+  enum class Result { kOk, kFailed, kStopped };
+  static constexpr size_t kMaxOutput = 4096;
+
+  // Starts argv[0], looked up on PATH, in the folder cwd. Throws std::runtime_error when it cannot.
+  ChildProcess(const std::vector<std::string>& argv, const std::string& cwd);
+  // Ends the child if it still runs, and waits for it: no child outlives its ChildProcess.
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // Writes all of data to the child's stdin. kFailed when it stopped reading or exited.
+  Result write(const void* data, size_t size);
+  // Closes stdin and waits for the child to exit; kOk only when it exited with status 0.
+  Result finish();
+  // What the child printed (its last kMaxOutput bytes), trimmed, and how it ended ("exit status 1",
+  // "killed by signal 9"), for messages.
+  std::string output() const;
+  std::string how_it_ended() const;
+
+ private:
+  bool drain(int timeout_ms);  // Reads what the child printed; false once it closed its output.
+  void end();
+  pid_t pid_ = -1;
+  int in_ = -1, out_ = -1;
+  int status_ = 0;
+  bool exited_ = false;
+  std::string output_;
+};
+
+}  // namespace hummingbird

@@ -1,0 +1,56 @@
+// The output folder of a run or a comparison, kept trustworthy:
+// - it deletes only what it can prove it wrote: each finished command leaves a manifest
+//   (.hummingbird-run.json, .hummingbird-compare.json) listing every file and folder it wrote, and a
+//   later command of the same kind removes exactly those;
+// - a folder that holds anything else is refused (bad input, exit 2) unless force is given; with
+//   force the results are written beside the other files, which are never touched, and a name the
+//   command writes that is already taken by a file it did not write is still refused;
+// - results are written to a fresh staging folder and put in place at commit(): the folder is the
+//   previous complete result or the new one, never a mix (atomic with renameat2(RENAME_EXCHANGE));
+// - one process at a time: a lock file beside the folder (.NAME.lock, flock) refuses a second.
+// A process killed before commit() leaves its staging folder (.NAME.partial-PID beside the target,
+// marked as ours); the next command into the same folder removes it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/outputs.h"
+
+namespace hummingbird {
+
+class OutputFolder {
+ public:
+  // command names the manifest ("run", "compare"). writes: the top-level names the command may
+  // write; a trailing '/' marks a folder it owns whole (e.g. "frames/"). Throws OutputError.
+  OutputFolder(const std::string& target, const std::string& command, bool force,
+               const std::vector<std::string>& writes);
+  ~OutputFolder();  // Without commit(): removes the staging folder (everything in it is ours).
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  const std::string& target() const { return target_; }  // Absolute.
+  const std::string& shown() const { return shown_; }    // As the user or the default gave it.
+  // Where to write now: the staging folder.
+  const std::string& staging() const { return staging_; }
+  std::string path(const std::string& relative) const { return staging_ + "/" + relative; }
+
+  // Puts the staged results in place and records them in the manifest; the previous results of
+  // this command are removed. Returns warnings (for example a file that appeared during the run
+  // and so was kept). Throws OutputError when the results cannot be put in place.
+  std::vector<std::string> commit();
+  bool committed() const { return committed_; }
+
+  // The manifest's file name for a command.
+  static std::string manifest_name(const std::string& command);
+
+ private:
+  std::string shown_, target_, parent_, base_, command_, staging_;
+  bool beside_ = false;  // Move entries into the target one by one (force, or a mount point).
+  bool target_exists_ = false;
+  std::vector<std::string> previous_;  // Entries of the previous manifest (same command).
+  int lock_fd_ = -1;
+  bool committed_ = false;
+};
+
+}  // namespace hummingbird

@@ -1,0 +1,99 @@
+// One flight: the sample-and-hold loop that joins the controller, the mixer and the Simbody model.
+// At every control sample t_i = i dt: read the state, stop if it diverged, ask the controller for
+// ubar, bound it through the mixer, hold sigma over [t_i, t_i+1), integrate. Observers see every
+// sample (CSV) and, optionally, the state at extra times inside a period (rendered frames).
+// This is the room both `hummingbird run` (src/app) and the sweeps stand on; it writes no files.
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/mixer.h"
+#include "core/primitive.h"
+#include "host/plugin_host.h"
+#include "scene/scene.h"
+
+namespace hummingbird {
+
+// How a flight ended.
+enum class Outcome {
+  kCompleted,        // Every sample to the end of simulation.duration.
+  kDiverged,         // A divergence limit was crossed, or Simbody's integrator gave up.
+  kControllerError,  // The plugin reported an error, returned non-finite ubar, threw, or hung.
+  kInterrupted,      // SIGINT or SIGTERM.
+  kOutputError,      // An observer could not record a sample (a file could not be written).
+};
+// "completed", "diverged", "controller_error", "interrupted", "output_error" (summary.json's status).
+const char* to_string(Outcome outcome);
+
+struct Sample {
+  double t;
+  State12 x;               // State at t.
+  Eigen::Matrix3d R_1in0;  // Orientation at t from Simbody's quaternion (not from theta).
+  BoundedInput input;      // ubar asked at t, and the s, sigma, u held over [t, t + dt).
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // May throw (std::exception) when it cannot record the sample: the flight stops as kOutputError.
+  virtual void on_sample(const Sample&) {}
+  // The state at one of the observe times (sigma: held then), with what the model draws there.
+  virtual void on_observe(double t, const State12& x, const Eigen::Vector4d& sigma,
+                          const std::vector<Primitive>& decorations) {}
+};
+
+struct RunResult {
+  Outcome outcome = Outcome::kCompleted;
+  std::string message;
+  int signal = 0;                  // The signal that interrupted the run, if any.
+  std::vector<Sample> trajectory;  // Every sample computed (the last one may be the one that failed).
+  std::array<double, 4> saturation_fraction{};  // Share of samples in which s_i was clipped.
+  long integrator_steps = 0;
+  double wall_time_s = 0;
+  bool ok() const { return outcome == Outcome::kCompleted; }
+};
+
+// Called from the watchdog thread when the run's thread is stuck inside one controller update():
+// it outlived controller.time_limit (so_far.outcome == kControllerError) or a stop was requested
+// and the call has not returned within kStopGrace (kInterrupted). It gets the run so far with its
+// message and must end the process: the stuck thread cannot be given back to the run.
+using StuckHandler = std::function<void(const RunResult& so_far)>;
+// How long a controller call may go on after a stop request before the watchdog ends the run.
+constexpr double kStopGrace = 0.5;
+
+// Watches one controller call at a time: arm(t) before update(), disarm() after. When a call
+// outlives time_limit, or a stop request arrives while armed and the call does not return within
+// kStopGrace, on_stuck runs on the watchdog's thread with the message and whether it was a stop
+// (then signal is the signal number). Arming costs two atomic stores.
+class ControllerWatchdog {
+ public:
+  using Handler = std::function<void(const std::string& message, int signal)>;
+  ControllerWatchdog(double time_limit_s, Handler on_stuck);
+  ~ControllerWatchdog();
+  ControllerWatchdog(const ControllerWatchdog&) = delete;
+  ControllerWatchdog& operator=(const ControllerWatchdog&) = delete;
+  void arm(double t);
+  void disarm();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// observe_times must be increasing and inside [0, duration]. Without on_stuck no watchdog runs
+// (the controller's time limit is then not enforced).
+RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller,
+                   RunObserver* observer = nullptr, const std::vector<double>& observe_times = {},
+                   const StuckHandler& on_stuck = nullptr);
+
+// The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
+std::string divergence(const State12& x, double t, const DivergenceLimits& limits);
+
+// The message and signal for a stop request seen at time t of the named stage, or "" when none.
+std::string stop_message(int signal, const std::string& where);
+
+}  // namespace hummingbird
