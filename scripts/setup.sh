@@ -11,6 +11,7 @@ packages=(
   libyaml-cpp-dev                    # scene files, with line/column marks for errors
   nlohmann-json3-dev                 # summary.json, plugin config, --json output
   libcli11-dev                       # command line
+  libelf-dev                         # reads a plugin's ELF symbol table before loading it (elfutils)
   libboost-dev                       # Boost.Odeint for the hand-derived reference model
   libslicot-dev liblapack-dev libblas-dev gfortran   # SB02OD, the Riccati solver behind dlqr
   libgtest-dev libbenchmark-dev      # tests, benchmarks

@@ -39,9 +39,11 @@ target_include_directories(hb_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
 
 # Controller host: finds, loads and checks plugins; drives them.
-add_library(hb_host STATIC host/plugin_host.cc)
+# libelf (elfutils) reads a candidate's dynamic symbol table without loading it.
+pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET GLOBAL libelf)
+add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc)
 add_library(hummingbird::host ALIAS hb_host)
-target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LIBELF)
 target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_host PRIVATE
   HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins")
