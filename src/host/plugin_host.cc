@@ -1,26 +1,27 @@
-// dlopen-based plugin loading with ABI checks, and the search path for plugins given by name.
+// dlopen-based plugin loading with ABI checks, and the search path for plugins given by name. Files are
+// checked with the ELF reader (plugin_file.h) before any dlopen().
 #include "host/plugin_host.h"
 
 #include <dirent.h>
 #include <dlfcn.h>
-#include <sys/stat.h>
+#include <limits.h>
+#include <stdlib.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <set>
 #include <sstream>
+
+#include "host/plugin_file.h"
 
 namespace hummingbird {
 namespace {
 
 constexpr size_t kMessageSize = 1024;
-
-bool is_file(const std::string& p) {
-  struct stat st;
-  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -30,7 +31,25 @@ std::string message_or(const char* buf, const char* fallback) {
   return buf[0] ? std::string(buf, strnlen(buf, kMessageSize)) : std::string(fallback);
 }
 
+std::string plugin_message(const std::string& path, const PluginFileCheck& c) {
+  return "controller plugin '" + path + "'" + describe_problem(c, HB_CONTROLLER_ENTRY_SYMBOL);
+}
+
+// The directory's canonical name, to visit each directory once even when the search path names it
+// twice (HUMMINGBIRD_PLUGIN_PATH=build/plugins) or through a symlink; the name itself if it has none.
+std::string canonical_dir(const std::string& d) {
+  char buf[PATH_MAX];
+  return ::realpath(d.c_str(), buf) ? std::string(buf) : d;
+}
+
 }  // namespace
+
+ConfigRejected::ConfigRejected(const std::string& plugin_name, const std::string& plugin_path,
+                               const std::string& why)
+    : PluginLoadError("controller '" + plugin_name + "' (" + plugin_path + ") rejected its config: " + why),
+      name(plugin_name),
+      path(plugin_path),
+      reason(why) {}
 
 std::vector<std::string> plugin_search_path(const std::string& exe_dir) {
   std::vector<std::string> dirs;
@@ -49,42 +68,72 @@ std::vector<std::string> plugin_search_path(const std::string& exe_dir) {
 
 std::string resolve_plugin(const std::string& name_or_path, const std::string& exe_dir) {
   if (name_or_path.find('/') != std::string::npos || ends_with(name_or_path, ".so")) {
-    if (!is_file(name_or_path))
-      throw PluginLoadError("controller plugin '" + name_or_path + "': no such file");
+    const PluginFileCheck c = check_plugin_path(name_or_path);
+    if (!c.ok()) throw PluginLoadError(plugin_message(name_or_path, c));
     return name_or_path;
   }
   std::string looked;
   for (const auto& d : plugin_search_path(exe_dir)) {
     const std::string candidate = d + "/" + name_or_path + ".so";
-    if (is_file(candidate)) return candidate;
+    const PluginFileCheck c = check_plugin_path(candidate);
+    if (c.ok()) return candidate;
     looked += "\n  " + candidate;
+    // Say why a candidate that is there was passed over; a missing one needs no note.
+    if (c.status != PluginFileStatus::kMissing) looked += " (exists but" + describe_problem(c, "") + ")";
   }
   throw PluginLoadError("controller plugin '" + name_or_path + "' not found; looked for:" + looked +
                         "\n(run `hummingbird plugins` to list the plugins found, or give a path)");
 }
 
-std::vector<PluginInfo> list_plugins(const std::string& exe_dir) {
+std::vector<PluginInfo> list_plugins(const std::string& exe_dir, std::vector<SkippedPlugin>* skipped) {
   std::vector<PluginInfo> out;
-  std::set<std::string> seen;
+  std::map<std::string, std::string> taken;  // Name -> the file resolve_plugin would pick for it.
+  std::set<std::string> visited;
+  auto skip = [&](const std::string& path, const std::string& reason) {
+    if (skipped) skipped->push_back({path, reason});
+  };
   for (const auto& d : plugin_search_path(exe_dir)) {
+    if (!visited.insert(canonical_dir(d)).second) continue;
     DIR* dir = ::opendir(d.c_str());
-    if (!dir) continue;
+    if (!dir) {
+      // A directory of the search path that is not there is normal (the install prefix's, say).
+      if (errno != ENOENT && errno != ENOTDIR)
+        skip(d, std::string("cannot be listed: ") + std::strerror(errno));
+      continue;
+    }
     std::vector<std::string> files;
     while (dirent* e = ::readdir(dir)) {
       const std::string f = e->d_name;
-      if (ends_with(f, ".so")) files.push_back(f);
+      if (f.size() > 3 && ends_with(f, ".so")) files.push_back(f);
     }
     ::closedir(dir);
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
-      const std::string stem = f.substr(0, f.size() - 3);
-      if (seen.count(stem)) continue;
+      const std::string stem = f.substr(0, f.size() - 3), path = d + "/" + f;
+      // As resolve_plugin: only a regular file is a candidate for its name, and the first one wins.
+      const PluginFileCheck where = check_plugin_path(path);
+      if (!where.ok()) {
+        skip(path, problem_reason(where, HB_CONTROLLER_ENTRY_SYMBOL));
+        continue;
+      }
+      const auto first = taken.find(stem);
+      if (first != taken.end()) {
+        skip(path, "hidden by " + first->second + ", found first for the name '" + stem + "'");
+        continue;
+      }
+      taken[stem] = path;
+      const PluginFileCheck c = check_plugin_file(path, HB_CONTROLLER_ENTRY_SYMBOL);
+      if (!c.ok()) {
+        skip(path, problem_reason(c, HB_CONTROLLER_ENTRY_SYMBOL));
+        continue;
+      }
       try {
-        const ControllerPlugin p(d + "/" + f);
-        seen.insert(stem);
+        const ControllerPlugin p(path);
         out.push_back({p.name(), p.path(), p.description()});
-      } catch (const PluginLoadError&) {
-        // Not a controller plugin (or a broken one): `plugins` lists only what `run` could use.
+      } catch (const PluginLoadError& e) {
+        // Exports the entry point but cannot be loaded or is of another ABI: not usable by `run`.
+        const std::string what = e.what(), lead = "controller plugin '" + path + "' ";
+        skip(path, what.compare(0, lead.size(), lead) == 0 ? what.substr(lead.size()) : what);
       }
     }
   }
@@ -92,7 +141,12 @@ std::vector<PluginInfo> list_plugins(const std::string& exe_dir) {
 }
 
 ControllerPlugin::ControllerPlugin(const std::string& path) : path_(path) {
-  handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // Read, not loaded, first: a file that is not a controller plugin never gets its constructors run.
+  const PluginFileCheck c = check_plugin_file(path, HB_CONTROLLER_ENTRY_SYMBOL);
+  if (!c.ok()) throw PluginLoadError(plugin_message(path, c));
+  // dlopen() searches the library path for a name without '/': load exactly the file just checked.
+  const std::string load_as = path.find('/') == std::string::npos ? "./" + path : path;
+  handle_ = ::dlopen(load_as.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle_) {
     const char* err = ::dlerror();
     throw PluginLoadError("controller plugin '" + path +
@@ -139,9 +193,7 @@ std::unique_ptr<ControllerPlugin::Instance> ControllerPlugin::create(const Vehic
   const hb_vehicle abi = to_abi(vehicle);
   char err[kMessageSize] = {0};
   void* self = api_->create(&abi, config_json.c_str(), dt, err, sizeof err);
-  if (!self)
-    throw PluginLoadError("controller '" + name_ + "' (" + path_ + ") rejected its config: " +
-                          message_or(err, "create() returned NULL without a message"));
+  if (!self) throw ConfigRejected(name_, path_, message_or(err, "create() returned NULL without a message"));
   return std::unique_ptr<Instance>(new Instance(*this, self));
 }
 

@@ -15,9 +15,20 @@
 
 namespace hummingbird {
 
-// A plugin cannot be found, loaded, is of another ABI, or rejected its config: bad input (exit 2).
+// A plugin cannot be found, read or loaded, is not a controller plugin, or is of another ABI: bad input
+// (exit 2) that the caller blames on controller.plugin (or --controller).
 struct PluginLoadError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+// The plugin loaded fine but its create() refused the scene's controller.config: also bad input
+// (exit 2), and a PluginLoadError so older catch sites still work, but the caller blames
+// controller.config, not controller.plugin. Catch it before PluginLoadError.
+// what() is "controller 'NAME' (PATH) rejected its config: REASON".
+struct ConfigRejected : PluginLoadError {
+  ConfigRejected(const std::string& plugin_name, const std::string& plugin_path, const std::string& why);
+  std::string name;    // As the plugin reports it.
+  std::string path;    // The plugin file.
+  std::string reason;  // create()'s own message (or a note that it gave none).
 };
 // The controller failed during a run (error code, non-finite output, exception): exit 1.
 struct ControllerError : std::runtime_error {
@@ -33,15 +44,31 @@ struct PluginInfo {
 // Directories searched for a plugin given by name, in order: $HUMMINGBIRD_PLUGIN_PATH (':'-separated),
 // <exe_dir>/plugins, <exe_dir>, <exe_dir>/../lib/hummingbird/plugins, the install prefix's.
 std::vector<std::string> plugin_search_path(const std::string& exe_dir);
-// A name ("pd_hover") is looked up as <dir>/<name>.so along the search path; anything with a '/' or
-// ending in .so is taken as a path. Throws PluginLoadError naming every place it looked.
+// A name ("pd_hover") is looked up as <dir>/<name>.so along the search path: the first regular file of
+// that name wins; a directory, device or FIFO of that name is passed over. Anything with a '/' or ending
+// in .so is taken as a path. Throws PluginLoadError naming every place it looked (and what it passed
+// over and why), or for a path, why it is not a file: missing, a directory, not a regular file.
 std::string resolve_plugin(const std::string& name_or_path, const std::string& exe_dir);
-// Every loadable plugin along the search path (the first of each name wins, as for lookups).
-std::vector<PluginInfo> list_plugins(const std::string& exe_dir);
+
+// A .so file on the search path that list_plugins did not list, and why.
+struct SkippedPlugin {
+  std::string path;
+  std::string reason;  // E.g. "has no entry point 'hummingbird_controller': ...", "is a directory, ...".
+};
+// Every loadable plugin along the search path, the same file per name that resolve_plugin would pick
+// (the first regular <name>.so). Files are checked with the ELF reader (plugin_file.h) WITHOUT loading;
+// only those that define the entry point are dlopen()ed to read their name and description. A file that
+// fails any check (or whose dlopen or ABI check fails) is left out and, when `skipped` is given,
+// appended there with the reason; so is a later file hidden by an earlier one of the same name.
+// Never throws for a bad file.
+std::vector<PluginInfo> list_plugins(const std::string& exe_dir,
+                                     std::vector<SkippedPlugin>* skipped = nullptr);
 
 class ControllerPlugin {
  public:
-  // Loads and checks; throws PluginLoadError.
+  // Checks the file without loading it (check_plugin_file: a readable regular ELF shared object for
+  // this CPU that defines the entry point), then loads and checks the ABI; throws PluginLoadError.
+  // A foreign library's constructors therefore never run here.
   explicit ControllerPlugin(const std::string& path);
   ~ControllerPlugin();
   ControllerPlugin(const ControllerPlugin&) = delete;
@@ -67,7 +94,7 @@ class ControllerPlugin {
     const ControllerPlugin& plugin_;
     void* self_;
   };
-  // Throws PluginLoadError with the plugin's own message when it rejects its config.
+  // Throws ConfigRejected (a PluginLoadError) with the plugin's own message when it rejects its config.
   std::unique_ptr<Instance> create(const Vehicle& vehicle, const std::string& config_json, double dt) const;
 
  private:
