@@ -240,6 +240,45 @@ TEST(ListPlugins, SkipsEveryBadFileWithoutLoadingIt) {
   for (const auto& s : skipped) EXPECT_FALSE(contains(s.reason, "hidden by " + s.path)) << s.path;
 }
 
+// A copy of pd_hover.so whose DT_NEEDED libstdc++.so.6 is renamed to a library that does not exist:
+// its .dynsym still defines the entry point, but dlopen() fails. "" when the name is not in the file.
+std::string write_unloadable_copy(const std::string& path) {
+  std::string bytes = read_all(kPlugins + "pd_hover.so");
+  const std::string needed("libstdc++.so.6\0", 15), missing("libhbmissing.6\0", 15);
+  const size_t at = bytes.find(needed);
+  if (at == std::string::npos) return "";
+  bytes.replace(at, needed.size(), missing);
+  write_all(path, bytes);
+  return path;
+}
+
+// If this fails, a file that passes the ELF check but cannot be dlopen()ed ends the listing or is
+// reported without the loader's reason.
+TEST(ListPlugins, SkipsAPluginWhoseDlopenFails) {
+  TempDir tmp;
+  const std::string bad = write_unloadable_copy(tmp / "broken.so");
+  if (bad.empty()) GTEST_SKIP() << "pd_hover.so does not name libstdc++.so.6; nothing to break";
+  fs::copy_file(kPlugins + "pd_hover.so", tmp / "pd_hover.so");
+  ASSERT_TRUE(exports_symbol(bad, kEntry));
+  try {
+    ControllerPlugin p(bad);
+    FAIL() << "loaded a plugin with a missing dependency";
+  } catch (const PluginLoadError& e) {
+    EXPECT_TRUE(contains(e.what(), "controller plugin '" + bad + "' cannot be loaded: ")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "libhbmissing.6")) << e.what();
+  }
+  ::setenv("HUMMINGBIRD_PLUGIN_PATH", tmp.path().c_str(), 1);
+  std::vector<SkippedPlugin> skipped;
+  const std::vector<PluginInfo> found = list_plugins(tmp / "no_exe_here", &skipped);
+  ::unsetenv("HUMMINGBIRD_PLUGIN_PATH");
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].path, tmp / "pd_hover.so");
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_EQ(skipped[0].path, bad);
+  EXPECT_TRUE(contains(skipped[0].reason, "cannot be loaded: ")) << skipped[0].reason;
+  EXPECT_TRUE(contains(skipped[0].reason, "libhbmissing.6")) << skipped[0].reason;
+}
+
 // If this fails, a bad --controller path is reported with the wrong cause ("no such file" for a
 // directory or a device, a loader error for a text file).
 TEST(PluginMessages, EachBadPathSaysWhatItIs) {
