@@ -6,25 +6,7 @@ set -u
 build=$1; src=$2
 hb="$build/hummingbird"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fails=0; passes=0
-ok()   { passes=$((passes+1)); }
-fail() { echo "FAIL: $*"; fails=$((fails+1)); }
-
-# expect_status CODE NAME -- command...: run it, check the exit status, keep stderr in $tmp/err.
-expect_status() {
-  local code=$1 name=$2; shift 3
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  if [ "$got" -ne "$code" ]; then fail "$name: exit $got, expected $code; stderr: $(cat "$tmp/err")"; return 1; fi
-  ok
-}
-# expect_message NAME TEXT: the last command's stderr contains TEXT.
-expect_message() {
-  grep -qF -- "$2" "$tmp/err" && ok || fail "$1: stderr lacks '$2': $(cat "$tmp/err")"
-}
-# expect_no_result NAME DIR: nothing under DIR could pass for a result.
-expect_no_result() {
-  if [ -e "$2/state.csv" ] || [ -e "$2/summary.json" ]; then fail "$1: left a result in $2"; else ok; fi
-}
+. "$src/tests/cli_lib.sh"
 
 # --- Runs complete, CSV well formed -------------------------------------------------------------
 for c in hover_feedforward pd_hover lqr_hover; do
@@ -154,13 +136,15 @@ expect_message "divergence" "m/s exceeds limits.speed = 2 m/s"
 grep -q '"status": "diverged"' "$tmp/div/summary.json" && ok || fail "divergence summary"
 grep -q 'diverged at t = ' "$tmp/div/summary.json" && ok || fail "divergence message names the time"
 
-# --- Signals: SIGINT / SIGTERM finish the sample, say interrupted, exit 130 / 143; SIGKILL never
-# leaves a summary that says completed. ---------------------------------------------------------------
+# --- Signals: SIGINT / SIGTERM finish the sample, say interrupted, exit 130 / 143; SIGKILL leaves
+# the previous complete result untouched (a run writes into a staging folder until it ends). ---------
 printf 'simulation: {duration: 5000}\n' >"$tmp/long.yaml"
-# Waits (up to 30 s) until the run in DIR has written 200 rows, so the signal lands mid-flight.
+# Waits (up to 30 s) until the run into DIR has written 200 rows in its staging folder, so the
+# signal lands mid-flight.
 wait_rows() {
+  local d; d=$(dirname "$1")/.$(basename "$1").partial-
   for _ in $(seq 300); do
-    [ -f "$1/state.csv" ] && [ "$(wc -l <"$1/state.csv")" -gt 200 ] && return
+    for f in "$d"*/state.csv; do [ -f "$f" ] && [ "$(wc -l <"$f")" -gt 200 ] && return; done
     sleep 0.1
   done
 }
@@ -171,24 +155,30 @@ for sig in INT TERM; do
   want=$([ $sig = INT ] && echo 130 || echo 143)
   [ "$got" -eq "$want" ] && ok || fail "SIG$sig: exit $got, expected $want"
   grep -q '"status": "interrupted"' "$tmp/sig$sig/summary.json" && ok || fail "SIG$sig: summary status"
+  grep -q '"stage": "flight"' "$tmp/sig$sig/summary.json" && ok || fail "SIG$sig: summary stage"
   # Only whole rows: every line has 25 fields and the file ends with a newline.
   awk -F, 'NF != 25 { exit 1 }' "$tmp/sig$sig/state.csv" && [ "$(tail -c1 "$tmp/sig$sig/state.csv" | od -An -c | tr -d ' ')" = '\n' ] \
     && ok || fail "SIG$sig: partial row in state.csv"
   [ "$(wc -l <"$tmp/sig$sig/state.csv")" -gt 100 ] && ok || fail "SIG$sig: rows were not kept"
 done
-# A folder holding a finished run's summary: the killed run must not leave it looking completed.
-mkdir -p "$tmp/sigKILL" && cp "$tmp/lqr_hover/summary.json" "$tmp/sigKILL/summary.json"
+# A folder holding a finished run: SIGKILL of a second run into it leaves the finished run as it was.
+expect_status 0 "run before SIGKILL" -- "$hb" run "$src/scenes/hover.yaml" --duration 1 --out "$tmp/sigKILL" --no-frames --no-movie --no-plots
+before=$(cd "$tmp/sigKILL" && find . -type f -exec md5sum {} + | sort)
 "$hb" run "$tmp/long.yaml" --out "$tmp/sigKILL" --no-frames --no-movie --no-plots >/dev/null 2>&1 &
 pid=$!
 wait_rows "$tmp/sigKILL"; kill -KILL $pid; wait $pid 2>/dev/null
-if grep -qs '"status": "completed"' "$tmp/sigKILL/summary.json"; then fail "SIGKILL: a summary.json says completed"; else ok; fi
-[ "$(wc -l <"$tmp/sigKILL/state.csv")" -gt 200 ] && ok || fail "SIGKILL: rows were not kept"
+[ "$(cd "$tmp/sigKILL" && find . -type f -exec md5sum {} + | sort)" = "$before" ] && ok || fail "SIGKILL: the previous result changed"
+ls -d "$tmp"/.sigKILL.partial-* >/dev/null 2>&1 && ok || fail "SIGKILL: the killed run's rows are not kept in its staging folder"
+# The next run into the folder removes the killed run's staging folder (it is marked as ours).
+expect_status 0 "run after SIGKILL" -- "$hb" run "$src/scenes/hover.yaml" --duration 1 --out "$tmp/sigKILL" --no-frames --no-movie --no-plots
+if ls -d "$tmp"/.sigKILL.partial-* >/dev/null 2>&1; then fail "SIGKILL: stale staging folder not removed"; else ok; fi
 
-# --- Re-running replaces the previous run's files ---------------------------------------------------
-mkdir -p "$tmp/pd_hover/frames" && touch "$tmp/pd_hover/frames/frame_09999.png"
-expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 1 --out "$tmp/pd_hover" --no-frames --no-movie --no-plots
-[ ! -e "$tmp/pd_hover/frames/frame_09999.png" ] && ok || fail "stale frame survived a rerun"
-[ "$(wc -l <"$tmp/pd_hover/state.csv")" -eq 102 ] && ok || fail "rerun CSV length"
+# --- Re-running replaces the previous run's own files, and only those --------------------------------
+expect_status 0 "run with frames before rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 1 --out "$tmp/rerun" --no-movie --no-plots --quiet
+[ "$(ls "$tmp/rerun/frames" | wc -l)" -eq 31 ] && ok || fail "31 frames before the rerun"
+expect_status 0 "rerun" -- "$hb" run "$src/scenes/hover.yaml" --controller pd_hover --duration 0.5 --out "$tmp/rerun" --no-movie --no-plots --quiet
+[ "$(ls "$tmp/rerun/frames" | wc -l)" -eq 16 ] && ok || fail "stale frames survived a rerun"
+[ "$(wc -l <"$tmp/rerun/state.csv")" -eq 52 ] && ok || fail "rerun CSV length"
 
 # --- analyze -------------------------------------------------------------------------------------------
 expect_status 0 "analyze" -- "$hb" analyze "$src/scenes/hover.yaml"

@@ -193,7 +193,7 @@ bool step_to(SimTK::Integrator& integ, double t, const std::function<bool()>& sh
       throw std::runtime_error("Simbody's integrator needed more than " +
                                std::to_string(SimbodyModel::kMaxStepsPerPeriod) +
                                " steps for one control period (at t = " + std::to_string(integ.getTime()) +
-                               " s): the accuracy cannot be met at this state");
+                               " s): simulation.accuracy is too tight for this state, or dt too long");
   }
   return true;
 }

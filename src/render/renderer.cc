@@ -30,7 +30,12 @@ void load(const Eigen::Matrix4d& M) {
 
 Eigen::Matrix4d look_at(const Camera& c) {
   const Eigen::Vector3d f = (c.target - c.eye).normalized();
-  const Eigen::Vector3d s = f.cross(c.up).normalized();
+  // Looking along up (a top-down camera): take frame 0's +x as the screen's up instead, so the view
+  // stays defined and the picture is drawn (north up on a map).
+  Eigen::Vector3d up = c.up;
+  if (f.cross(up).norm() < 1e-6 * up.norm()) up = Eigen::Vector3d::UnitX();
+  if (f.cross(up).norm() < 1e-6) up = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d s = f.cross(up).normalized();
   const Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d V = Eigen::Matrix4d::Identity();
   V.block<1, 3>(0, 0) = s.transpose();

@@ -1,0 +1,251 @@
+#!/usr/bin/env bash
+# Trust, class by class (issue "never touch what we did not write, stop on every signal, bounded
+# work for any input, honest results on a full disk"). Each section states its invariant and tries
+# it across several inputs. Usage: trust_test.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$1; src=$2
+hb="$build/hummingbird"
+tmp=$(mktemp -d)
+cleanup() {
+  mountpoint -q "$tmp/small" 2>/dev/null && umount "$tmp/small"
+  pkill -f "hb_fake_$$" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+. "$src/tests/cli_lib.sh"
+short=(--duration 0.5 --no-frames --no-movie --no-plots --quiet)
+hover="$src/scenes/hover.yaml"
+
+# --- 1. The program deletes only what it wrote ------------------------------------------------------
+# Invariant: a folder holding anything an earlier run of the same command did not write is refused
+# (exit 2) and left byte for byte as it was; with --force the results go beside it, untouched.
+foreign_case() { # NAME SETUP-COMMAND (run inside the folder)
+  local d="$tmp/foreign_$1"
+  mkdir -p "$d" && (cd "$d" && eval "$2")
+  local before; before=$(tree_sum "$d"); local listing; listing=$(cd "$d" && find . | sort)
+  expect_status 2 "foreign $1" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+  expect_message "foreign $1" "did not write"
+  expect_message "foreign $1" "--force"
+  [ "$(tree_sum "$d")" = "$before" ] && [ "$(cd "$d" && find . | sort)" = "$listing" ] && ok || fail "foreign $1: folder changed"
+  # With --force: results beside the user's files, which stay as they were.
+  expect_status 0 "force $1" -- "$hb" run "$hover" --out "$d" "${short[@]}" --force
+  [ -f "$d/state.csv" ] && [ -f "$d/summary.json" ] && ok || fail "force $1: no results"
+  (cd "$d" && eval "$3") && ok || fail "force $1: the user's files changed"
+  # A second forced run replaces only its own files.
+  expect_status 0 "force again $1" -- "$hb" run "$hover" --out "$d" "${short[@]}" --force
+  (cd "$d" && eval "$3") && ok || fail "force again $1: the user's files changed"
+}
+foreign_case figures 'echo fig >figure1.png; mkdir notes; echo n >notes/a.txt' \
+  '[ "$(cat figure1.png)" = fig ] && [ "$(cat notes/a.txt)" = n ]'
+foreign_case hidden 'echo h >.keep' '[ "$(cat .keep)" = h ]'
+foreign_case symlink 'echo t >../symlink_target; ln -s ../symlink_target link' '[ -L link ] && [ "$(cat ../symlink_target)" = t ]'
+# A file the user added into an earlier run's own folder (frames/) makes that run's frames not ours.
+d="$tmp/added"
+expect_status 0 "run before adding" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-movie --no-plots --quiet
+echo mine >"$d/frames/my_note.txt"
+expect_status 2 "file added to frames" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+expect_message "file added to frames" "frames/my_note.txt"
+# Even with --force a name we write is not taken from a file we did not write.
+expect_status 2 "force never replaces frames/" -- "$hb" run "$hover" --out "$d" "${short[@]}" --force
+[ "$(cat "$d/frames/my_note.txt")" = mine ] && ok || fail "force: the user's file in frames/ changed"
+# compare into a run's folder: the run's files are not compare's.
+d="$tmp/runfolder"
+expect_status 0 "a run" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+before=$(tree_sum "$d")
+expect_status 2 "compare --out a run's folder" -- "$hb" compare "$hover" --out "$d" --no-plots
+[ "$(tree_sum "$d")" = "$before" ] && ok || fail "compare changed a run's folder"
+# Scene names that would resolve outside output/ are refused.
+mkdir -p "$tmp/names" && cd "$tmp/names"
+for n in . .. .hidden -dash; do
+  printf 'name: "%s"\nsimulation: {duration: 0.1}\n' "$n" >"$tmp/names/scene.yaml"
+  expect_status 2 "scene name '$n'" -- "$hb" run "$tmp/names/scene.yaml" --no-frames --no-movie --no-plots
+  expect_message "scene name '$n'" "name"
+done
+printf 'simulation: {duration: 0.1}\n' >"$tmp/names/..yaml"
+expect_status 2 "file stem '.'" -- "$hb" run "$tmp/names/..yaml" --no-frames --no-movie --no-plots
+[ -z "$(ls -A "$tmp/names" | grep -v -e '^scene.yaml$' -e '^..yaml$')" ] && ok || fail "names: something was written: $(ls -A "$tmp/names")"
+cd "$tmp"
+# A controller other than the scene's writes to its own default folder.
+mkdir -p "$tmp/defaults" && cd "$tmp/defaults"
+expect_status 0 "default folder, scene's controller" -- "$hb" run "$hover" "${short[@]}"
+expect_status 0 "default folder, --controller pd_hover" -- "$hb" run "$hover" "${short[@]}" --controller pd_hover
+[ -f output/hover/summary.json ] && [ -f output/hover-pd_hover/summary.json ] && ok || fail "default folders: $(ls output)"
+grep -q '"controller": "lqr_hover"' output/hover/summary.json && ok || fail "--controller replaced the scene's results"
+cd "$tmp"
+# Two runs into one folder at once: the second is refused while the first holds it.
+printf 'simulation: {duration: 5000}\n' >"$tmp/long.yaml"
+"$hb" run "$tmp/long.yaml" --out "$tmp/busy" --no-frames --no-movie --no-plots >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do ls "$tmp"/.busy.partial-*/state.csv >/dev/null 2>&1 && break; sleep 0.1; done
+expect_status 2 "concurrent run" -- "$hb" run "$hover" --out "$tmp/busy" "${short[@]}"
+expect_message "concurrent run" "in use by another hummingbird process (pid $pid)"
+kill -TERM $pid; wait $pid
+grep -q '"status": "interrupted"' "$tmp/busy/summary.json" && ok || fail "concurrent: the first run's summary"
+# After a refused run (exit 2) the previous results are untouched and self-consistent.
+d="$tmp/keep"
+expect_status 0 "run to keep" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+before=$(tree_sum "$d")
+printf 'vehicle: {mass: -1}\n' >"$tmp/bad_mass.yaml"
+expect_status 2 "refused over a result: bad scene" -- "$hb" run "$tmp/bad_mass.yaml" --out "$d" "${short[@]}"
+expect_status 2 "refused over a result: bad plugin" -- "$hb" run "$hover" --out "$d" "${short[@]}" --controller "$tmp/nothing.so"
+expect_status 2 "refused over a result: bad --duration" -- "$hb" run "$hover" --out "$d" --duration 1e12 --no-frames
+[ "$(tree_sum "$d")" = "$before" ] && ok || fail "a refused run changed the previous results"
+rows=$(($(wc -l <"$d/state.csv") - 1))
+grep -q "\"samples\": $rows," "$d/summary.json" && ok || fail "kept results are not self-consistent"
+ls -a "$tmp" | grep -q '\.partial-' && fail "a refused run left a staging folder: $(ls -a "$tmp")" || ok
+
+# --- 2. Every stop is honoured, at every stage ------------------------------------------------------
+# Invariant: SIGINT/SIGTERM end the run within a second or two whatever it is doing, exit 130/143,
+# summary.json says interrupted and the stage, whole rows only, no child process left behind.
+mkdir -p "$tmp/bin"
+fake() { # NAME BODY: a stand-in program on PATH, named so pkill/pgrep can find it.
+  printf '#!/usr/bin/env bash\n# hb_fake_%s\n%s\n' "$$" "$2" >"$tmp/bin/$1"; chmod +x "$tmp/bin/$1"
+}
+stop_case() { # NAME SIGNAL STAGE WAIT-FOR-GLOB PATH-PREFIX SCENE ARGS...
+  local name=$1 sig=$2 stage=$3 glob=$4 pathp=$5 scene=$6; shift 6
+  local d="$tmp/stop_$name"
+  PATH="$pathp:$PATH" "$hb" run "$scene" --out "$d" --quiet "$@" >/dev/null 2>"$tmp/stop_err" &
+  local pid=$!
+  for _ in $(seq 300); do compgen -G "$tmp/.stop_$name.partial-*/$glob" >/dev/null && break; sleep 0.1; done
+  sleep 0.3
+  local t0; t0=$(date +%s.%N)
+  kill -"$sig" $pid; wait $pid; local got=$?
+  local took; took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+  local want; want=$([ "$sig" = INT ] && echo 130 || echo 143)
+  [ "$got" -eq "$want" ] && ok || fail "stop $name: exit $got, expected $want: $(cat "$tmp/stop_err")"
+  awk -v t="$took" 'BEGIN { exit !(t < 5) }' && ok || fail "stop $name: took $took s"
+  echo "stop $name ($stage): ended $took s after SIG$sig"
+  grep -q '"status": "interrupted"' "$d/summary.json" && ok || fail "stop $name: summary status"
+  grep -q "\"stage\": \"$stage\"" "$d/summary.json" && ok || fail "stop $name: stage is not $stage: $(grep stage "$d/summary.json")"
+  whole_rows "stop $name" "$d/state.csv"
+  sleep 0.2
+  if pgrep -f "hb_fake_$$" >/dev/null; then fail "stop $name: a child process was left running"; pkill -f "hb_fake_$$"; else ok; fi
+  [ ! -e "$d/movie.partial.mp4" ] && [ ! -e "$d/movie.mp4" ] && ok || fail "stop $name: a partial movie was left"
+}
+stop_case flight TERM flight state.csv "" "$tmp/long.yaml" --no-frames --no-movie --no-plots
+# One 50 s control period of a violent tumble at a tight accuracy: the stop lands inside stepTo.
+printf 'simulation: {duration: 100, dt: 50, accuracy: 1.0e-13}\ninitial_state: {w: [50, 30, 80]}\ncontroller: {plugin: hover_feedforward}\nlimits: {angular_speed: 1e6, position: 1e9, speed: 1e9}\n' >"$tmp/slowstep.yaml"
+stop_case integrator_step INT flight state.csv "" "$tmp/slowstep.yaml" --no-frames --no-movie --no-plots
+printf 'simulation: {duration: 60}\noutput: {width: 640, height: 360}\n' >"$tmp/frames.yaml"
+stop_case rendering TERM rendering "frames/frame_00010.png" "" "$tmp/frames.yaml" --no-movie --no-plots
+# ffmpeg that never reads: the frame pipe fills; the stop still ends it, and ffmpeg with it.
+fake ffmpeg 'exec sleep 300'
+stop_case encoding INT encoding "frames/frame_00001.png" "$tmp/bin" "$tmp/frames.yaml" --no-plots
+fake gnuplot 'exec sleep 300'
+stop_case plotting TERM plotting "state.csv" "$tmp/bin" "$hover" --duration 1 --no-frames --no-movie
+# A controller hanging inside update() with a long time limit: the watchdog ends the run on a stop.
+printf 'controller: {time_limit: 600}\nsimulation: {duration: 2}\n' >"$tmp/hang.yaml"
+stop_case in_controller TERM flight state.csv "" "$tmp/hang.yaml" --controller "$build/tests/faulty_plugins/slow.so" --no-frames --no-movie --no-plots
+# An ffmpeg that stops reading (or cannot encode): a warning naming it, the rest completes.
+for kind in exits_at_once reads_then_exits; do
+  case $kind in
+    exits_at_once) fake ffmpeg 'echo "Unknown encoder libx264" >&2; exit 1' ;;
+    reads_then_exits) fake ffmpeg 'head -c 100000 >/dev/null; echo "fake ffmpeg gave up" >&2; exit 1' ;;
+  esac
+  d="$tmp/ffmpeg_$kind"
+  PATH="$tmp/bin:$PATH" expect_status 0 "ffmpeg $kind" -- "$hb" run "$hover" --out "$d" --duration 1 --quiet --no-plots
+  expect_message "ffmpeg $kind" "warning: ffmpeg"
+  grep -q '"status": "completed"' "$d/summary.json" && ok || fail "ffmpeg $kind: not completed"
+  grep -q 'ffmpeg' "$d/summary.json" && ok || fail "ffmpeg $kind: summary warnings do not name ffmpeg"
+  [ "$(ls "$d/frames" | wc -l)" -eq 31 ] && ok || fail "ffmpeg $kind: frames missing"
+  [ ! -e "$d/movie.mp4" ] && [ ! -e "$d/movie.partial.mp4" ] && ok || fail "ffmpeg $kind: a movie file was left"
+done
+rm -f "$tmp/bin/ffmpeg" "$tmp/bin/gnuplot"
+
+# --- 3. Bounded work and memory for any accepted input ----------------------------------------------
+# Invariant: what is accepted finishes in time proportional to what was asked; beyond the caps,
+# exit 2 naming the key.
+cap_case() { # NAME KEY-IN-MESSAGE YAML [ARGS...]
+  local name=$1 key=$2 yaml=$3; shift 3
+  printf '%b' "$yaml" >"$tmp/cap.yaml"
+  expect_status 2 "cap $name" -- timeout 20 "$hb" run "$tmp/cap.yaml" --out "$tmp/cap_$name" --quiet "$@"
+  expect_message "cap $name" "$key"
+  expect_no_result "cap $name" "$tmp/cap_$name"
+}
+cap_case duration_option "--duration" 'name: c\n' --duration 1e12 --no-frames
+cap_case duration_option_inf "--duration" 'name: c\n' --duration inf --no-frames
+cap_case duration_option_nan "--duration" 'name: c\n' --duration nan --no-frames
+cap_case frames "output.fps" 'simulation: {duration: 100000}\noutput: {fps: 1000}\n'
+cap_case frames_by_duration_option "output.fps" 'name: c\n' --duration 3000
+expect_status 0 "no frame cap without frames" -- timeout 120 "$hb" run "$hover" --out "$tmp/nocap" --duration 700 --no-frames --no-movie --no-plots --quiet
+# A far hover target: the ground grid grows its spacing instead of its line count.
+printf 'controller: {plugin: pd_hover, config: {o_des: [30000, -20000, 0]}}\nsimulation: {duration: 0.5}\noutput: {width: 320, height: 180}\nlimits: {position: 1e9}\n' >"$tmp/far.yaml"
+t0=$(date +%s)
+expect_status 0 "far target renders" -- timeout 60 "$hb" run "$tmp/far.yaml" --out "$tmp/far" --no-plots --no-movie --quiet
+echo "far target: rendered in $(( $(date +%s) - t0 )) s"
+# compare holds controllers to controller.time_limit too.
+printf 'controller: {time_limit: 0.3}\nsimulation: {duration: 2}\n' >"$tmp/slowc.yaml"
+t0=$(date +%s)
+expect_status 1 "compare time limit" -- timeout 30 "$hb" compare "$tmp/slowc.yaml" --controller "$build/tests/faulty_plugins/slow.so" --out "$tmp/slowc" --no-plots
+expect_message "compare time limit" "did not return within controller.time_limit = 0.3 s"
+[ $(( $(date +%s) - t0 )) -lt 15 ] && ok || fail "compare time limit: not enforced in time"
+grep -q '"status": "sim_failed"' "$tmp/slowc/compare.json" && ok || fail "compare time limit: compare.json"
+
+# --- 4. A full disk is an honest failure -------------------------------------------------------------
+# Invariant: exit 1 with the file and 'No space left on device', whole rows only, no temporary
+# files, a summary.json when space allows.
+if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/small" && mount -t tmpfs -o size=2m tmpfs "$tmp/small" 2>/dev/null; then
+  full_case() { # NAME RESULT-JSON CSV COMMAND...
+    local name=$1 json=$2 csv=$3; shift 3
+    local d="$tmp/small/$name"
+    expect_status 1 "full disk $name" -- "$@" --out "$d"
+    expect_message "full disk $name" "No space left on device"
+    [ -f "$d/$json" ] && grep -q '"status": "output_error"' "$d/$json" && ok || fail "full disk $name: $json missing or wrong: $(ls -A "$d" 2>&1)"
+    grep -q 'No space left on device' "$d/$json" && ok || fail "full disk $name: $json does not say why"
+    [ ! -e "$d/$csv" ] || whole_rows "full disk $name" "$d/$csv"
+    local stray; stray=$(find "$tmp/small" -name '*.reserved' -o -name '*.partial*' -o -name '*.tmp' | head -3)
+    [ -z "$stray" ] && ok || fail "full disk $name: stray files: $stray"
+    rm -rf "$d" "$tmp/small"/.[!.]*
+  }
+  full_case frames summary.json state.csv "$hb" run "$hover" --quiet --no-movie --no-plots
+  full_case csv summary.json state.csv "$hb" run "$tmp/long.yaml" --duration 100 --quiet --no-frames --no-movie --no-plots
+  full_case compare compare.json compare.csv "$hb" compare "$tmp/long.yaml" --no-plots
+  # Already full before the run: refused as an output folder that cannot be written.
+  dd if=/dev/zero of="$tmp/small/filler" bs=64k 2>/dev/null
+  expect_status 2 "disk full before the run" -- "$hb" run "$hover" --out "$tmp/small/x" "${short[@]}"
+  expect_message "disk full before the run" "No space left on device"
+  umount "$tmp/small"
+else
+  echo "SKIPPED: full-disk tests need root to mount a 2 MB tmpfs"
+fi
+
+# --- 5. Paths reach helper programs safely; messages name the real cause -------------------------------
+# Invariant: any output path gives the six plots and the movie; no path is parsed as gnuplot or
+# ffmpeg syntax or as an option.
+for name in "it's here" "with space" $'new\nline\nsystem "touch '"$tmp"'/pwned"' "-dash" "quote\"d" 'back\slash'; do
+  d="$tmp/paths/$name"
+  expect_status 0 "path '$name'" -- "$hb" run "$hover" --out "$d" --duration 1 --quiet --no-frames
+  [ "$(ls "$d/plots" 2>/dev/null | wc -l)" -eq 6 ] && ok || fail "path '$name': $(ls "$d/plots" 2>&1 | wc -l) plots; $(cat "$tmp/err")"
+  [ -s "$d/movie.mp4" ] && ok || fail "path '$name': no movie"
+done
+[ ! -e "$tmp/pwned" ] && ok || fail "a path ran gnuplot commands"
+# Wrong causes, named right.
+mkdir -p "$tmp/adir"
+expect_status 2 "scene is a directory" -- "$hb" run "$tmp/adir" "${short[@]}"
+expect_message "scene is a directory" "directory"
+expect_status 2 "scene is /dev/zero" -- timeout 10 "$hb" run /dev/zero "${short[@]}"
+expect_message "scene is /dev/zero" "not a regular file"
+expect_status 2 "plugin is a directory" -- "$hb" run "$hover" "${short[@]}" --controller "$tmp/adir"
+expect_message "plugin is a directory" "--controller: controller plugin '$tmp/adir' is a directory"
+expect_status 2 "plugin is /dev/zero" -- "$hb" run "$hover" "${short[@]}" --controller /dev/zero
+expect_message "plugin is /dev/zero" "--controller: controller plugin '/dev/zero' is a character device"
+printf 'controller: {plugin: pd_hover, config: {kp: 3}}\n' >"$tmp/cfg.yaml"
+expect_status 2 "config error" -- "$hb" run "$tmp/cfg.yaml" "${short[@]}" --out "$tmp/cfg"
+expect_message "config error" "cfg.yaml:1: controller.config: "
+printf 'vehicle: {kF: 1e308}\n' >"$tmp/kf.yaml"
+expect_status 2 "kF overflow" -- "$hb" run "$tmp/kf.yaml" "${short[@]}" --out "$tmp/kf"
+if grep -q "nan" "$tmp/err"; then fail "kF overflow: message shows nan: $(cat "$tmp/err")"; else ok; fi
+expect_message "kF overflow" "vehicle.kF"
+# A camera looking straight down (view parallel to up) still draws the vehicle.
+printf 'output: {width: 320, height: 180, camera: {position: [0, 0, -4], target: [0, 0, 0]}}\nsimulation: {duration: 0.1}\ninitial_state: {o: [0, 0, 0]}\n' >"$tmp/topdown.yaml"
+expect_status 0 "top-down camera" -- "$hb" run "$tmp/topdown.yaml" --out "$tmp/topdown" --no-movie --no-plots --quiet
+[ "$(stat -c %s "$tmp/topdown/frames/frame_00000.png")" -gt 3000 ] && ok || fail "top-down camera: blank frame"
+# --version, and the version in every result.
+expect_status 0 "--version" -- "$hb" --version
+grep -q "^hummingbird [0-9]" "$tmp/out" && ok || fail "--version: $(cat "$tmp/out")"
+v=$(sed 's/^hummingbird //' "$tmp/out")
+grep -q "\"version\": \"$v\"" "$tmp/keep/summary.json" && ok || fail "summary.json lacks the version"
+grep -q "\"version\": \"$v\"" "$tmp/slowc/compare.json" && ok || fail "compare.json lacks the version"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
