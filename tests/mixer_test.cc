@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <utility>
+#include <vector>
+
 namespace hummingbird {
 namespace {
 
@@ -78,6 +82,51 @@ TEST(Mixer, RefusesSingularW) {
   Vehicle v = homework_vehicle();
   for (auto& r : v.rotors) r.spin = Spin::kCcw;
   EXPECT_THROW(Mixer{v}, std::invalid_argument);
+}
+
+// If this fails, the singularity test depends on the vehicle's scale: relative_det must be the same
+// for W, 1e-300 W and 1e300 W (no underflow of the column norms' product to 0, no overflow).
+TEST(Mixer, RelativeDetIsScaleFree) {
+  const Eigen::Matrix4d W = build_W(homework_vehicle());
+  const double rel = relative_det(W);
+  EXPECT_GT(std::abs(rel), 1e-3);
+  for (double scale : {1e-300, 1e-200, 1e200, 1e300}) {
+    EXPECT_NEAR(relative_det(W * scale), rel, 1e-12) << scale;
+  }
+  EXPECT_EQ(relative_det(Eigen::Matrix4d::Zero()), 0.0);
+  Eigen::Matrix4d inf = W;
+  inf(0, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(relative_det(inf), 0.0);
+}
+
+// If this fails, a vehicle of extreme but representable scale (kF and kM far from the Hummingbird's,
+// or of very different sizes) is refused as singular or gets a wrong or non-finite W^-1.
+TEST(Mixer, InvertsBadlyScaledW) {
+  for (const auto& [kF, kM] : std::vector<std::pair<double, double>>{
+           {1e-5, 1e-7}, {1e-150, 1e-152}, {1e150, 1e148}, {1e-40, 1e-7}, {1e-5, 1e-60}, {1e60, 1e-60}}) {
+    Vehicle v = homework_vehicle();
+    v.kF = kF;
+    v.kM = kM;
+    const Mixer m(v);
+    ASSERT_TRUE(m.W_inv().allFinite()) << kF << " " << kM;
+    // W^-1 W = I, with W's column scales divided out so every entry is O(1).
+    const Eigen::Matrix4d I = m.W_inv() * m.W();
+    EXPECT_LT((I - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-12) << kF << " " << kM;
+  }
+}
+
+// If this fails, a W that overflows double precision is reported as singular (or accepted) instead of
+// naming the overflow.
+TEST(Mixer, RefusesNonFiniteW) {
+  Vehicle v = homework_vehicle();
+  v.kF = 1e308;
+  v.rotors = plus_layout(4);  // kF l = 4e308 overflows.
+  try {
+    Mixer m(v);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

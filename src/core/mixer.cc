@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -31,21 +32,72 @@ Eigen::Matrix4d build_W(const Vehicle& vehicle) {
   return W;
 }
 
+namespace {
+
+// Multiplies each column (rows = false) or row (rows = true) of W by a power of two that brings its
+// largest entry into [0.5, 1): exact, and it makes the result independent of the units and scales of
+// kF, kM and the rotor positions. scale(i) receives the factor used for column or row i (0 when the
+// column or row is all zeros).
+Eigen::Matrix4d scaled(const Eigen::Matrix4d& W, bool rows, Eigen::Vector4d* scale) {
+  Eigen::Matrix4d out = W;
+  for (int i = 0; i < 4; ++i) {
+    const double m = rows ? W.row(i).cwiseAbs().maxCoeff() : W.col(i).cwiseAbs().maxCoeff();
+    if (!(m > 0) || !std::isfinite(m)) {
+      (*scale)(i) = 0;
+      continue;
+    }
+    int e;
+    std::frexp(m, &e);  // m = f 2^e with f in [0.5, 1).
+    (*scale)(i) = std::ldexp(1.0, -e);
+    if (rows)
+      out.row(i) = W.row(i) * (*scale)(i);
+    else
+      out.col(i) = W.col(i) * (*scale)(i);
+  }
+  return out;
+}
+
+}  // namespace
+
 double relative_det(const Eigen::Matrix4d& W) {
-  double scale = 1;
-  for (int i = 0; i < 4; ++i) scale *= W.col(i).norm();
-  return scale > 0 ? W.determinant() / scale : 0.0;
+  if (!W.allFinite()) return 0.0;
+  // det W / prod |W_i| equals the determinant of W with each column scaled to unit length; scaling by
+  // powers of two first keeps tiny (1e-300) and huge (1e300) columns from underflowing or overflowing.
+  Eigen::Vector4d scale;
+  Eigen::Matrix4d unit = scaled(W, false, &scale);
+  for (int i = 0; i < 4; ++i) {
+    if (scale(i) == 0) return 0.0;
+    unit.col(i).normalize();
+  }
+  return unit.determinant();
 }
 
 Mixer::Mixer(const Vehicle& vehicle) : W_(build_W(vehicle)), s_max_(vehicle.s_max()) {
-  const double rel = relative_det(W_);
-  if (!(std::abs(rel) > kSingularRelativeDet)) {
+  if (!W_.allFinite())
     throw std::invalid_argument(
-        "the mixer W built from the rotors is singular (det W = " + std::to_string(W_.determinant()) +
-        "): u cannot be used as the input; check the rotors' positions, axes and spins (two "
-        "CCW and two CW rotors are needed for yaw)");
+        "the mixer W has entries that are not finite: kF, kM or a rotor position is too large for "
+        "double precision");
+  // Rows of W are torques (N m) and a thrust (N): equilibrate them too, so the test does not depend on
+  // the units or on kF and kM being of very different sizes. E = R W C with R, C diagonal powers of two.
+  Eigen::Vector4d row_scale, col_scale;
+  const Eigen::Matrix4d RW = scaled(W_, true, &row_scale);
+  const double rel = relative_det(RW);
+  if (!(std::abs(rel) > kSingularRelativeDet)) {
+    std::ostringstream msg;
+    msg << "the mixer W built from the rotors is singular (det W relative to the scale of its rows and "
+           "columns = "
+        << rel
+        << "): u cannot be used as the input; check the rotors' positions, axes and spins (two CCW and "
+           "two CW rotors are needed for yaw)";
+    throw std::invalid_argument(msg.str());
   }
-  W_inv_ = W_.inverse();
+  const Eigen::Matrix4d E = scaled(RW, false, &col_scale);
+  // W^-1 = C E^-1 R.
+  W_inv_ = col_scale.asDiagonal() * E.inverse() * row_scale.asDiagonal();
+  if (!W_inv_.allFinite())
+    throw std::invalid_argument(
+        "the mixer's inverse W^-1 has entries that overflow double precision: kF, kM or the rotor "
+        "positions are too small");
 }
 
 BoundedInput Mixer::bound(const Eigen::Vector4d& u_desired) const {

@@ -24,7 +24,8 @@ struct BoundedInput {
 
 class Mixer {
  public:
-  // Throws std::invalid_argument if W is singular (|det W| tiny relative to its scale).
+  // Throws std::invalid_argument if W has non-finite entries, if W is singular (the relative_det of W
+  // with its rows scaled to a common size is below 1e-9), or if W^-1 overflows.
   explicit Mixer(const Vehicle& vehicle);
 
   const Eigen::Matrix4d& W() const { return W_; }
@@ -40,7 +41,8 @@ class Mixer {
   double s_max_;
 };
 
-// det W relative to the product of W's column norms: 0 for a singular W, 1 for orthogonal columns.
+// det W relative to the product of W's column norms: 0 for a singular W (or one with a non-finite
+// entry), +-1 for orthogonal columns. Scale-free: the same for W and 1e-300 W or 1e300 W.
 double relative_det(const Eigen::Matrix4d& W);
 
 }  // namespace hummingbird
