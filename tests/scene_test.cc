@@ -3,8 +3,17 @@
 #include "scene/scene.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "core/mixer.h"
 
 namespace hummingbird {
 namespace {
@@ -104,6 +113,418 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bogus: 1\n", "bogus", 1, "unknown key"},
         BadCase{"controller:\n  config: {k: \"\xae\"}\n", "controller.config", 2, "UTF-8"},
         BadCase{"", "", 0, "empty"}));
+
+// The message of the InputError that parse_scene(yaml) throws; fails the test if it accepts.
+std::string refusal(const std::string& yaml, const std::string& path = "bad.yaml") {
+  try {
+    parse_scene(yaml, path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << yaml.substr(0, 2000);
+  return "";
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// If this fails, a key given twice in some mapping is silently resolved (yaml-cpp keeps both: the
+// scene reads the first, controller.config's JSON the last) instead of refused with the line of the
+// second occurrence, its column, the key path and the line of the first.
+TEST(SceneDuplicateKeys, RefusedInEveryMappingAtAnyDepth) {
+  EXPECT_EQ(refusal("vehicle:\n  mass: 1\n  kF: 1e-5\n  mass: 2\n"),
+            "bad.yaml:4:3: vehicle.mass: duplicate key 'mass' (first at line 2)");
+  struct Case {
+    const char* yaml;
+    const char* key;
+    int line;
+  };
+  for (const Case& c : {
+           Case{"name: a\nname: b\n", "name", 2},
+           Case{"vehicle: {}\nvehicle: {mass: 1}\n", "vehicle", 2},
+           Case{"vehicle:\n  rotors:\n"
+                "    - {position: [0.5, 0, 0], axis: [0, 0, -1], spin: ccw, spin: cw}\n"
+                "    - {position: [0, 0.5, 0], axis: [0, 0, -1], spin: cw}\n"
+                "    - {position: [-0.5, 0, 0], axis: [0, 0, -1], spin: ccw}\n"
+                "    - {position: [0, -0.5, 0], axis: [0, 0, -1], spin: cw}\n",
+                "vehicle.rotors[0].spin", 3},
+           Case{"controller:\n  config:\n    gains:\n      k: 1\n      k: 2\n", "controller.config.gains.k",
+                5},
+           Case{"controller:\n  config:\n    list:\n      - {a: 1}\n      - {a: 1, b: 2, a: 3}\n",
+                "controller.config.list[1].a", 5},
+           Case{"controller:\n  config: {\"q\": 1, q: 2}\n", "controller.config.q", 2},
+           Case{"output:\n  camera: {position: [1, 2, 3], target: [0, 0, 0], position: [1, 2, 4]}\n",
+                "output.camera.position", 2},
+           Case{"simulation: {dt: 0.01}\ncompare: {}\nsimulation: {dt: 0.02}\n", "simulation", 3},
+       }) {
+    try {
+      parse_scene(c.yaml, "bad.yaml");
+      ADD_FAILURE() << "accepted:\n" << c.yaml;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_TRUE(has(e.what(), "duplicate key")) << e.what();
+    }
+  }
+  // The same key in different mappings is no duplicate.
+  EXPECT_NO_THROW(parse_scene("controller:\n  config: {a: {a: 1}, b: [{a: 1}, {a: 2}]}\n", "ok.yaml"));
+}
+
+// If this fails, a key that is not text (a '?' complex key, or null) reaches the scene readers or the
+// JSON of controller.config, where it would silently become "".
+TEST(SceneDuplicateKeys, NonTextKeysAreRefused) {
+  EXPECT_TRUE(has(refusal("? [a]\n: 1\n"), "expected a text key"));
+  EXPECT_TRUE(has(refusal("controller:\n  config: {~: 1}\n"), "controller.config: expected a text key"));
+  EXPECT_TRUE(has(refusal("controller:\n  config:\n    null: 1\n"), "empty or null"));
+  const Scene s = parse_scene("controller:\n  config: {'null': 1}\n", "ok.yaml");
+  EXPECT_EQ(s.controller.config_json, "{\"null\":1}");
+}
+
+// "Billion laughs": `a: &a [x, x, ...]`, `b: &b [*a, *a, ...]`, ... n levels of m aliases.
+std::string alias_tree(int levels, int width) {
+  std::string y = "controller:\n  config:\n    l0: &l0 [";
+  for (int j = 0; j < width; ++j) y += j ? ", x" : "x";
+  y += "]\n";
+  for (int i = 1; i < levels; ++i) {
+    y += "    l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int j = 0; j < width; ++j) y += (j ? ", *l" : "*l") + std::to_string(i - 1);
+    y += "]\n";
+  }
+  return y;
+}
+
+// If this fails, a small document can make the loader do unbounded work: a tree of YAML aliases that
+// expands to 1e9 nodes, an alias inside its own anchor (a cycle), deep nesting, a huge list, or an
+// aliased long text must be refused quickly, naming where the cap was crossed and the caps' values.
+TEST(SceneDocumentCaps, AliasExpansionIsBounded) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string laughs = refusal(alias_tree(9, 10));  // 1e9 nodes once expanded.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_TRUE(has(laughs, "controller.config.l")) << laughs;
+  EXPECT_TRUE(has(laughs, "YAML aliases")) << laughs;
+  EXPECT_TRUE(has(laughs, "more than " + std::to_string(kMaxYamlNodes))) << laughs;
+
+  const std::string cycle = refusal("controller:\n  config:\n    x: &a [1, *a]\n");
+  EXPECT_TRUE(has(cycle, "controller.config.x[1][1]")) << cycle;
+  EXPECT_TRUE(has(cycle, std::to_string(kMaxYamlDepth) + " levels deep")) << cycle;
+  EXPECT_TRUE(has(cycle, "YAML aliases")) << cycle;
+
+  // An aliased long text: under 1 MiB as written, 18 MB as expanded.
+  std::string text = "controller:\n  config:\n    t: &t " + std::string(600'000, 'x') + "\n    u: [";
+  for (int i = 0; i < 30; ++i) text += i ? ", *t" : "*t";
+  const std::string bytes = refusal(text + "]\n");
+  EXPECT_TRUE(has(bytes, "controller.config.u[")) << bytes.substr(0, 300);
+  EXPECT_TRUE(has(bytes, std::to_string(kMaxYamlExpandedBytes) + " bytes")) << bytes.substr(0, 300);
+
+  // A few levels of aliases are fine, and expand in the JSON the plugin gets.
+  const Scene s = parse_scene(alias_tree(3, 3), "ok.yaml");
+  EXPECT_TRUE(has(s.controller.config_json, "\"l2\":[[[\"x\",\"x\",\"x\"]")) << s.controller.config_json;
+}
+
+// If this fails, a document that is large or deep as written (no aliases) is built into a tree of
+// unbounded size, or a second document after '---' is silently ignored.
+TEST(SceneDocumentCaps, SizeDepthAndDocumentCount) {
+  std::string deep = "controller:\n  config: {a: ";
+  deep += std::string(kMaxYamlDepth, '[') + std::string(kMaxYamlDepth, ']') + "}\n";
+  EXPECT_TRUE(has(refusal(deep), "levels deep"));
+  std::string ok = "controller:\n  config: {a: " + std::string(40, '[') + std::string(40, ']') + "}\n";
+  EXPECT_NO_THROW(parse_scene(ok, "ok.yaml"));
+
+  std::string many = "controller:\n  config: {a: [";
+  for (long i = 0; i <= kMaxYamlNodes; ++i) many += "0,";
+  many += "0]}\n";
+  EXPECT_TRUE(has(refusal(many), "more than " + std::to_string(kMaxYamlNodes) + " YAML nodes"));
+
+  const std::string big = "# " + std::string(kMaxSceneBytes, 'x') + "\n";
+  EXPECT_TRUE(has(refusal(big), "more than the " + std::to_string(kMaxSceneBytes)));
+
+  const std::string two = refusal("name: a\n---\nname: b\n");
+  EXPECT_TRUE(has(two, "bad.yaml:2:1: a second YAML document")) << two;
+}
+
+// A fresh empty folder for one test's files.
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hb_scene_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string load_refusal(const std::string& path) {
+  try {
+    load_scene(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "loaded " << path;
+  return "";
+}
+
+// If this fails, load_scene names the wrong cause for a path that is not a scene file (a folder read
+// as "the scene is empty", /dev/zero read forever), loses the system's reason for a missing file,
+// reads a file beyond the size cap, or no longer reads a FIFO such as bash's <(...).
+TEST(SceneFiles, KindsOfPathAreNamed) {
+  const auto dir = temp_dir("files");
+  EXPECT_EQ(load_refusal(dir.string()), dir.string() + ": is a directory, expected a scene file (YAML)");
+  EXPECT_TRUE(has(load_refusal("/dev/zero"), "/dev/zero: is not a regular file (a character device)"));
+  EXPECT_TRUE(has(load_refusal("/dev/null"), "is not a regular file"));
+  EXPECT_EQ(load_refusal((dir / "missing.yaml").string()),
+            (dir / "missing.yaml").string() +
+                ": cannot open the scene file (does it exist?): No such file or directory");
+
+  const std::string big = (dir / "big.yaml").string();
+  {
+    std::ofstream out(big);
+    out << "# " << std::string(kMaxSceneBytes, 'x') << "\n";
+  }
+  EXPECT_TRUE(has(load_refusal(big), "larger than " + std::to_string(kMaxSceneBytes) + " bytes"));
+
+  const std::string fifo = (dir / "piped.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::ofstream out(fifo);
+    out << "simulation: {duration: 2}\n";
+  });
+  const Scene s = load_scene(fifo);
+  writer.join();
+  EXPECT_EQ(s.name, "piped");
+  EXPECT_EQ(s.simulation.samples(), 201);
+  std::filesystem::remove_all(dir);
+}
+
+// If this fails, a scene name (or the file stem used when name: is absent) that makes a surprising
+// output folder is accepted: '.' or '..' (the working directory, output/ itself), a hidden folder, an
+// option-like '-x', a path, or a name longer than kMaxNameLength.
+TEST(SceneName, MustStartWithLetterOrDigitAndBeShort) {
+  for (const std::string& bad :
+       std::vector<std::string>{".", "..", ".hidden", "-rf", "_x", "a/b", "a b", "\xc3\xa9t\xc3\xa9", "a:b",
+                                std::string(kMaxNameLength + 1, 'a')}) {
+    try {
+      parse_scene("name: '" + bad + "'\n", "bad.yaml");
+      ADD_FAILURE() << "accepted name " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "name") << e.what();
+      EXPECT_EQ(e.line(), 1) << e.what();
+      EXPECT_TRUE(has(e.what(), "starts with a letter or digit")) << e.what();
+    }
+  }
+  for (const std::string& good :
+       std::vector<std::string>{"a", "0", "hover-2.v1_x", std::string(kMaxNameLength, 'z')})
+    EXPECT_EQ(parse_scene("name: '" + good + "'\n", "ok.yaml").name, good);
+
+  for (const std::string path : {"dir/.yaml", "dir/.hidden.yaml", "-x.yaml", "dir/..", "dir/.", "a b.yaml"}) {
+    const std::string msg = refusal("simulation: {dt: 0.01}\n", path);
+    EXPECT_TRUE(has(msg, "add a name: key")) << msg;
+    EXPECT_EQ(msg.rfind(path + ": name: ", 0), 0u) << msg;
+  }
+  EXPECT_EQ(parse_scene("simulation: {dt: 0.01}\n", "dir/my_scene.v2.yaml").name, "my_scene.v2");
+}
+
+// If this fails, a number outside a documented cap is accepted (and could later overflow a conversion
+// or make a run unbounded) or a number at a cap is refused.
+TEST(SceneNumberCaps, AccuraciesTimeLimitAndSampleCount) {
+  for (const std::string key :
+       {"simulation.accuracy", "compare.reference_accuracy", "compare.simulation_accuracy"}) {
+    const std::string section = key.substr(0, key.find('.'));
+    const std::string name = key.substr(key.find('.') + 1);
+    const auto yaml = [&](const std::string& v) { return section + ":\n  " + name + ": " + v + "\n"; };
+    EXPECT_NO_THROW(parse_scene(yaml("1e-14"), "ok.yaml")) << key;
+    EXPECT_NO_THROW(parse_scene(yaml("0.5"), "ok.yaml")) << key;
+    for (const std::string v : {"9.9e-15", "1e-300", "1", "2", "0"}) {
+      const std::string msg = refusal(yaml(v));
+      EXPECT_TRUE(has(msg, "bad.yaml:2:") && has(msg, key + ": expected")) << msg;
+    }
+  }
+  EXPECT_DOUBLE_EQ(parse_scene("controller: {time_limit: 0.001}", "ok.yaml").controller.time_limit, 1e-3);
+  EXPECT_DOUBLE_EQ(parse_scene("controller: {time_limit: 86400}", "ok.yaml").controller.time_limit, 86400);
+  for (const std::string v : {"0.0009", "86401", "1e300", "-1", "0"})
+    EXPECT_TRUE(has(refusal("controller: {time_limit: " + v + "}"),
+                    "controller.time_limit: expected a time limit (s) from 0.001 to 86400, got " + v));
+
+  EXPECT_TRUE(has(refusal("simulation:\n  duration: 1e308\n"),
+                  "bad.yaml:2:13: simulation.duration: duration / dt = inf asks for more"))
+      << refusal("simulation:\n  duration: 1e308\n");
+  EXPECT_TRUE(
+      has(refusal("simulation:\n  dt: 5e-324\n"), "simulation.dt: duration / dt = inf asks for more"));
+  EXPECT_TRUE(has(refusal("simulation: {duration: 100000, dt: 0.01}"), "more than 10000000 samples"));
+  EXPECT_EQ(parse_scene("simulation: {duration: 99999.99, dt: 0.01}", "ok.yaml").simulation.samples(),
+            kMaxSamples);
+}
+
+// If this fails, the checked sample count that --duration reuses accepts a bad pair, converts an
+// out-of-range double to an integer, or throws something the caller cannot wrap with its own key.
+TEST(SceneNumberCaps, CheckedSampleCount) {
+  EXPECT_EQ(checked_sample_count(10, 0.01), 1001);
+  EXPECT_EQ(checked_sample_count(0.01, 0.01), 2);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  struct Case {
+    double duration, dt;
+    const char* expected;
+  };
+  for (const Case& c :
+       {Case{1, 0.3, "expected duration to be a whole number of control periods dt = 0.3 s"},
+        Case{1e308, 1e-308, "asks for more than 10000000 samples"}, Case{9.3e18, 1, "asks for more than"},
+        Case{0.01, 1, "expected dt <= duration"}, Case{inf, 0.01, "positive finite duration"},
+        Case{nan, 0.01, "positive finite duration"}, Case{-1, 0.01, "positive finite duration"},
+        Case{0, 0.01, "positive finite duration"}, Case{1, 0, "positive finite control period"},
+        Case{1, nan, "positive finite control period"}, Case{1, -inf, "positive finite control period"}}) {
+    try {
+      checked_sample_count(c.duration, c.dt);
+      ADD_FAILURE() << "accepted " << c.duration << " " << c.dt;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_TRUE(has(e.what(), c.expected)) << e.what();
+    }
+  }
+}
+
+// Every numeric key of a scene, as YAML with '@' where the number goes. List entries are separate
+// keys: vehicle.inertia[1], vehicle.rotors[2].position[0], analysis.bounding_examples[0][3], ...
+struct NumericKey {
+  std::string key;
+  std::string yaml;
+};
+
+std::string vec(int at, const std::vector<std::string>& values) {
+  std::string out = "[";
+  for (size_t i = 0; i < values.size(); ++i)
+    out += (i ? ", " : "") + (static_cast<int>(i) == at ? std::string("@") : values[i]);
+  return out + "]";
+}
+
+std::vector<NumericKey> numeric_keys() {
+  std::vector<NumericKey> keys;
+  const auto idx = [](int i) { return "[" + std::to_string(i) + "]"; };
+  for (const std::string k : {"mass", "gravity", "kF", "kM", "sigma_max", "arm_length"})
+    keys.push_back({"vehicle." + k, "vehicle: {" + k + ": @}\n"});
+  for (int i = 0; i < 3; ++i)
+    keys.push_back({"vehicle.inertia" + idx(i),
+                    "vehicle: {inertia: " + vec(i, {"3.65e-3", "3.68e-3", "7.03e-3"}) + "}\n"});
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      std::string m = "vehicle: {inertia: [";
+      for (int r = 0; r < 3; ++r) {
+        std::vector<std::string> row = {"0", "0", "0"};
+        row[r] = std::string("5e-3");
+        m += (r ? ", " : "") + vec(r == i ? j : r == j ? i : -1, row);
+      }
+      keys.push_back({"vehicle.inertia" + idx(i) + idx(j), m + "]}\n"});
+    }
+  const std::vector<std::vector<std::string>> positions = {
+      {"0.5", "0", "0"}, {"0", "0.5", "0"}, {"-0.5", "0", "0"}, {"0", "-0.5", "0"}};
+  const char* spins[] = {"ccw", "cw", "ccw", "cw"};
+  for (const char* field : {"position", "axis"})
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 3; ++c) {
+        std::string y = "vehicle:\n  rotors:\n";
+        for (int q = 0; q < 4; ++q) {
+          const bool here = q == r;
+          y += "    - {position: " + vec(here && field[0] == 'p' ? c : -1, positions[q]) +
+               ", axis: " + vec(here && field[0] == 'a' ? c : -1, {"0", "0", "-1"}) + ", spin: " + spins[q] +
+               "}\n";
+        }
+        keys.push_back({"vehicle.rotors" + idx(r) + "." + field + idx(c), y});
+      }
+  for (const char* k : {"o", "theta", "theta_deg", "v", "w"})
+    for (int i = 0; i < 3; ++i)
+      keys.push_back({std::string("initial_state.") + k + idx(i),
+                      std::string("initial_state: {") + k + ": " + vec(i, {"0.1", "0.2", "0.3"}) + "}\n"});
+  for (const char* k : {"duration", "dt", "accuracy"})
+    keys.push_back({std::string("simulation.") + k, std::string("simulation: {") + k + ": @}\n"});
+  keys.push_back({"controller.time_limit", "controller: {time_limit: @}\n"});
+  for (const char* k : {"position", "speed", "angular_speed"})
+    keys.push_back({std::string("limits.") + k, std::string("limits: {") + k + ": @}\n"});
+  for (const char* k : {"fps", "width", "height"})
+    keys.push_back({std::string("output.") + k, std::string("output: {") + k + ": @}\n"});
+  for (const char* k : {"position", "target"})
+    for (int i = 0; i < 3; ++i)
+      keys.push_back({std::string("output.camera.") + k + idx(i),
+                      std::string("output: {camera: {") + k + ": " + vec(i, {"1", "2", "3"}) + "}}\n"});
+  for (int i = 0; i < 4; ++i)
+    keys.push_back({"analysis.bounding_examples[0]" + idx(i),
+                    "analysis: {bounding_examples: [" + vec(i, {"0", "0", "0", "5"}) + "]}\n"});
+  for (const char* k : {"reference_accuracy", "simulation_accuracy", "singular_cos_theta2"})
+    keys.push_back({std::string("compare.") + k, std::string("compare: {") + k + ": @}\n"});
+  return keys;
+}
+
+// yaml with every '@' replaced by value (an off-diagonal inertia entry appears twice).
+std::string substitute(std::string yaml, const std::string& value) {
+  for (size_t at; (at = yaml.find('@')) != std::string::npos;) yaml.replace(at, 1, value);
+  return yaml;
+}
+
+// The quantities derived from the vehicle that the mixer, the controller and the dynamics use.
+bool vehicle_derived_finite(const Vehicle& v) {
+  const Mixer m(v);
+  const HoverPoint h = hover_point(v, m);
+  return m.W().allFinite() && m.W_inv().allFinite() && std::isfinite(m.s_max()) && m.s_max() > 0 &&
+         h.bounded.s_desired.allFinite() && v.J.inverse().allFinite() && std::isfinite(1 / v.m);
+}
+
+// If this fails, an extreme vehicle number is accepted with a W, W^-1, sigma_max^2, hover input or
+// J^-1 that is not finite, or is refused under another key (for example kF: 1e308 reported as "the
+// mixer W is singular (det W = -nan)" on vehicle).
+TEST(SceneVehicleMagnitudes, EveryVehicleNumberLoadsFiniteOrNamesItsKey) {
+  int loaded = 0, refused = 0;
+  for (const NumericKey& k : numeric_keys()) {
+    if (k.key.rfind("vehicle.", 0) != 0) continue;
+    const bool is_axis = has(k.key, ".axis");
+    for (const char* value : {"1e308", "-1e308", "1e-308", "5e-324", "1.7976931348623157e308", "1e50",
+                              "1e-50", "1e51", "1e-51", "-1e-51"}) {
+      const std::string yaml = substitute(k.yaml, value);
+      try {
+        const Scene s = parse_scene(yaml, "v.yaml");
+        EXPECT_TRUE(vehicle_derived_finite(s.vehicle)) << yaml;
+        ++loaded;
+      } catch (const InputError& e) {
+        ++refused;
+        const double x = std::strtod(value, nullptr);
+        const bool beyond_caps = std::abs(x) > kMaxVehicleMagnitude || std::abs(x) < kMinVehicleMagnitude;
+        // Out of the caps: the key itself. Within them, a consequence for the vehicle as a whole
+        // (cannot hover, singular W, triangle inequality) may be named on the vehicle, the inertia or
+        // the rotors.
+        if (beyond_caps && !is_axis)
+          EXPECT_EQ(e.key(), k.key) << value << ": " << e.what();
+        else
+          EXPECT_EQ(k.key.rfind(e.key(), 0), 0u) << k.key << " = " << value << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(refused, 0);
+}
+
+// If this fails, some numeric key given an extreme value makes parse_scene throw something other than
+// an InputError, or (under scripts/test.sh's UBSan with -fsanitize=float-cast-overflow) do undefined
+// behaviour such as converting 1e308 to an integer; or the accepted scene's sample count is unsafe.
+TEST(SceneNumericBattery, EveryNumericKeyEveryExtremeValue) {
+  int loaded = 0, refused = 0;
+  for (const NumericKey& k : numeric_keys()) {
+    for (const char* value : {"1e308", "-1e308", "1e-308", "5e-324", "0", "-0.0", "9.3e18", "-9.3e18", "1e19",
+                              "4294967296", ".inf", ".nan", "1e-15"}) {
+      const std::string yaml = substitute(k.yaml, value);
+      try {
+        const Scene s = parse_scene(yaml, "n.yaml");
+        const long n = s.simulation.samples();
+        EXPECT_GE(n, 2) << yaml;
+        EXPECT_LE(n, kMaxSamples) << yaml;
+        if (k.key.rfind("vehicle.", 0) == 0) {
+          EXPECT_TRUE(vehicle_derived_finite(s.vehicle)) << yaml;
+        }
+        ++loaded;
+      } catch (const InputError& e) {
+        ++refused;
+        // Named in the key's own section (vehicle, initial_state, ...).
+        const std::string section = k.key.substr(0, k.key.find_first_of(".["));
+        EXPECT_EQ(e.key().rfind(section, 0), 0u) << k.key << " = " << value << ": " << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << k.key << " = " << value << ": not an InputError: " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(refused, 0);
+}
 
 // If this fails, an input the fuzzer once crashed the loader with is no longer handled: each file in
 // tests/fuzz/regressions must load or be refused with an InputError, nothing else.

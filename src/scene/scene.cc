@@ -1,14 +1,25 @@
-// Scene loading: YAML text -> validated Scene. Every key is checked for type, length and range;
-// unknown keys are errors with the nearest known key suggested. The vehicle is checked as a whole
-// too: positive-definite inertia, a non-singular W, and a hover input inside the rotors' range.
+// Scene loading: YAML text -> validated Scene. Before any key is read, the document as a whole is
+// checked: its size, node count and depth (aliases followed, see the caps in scene.h), and duplicate
+// or non-text keys at any depth. Then every key is checked for type, length and range; unknown keys
+// are errors with the nearest known key suggested. The vehicle is checked as a whole too:
+// positive-definite inertia, a non-singular W, and a hover input inside the rotors' range.
 #include "scene/scene.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
+#include <unordered_map>
 
 #include "core/mixer.h"
 
@@ -18,12 +29,59 @@ const std::vector<std::string> kIntegrators = {"runge_kutta_merson",   "runge_ku
                                                "runge_kutta_feldberg", "verlet",
                                                "semi_explicit_euler2", "cpodes"};
 
-// duration / dt must be this close to a whole number of control periods.
-constexpr double kWholePeriodsTolerance = 1e-9;
-// Largest number of control samples a scene may ask for (a typo guard: 1e7 samples is ~1 GB CSV).
-constexpr long kMaxSamples = 10'000'000;
+namespace {
 
-long SimulationSettings::samples() const { return std::lround(duration / dt) + 1; }
+// The shortest text that reads back as x: 0.01 (not 0.01000000000000000021), 86400, 1e50, 1e-14.
+std::string format_number(double x) {
+  char buf[40];
+  if (std::abs(x) < 1e15 && x == std::floor(x)) {
+    std::snprintf(buf, sizeof buf, "%.0f", x);
+    return buf;
+  }
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  std::string out = buf;  // 1e+50 -> 1e50, 1e-05 -> 1e-5.
+  const size_t e = out.find('e');
+  if (e != std::string::npos) {
+    std::string mantissa = out.substr(0, e), exponent = out.substr(e + 1);
+    const bool negative = exponent[0] == '-';
+    exponent = exponent.substr(exponent[0] == '-' || exponent[0] == '+' ? 1 : 0);
+    exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+    out = mantissa + "e" + (negative ? "-" : "") + exponent;
+  }
+  return out;
+}
+
+// User text inside a message, shortened so a huge value does not flood the terminal.
+std::string shown(const std::string& text) {
+  constexpr size_t kMax = 80;
+  return text.size() <= kMax ? text
+                             : text.substr(0, kMax) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
+}  // namespace
+
+long checked_sample_count(double duration, double dt) {
+  if (!(duration > 0) || !std::isfinite(duration))
+    throw std::invalid_argument("expected a positive finite duration (s), got " + format_number(duration));
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw std::invalid_argument("expected a positive finite control period dt (s), got " + format_number(dt));
+  if (dt > duration)
+    throw std::invalid_argument("expected dt <= duration (dt = " + format_number(dt) +
+                                " s, duration = " + format_number(duration) + " s)");
+  const double periods = duration / dt;  // Finite or +inf; >= 1.
+  if (!(periods + 1 <= static_cast<double>(kMaxSamples)))
+    throw std::invalid_argument("duration / dt = " + format_number(periods) + " asks for more than " +
+                                std::to_string(kMaxSamples) + " samples (the most one flight may have)");
+  if (std::abs(periods - std::round(periods)) > kWholePeriodsTolerance * periods)
+    throw std::invalid_argument("expected duration to be a whole number of control periods dt = " +
+                                format_number(dt) + " s (duration / dt = " + format_number(periods) + ")");
+  return static_cast<long>(std::round(periods)) + 1;  // periods <= kMaxSamples - 1: no overflow.
+}
+
+long SimulationSettings::samples() const { return checked_sample_count(duration, dt); }
 
 namespace {
 
@@ -45,7 +103,7 @@ class Reader {
     for (const auto& kv : n) {
       const std::string k = kv.first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-      std::string msg = "unknown key '" + k + "'";
+      std::string msg = "unknown key '" + shown(k) + "'";
       const std::string near = nearest(k, allowed);
       if (!near.empty()) msg += " (did you mean '" + near + "'?)";
       std::string known;
@@ -58,13 +116,52 @@ class Reader {
     if (!n.IsScalar()) fail(n, key, "expected a number");
     double value;
     if (!YAML::convert<double>::decode(n, value) || !std::isfinite(value))
-      fail(n, key, "expected a finite number, got '" + n.Scalar() + "'");
+      fail(n, key, "expected a finite number, got '" + shown(n.Scalar()) + "'");
     return value;
+  }
+
+  // x, read from n, as a vehicle number: 0 or of magnitude within [kMinVehicleMagnitude,
+  // kMaxVehicleMagnitude], so that W, W^-1, the hover input and the dynamics stay finite.
+  double vehicle_magnitude(const YAML::Node& n, const std::string& key, double x, bool zero_allowed) const {
+    const double a = std::abs(x);
+    if (a > kMaxVehicleMagnitude)
+      fail(n, key,
+           shown(n.Scalar()) +
+               " is too large: W, W^-1, the hover input and the dynamics multiply the "
+               "vehicle's numbers together and would overflow double precision; expected a magnitude of at "
+               "most " +
+               format_number(kMaxVehicleMagnitude) + " (SI units)");
+    if (a > 0 && a < kMinVehicleMagnitude)
+      fail(n, key,
+           shown(n.Scalar()) +
+               " is too small: W, W^-1, the hover input and the dynamics multiply the "
+               "vehicle's numbers together and would underflow double precision; expected " +
+               std::string(zero_allowed ? "0 or " : "") + "a magnitude of at least " +
+               format_number(kMinVehicleMagnitude) + " (SI units)");
+    return x;
+  }
+
+  Eigen::Vector3d vehicle_vec3(const YAML::Node& n, const std::string& key) const {
+    const Eigen::Vector3d v = vec3(n, key);
+    for (int i = 0; i < 3; ++i) vehicle_magnitude(n[i], key + "[" + std::to_string(i) + "]", v(i), true);
+    return v;
   }
 
   double positive(const YAML::Node& n, const std::string& key) const {
     const double x = number(n, key);
-    if (!(x > 0)) fail(n, key, "expected a positive number, got " + n.Scalar());
+    if (!(x > 0)) fail(n, key, "expected a positive number, got " + shown(n.Scalar()));
+    return x;
+  }
+
+  // A number in [lo, hi] (hi_open: [lo, hi)); `what` names the quantity and its unit for the message.
+  double in_range(const YAML::Node& n, const std::string& key, double lo, double hi, bool hi_open,
+                  const std::string& what) const {
+    const double x = number(n, key);
+    if (!(x >= lo) || (hi_open ? !(x < hi) : !(x <= hi)))
+      fail(n, key,
+           "expected " + what + " from " + format_number(lo) +
+               (hi_open ? " up to (not including) " : " to ") + format_number(hi) + ", got " +
+               shown(n.Scalar()));
     return x;
   }
 
@@ -76,14 +173,14 @@ class Reader {
 
   double non_negative(const YAML::Node& n, const std::string& key) const {
     const double x = number(n, key);
-    if (x < 0) fail(n, key, "expected a number >= 0, got " + n.Scalar());
+    if (x < 0) fail(n, key, "expected a number >= 0, got " + shown(n.Scalar()));
     return x;
   }
 
   int positive_int(const YAML::Node& n, const std::string& key, int max) const {
     const double x = positive(n, key);
     if (x != std::floor(x) || x > max)
-      fail(n, key, "expected a whole number from 1 to " + std::to_string(max) + ", got " + n.Scalar());
+      fail(n, key, "expected a whole number from 1 to " + std::to_string(max) + ", got " + shown(n.Scalar()));
     return static_cast<int>(x);
   }
 
@@ -117,7 +214,7 @@ class Reader {
     if (std::find(allowed.begin(), allowed.end(), s) != allowed.end()) return s;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    std::string msg = "expected one of " + list + ", got '" + s + "'";
+    std::string msg = "expected one of " + list + ", got '" + shown(s) + "'";
     const std::string near = nearest(s, allowed);
     if (!near.empty()) msg += " (did you mean '" + near + "'?)";
     fail(n, key, msg);
@@ -159,27 +256,40 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
   const std::string k = "vehicle";
   r.map(n, k, {"mass", "gravity", "inertia", "kF", "kM", "sigma_max", "rotors", "arm_length"});
   Vehicle v;
-  r.positive_if_given(n, k, "mass", &v.m);
-  if (n["gravity"]) v.g = r.non_negative(n["gravity"], "vehicle.gravity");
-  r.positive_if_given(n, k, "kF", &v.kF);
-  r.positive_if_given(n, k, "kM", &v.kM);
-  r.positive_if_given(n, k, "sigma_max", &v.sigma_max);
+  // A positive vehicle number, within the vehicle magnitude caps.
+  const auto positive = [&](const char* name, double* out) {
+    if (const YAML::Node x = n[name])
+      *out = r.vehicle_magnitude(x, k + "." + name, r.positive(x, k + "." + name), false);
+  };
+  positive("mass", &v.m);
+  if (const YAML::Node g = n["gravity"])
+    v.g = r.vehicle_magnitude(g, "vehicle.gravity", r.non_negative(g, "vehicle.gravity"), true);
+  positive("kF", &v.kF);
+  positive("kM", &v.kM);
+  positive("sigma_max", &v.sigma_max);
 
   v.J = Eigen::Vector3d(3.65e-3, 3.68e-3, 7.03e-3).asDiagonal();
   if (const YAML::Node J = n["inertia"]) {
     const std::string key = "vehicle.inertia";
     if (J.IsSequence() && J.size() == 3 && J[0].IsSequence()) {
-      for (int i = 0; i < 3; ++i) v.J.row(i) = r.vec3(J[i], key + "[" + std::to_string(i) + "]").transpose();
+      for (int i = 0; i < 3; ++i)
+        v.J.row(i) = r.vehicle_vec3(J[i], key + "[" + std::to_string(i) + "]").transpose();
       if ((v.J - v.J.transpose()).norm() > 1e-12 * v.J.norm())
         r.fail(J, key, "expected a symmetric 3x3 matrix");
     } else if (J.IsSequence() && J.size() == 3) {
-      v.J = r.vec3(J, key).asDiagonal();
+      v.J = r.vehicle_vec3(J, key).asDiagonal();
     } else {
       r.fail(J, key, "expected the diagonal [J1, J2, J3] or a 3x3 list of rows (kg m^2)");
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(v.J);
     const Eigen::Vector3d I = es.eigenvalues();  // Principal moments, ascending.
     if (!(I(0) > 0)) r.fail(J, key, "expected a positive-definite inertia (every eigenvalue > 0)");
+    // Entries within the caps can still make a nearly singular J, whose inverse (in the dynamics)
+    // would overflow.
+    if (!(I(0) >= kMinVehicleMagnitude))
+      r.fail(J, key,
+             "expected principal moments of at least " + format_number(kMinVehicleMagnitude) +
+                 " kg m^2 (the smallest is " + format_number(I(0)) + ": J^-1 would overflow)");
     // A rigid body's principal moments obey the triangle inequality (Simbody refuses others).
     if (I(0) + I(1) < I(2) * (1 - 1e-12))
       r.fail(J, key,
@@ -188,7 +298,7 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
   }
 
   double arm_length = 0.5;  // l of homework 1d.
-  r.positive_if_given(n, k, "arm_length", &arm_length);
+  positive("arm_length", &arm_length);
   v.rotors = plus_layout(arm_length);
   if (const YAML::Node rotors = n["rotors"]) {
     const std::string key = "vehicle.rotors";
@@ -204,18 +314,29 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
       for (const char* req : {"position", "axis", "spin"})
         if (!rn[req]) r.fail(rn, rk, std::string("missing key '") + req + "'");
       Rotor& rot = v.rotors[i];
-      rot.position = r.vec3(rn["position"], rk + ".position");
+      rot.position = r.vehicle_vec3(rn["position"], rk + ".position");
+      // A direction only: scaled by its largest entry first so that neither 1e308 nor 5e-324 entries
+      // overflow or underflow the norm.
       const Eigen::Vector3d axis = r.vec3(rn["axis"], rk + ".axis");
-      if (!(axis.norm() > 1e-12)) r.fail(rn["axis"], rk + ".axis", "expected a non-zero vector");
-      rot.axis = axis.normalized();
+      const double largest = axis.cwiseAbs().maxCoeff();
+      if (!(largest > 0)) r.fail(rn["axis"], rk + ".axis", "expected a non-zero vector");
+      rot.axis = (axis / largest).normalized();
       rot.spin = r.choice(rn["spin"], rk + ".spin", {"ccw", "cw"}) == "ccw" ? Spin::kCcw : Spin::kCw;
     }
   }
 
   // The vehicle as a whole: W must be invertible and hover reachable.
+  const YAML::Node at = n["rotors"] ? n["rotors"] : n;
+  const std::string at_key = n["rotors"] ? "vehicle.rotors" : k;
   try {
     const Mixer mixer(v);
     const HoverPoint h = hover_point(v, mixer);
+    // Inside the magnitude caps these are always finite; checked so that no later step sees inf or NaN.
+    if (!mixer.W_inv().allFinite() || !std::isfinite(mixer.s_max()) || !(mixer.s_max() > 0) ||
+        !h.bounded.s_desired.allFinite())
+      r.fail(at, at_key,
+             "W^-1, sigma_max^2 or the hover input W^-1 (0, 0, 0, m g) is not finite in double precision; "
+             "bring the vehicle's numbers closer to 1 in SI units");
     if (!h.feasible) {
       std::ostringstream msg;
       msg << "this vehicle cannot hover: W^-1 (0, 0, 0, m g) = (" << h.bounded.s_desired.transpose()
@@ -224,7 +345,7 @@ Vehicle read_vehicle(const Reader& r, const YAML::Node& n) {
       r.fail(n, k, msg.str());
     }
   } catch (const std::invalid_argument& e) {
-    r.fail(n["rotors"] ? n["rotors"] : n, n["rotors"] ? "vehicle.rotors" : k, e.what());
+    r.fail(at, at_key, e.what());
   }
   return v;
 }
@@ -250,17 +371,15 @@ SimulationSettings read_simulation(const Reader& r, const YAML::Node& n) {
   r.positive_if_given(n, k, "duration", &s.duration);
   r.positive_if_given(n, k, "dt", &s.dt);
   if (n["integrator"]) s.integrator = r.choice(n["integrator"], k + ".integrator", kIntegrators);
-  if (n["accuracy"]) {
-    s.accuracy = r.positive(n["accuracy"], k + ".accuracy");
-    if (s.accuracy >= 1) r.fail(n["accuracy"], k + ".accuracy", "expected a number in (0, 1)");
+  if (n["accuracy"])
+    s.accuracy = r.in_range(n["accuracy"], k + ".accuracy", kMinAccuracy, 1, true, "a relative accuracy");
+  // Blame dt when it is given (it is what usually needs fixing), else duration.
+  const YAML::Node at = n["dt"] ? n["dt"] : n["duration"] ? n["duration"] : n;
+  try {
+    checked_sample_count(s.duration, s.dt);
+  } catch (const std::invalid_argument& e) {
+    r.fail(at, k + (n["dt"] || !n["duration"] ? ".dt" : ".duration"), e.what());
   }
-  const YAML::Node at = n["dt"] ? n["dt"] : n;
-  if (s.dt > s.duration) r.fail(at, k + ".dt", "expected dt <= duration");
-  const double periods = s.duration / s.dt;
-  if (std::abs(periods - std::round(periods)) > kWholePeriodsTolerance * std::max(1.0, periods))
-    r.fail(at, k + ".dt", "expected duration to be a whole number of control periods dt");
-  if (std::round(periods) + 1 > kMaxSamples)
-    r.fail(at, k + ".dt", "duration / dt asks for more than " + std::to_string(kMaxSamples) + " samples");
   return s;
 }
 
@@ -278,7 +397,9 @@ ControllerSettings read_controller(const Reader& r, const YAML::Node& n) {
     }
     c.config_line = cfg.Mark().line + 1;
   }
-  r.positive_if_given(n, k, "time_limit", &c.time_limit);
+  if (n["time_limit"])
+    c.time_limit = r.in_range(n["time_limit"], k + ".time_limit", kMinTimeLimit, kMaxTimeLimit, false,
+                              "a time limit (s)");
   return c;
 }
 
@@ -297,9 +418,10 @@ OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   r.map(n, k, {"fps", "width", "height", "camera"});
   OutputSettings o;
   r.positive_if_given(n, k, "fps", &o.fps);
-  if (o.fps > 1000) r.fail(n["fps"], k + ".fps", "expected at most 1000 frames per second");
-  if (n["width"]) o.width = r.positive_int(n["width"], k + ".width", 7680);
-  if (n["height"]) o.height = r.positive_int(n["height"], k + ".height", 4320);
+  if (o.fps > kMaxFps)
+    r.fail(n["fps"], k + ".fps", "expected at most " + format_number(kMaxFps) + " frames per second");
+  if (n["width"]) o.width = r.positive_int(n["width"], k + ".width", kMaxWidth);
+  if (n["height"]) o.height = r.positive_int(n["height"], k + ".height", kMaxHeight);
   if (o.width % 2 || o.height % 2)
     r.fail(n, k, "expected an even width and height (H.264 with yuv420p needs them)");
   if (const YAML::Node cam = n["camera"]) {
@@ -343,9 +465,11 @@ CompareSettings read_compare(const Reader& r, const YAML::Node& n) {
   r.map(n, k, {"reference_accuracy", "simulation_accuracy", "singular_cos_theta2"});
   CompareSettings c;
   if (n["reference_accuracy"])
-    c.reference_accuracy = r.positive(n["reference_accuracy"], k + ".reference_accuracy");
+    c.reference_accuracy = r.in_range(n["reference_accuracy"], k + ".reference_accuracy", kMinAccuracy, 1,
+                                      true, "an absolute and relative tolerance");
   if (n["simulation_accuracy"])
-    c.simulation_accuracy = r.positive(n["simulation_accuracy"], k + ".simulation_accuracy");
+    c.simulation_accuracy = r.in_range(n["simulation_accuracy"], k + ".simulation_accuracy", kMinAccuracy, 1,
+                                       true, "a relative accuracy");
   if (n["singular_cos_theta2"]) {
     c.singular_cos_theta2 = r.positive(n["singular_cos_theta2"], k + ".singular_cos_theta2");
     if (c.singular_cos_theta2 >= 1)
@@ -361,28 +485,197 @@ std::string stem(const std::string& path) {
   return dot == std::string::npos ? base : base.substr(0, dot);
 }
 
+bool ascii_alnum(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
+
+// The scene name becomes the output folder output/<name>: it must not be '.', '..', a hidden folder or
+// look like an option, nor hold a '/'. Returns what was expected, or "" when the name is fine.
+std::string name_problem(const std::string& name) {
+  const std::string expected = "expected a name that starts with a letter or digit, has at most " +
+                               std::to_string(kMaxNameLength) +
+                               " characters, and holds only letters, digits, '_', '-' and '.' (it names "
+                               "the output folder output/<name>)";
+  if (name.empty() || !ascii_alnum(name[0]) || name.size() > static_cast<size_t>(kMaxNameLength))
+    return expected;
+  for (char c : name)
+    if (!(ascii_alnum(c) || c == '_' || c == '-' || c == '.')) return expected;
+  return "";
+}
+
+// Pass 1, on the parser's events before any tree is built: at most kMaxYamlNodes nodes (aliases once
+// each here) and kMaxYamlDepth levels, so the tree YAML::Load builds next is of bounded size.
+class EventBounds : public YAML::EventHandler {
+ public:
+  struct Exceeded {
+    YAML::Mark mark;
+    std::string what;
+  };
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    open(m);
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    open(m);
+  }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (++nodes_ > kMaxYamlNodes)
+      throw Exceeded{m, "the document has more than " + std::to_string(kMaxYamlNodes) +
+                            " YAML nodes (keys, values and list items; the most a scene may have)"};
+  }
+  void open(const YAML::Mark& m) {
+    node(m);
+    if (++depth_ > kMaxYamlDepth)
+      throw Exceeded{m, "the document nests mappings and lists more than " + std::to_string(kMaxYamlDepth) +
+                            " levels deep (the most a scene may have)"};
+  }
+  long nodes_ = 0;
+  int depth_ = 0;
+};
+
+// Pass 2, over the loaded tree, following every alias each time it is reached, as the scene readers
+// and the JSON conversion of controller.config do: at most kMaxYamlNodes nodes, kMaxYamlDepth levels
+// and kMaxYamlExpandedBytes of text, so a "billion laughs" tree of aliases (or an alias inside its own
+// anchor, a cycle) is refused before anything is expanded. Also refuses, in every mapping at any
+// depth, a key that is not plain text and a key given twice (YAML forbids it; yaml-cpp would keep
+// both, and the scene would read the first, controller.config the last).
+class DocumentBounds {
+ public:
+  explicit DocumentBounds(const std::string& file) : file_(file) {}
+
+  void check(const YAML::Node& root) { walk(root, 0); }
+
+ private:
+  static constexpr const char* kAliasHint =
+      "; YAML aliases (*name), each counted every time it is used, may be the cause";
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& msg) const {
+    int line = 0, col = 0;
+    if (at.Mark().line >= 0) {
+      line = at.Mark().line + 1;
+      col = at.Mark().column + 1;
+    }
+    throw InputError(file_, path(), line, col, msg);
+  }
+
+  std::string path() const {
+    std::string out;
+    for (const auto& p : path_) out += (out.empty() || p[0] == '[' ? "" : ".") + p;
+    return out;
+  }
+
+  void count(const YAML::Node& n) {
+    if (++nodes_ > kMaxYamlNodes)
+      fail(n, "the document has more than " + std::to_string(kMaxYamlNodes) +
+                  " YAML nodes (keys, values and list items) when expanded here" + kAliasHint);
+    if (n.IsScalar() && (bytes_ += static_cast<long>(n.Scalar().size())) > kMaxYamlExpandedBytes)
+      fail(n, "the document's text is longer than " + std::to_string(kMaxYamlExpandedBytes) +
+                  " bytes when expanded here" + kAliasHint);
+  }
+
+  void walk(const YAML::Node& n, int depth) {
+    count(n);
+    if (depth > kMaxYamlDepth)
+      fail(n, "the document nests mappings and lists more than " + std::to_string(kMaxYamlDepth) +
+                  " levels deep when expanded here" + kAliasHint +
+                  " (an alias inside its own anchor never ends)");
+    if (n.IsSequence()) {
+      size_t i = 0;
+      for (const auto& e : n) {
+        path_.push_back("[" + std::to_string(i++) + "]");
+        walk(e, depth + 1);
+        path_.pop_back();
+      }
+    } else if (n.IsMap()) {
+      std::unordered_map<std::string, int> first_line;
+      for (const auto& kv : n) {
+        const YAML::Node& key = kv.first;
+        count(key);
+        if (!key.IsScalar())
+          fail(key, key.IsNull()
+                        ? "expected a text key, got an empty or null one (quote it, 'null', if the "
+                          "word is meant)"
+                        : "expected a text key, got a " + std::string(key.IsMap() ? "mapping" : "list") +
+                              " (a '?' complex key)");
+        path_.push_back(key.Scalar());
+        const auto [it, inserted] = first_line.emplace(key.Scalar(), key.Mark().line + 1);
+        if (!inserted)
+          fail(key, "duplicate key '" + shown(key.Scalar()) + "' (first at line " +
+                        std::to_string(it->second) + ")");
+        walk(kv.second, depth + 1);
+        path_.pop_back();
+      }
+    }
+  }
+
+  const std::string& file_;
+  std::vector<std::string> path_;
+  long nodes_ = 0;
+  long bytes_ = 0;
+};
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& path) {
   const Reader r(path);
-  YAML::Node root;
+  if (text.size() > static_cast<size_t>(kMaxSceneBytes))
+    throw InputError(path, "", 0, 0,
+                     "the scene is " + std::to_string(text.size()) + " bytes, more than the " +
+                         std::to_string(kMaxSceneBytes) + " (1 MiB) a scene file may have");
+  YAML::Node loaded;
   try {
-    root = YAML::Load(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    EventBounds bounds;
+    parser.HandleNextDocument(bounds);
+    YAML::Mark second;
+    struct SecondDocument : EventBounds {
+      YAML::Mark* start;
+      explicit SecondDocument(YAML::Mark* s) : start(s) {}
+      void OnDocumentStart(const YAML::Mark& m) override { *start = m; }
+    } next(&second);
+    if (parser.HandleNextDocument(next))
+      throw InputError(path, "", second.line + 1, second.column + 1,
+                       "a second YAML document starts here; a scene file holds one document");
+    loaded = YAML::Load(text);
+  } catch (const EventBounds::Exceeded& e) {
+    throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, e.what);
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
   }
+  const YAML::Node root = loaded;  // Const: looking a key up must not add it.
   if (root.IsNull()) throw InputError(path, "", 0, 0, "the scene is empty; see scenes/hover.yaml");
+  DocumentBounds(path).check(root);
   try {
     r.map(root, "",
           {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
            "compare"});
     Scene s;
     s.path = path;
-    s.name = root["name"] ? r.string(root["name"], "name") : stem(path);
-    for (char c : s.name)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-        r.fail(root["name"], "name",
-               "expected letters, digits, '_', '-' or '.' (it names the output folder)");
+    if (root["name"]) {
+      s.name = r.string(root["name"], "name");
+      const std::string problem = name_problem(s.name);
+      if (!problem.empty()) r.fail(root["name"], "name", problem + ", got '" + shown(s.name) + "'");
+    } else {
+      s.name = stem(path);
+      const std::string problem = name_problem(s.name);
+      if (!problem.empty())
+        throw InputError(path, "name", 0, 0,
+                         "the scene has no name: key and its file name gives '" + shown(s.name) +
+                             "', which cannot name the output folder; add a name: key (" + problem + ")");
+    }
     s.vehicle = read_vehicle(r, root["vehicle"] ? root["vehicle"] : YAML::Node(YAML::NodeType::Map));
     if (root["initial_state"]) s.x0 = read_initial_state(r, root["initial_state"]);
     if (std::abs(std::cos(s.x0(kTheta + 1))) < 1e-9)
@@ -401,12 +694,49 @@ Scene parse_scene(const std::string& text, const std::string& path) {
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", 0, 0, "cannot open the scene file (does it exist?)");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", 0, 0, "cannot read the scene file");
-  return parse_scene(buf.str(), path);
+  // Look before opening: opening a device can block or have effects, and reading /dev/zero never ends.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    throw InputError(path, "", 0, 0,
+                     std::string("cannot open the scene file") + (err == ENOENT ? " (does it exist?)" : "") +
+                         ": " + std::strerror(err));
+  }
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", 0, 0, "is a directory, expected a scene file (YAML)");
+  if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
+    throw InputError(path, "", 0, 0,
+                     std::string("is not a regular file (a ") +
+                         (S_ISCHR(st.st_mode)    ? "character device"
+                          : S_ISBLK(st.st_mode)  ? "block device"
+                          : S_ISSOCK(st.st_mode) ? "socket"
+                                                 : "special file") +
+                         "), expected a scene file (YAML)");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    throw InputError(path, "", 0, 0,
+                     std::string("cannot open the scene file") + (err == ENOENT ? " (does it exist?)" : "") +
+                         ": " + std::strerror(err));
+  }
+  // Read at most one byte more than the cap: enough to tell that a file (or a FIFO) is too large.
+  std::string text;
+  char buf[65536];
+  int err = 0;
+  while (text.size() <= static_cast<size_t>(kMaxSceneBytes)) {
+    const ssize_t got = ::read(fd, buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) err = errno;
+    if (got <= 0) break;
+    text.append(buf, static_cast<size_t>(got));
+  }
+  ::close(fd);
+  if (err != 0)
+    throw InputError(path, "", 0, 0, std::string("cannot read the scene file: ") + std::strerror(err));
+  if (text.size() > static_cast<size_t>(kMaxSceneBytes))
+    throw InputError(path, "", 0, 0,
+                     "the scene file is larger than " + std::to_string(kMaxSceneBytes) +
+                         " bytes (1 MiB), the most a scene file may have");
+  return parse_scene(text, path);
 }
 
 }  // namespace hummingbird

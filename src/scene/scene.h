@@ -15,12 +15,54 @@
 
 namespace hummingbird {
 
+// Caps on what a scene may ask for, so that every scene file is read, checked and run in bounded time
+// and memory, and no arithmetic on its numbers overflows. Anything beyond them is an InputError.
+// The scene file: at most this many bytes (1 MiB) are read; a larger file is refused.
+constexpr long kMaxSceneBytes = 1L << 20;
+// YAML nodes in the document (keys, values, list items), each alias (*name) counted every time it is
+// reached: a "billion laughs" tree of aliases is refused before anything is expanded.
+constexpr long kMaxYamlNodes = 100'000;
+// Nesting of mappings and lists, following aliases (an alias inside its own anchor is a cycle).
+constexpr int kMaxYamlDepth = 64;
+// Total length of the document's text values and keys, aliases counted every time they are reached.
+constexpr long kMaxYamlExpandedBytes = 16L << 20;
+// The scene name (it names the output folder output/<name>).
+constexpr int kMaxNameLength = 100;
+// Control samples N + 1 of one flight (a typo guard: 1e7 samples is ~1 GB of CSV).
+constexpr long kMaxSamples = 10'000'000;
+// duration / dt must be this close (relative) to a whole number of control periods.
+constexpr double kWholePeriodsTolerance = 1e-9;
+// simulation.accuracy, compare.reference_accuracy and compare.simulation_accuracy: in [this, 1).
+constexpr double kMinAccuracy = 1e-14;
+// controller.time_limit (s): in [kMinTimeLimit, kMaxTimeLimit] (one day).
+constexpr double kMinTimeLimit = 1e-3;
+constexpr double kMaxTimeLimit = 86'400;
+// output.fps in (0, kMaxFps]; output.width and height in [1, kMaxWidth] and [1, kMaxHeight] (8K).
+constexpr double kMaxFps = 1000;
+constexpr int kMaxWidth = 7680;
+constexpr int kMaxHeight = 4320;
+// Every vehicle number (mass, gravity, kF, kM, sigma_max, arm_length, inertia entries, rotor
+// positions) is 0 or of magnitude within [kMinVehicleMagnitude, kMaxVehicleMagnitude] in SI units.
+// W, W^-1, the hover input and the dynamics multiply up to five or six of them together; inside these
+// bounds every such product stays far inside double precision (about 1e+-308). Rotor axes are
+// directions only and may be of any finite non-zero size.
+constexpr double kMinVehicleMagnitude = 1e-50;
+constexpr double kMaxVehicleMagnitude = 1e50;
+
+// The number of control samples N + 1 (t_i = i dt, i = 0..N) of a flight of `duration` seconds at
+// control period `dt` seconds, checked: both positive and finite, dt <= duration, N + 1 <= kMaxSamples,
+// and duration a whole number of periods (within kWholePeriodsTolerance). Every check is done in double
+// before the one conversion to an integer, so no input overflows. Throws std::invalid_argument whose
+// what() says what was expected, without a file or key: the caller adds them (the scene uses
+// simulation.dt or simulation.duration; the command line uses --duration).
+long checked_sample_count(double duration, double dt);
+
 struct SimulationSettings {
   double duration = 10;                           // Flight time (s).
   double dt = 0.01;                               // Control period (s); the input is held over it.
   std::string integrator = "runge_kutta_merson";  // Simbody integrator, see kIntegrators.
   double accuracy = 1e-9;                         // Integrator's relative accuracy.
-  long samples() const;                           // N + 1 control samples t_i = i dt, i = 0..N.
+  long samples() const;                           // checked_sample_count(duration, dt).
 };
 extern const std::vector<std::string> kIntegrators;
 
@@ -29,6 +71,7 @@ struct ControllerSettings {
   std::string config_json = "{}";    // controller.config as JSON text, passed to the plugin.
   int config_line = 0;               // Where controller.config starts, for the plugin's messages.
   double time_limit = 1.0;           // Longest one update() may take (s) before the run stops.
+                                     // In [kMinTimeLimit, kMaxTimeLimit].
 };
 
 // Bounds beyond which a run is stopped as diverged.
@@ -71,9 +114,12 @@ struct Scene {
   CompareSettings compare;
 };
 
-// Throws InputError.
+// Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was
+// expected. Regular files and FIFOs (for example bash's <(...)) are read, up to kMaxSceneBytes;
+// directories and devices are refused without being read.
 Scene load_scene(const std::string& path);
-// The same from YAML text (path is used in messages only). For tests and the fuzzer.
+// The same from YAML text (path is used in messages only). For tests and the fuzzer. The text must hold
+// one YAML document within the caps above; duplicate keys anywhere in it are refused.
 Scene parse_scene(const std::string& yaml_text, const std::string& path);
 
 }  // namespace hummingbird
