@@ -24,9 +24,14 @@ option(HB_FUZZ "Build only the libFuzzer scene target (needs clang)" OFF)
 if(HB_FUZZ)
   set(HB_SANITIZE ON)
 endif()
+# GCC's -fsanitize=undefined leaves out float-cast-overflow (a double out of an integer's range
+# converted to it, e.g. std::lround(1e300)): added, with integer-divide-by-zero, so that overflow on
+# user numbers fails the sanitizer suite and the fuzzer (which builds with these flags too).
 if(HB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  set(HB_SANITIZERS address,undefined,float-cast-overflow,integer-divide-by-zero)
+  add_compile_options(-fsanitize=${HB_SANITIZERS} -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined,float-cast-overflow,integer-divide-by-zero)
+  add_link_options(-fsanitize=${HB_SANITIZERS})
 endif()
 
 find_package(Simbody REQUIRED)
