@@ -165,11 +165,11 @@ cap_case() { # NAME KEY-IN-MESSAGE YAML [ARGS...]
 cap_case duration_option "--duration" 'name: c\n' --duration 1e12 --no-frames
 cap_case duration_option_inf "--duration" 'name: c\n' --duration inf --no-frames
 cap_case duration_option_nan "--duration" 'name: c\n' --duration nan --no-frames
-cap_case frames "output.fps" 'simulation: {duration: 100000}\noutput: {fps: 1000}\n'
+cap_case frames "output.fps" 'simulation: {duration: 10000}\noutput: {fps: 1000}\n'
 cap_case frames_by_duration_option "output.fps" 'name: c\n' --duration 3000
 expect_status 0 "no frame cap without frames" -- timeout 120 "$hb" run "$hover" --out "$tmp/nocap" --duration 700 --no-frames --no-movie --no-plots --quiet
 # A far hover target: the ground grid grows its spacing instead of its line count.
-printf 'controller: {plugin: pd_hover, config: {o_des: [30000, -20000, 0]}}\nsimulation: {duration: 0.5}\noutput: {width: 320, height: 180}\nlimits: {position: 1e9}\n' >"$tmp/far.yaml"
+printf 'controller: {plugin: lqr_hover, config: {o_des: [30000, -20000, 0]}}\nsimulation: {duration: 0.5}\noutput: {width: 320, height: 180}\nlimits: {position: 1e9}\n' >"$tmp/far.yaml"
 t0=$(date +%s)
 expect_status 0 "far target renders" -- timeout 60 "$hb" run "$tmp/far.yaml" --out "$tmp/far" --no-plots --no-movie --quiet
 echo "far target: rendered in $(( $(date +%s) - t0 )) s"
@@ -198,7 +198,7 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/small" && mount -t tmpfs -o size=2m tm
     rm -rf "$d" "$tmp/small"/.[!.]*
   }
   full_case frames summary.json state.csv "$hb" run "$hover" --quiet --no-movie --no-plots
-  full_case csv summary.json state.csv "$hb" run "$tmp/long.yaml" --duration 100 --quiet --no-frames --no-movie --no-plots
+  full_case csv summary.json state.csv "$hb" run "$tmp/long.yaml" --duration 400 --quiet --no-frames --no-movie --no-plots
   full_case compare compare.json compare.csv "$hb" compare "$tmp/long.yaml" --no-plots
   # Already full before the run: refused as an output folder that cannot be written.
   dd if=/dev/zero of="$tmp/small/filler" bs=64k 2>/dev/null

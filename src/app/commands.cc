@@ -42,20 +42,14 @@ std::string folder_safe(const std::string& name) {
 
 namespace {
 
-// As simulation.duration allows (scene.cc): 1e7 samples is about 1 GB of state.csv.
-constexpr long kMaxSamples = 10'000'000;
-
 // The --duration override, checked as simulation.duration is (a whole number of periods, at most
 // kMaxSamples samples), in floating point before anything is converted to an integer.
 void apply_duration(Scene* scene, double duration) {
-  const double dt = scene->simulation.dt;
-  const double periods = duration / dt;
-  const std::string expect = "expected a positive whole number of control periods dt = " + format_double(dt) +
-                             " s, at most " + std::to_string(kMaxSamples - 1) + " periods";
-  if (!(duration > 0) || !std::isfinite(duration) || !(periods + 1 <= double(kMaxSamples)))
-    throw InputError("--duration", "", 0, 0, expect + ", got " + format_double(duration));
-  if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods))
-    throw InputError("--duration", "", 0, 0, expect + ", got " + format_double(duration));
+  try {
+    checked_sample_count(duration, scene->simulation.dt);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--duration", "", 0, 0, e.what());
+  }
   scene->simulation.duration = duration;
 }
 

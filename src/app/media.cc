@@ -262,6 +262,7 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   }
   grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z_floor + 0.3);
   grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
+  if (!std::isfinite(grid.half_extent) || !grid.center.allFinite()) grid = Grid{};  // Far beyond any view.
   grid.spacing = grid_spacing(grid.half_extent);
   renderer.set_grid(grid);
   renderer.set_camera(camera);  // Fixed for the whole movie unless it follows the vehicle.
