@@ -97,7 +97,9 @@ expect_status 2 "create fails" -- "$hb" run "$src/scenes/hover.yaml" --controlle
 expect_message "create fails" "gain 'k' must be positive, got -3"
 
 expect_status 2 "bad --duration" -- "$hb" run "$src/scenes/hover.yaml" --duration 0.005 --out "$tmp/bad10"
-expect_message "bad --duration" "whole number of control periods"
+expect_message "bad --duration" "--duration: expected dt <= duration"
+expect_status 2 "--duration not whole periods" -- "$hb" run "$src/scenes/hover.yaml" --duration 0.015 --out "$tmp/bad10b"
+expect_message "--duration not whole periods" "--duration: expected duration to be a whole number of control periods"
 expect_status 2 "unknown option" -- "$hb" run "$src/scenes/hover.yaml" --bogus
 expect_status 2 "no subcommand" -- "$hb"
 
