@@ -48,6 +48,22 @@ expect_message "file added to frames" "frames/my_note.txt"
 # Even with --force a name we write is not taken from a file we did not write.
 expect_status 2 "force never replaces frames/" -- "$hb" run "$hover" --out "$d" "${short[@]}" --force
 [ "$(cat "$d/frames/my_note.txt")" = mine ] && ok || fail "force: the user's file in frames/ changed"
+# A result file edited since the run wrote it is the user's now: refused, and kept as edited.
+d="$tmp/edited"
+expect_status 0 "run before editing" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+echo "my annotation" >>"$d/state.csv"
+expect_status 2 "edited result" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+expect_message "edited result" "changed since"
+tail -1 "$d/state.csv" | grep -q "my annotation" && ok || fail "edited result: the user's edit was lost"
+# A forged manifest that names the user's files (or reaches outside) does not make them ours.
+d="$tmp/forged"
+mkdir -p "$d" && echo thesis >"$d/thesis.pdf" && echo outside >"$tmp/outside.txt"
+printf '{"command": "run", "files": [{"path": "thesis.pdf", "size": 7, "mtime_s": 0, "mtime_ns": 0}, {"path": "../outside.txt"}]}\n' >"$d/.hummingbird-run.json"
+expect_status 2 "forged manifest" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+before=$(tree_sum "$d")
+expect_status 2 "forged manifest, --force" -- "$hb" run "$hover" --out "$d" "${short[@]}" --force
+expect_message "forged manifest, --force" "is not a manifest Hummingbird wrote"
+[ "$(tree_sum "$d")" = "$before" ] && [ "$(cat "$tmp/outside.txt")" = outside ] && ok || fail "forged manifest: a user's file changed"
 # compare into a run's folder: the run's files are not compare's.
 d="$tmp/runfolder"
 expect_status 0 "a run" -- "$hb" run "$hover" --out "$d" "${short[@]}"

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -29,9 +30,15 @@ constexpr size_t kMaxEntries = 1'000'000;
 // Largest manifest read (18000 frames are about 0.6 MB).
 constexpr std::uintmax_t kMaxManifestBytes = 64u << 20;
 
+// One entry of a folder. A file is identified by its size and modification time as well as its
+// name, so a file replaced or edited since we wrote it (or named in a forged manifest) is not ours.
 struct Entry {
   std::string rel;  // Relative to the root; folders end in '/'.
   bool regular_or_dir = true;
+  long long size = 0, mtime_s = 0, mtime_ns = 0;  // Regular files only.
+  bool same_file(const Entry& o) const {
+    return rel == o.rel && size == o.size && mtime_s == o.mtime_s && mtime_ns == o.mtime_ns;
+  }
 };
 
 // Every entry under root, relative. Symbolic links are not followed and count as foreign entries
@@ -50,19 +57,22 @@ std::vector<Entry> walk(const fs::path& root, bool* complete) {
       *complete = false;
       break;
     }
-    const fs::file_status st = it->symlink_status(ec);
+    struct stat st;
     std::string rel = fs::relative(it->path(), root, ec).generic_string();
-    if (fs::is_directory(st)) {
+    if (::lstat(it->path().c_str(), &st) != 0) {
+      out.push_back({rel, false});
+    } else if (S_ISDIR(st.st_mode)) {
       out.push_back({rel + "/", true});
     } else {
-      out.push_back({rel, fs::is_regular_file(st)});
+      out.push_back({rel, S_ISREG(st.st_mode) && st.st_nlink == 1, static_cast<long long>(st.st_size),
+                     static_cast<long long>(st.st_mtim.tv_sec), static_cast<long long>(st.st_mtim.tv_nsec)});
     }
   }
   return out;
 }
 
 // The files and folders a manifest lists, or nothing when there is none or it is not ours.
-std::vector<std::string> read_manifest(const fs::path& file, const std::string& command) {
+std::vector<Entry> read_manifest(const fs::path& file, const std::string& command) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(file, ec);
   if (ec || !fs::is_regular_file(st) || fs::file_size(file, ec) > kMaxManifestBytes) return {};
@@ -70,12 +80,18 @@ std::vector<std::string> read_manifest(const fs::path& file, const std::string& 
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     if (j.value("command", "") != command || !j.contains("files") || !j["files"].is_array()) return {};
-    std::vector<std::string> files;
+    std::vector<Entry> files;
     for (const auto& f : j["files"]) {
-      const std::string rel = f.get<std::string>();
+      Entry e;
+      e.rel = f.at("path").get<std::string>();
       // Only plain relative names: nothing that could reach outside the folder.
-      if (rel.empty() || rel[0] == '/' || rel.find("..") != std::string::npos) return {};
-      files.push_back(rel);
+      if (e.rel.empty() || e.rel[0] == '/' || e.rel.find("..") != std::string::npos) return {};
+      if (e.rel.back() != '/') {
+        e.size = f.at("size").get<long long>();
+        e.mtime_s = f.at("mtime_s").get<long long>();
+        e.mtime_ns = f.at("mtime_ns").get<long long>();
+      }
+      files.push_back(e);
     }
     return files;
   } catch (const std::exception&) {
@@ -109,7 +125,12 @@ std::vector<std::string> remove_listed(const fs::path& root, std::vector<std::st
 
 void write_manifest(const fs::path& file, const std::string& command, const std::vector<Entry>& entries) {
   nlohmann::json files = nlohmann::json::array();
-  for (const Entry& e : entries) files.push_back(e.rel);
+  for (const Entry& e : entries) {
+    if (e.rel.back() == '/')
+      files.push_back({{"path", e.rel}});
+    else
+      files.push_back({{"path", e.rel}, {"size", e.size}, {"mtime_s", e.mtime_s}, {"mtime_ns", e.mtime_ns}});
+  }
   const nlohmann::json j = {{"written_by", std::string("hummingbird ") + HB_VERSION},
                             {"command", command},
                             {"note", "Files and folders this command wrote; the next `hummingbird " + command +
@@ -172,6 +193,9 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     throw OutputError(shown + " cannot be created: " +
                       (ec ? ec.message() : "'" + parent_ + "' exists and is not a folder"));
   const fs::file_status st = fs::symlink_status(t, ec);
+  if (fs::is_symlink(st))
+    throw OutputError(shown + " is a symbolic link; give the folder it points to (" +
+                      fs::read_symlink(t, ec).string() + ") instead");
   if (fs::exists(st) && !fs::is_directory(st))
     throw OutputError(shown + " cannot be created: a file of that name exists (not a folder)");
   target_exists_ = fs::exists(st);
@@ -210,20 +234,34 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
   // What is in the folder now, and whether all of it is ours.
   std::vector<std::string> foreign;
   if (target_exists_) {
-    previous_ = read_manifest(t / manifest_name(command), command);
-    const std::set<std::string> ours(previous_.begin(), previous_.end());
+    const std::vector<Entry> listed = read_manifest(t / manifest_name(command), command);
+    std::map<std::string, Entry> by_name;
+    for (const Entry& e : listed) by_name[e.rel] = e;
+    std::set<std::string> ours;
     bool complete = false;
     for (const Entry& e : walk(t, &complete)) {
-      if (e.rel == manifest_name(command) && !previous_.empty()) continue;
-      if (!e.regular_or_dir || !ours.count(e.rel)) foreign.push_back(e.rel);
+      if (e.rel == manifest_name(command) && !listed.empty()) continue;
+      const auto it = by_name.find(e.rel);
+      const bool mine = e.regular_or_dir && it != by_name.end() && (e.rel.back() == '/' || it->second.same_file(e));
+      if (mine) {
+        ours.insert(e.rel);
+        previous_.push_back(e.rel);
+      } else {
+        foreign.push_back(e.rel);
+      }
     }
     if (!complete) foreign.push_back("(entries that could not be listed)");
     if (!foreign.empty() && !force)
-      throw OutputError(shown + " holds files that an earlier `hummingbird " + command + "` did not write (" +
+      throw OutputError(shown + " holds files that an earlier `hummingbird " + command +
+                        "` did not write, or that changed since it wrote them (" +
                         list_some(foreign) +
                         "); choose another --out, or pass --force to write beside them (they are left untouched)");
     if (!foreign.empty()) {
-      // With --force: still never replace a name taken by something we did not write.
+      // With --force: still never replace a name taken by something we did not write, the
+      // manifest's included (one that is not a valid manifest of ours is someone else's file).
+      if (listed.empty() && fs::exists(fs::symlink_status(t / manifest_name(command), ec)))
+        throw OutputError(shown + ": '" + manifest_name(command) + "' there is not a manifest Hummingbird wrote" +
+                          " and would be replaced; choose another --out");
       for (const std::string& w : writes) {
         const bool dir = w.back() == '/';
         const std::string name = dir ? w.substr(0, w.size() - 1) : w;

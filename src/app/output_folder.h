@@ -1,7 +1,8 @@
 // The output folder of a run or a comparison, kept trustworthy:
 // - it deletes only what it can prove it wrote: each finished command leaves a manifest
-//   (.hummingbird-run.json, .hummingbird-compare.json) listing every file and folder it wrote, and a
-//   later command of the same kind removes exactly those;
+//   (.hummingbird-run.json, .hummingbird-compare.json) listing every file and folder it wrote, each
+//   file with its size and modification time, and a later command of the same kind removes exactly
+//   those that are still as written (an edited, replaced or hard-linked file is not ours any more);
 // - a folder that holds anything else is refused (bad input, exit 2) unless force is given; with
 //   force the results are written beside the other files, which are never touched, and a name the
 //   command writes that is already taken by a file it did not write is still refused;
@@ -48,7 +49,7 @@ class OutputFolder {
   std::string shown_, target_, parent_, base_, command_, staging_;
   bool beside_ = false;  // Move entries into the target one by one (force, or a mount point).
   bool target_exists_ = false;
-  std::vector<std::string> previous_;  // Entries of the previous manifest (same command).
+  std::vector<std::string> previous_;  // Entries the previous manifest lists and that are still as written.
   int lock_fd_ = -1;
   bool committed_ = false;
 };
