@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "flight/flight.h"
 #include "core/lqr_design.h"
+#include "flight/flight.h"
 
 namespace hummingbird {
 namespace {

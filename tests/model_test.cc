@@ -2,8 +2,8 @@
 // yaw torque and the rotors' reaction-torque signs. Also the full loop through the plugin host.
 #include <gtest/gtest.h>
 
-#include "flight/flight.h"
 #include "core/mixer.h"
+#include "flight/flight.h"
 #include "host/plugin_host.h"
 #include "model/simbody_model.h"
 

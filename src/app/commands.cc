@@ -28,7 +28,8 @@ std::string find_scene(const std::string& path, const std::string& exe_dir) {
   const fs::path installed = fs::path(exe_dir) / ".." / "share" / "hummingbird" / path;
   if (fs::is_regular_file(installed, ec)) {
     const std::string p = installed.lexically_normal().string();
-    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed scene %s\n", path.c_str(), p.c_str());
+    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed scene %s\n", path.c_str(),
+                 p.c_str());
     return p;
   }
   return path;
@@ -36,7 +37,8 @@ std::string find_scene(const std::string& path, const std::string& exe_dir) {
 
 std::string folder_safe(const std::string& name) {
   std::string out;
-  for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
+  for (char c : name)
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
   return out.empty() ? "controller" : out;
 }
 
@@ -57,12 +59,12 @@ void apply_duration(Scene* scene, double duration) {
 void check_frame_count(const Scene& scene, bool duration_overridden) {
   const double frames = std::floor(scene.simulation.duration * scene.output.fps + 1e-9) + 1;
   if (frames > kMaxFrames)
-    throw InputError(scene.path, "output.fps", 0, 0,
-                     std::string("duration x fps asks for ") + format_double(frames) + " frames" +
-                         (duration_overridden ? " (with --duration)" : "") + "; at most " +
-                         format_double(kMaxFrames) +
-                         " are rendered (10 minutes at 30 frames/s): lower output.fps or the duration, or pass "
-                         "--no-frames --no-movie");
+    throw InputError(
+        scene.path, "output.fps", 0, 0,
+        std::string("duration x fps asks for ") + format_double(frames) + " frames" +
+            (duration_overridden ? " (with --duration)" : "") + "; at most " + format_double(kMaxFrames) +
+            " are rendered (10 minutes at 30 frames/s): lower output.fps or the duration, or pass "
+            "--no-frames --no-movie");
 }
 
 }  // namespace
@@ -93,7 +95,8 @@ bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
     if (out.empty()) {
       out = "output/" + scene.name;
       // Another controller than the scene's gets its own folder, so it never replaces the scene's.
-      if (!args.controller.empty() && args.controller != scene_plugin) out += "-" + folder_safe(p->plugin->name());
+      if (!args.controller.empty() && args.controller != scene_plugin)
+        out += "-" + folder_safe(p->plugin->name());
       out += args.out_suffix;
     }
     p->folder = std::make_unique<OutputFolder>(out, args.command, args.force, args.writes);
@@ -110,8 +113,15 @@ bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
 
 int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   Prepared prep;
-  PrepareArgs pa{"run", find_scene(args.scene, exe_dir), args.controller, args.duration, args.out, "", args.force,
-                 args.frames || args.movie, {"state.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
+  PrepareArgs pa{"run",
+                 find_scene(args.scene, exe_dir),
+                 args.controller,
+                 args.duration,
+                 args.out,
+                 "",
+                 args.force,
+                 args.frames || args.movie,
+                 {"state.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
   if (!prepare(pa, exe_dir, &prep)) return kExitBadInput;
   const Scene& scene = prep.scene;
   OutputFolder& folder = *prep.folder;
@@ -170,7 +180,8 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   const StuckHandler on_stuck = [&](const RunResult& so_far) {
     nlohmann::json summary = summary_json(scene, controller_name, so_far);
     summary["stage"] = "flight";
-    summary["message"] = so_far.signal ? so_far.message : "controller '" + controller_name + "': " + so_far.message;
+    summary["message"] =
+        so_far.signal ? so_far.message : "controller '" + controller_name + "': " + so_far.message;
     std::fprintf(stderr, "hummingbird run: %s\n", summary["message"].get<std::string>().c_str());
     const bool ok = finish(summary);
     (void)ok;

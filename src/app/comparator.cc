@@ -66,20 +66,22 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   }
   std::unique_ptr<ControllerWatchdog> watchdog;
   if (on_stuck && ref_controller)
-    watchdog = std::make_unique<ControllerWatchdog>(scene.controller.time_limit, [&](const std::string& m, int sig) {
-      CompareResult stuck = c;
-      stuck.status = sig ? "interrupted" : "sim_failed";
-      stuck.signal = sig;
-      stuck.message = "the reference's controller: " + m;
-      on_stuck(stuck);
-    });
+    watchdog =
+        std::make_unique<ControllerWatchdog>(scene.controller.time_limit, [&](const std::string& m, int sig) {
+          CompareResult stuck = c;
+          stuck.status = sig ? "interrupted" : "sim_failed";
+          stuck.signal = sig;
+          stuck.message = "the reference's controller: " + m;
+          on_stuck(stuck);
+        });
   const std::function<bool()> should_stop = [] { return stop_signal() != 0; };
   State12 x_ref = scene.x0;
   for (size_t i = 0; i < sim.trajectory.size(); ++i) {
     if (const int sig = stop_signal()) {
       c.status = "interrupted";
       c.signal = sig;
-      c.message = stop_message(sig, "while integrating the reference, at t = " + std::to_string(sim.trajectory[i].t) + " s");
+      c.message = stop_message(
+          sig, "while integrating the reference, at t = " + std::to_string(sim.trajectory[i].t) + " s");
       break;
     }
     const Sample& s = sim.trajectory[i];

@@ -15,15 +15,9 @@ namespace hummingbird {
 namespace {
 
 nlohmann::json compare_json(const CompareResult& c, const Scene& scene, const std::string& controller) {
-  nlohmann::json j = {{"version", version()},
-                      {"mode", c.mode},
-                      {"tolerance", c.tolerance},
-                      {"passed", c.passed()},
-                      {"status", c.status},
-                      {"message", c.message},
-                      {"scene", scene.path},
-                      {"controller", controller},
-                      {"samples", c.rows.size()}};
+  nlohmann::json j = {{"version", version()}, {"mode", c.mode},           {"tolerance", c.tolerance},
+                      {"passed", c.passed()}, {"status", c.status},       {"message", c.message},
+                      {"scene", scene.path},  {"controller", controller}, {"samples", c.rows.size()}};
   for (int k = 0; k < kMeasures; ++k) {
     j[std::string("max_") + kMeasureNames[k] + "_error"] = c.max_error[k];
     j[std::string("t_max_") + kMeasureNames[k] + "_error"] = c.t_max_error[k];
@@ -54,8 +48,15 @@ void write_compare_csv(const std::string& path, const CompareResult& c) {
 
 int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   Prepared prep;
-  PrepareArgs pa{"compare",  find_scene(args.scene, exe_dir), args.controller, std::nullopt, args.out, "-compare",
-                 args.force, false, {"compare.csv", "compare.json", "plots/"}};
+  PrepareArgs pa{"compare",
+                 find_scene(args.scene, exe_dir),
+                 args.controller,
+                 std::nullopt,
+                 args.out,
+                 "-compare",
+                 args.force,
+                 false,
+                 {"compare.csv", "compare.json", "plots/"}};
   if (!prepare(pa, exe_dir, &prep)) return kExitBadInput;
   const Scene& scene = prep.scene;
   OutputFolder& folder = *prep.folder;
@@ -73,7 +74,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   auto finish = [&](const nlohmann::json& j) {
     try {
       json_file->write(j);
-      for (const auto& w : folder.commit()) std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
+      for (const auto& w : folder.commit())
+        std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
       return true;
     } catch (const OutputError& e) {
       std::fprintf(stderr, "hummingbird compare: %s; nothing was put in place, '%s' is as before\n", e.what(),

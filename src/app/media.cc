@@ -11,10 +11,10 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -233,11 +233,14 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
       std::snprintf(fps, sizeof fps, "%.17g", scene.output.fps);
       try {
         ffmpeg = std::make_unique<ChildProcess>(
-            std::vector<std::string>{"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y", "-f",
-                                     "rawvideo", "-pix_fmt", "rgb24", "-s",
-                                     std::to_string(W) + "x" + std::to_string(H), "-r", fps, "-i", "pipe:0",
-                                     "-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt",
-                                     "yuv420p", "-f", "mp4", kPartialMovie},
+            std::vector<std::string>{
+                "ffmpeg",   "-nostdin", "-hide_banner", "-loglevel",
+                "error",    "-y",       "-f",           "rawvideo",
+                "-pix_fmt", "rgb24",    "-s",           std::to_string(W) + "x" + std::to_string(H),
+                "-r",       fps,        "-i",           "pipe:0",
+                "-c:v",     "libx264",  "-preset",      "veryfast",
+                "-crf",     "20",       "-pix_fmt",     "yuv420p",
+                "-f",       "mp4",      kPartialMovie},
             dir);
       } catch (const std::exception& e) {
         result.warnings.push_back(std::string("could not start ffmpeg: ") + e.what() +
@@ -429,8 +432,8 @@ PlotResult write_plots(const Scene& scene, const std::string& dir) {
       gp << "set autoscale y\n";
     gp << "plot ";
     for (size_t i = 0; i < p.columns.size(); ++i)
-      gp << (i ? ", " : "") << "'state.csv' using 1:" << p.columns[i].first
-         << " skip 1 with " << (p.held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
+      gp << (i ? ", " : "") << "'state.csv' using 1:" << p.columns[i].first << " skip 1 with "
+         << (p.held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
     if (p.sigma_limits)
       gp << ", " << sigma_max
          << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";

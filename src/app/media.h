@@ -46,9 +46,9 @@ struct MediaResult {
   bool movie_written = false;
   std::vector<std::string> warnings;  // ffmpeg missing or failing: the rest goes on.
   double wall_time_s = 0;
-  int stop_signal = 0;     // A stop request ended rendering (the frames so far are kept).
-  std::string stage;       // Where it stopped or failed: "rendering" or "encoding".
-  std::string error;       // A frame could not be written (a full disk): the run fails.
+  int stop_signal = 0;  // A stop request ended rendering (the frames so far are kept).
+  std::string stage;    // Where it stopped or failed: "rendering" or "encoding".
+  std::string error;    // A frame could not be written (a full disk): the run fails.
 };
 // The most frames a run renders (10 minutes at 30 frames/s); more is refused as bad input.
 constexpr double kMaxFrames = 18000;

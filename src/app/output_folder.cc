@@ -13,8 +13,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -133,8 +133,8 @@ void write_manifest(const fs::path& file, const std::string& command, const std:
   }
   const nlohmann::json j = {{"written_by", std::string("hummingbird ") + HB_VERSION},
                             {"command", command},
-                            {"note", "Files and folders this command wrote; the next `hummingbird " + command +
-                                         "` into this folder removes exactly these."},
+                            {"note", "Files and folders this command wrote; the next `hummingbird " +
+                                         command + "` into this folder removes exactly these."},
                             {"files", files}};
   const std::string text = j.dump(1) + "\n";
   const std::string tmp = file.string() + ".tmp";
@@ -154,11 +154,13 @@ void move_into(const fs::path& src, const fs::path& dst, std::vector<std::string
   const fs::file_status d = fs::symlink_status(dst, ec);
   if (!fs::exists(d)) {
     fs::rename(src, dst, ec);
-    if (ec) warnings->push_back("could not move '" + src.string() + "' to '" + dst.string() + "': " + ec.message());
+    if (ec)
+      warnings->push_back("could not move '" + src.string() + "' to '" + dst.string() + "': " + ec.message());
     return;
   }
   if (fs::is_directory(d) && fs::is_directory(fs::symlink_status(src, ec))) {
-    for (const auto& e : fs::directory_iterator(src, ec)) move_into(e.path(), dst / e.path().filename(), warnings);
+    for (const auto& e : fs::directory_iterator(src, ec))
+      move_into(e.path(), dst / e.path().filename(), warnings);
     return;
   }
   warnings->push_back("kept '" + dst.string() + "' (not written by Hummingbird); the new one is lost");
@@ -173,7 +175,9 @@ std::string list_some(const std::vector<std::string>& names) {
 
 }  // namespace
 
-std::string OutputFolder::manifest_name(const std::string& command) { return ".hummingbird-" + command + ".json"; }
+std::string OutputFolder::manifest_name(const std::string& command) {
+  return ".hummingbird-" + command + ".json";
+}
 
 OutputFolder::OutputFolder(const std::string& target, const std::string& command, bool force,
                            const std::vector<std::string>& writes)
@@ -242,7 +246,8 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     for (const Entry& e : walk(t, &complete)) {
       if (e.rel == manifest_name(command) && !listed.empty()) continue;
       const auto it = by_name.find(e.rel);
-      const bool mine = e.regular_or_dir && it != by_name.end() && (e.rel.back() == '/' || it->second.same_file(e));
+      const bool mine =
+          e.regular_or_dir && it != by_name.end() && (e.rel.back() == '/' || it->second.same_file(e));
       if (mine) {
         ours.insert(e.rel);
         previous_.push_back(e.rel);
@@ -252,15 +257,16 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     }
     if (!complete) foreign.push_back("(entries that could not be listed)");
     if (!foreign.empty() && !force)
-      throw OutputError(shown + " holds files that an earlier `hummingbird " + command +
-                        "` did not write, or that changed since it wrote them (" +
-                        list_some(foreign) +
-                        "); choose another --out, or pass --force to write beside them (they are left untouched)");
+      throw OutputError(
+          shown + " holds files that an earlier `hummingbird " + command +
+          "` did not write, or that changed since it wrote them (" + list_some(foreign) +
+          "); choose another --out, or pass --force to write beside them (they are left untouched)");
     if (!foreign.empty()) {
       // With --force: still never replace a name taken by something we did not write, the
       // manifest's included (one that is not a valid manifest of ours is someone else's file).
       if (listed.empty() && fs::exists(fs::symlink_status(t / manifest_name(command), ec)))
-        throw OutputError(shown + ": '" + manifest_name(command) + "' there is not a manifest Hummingbird wrote" +
+        throw OutputError(shown + ": '" + manifest_name(command) +
+                          "' there is not a manifest Hummingbird wrote" +
                           " and would be replaced; choose another --out");
       for (const std::string& w : writes) {
         const bool dir = w.back() == '/';
@@ -285,7 +291,8 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
                      : parent_ + "/." + base_ + ".partial-" + std::to_string(::getpid());
   fs::remove_all(staging_, ec);
   if (!fs::create_directory(staging_, ec) || ec)
-    throw OutputError(shown + " is not writable: " + (ec ? ec.message() : "cannot create '" + staging_ + "'"));
+    throw OutputError(shown +
+                      " is not writable: " + (ec ? ec.message() : "cannot create '" + staging_ + "'"));
   const int fd = ::open((staging_ + "/" + kPartialMarker).c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
     const int err = errno;
@@ -314,8 +321,9 @@ std::vector<std::string> OutputFolder::commit() {
   if (!beside_) {
     write_manifest(fs::path(staging_) / manifest_name(command_), command_, written);
     const bool exists_now = fs::exists(fs::symlink_status(t, ec));
-    const int rc = exists_now ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE)
-                              : ::rename(staging_.c_str(), target_.c_str());
+    const int rc = exists_now
+                       ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE)
+                       : ::rename(staging_.c_str(), target_.c_str());
     if (rc != 0) {
       const int err = errno;
       fs::remove_all(staging_, ec);
@@ -337,7 +345,8 @@ std::vector<std::string> OutputFolder::commit() {
   std::vector<std::string> old = previous_;
   old.push_back(manifest_name(command_));
   remove_listed(t, old);
-  for (const auto& e : fs::directory_iterator(staging_, ec)) move_into(e.path(), t / e.path().filename(), &warnings);
+  for (const auto& e : fs::directory_iterator(staging_, ec))
+    move_into(e.path(), t / e.path().filename(), &warnings);
   write_manifest(t / manifest_name(command_), command_, written);
   fs::remove_all(staging_, ec);
   committed_ = true;

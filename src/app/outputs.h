@@ -72,7 +72,6 @@ nlohmann::json vehicle_json(const Vehicle& v);
 nlohmann::json scene_json(const Scene& scene);  // Everything, defaults filled in.
 nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r);
 
-
 // Shortest text that reads back to the same double.
 std::string format_double(double x);
 

@@ -20,7 +20,7 @@ struct Prepared {
   Scene scene;
   std::unique_ptr<ControllerPlugin> plugin;
   std::unique_ptr<ControllerPlugin::Instance> controller;  // Created from the scene's config.
-  std::unique_ptr<OutputFolder> folder;                     // Write into folder->staging().
+  std::unique_ptr<OutputFolder> folder;                    // Write into folder->staging().
 };
 
 struct PrepareArgs {
@@ -30,8 +30,8 @@ struct PrepareArgs {
   std::optional<double> duration;  // Overrides simulation.duration.
   std::string out;                 // Default: output/<scene name>[-<controller>]<out_suffix>.
   std::string out_suffix;
-  bool force = false;              // Write beside files this command did not write.
-  bool frames = false;             // Frames will be rendered: the frame count is capped.
+  bool force = false;               // Write beside files this command did not write.
+  bool frames = false;              // Frames will be rendered: the frame count is capped.
   std::vector<std::string> writes;  // Top-level names the command writes (see OutputFolder).
 };
 

@@ -17,11 +17,16 @@ namespace hummingbird {
 
 const char* to_string(Outcome outcome) {
   switch (outcome) {
-    case Outcome::kCompleted: return "completed";
-    case Outcome::kDiverged: return "diverged";
-    case Outcome::kControllerError: return "controller_error";
-    case Outcome::kInterrupted: return "interrupted";
-    case Outcome::kOutputError: return "output_error";
+    case Outcome::kCompleted:
+      return "completed";
+    case Outcome::kDiverged:
+      return "diverged";
+    case Outcome::kControllerError:
+      return "controller_error";
+    case Outcome::kInterrupted:
+      return "interrupted";
+    case Outcome::kOutputError:
+      return "output_error";
   }
   return "unknown";
 }
@@ -50,7 +55,10 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
 std::string stop_message(int signal, const std::string& where) {
   if (!signal) return "";
   return "interrupted by signal " + std::to_string(signal) + " (" +
-         (signal == 2 ? "SIGINT" : signal == 15 ? "SIGTERM" : "signal") + ") " + where;
+         (signal == 2    ? "SIGINT"
+          : signal == 15 ? "SIGTERM"
+                         : "signal") +
+         ") " + where;
 }
 
 struct ControllerWatchdog::Impl {
@@ -85,7 +93,8 @@ struct ControllerWatchdog::Impl {
       }
       if (const int sig = stop_signal()) {
         if (!stop_seen_at) stop_seen_at = now;
-        const auto grace = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kStopGrace));
+        const auto grace =
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kStopGrace));
         if (now - stop_seen_at > grace.count()) {
           msg << "at t = " << armed_t.load() << " s, inside the controller's update()";
           on_stuck(stop_message(sig, msg.str()), sig);
@@ -96,7 +105,8 @@ struct ControllerWatchdog::Impl {
   }
 };
 
-ControllerWatchdog::ControllerWatchdog(double time_limit_s, Handler on_stuck) : impl_(std::make_unique<Impl>()) {
+ControllerWatchdog::ControllerWatchdog(double time_limit_s, Handler on_stuck)
+    : impl_(std::make_unique<Impl>()) {
   using Clock = Impl::Clock;
   // The scene caps time_limit far below what a nanosecond count can hold; clamp all the same.
   const double limit = std::min(std::max(time_limit_s, 1e-6), 1e7);
@@ -136,7 +146,9 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
   r.trajectory.reserve(N + 1);
   std::array<long, 4> clipped{};
   size_t next_observe = 0;
-  const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   std::unique_ptr<ControllerWatchdog> watchdog;
   if (on_stuck) {
     watchdog = std::make_unique<ControllerWatchdog>(

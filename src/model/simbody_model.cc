@@ -187,8 +187,8 @@ bool step_to(SimTK::Integrator& integ, double t, const std::function<bool()>& sh
     if (should_stop && should_stop()) return false;
     const SimTK::Integrator::SuccessfulStepStatus status = integ.stepTo(t, t);
     if (status == SimTK::Integrator::EndOfSimulation)
-      throw std::runtime_error("Simbody's integrator ended the simulation at t = " +
-                               std::to_string(integ.getTime()) + " s");
+      throw std::runtime_error(
+          "Simbody's integrator ended the simulation at t = " + std::to_string(integ.getTime()) + " s");
     if (integ.getNumStepsTaken() - start > SimbodyModel::kMaxStepsPerPeriod)
       throw std::runtime_error("Simbody's integrator needed more than " +
                                std::to_string(SimbodyModel::kMaxStepsPerPeriod) +

@@ -47,7 +47,8 @@ State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, dou
     if (++tries % kStopCheckEvery == 0 && should_stop && should_stop())
       throw ReferenceStopped("the reference was stopped at t = " + std::to_string(t) + " s");
     if (tries > kMaxTriesPerPeriod)
-      throw std::runtime_error("the reference integrator needed more than " + std::to_string(kMaxTriesPerPeriod) +
+      throw std::runtime_error("the reference integrator needed more than " +
+                               std::to_string(kMaxTriesPerPeriod) +
                                " steps for one control period at t = " + std::to_string(t) + " s");
     h = std::min(h, t1 - t);
     if (stepper.try_step(rhs, x, t, h) == odeint::fail) {

@@ -10,8 +10,8 @@
 #include "app/comparator.h"
 #include "app/media.h"
 #include "app/outputs.h"
-#include "flight/flight.h"
 #include "core/lqr_design.h"
+#include "flight/flight.h"
 
 namespace hummingbird {
 namespace {
