@@ -178,3 +178,22 @@ TEST(Png, RoundTrip) {
 
 }  // namespace
 }  // namespace hummingbird
+
+namespace hummingbird {
+namespace {
+
+// If this fails, a large flight (or a far target) draws more ground-grid lines than the cap, and
+// rendering time grows with the flight's size instead of staying bounded.
+TEST(Grid, SpacingKeepsLinesWithinTheCap) {
+  for (double half : {1.0, 2.5, 10.0, 12.5, 99.0, 1e3, 3.6e4, 1e6, 1e12, 1e50}) {
+    const double s = grid_spacing(half);
+    EXPECT_GE(s, 0.25);
+    EXPECT_LE(2 * half / s, kMaxGridLines + 1e-9) << "half extent " << half;
+  }
+  EXPECT_DOUBLE_EQ(grid_spacing(1.0), 0.25);
+  EXPECT_DOUBLE_EQ(grid_spacing(12.5), 0.25);  // 100 lines exactly.
+  EXPECT_DOUBLE_EQ(grid_spacing(3.6e4), 1000.0);  // Not 500: that would draw 144 lines.
+}
+
+}  // namespace
+}  // namespace hummingbird

@@ -189,6 +189,12 @@ printf 'controller: {plugin: lqr_hover, config: {o_des: [30000, -20000, 0]}}\nsi
 t0=$(date +%s)
 expect_status 0 "far target renders" -- timeout 60 "$hb" run "$tmp/far.yaml" --out "$tmp/far" --no-plots --no-movie --quiet
 echo "far target: rendered in $(( $(date +%s) - t0 )) s"
+# One control period that would need more Simbody steps than the budget: stopped as diverged.
+t0=$(date +%s)
+expect_status 1 "step budget" -- timeout 300 "$hb" run "$tmp/slowstep.yaml" --out "$tmp/budget" --no-frames --no-movie --no-plots --quiet
+expect_message "step budget" "needed more than 200000 steps for one control period"
+grep -q '"status": "diverged"' "$tmp/budget/summary.json" && ok || fail "step budget: summary status"
+echo "step budget: stopped after $(( $(date +%s) - t0 )) s"
 # compare holds controllers to controller.time_limit too.
 printf 'controller: {time_limit: 0.3}\nsimulation: {duration: 2}\n' >"$tmp/slowc.yaml"
 t0=$(date +%s)

@@ -190,7 +190,8 @@ void progress_bar(const char* what, int done, int total) {
 }  // namespace
 
 double grid_spacing(double half_extent) {
-  const double wanted = std::max(0.25, 2 * half_extent / kMaxGridLines);
+  const double wanted = 2 * half_extent / kMaxGridLines;
+  if (wanted <= 0.25) return 0.25;  // The homework's flights: a quarter-metre grid.
   double decade = std::pow(10.0, std::floor(std::log10(wanted)));
   for (;;) {
     for (double m : {1.0, 2.0, 5.0})

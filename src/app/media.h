@@ -71,8 +71,8 @@ struct PlotResult {
 PlotResult write_plots(const Scene& scene, const std::string& dir);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
-// The grid spacing (m) for a ground grid of this half extent: 1, 2 or 5 times a power of ten, the
-// smallest that draws at most kMaxGridLines lines in each direction (and at least 0.25 m).
+// The grid spacing (m) for a ground grid of this half extent: 0.25 m while that draws at most
+// kMaxGridLines lines in each direction, else the smallest 1, 2 or 5 times a power of ten that does.
 double grid_spacing(double half_extent);
 
 // Whether an executable of this name is on PATH.
