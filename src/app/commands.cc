@@ -257,15 +257,21 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   return final_result.ok() ? kExitOk : kExitRunFailed;
 }
 
-int cmd_plugins(const std::string& exe_dir) {
-  const auto found = list_plugins(exe_dir);
+int cmd_plugins(const std::string& exe_dir, bool show_skipped) {
+  std::vector<SkippedPlugin> skipped;
+  const auto found = list_plugins(exe_dir, &skipped);
   if (found.empty()) {
     std::printf("no controller plugins found; searched:\n");
     for (const auto& d : plugin_search_path(exe_dir)) std::printf("  %s\n", d.c_str());
-    return kExitOk;
   }
   for (const auto& p : found)
     std::printf("%-20s %s\n%-20s   %s\n", p.name.c_str(), p.path.c_str(), "", p.description.c_str());
+  if (show_skipped) {
+    std::printf("skipped (%zu):\n", skipped.size());
+    for (const auto& s : skipped) std::printf("  %s: %s\n", s.path.c_str(), s.reason.c_str());
+  } else if (!skipped.empty()) {
+    std::printf("(%zu other .so files on the search path were skipped: see --skipped)\n", skipped.size());
+  }
   return kExitOk;
 }
 

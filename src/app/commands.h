@@ -23,7 +23,8 @@ struct RunArgs {
 };
 int cmd_run(const RunArgs& args, const std::string& exe_dir);
 
-int cmd_plugins(const std::string& exe_dir);
+// skipped: also list the .so files on the search path that are not plugins, with the reason.
+int cmd_plugins(const std::string& exe_dir, bool skipped = false);
 
 struct AnalyzeArgs {
   std::string scene;

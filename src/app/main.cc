@@ -66,7 +66,9 @@ int main(int argc, char** argv) {
   c->add_flag("--no-plots", compare_no_plots, "do not draw the error plot");
   c->add_flag("--force", compare.force, "write into a folder that holds other files (left untouched)");
 
-  app.add_subcommand("plugins", "list the controller plugins found, and where");
+  bool show_skipped = false;
+  auto* pl = app.add_subcommand("plugins", "list the controller plugins found, and where");
+  pl->add_flag("--skipped", show_skipped, "also list the .so files that are not plugins, and why");
 
   try {
     app.parse(argc, argv);
@@ -96,7 +98,7 @@ int main(int argc, char** argv) {
       compare.plots = !compare_no_plots;
       return cmd_compare(compare, dir);
     }
-    return cmd_plugins(dir);
+    return cmd_plugins(dir, show_skipped);
   } catch (const std::exception& e) {
     // Nothing should reach here; if something does, say what rather than abort.
     std::fprintf(stderr, "hummingbird: internal error: %s\n", e.what());
