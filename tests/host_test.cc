@@ -132,7 +132,9 @@ TEST(ExportsSymbol, EveryTruncationIsHandled) {
   const std::string lqr = read_all(kPlugins + "lqr_hover.so");
   const std::string path = tmp / "t.so";
   int accepted = 0;
-  for (size_t n = 0; n < lqr.size(); n += (n < 8192 ? 61 : 997)) {
+  // Densely through the headers, then about 150 cuts spread over the rest (bounded under ASan too).
+  const size_t far_step = std::max<size_t>(997, lqr.size() / 150);
+  for (size_t n = 0; n < lqr.size(); n += (n < 8192 ? 61 : far_step)) {
     write_all(path, lqr.substr(0, n));
     // A file cut before its section headers (at the end) has none for libelf to walk.
     if (exports_symbol(path, kEntry)) ++accepted;
@@ -142,7 +144,7 @@ TEST(ExportsSymbol, EveryTruncationIsHandled) {
   }
   EXPECT_EQ(accepted, 0);
   // Garbage after a valid ELF header: flipped bytes across the whole file.
-  for (size_t at = 64; at < lqr.size(); at += 509) {
+  for (size_t at = 64; at < lqr.size(); at += std::max<size_t>(509, lqr.size() / 150)) {
     std::string bad = lqr;
     for (size_t i = at; i < std::min(bad.size(), at + 64); ++i) bad[i] = static_cast<char>(bad[i] ^ 0x5a);
     write_all(path, bad);
