@@ -191,7 +191,7 @@ TEST(Grid, SpacingKeepsLinesWithinTheCap) {
     EXPECT_LE(2 * half / s, kMaxGridLines + 1e-9) << "half extent " << half;
   }
   EXPECT_DOUBLE_EQ(grid_spacing(1.0), 0.25);
-  EXPECT_DOUBLE_EQ(grid_spacing(12.5), 0.25);  // 100 lines exactly.
+  EXPECT_DOUBLE_EQ(grid_spacing(12.5), 0.25);     // 100 lines exactly.
   EXPECT_DOUBLE_EQ(grid_spacing(3.6e4), 1000.0);  // Not 500: that would draw 144 lines.
 }
 

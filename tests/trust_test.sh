@@ -62,7 +62,7 @@ printf '{"command": "run", "files": [{"path": "thesis.pdf", "size": 7, "mtime_s"
 expect_status 2 "forged manifest" -- "$hb" run "$hover" --out "$d" "${short[@]}"
 before=$(tree_sum "$d")
 expect_status 2 "forged manifest, --force" -- "$hb" run "$hover" --out "$d" "${short[@]}" --force
-expect_message "forged manifest, --force" "is not a manifest Hummingbird wrote"
+expect_message "forged manifest, --force" "'.hummingbird-run.json' there was not written"
 [ "$(tree_sum "$d")" = "$before" ] && [ "$(cat "$tmp/outside.txt")" = outside ] && ok || fail "forged manifest: a user's file changed"
 # compare into a run's folder: the run's files are not compare's.
 d="$tmp/runfolder"
@@ -110,6 +110,48 @@ rows=$(($(wc -l <"$d/state.csv") - 1))
 grep -q "\"samples\": $rows," "$d/summary.json" && ok || fail "kept results are not self-consistent"
 ls -a "$tmp" | grep -q '\.partial-' && fail "a refused run left a staging folder: $(ls -a "$tmp")" || ok
 
+# Symbolic links are never followed: a plots/ that links to the user's figures is not ours.
+d="$tmp/linked"
+expect_status 0 "run before linking" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet
+mkdir -p "$tmp/paper" && cp "$d"/plots/*.png "$tmp/paper/" && rm -r "$d/plots" && ln -s ../paper "$d/plots"
+paper=$(tree_sum "$tmp/paper")
+expect_status 2 "symlinked plots/" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet
+expect_message "symlinked plots/" "'plots'"
+expect_status 2 "symlinked plots/, --force" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet --force
+[ "$(tree_sum "$tmp/paper")" = "$paper" ] && [ "$(ls "$tmp/paper" | wc -l)" -eq 6 ] && ok || fail "symlinked plots/: the linked figures changed"
+# The lock beside the folder is never written through a link or over someone's file.
+mkdir -p "$tmp/locks" && echo "precious data" >"$tmp/locks/precious.txt" && ln -s precious.txt "$tmp/locks/.res.lock"
+echo "my notes" >"$tmp/locks/.res2.lock"
+expect_status 2 "lock is a link" -- "$hb" run "$hover" --out "$tmp/locks/res" "${short[@]}"
+expect_message "lock is a link" "is not a Hummingbird lock file"
+expect_status 2 "lock holds text" -- "$hb" run "$hover" --out "$tmp/locks/res2" "${short[@]}"
+[ "$(cat "$tmp/locks/precious.txt")" = "precious data" ] && [ "$(cat "$tmp/locks/.res2.lock")" = "my notes" ] && ok || fail "a lock name overwrote a user's file"
+# A folder named like a staging folder, without our marker, is the user's.
+mkdir -p "$tmp/stage/.res.partial-1" && echo chapter >"$tmp/stage/.res.partial-1/chapter.tex"
+expect_status 0 "user's .partial folder" -- "$hb" run "$hover" --out "$tmp/stage/res" "${short[@]}"
+[ "$(cat "$tmp/stage/.res.partial-1/chapter.tex" 2>/dev/null)" = chapter ] && ok || fail "a user's .partial folder was removed"
+# A file added to the folder during a run stays where it was put.
+d="$tmp/during"
+expect_status 0 "run before adding during" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+"$hb" run "$hover" --out "$d" --duration 30 --no-frames --no-movie --no-plots --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do compgen -G "$tmp/.during.partial-*/state.csv" >/dev/null && break; sleep 0.05; done
+echo "my notes" >"$d/notes.txt"
+wait $pid; got=$?
+[ "$got" -eq 0 ] && [ "$(cat "$d/notes.txt" 2>/dev/null)" = "my notes" ] && grep -q '"samples": 3001' "$d/summary.json" \
+  && ok || fail "a file added during the run: exit $got, $(ls -A "$d")"
+# An empty folder the user made keeps its inode, owner and mode; so does the working folder.
+mkdir -p "$tmp/private" && chmod 0700 "$tmp/private"
+inode=$(stat -c '%i %a' "$tmp/private")
+expect_status 0 "empty private folder" -- "$hb" run "$hover" --out "$tmp/private" "${short[@]}"
+[ "$(stat -c '%i %a' "$tmp/private")" = "$inode" ] && [ -f "$tmp/private/summary.json" ] && ok || fail "the empty folder was replaced: $(stat -c '%i %a' "$tmp/private") was $inode"
+mkdir -p "$tmp/here" && (cd "$tmp/here" && "$hb" run "$hover" --out . "${short[@]}" >/dev/null 2>&1 && touch still_here) \
+  && [ -f "$tmp/here/still_here" ] && [ -f "$tmp/here/summary.json" ] && ok || fail "--out . left the working folder deleted"
+# With --force, a manifest's temporary name that is a link does not write through the link.
+mkdir -p "$tmp/mtmp" && echo mine >"$tmp/mtmp/x.txt" && echo "precious two" >"$tmp/precious2.txt" && ln -s ../precious2.txt "$tmp/mtmp/.hummingbird-run.json.tmp"
+expect_status 0 "manifest tmp link, --force" -- "$hb" run "$hover" --out "$tmp/mtmp" "${short[@]}" --force
+[ "$(cat "$tmp/precious2.txt")" = "precious two" ] && [ -L "$tmp/mtmp/.hummingbird-run.json.tmp" ] && ok || fail "the manifest was written through a link"
+
 # --- 2. Every stop is honoured, at every stage ------------------------------------------------------
 # Invariant: SIGINT/SIGTERM end the run within a second or two whatever it is doing, exit 130/143,
 # summary.json says interrupted and the stage, whole rows only, no child process left behind.
@@ -127,7 +169,7 @@ stop_case() { # NAME SIGNAL STAGE WAIT-FOR-GLOB PATH-PREFIX SCENE ARGS...
   local t0; t0=$(date +%s.%N)
   kill -"$sig" $pid; wait $pid; local got=$?
   local took; took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
-  local want; want=$([ "$sig" = INT ] && echo 130 || echo 143)
+  local want; want=$(case $sig in INT) echo 130 ;; HUP) echo 129 ;; *) echo 143 ;; esac)
   [ "$got" -eq "$want" ] && ok || fail "stop $name: exit $got, expected $want: $(cat "$tmp/stop_err")"
   awk -v t="$took" 'BEGIN { exit !(t < 5) }' && ok || fail "stop $name: took $took s"
   echo "stop $name ($stage): ended $took s after SIG$sig"
@@ -152,6 +194,25 @@ stop_case plotting TERM plotting "state.csv" "$tmp/bin" "$hover" --duration 1 --
 # A controller hanging inside update() with a long time limit: the watchdog ends the run on a stop.
 printf 'controller: {time_limit: 600}\nsimulation: {duration: 2}\n' >"$tmp/hang.yaml"
 stop_case in_controller TERM flight state.csv "" "$tmp/hang.yaml" --controller "$build/tests/faulty_plugins/slow.so" --no-frames --no-movie --no-plots
+# A create() that hangs: held to controller.time_limit (exit 2, nothing written), and a stop ends it.
+d="$tmp/create_hang"
+expect_status 0 "run before slow create" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+before=$(tree_sum "$d")
+printf 'controller: {time_limit: 0.5}\nsimulation: {duration: 1}\n' >"$tmp/tl.yaml"
+expect_status 2 "create past its time limit" -- timeout 20 "$hb" run "$tmp/tl.yaml" --out "$d" --controller "$build/tests/faulty_plugins/slow_create.so" "${short[@]}"
+expect_message "create past its time limit" "controller create() did not return within controller.time_limit = 0.5 s"
+"$hb" run "$hover" --out "$d" --controller "$build/tests/faulty_plugins/slow_create.so" "${short[@]}" >/dev/null 2>"$tmp/err" &
+pid=$!; sleep 1; t0=$(date +%s.%N); kill -TERM $pid; wait $pid; got=$?
+took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+[ "$got" -eq 143 ] && awk -v t="$took" 'BEGIN { exit !(t < 3) }' && ok || fail "stop in create(): exit $got after $took s"
+echo "stop in create(): ended $took s after SIGTERM"
+[ "$(tree_sum "$d")" = "$before" ] && ok || fail "stop in create(): the previous results changed"
+# A stop while the scene is still being read (a pipe that never ends) is a stop, not bad input.
+"$hb" run <(sleep 30) --out "$tmp/pipe" "${short[@]}" >/dev/null 2>"$tmp/err" &
+pid=$!; sleep 1; kill -TERM $pid; wait $pid; got=$?
+[ "$got" -eq 143 ] && ok || fail "stop while reading the scene: exit $got: $(cat "$tmp/err")"
+# SIGHUP (the terminal closed) stops like SIGTERM, with the results kept.
+stop_case hangup HUP flight state.csv "" "$tmp/long.yaml" --no-frames --no-movie --no-plots
 # An ffmpeg that stops reading (or cannot encode): a warning naming it, the rest completes.
 for kind in exits_at_once reads_then_exits; do
   case $kind in
@@ -195,6 +256,11 @@ expect_status 1 "step budget" -- timeout 300 "$hb" run "$tmp/slowstep.yaml" --ou
 expect_message "step budget" "needed more than 200000 steps for one control period"
 grep -q '"status": "diverged"' "$tmp/budget/summary.json" && ok || fail "step budget: summary status"
 echo "step budget: stopped after $(( $(date +%s) - t0 )) s"
+# compare's --tolerance must be a positive finite number.
+for tol in nan inf 0 -1 abc 1e-320; do
+  expect_status 2 "--tolerance $tol" -- "$hb" compare "$hover" --tolerance "$tol" --out "$tmp/tol" --no-plots
+  expect_message "--tolerance $tol" "--tolerance"
+done
 # compare holds controllers to controller.time_limit too.
 printf 'controller: {time_limit: 0.3}\nsimulation: {duration: 2}\n' >"$tmp/slowc.yaml"
 t0=$(date +%s)
@@ -222,6 +288,24 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/small" && mount -t tmpfs -o size=2m tm
   full_case frames summary.json state.csv "$hb" run "$hover" --quiet --no-movie --no-plots
   full_case csv summary.json state.csv "$hb" run "$tmp/long.yaml" --duration 400 --quiet --no-frames --no-movie --no-plots
   full_case compare compare.json compare.csv "$hb" compare "$tmp/long.yaml" --no-plots
+  # The disk fills while gnuplot draws, or while ffmpeg encodes: neither reports it, so each picture
+  # and the movie are checked; none is ever left cut short.
+  fill_leaving() { rm -rf "$tmp/small"/* "$tmp/small"/.[!.]*; dd if=/dev/zero of="$tmp/small/filler" bs=4k 2>/dev/null; truncate -s "-$1K" "$tmp/small/filler"; }
+  for c in "plots 1150 --no-movie" "movie 1150 --no-plots"; do
+    set -- $c
+    fill_leaving "$2"
+    d="$tmp/small/$1"
+    expect_status 1 "full disk while $1" -- "$hb" run "$hover" --out "$d" --quiet --no-frames "$3"
+    expect_message "full disk while $1" "No space left on device"
+    grep -q '"status": "output_error"' "$d/summary.json" && ok || fail "full disk while $1: summary"
+    for png in "$d"/plots/*.png; do
+      [ -e "$png" ] || continue
+      [ "$(tail -c 8 "$png" | head -c 4)" = IEND ] && ok || fail "full disk while $1: $png is cut short"
+    done
+    if [ -e "$d/movie.mp4" ]; then ffprobe -v error "$d/movie.mp4" && ok || fail "full disk while $1: movie.mp4 is broken"; fi
+    if grep -q "partial-" "$tmp/err"; then fail "full disk while $1: the message names the staging folder: $(cat "$tmp/err")"; else ok; fi
+  done
+  rm -rf "$tmp/small"/* "$tmp/small"/.[!.]*
   # Already full before the run: refused as an output folder that cannot be written.
   dd if=/dev/zero of="$tmp/small/filler" bs=64k 2>/dev/null
   expect_status 2 "disk full before the run" -- "$hb" run "$hover" --out "$tmp/small/x" "${short[@]}"
@@ -241,6 +325,16 @@ for name in "it's here" "with space" $'new\nline\nsystem "touch '"$tmp"'/pwned"'
   [ -s "$d/movie.mp4" ] && ok || fail "path '$name': no movie"
 done
 [ ! -e "$tmp/pwned" ] && ok || fail "a path ran gnuplot commands"
+# Text that is not UTF-8 (a file name, a path) is kept in the results, never an internal error.
+cp "$hover" "$tmp/sc"$'\xff'".yaml" 2>/dev/null
+printf 'name: utf\nsimulation: {duration: 0.5}\n' >"$tmp/sc"$'\xff'".yaml"
+expect_status 0 "non-UTF-8 scene path" -- "$hb" run "$tmp/sc"$'\xff'".yaml" --out "$tmp/utf" --no-frames --no-movie --no-plots --quiet
+python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$tmp/utf/summary.json" 2>/dev/null && ok || fail "non-UTF-8 scene path: summary.json is not valid JSON"
+# A foreign symbolic link is named by its own name, not its target.
+mkdir -p "$tmp/namedlink" && ln -s ../paper "$tmp/namedlink/figures"
+expect_status 2 "link named" -- "$hb" run "$hover" --out "$tmp/namedlink" "${short[@]}"
+expect_message "link named" "('figures')"
+# A huge controller config still leaves room for summary.json on a full disk (tested in section 4).
 # Wrong causes, named right.
 mkdir -p "$tmp/adir"
 expect_status 2 "scene is a directory" -- "$hb" run "$tmp/adir" "${short[@]}"

@@ -69,8 +69,30 @@ void check_frame_count(const Scene& scene, bool duration_overridden) {
 
 }  // namespace
 
-bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
+std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugin& plugin, const Scene& scene,
+                                                           const char* command) {
+  // create() is held to controller.time_limit like update(), and a stop request ends it too.
+  ControllerWatchdog watchdog(
+      scene.controller.time_limit,
+      [command](const std::string& message, int signal) {
+        std::fprintf(stderr, "hummingbird %s: %s\n", command, message.c_str());
+        std::_Exit(signal ? 128 + signal : kExitBadInput);
+      },
+      "create()");
+  watchdog.arm(0);
+  auto instance = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  watchdog.disarm();
+  return instance;
+}
+
+int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   const std::string who = std::string("hummingbird ") + args.command + ": ";
+  // A stop request during preparation ends it quietly: nothing was started, nothing is written.
+  auto stopped = [&]() -> int {
+    const int sig = stop_signal();
+    if (sig) std::cerr << who << stop_message(sig, "before the flight started; nothing was written") << "\n";
+    return sig ? 128 + sig : 0;
+  };
   // Where a plugin problem is blamed: the option that named it, or the scene's key.
   std::string plugin_key;
   try {
@@ -83,14 +105,16 @@ bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
     if (args.frames) check_frame_count(scene, args.duration.has_value());
     p->plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
     try {
-      p->controller = p->plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+      p->controller = guarded_create(*p->plugin, scene, args.command);
     } catch (const PluginLoadError& e) {
+      if (const int code = stopped()) return code;
       // create() refuses only its config: blame controller.config, at its line.
       std::cerr << who << scene.path;
       if (scene.controller.config_line > 0) std::cerr << ":" << scene.controller.config_line;
       std::cerr << ": controller.config: " << e.what() << "\n";
-      return false;
+      return kExitBadInput;
     }
+    if (const int code = stopped()) return code;
     std::string out = args.out;
     if (out.empty()) {
       out = "output/" + scene.name;
@@ -99,16 +123,23 @@ bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
         out += "-" + folder_safe(p->plugin->name());
       out += args.out_suffix;
     }
-    p->folder = std::make_unique<OutputFolder>(out, args.command, args.force, args.writes);
-    return true;
+    size_t files = 64;
+    if (args.frames)
+      files += static_cast<size_t>(std::floor(scene.simulation.duration * scene.output.fps)) + 1;
+    p->folder = std::make_unique<OutputFolder>(out, args.command, args.force, args.writes, files);
+    if (const int code = stopped()) return code;
+    return kExitOk;
+  } catch (const StopRequested& e) {
+    return stopped();
   } catch (const InputError& e) {
+    if (const int code = stopped()) return code;  // A read cut short by the signal is not bad input.
     std::cerr << who << e.what() << "\n";
   } catch (const PluginLoadError& e) {
     std::cerr << who << plugin_key << e.what() << "\n";
   } catch (const OutputError& e) {
     std::cerr << who << e.what() << "\n";
   }
-  return false;
+  return kExitBadInput;
 }
 
 int cmd_run(const RunArgs& args, const std::string& exe_dir) {
@@ -122,7 +153,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
                  args.force,
                  args.frames || args.movie,
                  {"state.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
-  if (!prepare(pa, exe_dir, &prep)) return kExitBadInput;
+  if (const int code = prepare(pa, exe_dir, &prep)) return code;
   const Scene& scene = prep.scene;
   OutputFolder& folder = *prep.folder;
   const std::string& shown = folder.shown();
@@ -130,13 +161,16 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   ControllerPlugin::Instance* controller = prep.controller.get();
   const std::string controller_name = prep.plugin->name();
 
-  std::unique_ptr<ReservedJson> summary_file;
+  std::unique_ptr<ReservedFile> summary_file;
   std::unique_ptr<CsvWriter> csv;
   try {
-    summary_file = std::make_unique<ReservedJson>(out, "summary.json");
+    // The summary holds the scene and its controller config: reserve room for them twice over.
+    summary_file = std::make_unique<ReservedFile>(
+        out, "summary.json",
+        ReservedFile::kMinBytes + 2 * (scene.controller.config_json.size() + scene.path.size()));
     csv = std::make_unique<CsvWriter>(out + "/state.csv");
   } catch (const OutputError& e) {
-    std::cerr << "hummingbird run: output folder '" << shown << "': " << e.what() << "\n";
+    std::cerr << "hummingbird run: output folder '" << shown << "': " << folder.display(e.what()) << "\n";
     return kExitBadInput;
   }
 
@@ -146,8 +180,8 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
     try {
       summary_file->write(summary);
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "hummingbird run: %s; nothing was put in place, '%s' is as before\n", e.what(),
-                   shown.c_str());
+      std::fprintf(stderr, "hummingbird run: %s; nothing was put in place, '%s' is as before\n",
+                   folder.display(e.what()).c_str(), shown.c_str());
       return false;
     }
     try {
@@ -229,12 +263,23 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
       signal = p.stop_signal;
       stage = "plotting";
       message = stop_message(signal, "while plotting");
+    } else if (!p.error.empty()) {
+      outcome = Outcome::kOutputError;
+      stage = "plotting";
+      message = p.error;
     }
-    plots_written = p.warnings.empty() && !p.stop_signal;
+    plots_written = p.warnings.empty() && !p.stop_signal && p.error.empty();
     warnings.insert(warnings.end(), p.warnings.begin(), p.warnings.end());
+  }
+  // A stop before the first sample was flown: nothing to show, so the previous results stay.
+  if (outcome == Outcome::kInterrupted && result.trajectory.empty()) {
+    std::fprintf(stderr, "hummingbird run: %s; nothing was put in place\n", message.c_str());
+    return 128 + signal;
   }
   RunResult final_result = result;
   final_result.outcome = outcome;
+  message = folder.display(message);
+  for (std::string& w : warnings) w = folder.display(w);
   final_result.message = message;
   nlohmann::json summary = summary_json(scene, controller_name, final_result);
   if (!stage.empty()) summary["stage"] = stage;

@@ -2,6 +2,7 @@
 // its own ODE over one period with the period's held s, never from Simbody's state.
 #include "app/comparator.h"
 
+#include "app/prepare.h"
 #include "core/mixer.h"
 #include "flight/stop.h"
 
@@ -35,12 +36,18 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   CompareResult c;
   c.mode = mode;
   c.tolerance = tolerance;
-  const auto sim_controller = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  // With on_stuck (the command), create() is held to the time limit and ended by a stop request too.
+  auto make_controller = [&] {
+    return on_stuck ? guarded_create(plugin, scene, "compare")
+                    : plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  };
+  const auto sim_controller = make_controller();
   StuckHandler sim_stuck;
   if (on_stuck)
     sim_stuck = [&](const RunResult& so_far) {
       CompareResult stuck = c;
       stuck.status = so_far.signal ? "interrupted" : "sim_failed";
+      stuck.stage = "simbody";
       stuck.signal = so_far.signal;
       stuck.message = "the Simbody run stopped: " + so_far.message;
       on_stuck(stuck);
@@ -48,6 +55,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   const RunResult sim = simulate(scene, *sim_controller, nullptr, {}, sim_stuck);
   if (sim.outcome == Outcome::kInterrupted) {
     c.status = "interrupted";
+    c.stage = "simbody";
     c.signal = sim.signal;
     c.message = sim.message + " (Simbody's side)";
     return c;
@@ -61,7 +69,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   const Mixer mixer(scene.vehicle);
   std::unique_ptr<ControllerPlugin::Instance> ref_controller;
   if (mode == "closed-loop") {
-    ref_controller = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    ref_controller = make_controller();
     ref_controller->reset();
   }
   std::unique_ptr<ControllerWatchdog> watchdog;
@@ -79,6 +87,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   for (size_t i = 0; i < sim.trajectory.size(); ++i) {
     if (const int sig = stop_signal()) {
       c.status = "interrupted";
+      c.stage = "reference";
       c.signal = sig;
       c.message = stop_message(
           sig, "while integrating the reference, at t = " + std::to_string(sim.trajectory[i].t) + " s");
@@ -110,6 +119,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
       x_ref = ref.advance(x_ref, s_held, s.t, sim.trajectory[i + 1].t, should_stop);
     } catch (const ReferenceStopped& e) {
       c.status = "interrupted";
+      c.stage = "reference";
       c.signal = stop_signal();
       c.message = stop_message(c.signal, std::string("while integrating the reference: ") + e.what());
       break;

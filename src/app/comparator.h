@@ -28,6 +28,7 @@ struct CompareResult {
   std::string mode;
   std::string status = "completed";  // completed | singular | sim_failed | interrupted
   int signal = 0;                    // The stop request's signal when interrupted.
+  std::string stage;                 // Where it was interrupted: "simbody", "reference", "plotting".
   std::string message;
   double tolerance = 0;
   std::array<double, kMeasures> max_error{};

@@ -14,10 +14,12 @@
 namespace hummingbird {
 namespace {
 
-nlohmann::json compare_json(const CompareResult& c, const Scene& scene, const std::string& controller) {
+nlohmann::json compare_json(const CompareResult& c, const Scene& scene, const std::string& controller,
+                            const OutputFolder& folder) {
   nlohmann::json j = {{"version", version()}, {"mode", c.mode},           {"tolerance", c.tolerance},
                       {"passed", c.passed()}, {"status", c.status},       {"message", c.message},
                       {"scene", scene.path},  {"controller", controller}, {"samples", c.rows.size()}};
+  if (c.status == "interrupted") j["stage"] = c.stage;
   for (int k = 0; k < kMeasures; ++k) {
     j[std::string("max_") + kMeasureNames[k] + "_error"] = c.max_error[k];
     j[std::string("t_max_") + kMeasureNames[k] + "_error"] = c.t_max_error[k];
@@ -57,17 +59,18 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
                  args.force,
                  false,
                  {"compare.csv", "compare.json", "plots/"}};
-  if (!prepare(pa, exe_dir, &prep)) return kExitBadInput;
+  if (const int code = prepare(pa, exe_dir, &prep)) return code;
   const Scene& scene = prep.scene;
   OutputFolder& folder = *prep.folder;
   const std::string& shown = folder.shown();
   const std::string out = folder.staging();
   const ControllerPlugin* plugin = prep.plugin.get();
-  std::unique_ptr<ReservedJson> json_file;
+  std::unique_ptr<ReservedFile> json_file;
   try {
-    json_file = std::make_unique<ReservedJson>(out, "compare.json");
+    json_file =
+        std::make_unique<ReservedFile>(out, "compare.json", ReservedFile::kMinBytes + 2 * scene.path.size());
   } catch (const OutputError& e) {
-    std::cerr << "hummingbird compare: output folder '" << shown << "': " << e.what() << "\n";
+    std::cerr << "hummingbird compare: output folder '" << shown << "': " << folder.display(e.what()) << "\n";
     return kExitBadInput;
   }
   // Writes compare.json and puts the folder in place; false (message printed) when it cannot.
@@ -78,8 +81,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
         std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
       return true;
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "hummingbird compare: %s; nothing was put in place, '%s' is as before\n", e.what(),
-                   shown.c_str());
+      std::fprintf(stderr, "hummingbird compare: %s; nothing was put in place, '%s' is as before\n",
+                   folder.display(e.what()).c_str(), shown.c_str());
       return false;
     }
   };
@@ -92,7 +95,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     } catch (const OutputError& e) {
       std::fprintf(stderr, "hummingbird compare: %s\n", e.what());
     }
-    finish(compare_json(so_far, scene, plugin->name()));
+    finish(compare_json(so_far, scene, plugin->name(), folder));
     std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
   };
   CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance, {}, on_stuck);
@@ -101,7 +104,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   try {
     write_compare_csv(out + "/compare.csv", c);
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "hummingbird compare: %s\n", e.what());
+    std::fprintf(stderr, "hummingbird compare: %s\n", folder.display(e.what()).c_str());
     c.status = "output_error";
     c.message = e.what();
     output_failed = true;
@@ -112,10 +115,20 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     if (p.stop_signal) {
       c.status = "interrupted";
       c.signal = p.stop_signal;
+      c.stage = "plotting";
       c.message = stop_message(p.stop_signal, "while plotting");
+    } else if (!p.error.empty()) {
+      c.status = "output_error";
+      c.message = p.error;
     }
   }
-  if (!finish(compare_json(c, scene, plugin->name()))) return kExitRunFailed;
+  if (c.status == "interrupted" && c.rows.empty()) {
+    std::fprintf(stderr, "hummingbird compare: %s; nothing was put in place\n", c.message.c_str());
+    return 128 + c.signal;
+  }
+  if (!finish(compare_json(c, scene, plugin->name(), folder))) return kExitRunFailed;
+  if (c.status != "completed")
+    std::fprintf(stderr, "hummingbird compare: %s\n", folder.display(c.message).c_str());
 
   std::printf("compare %s (%s, %s) against the hand-derived Euler-angle ODEs, tolerance %g\n",
               scene.name.c_str(), c.mode.c_str(), plugin->name().c_str(), c.tolerance);

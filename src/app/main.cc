@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -22,6 +23,22 @@ std::string exe_dir() {
 }
 
 }  // namespace
+
+// A positive, finite number (CLI11's own range check prints its 310-digit bound and lets NaN through).
+const CLI::Validator positive_finite(
+    [](std::string& text) -> std::string {
+      try {
+        size_t used = 0;
+        const double x = std::stod(text, &used);
+        if (used != text.size()) return "expected a number, got '" + text + "'";
+        if (!std::isfinite(x) || !(x > 0)) return "expected a positive finite number, got '" + text + "'";
+        if (x < 1e-300) return "expected a positive finite number of normal size, got '" + text + "'";
+        return "";
+      } catch (const std::exception&) {
+        return "expected a number, got '" + text + "'";
+      }
+    },
+    "POSITIVE");
 
 int main(int argc, char** argv) {
   using namespace hummingbird;
@@ -60,7 +77,7 @@ int main(int argc, char** argv) {
   c->add_option("--mode", compare.mode, "replay (same inputs) or closed-loop (own controller)")
       ->check(CLI::IsMember({"replay", "closed-loop"}));
   c->add_option("--tolerance", compare.tolerance, "largest error allowed in each measure's unit")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite);
   c->add_option("--out", compare.out, "output folder (default output/<scene name>-compare)");
   c->add_option("--controller", compare.controller, "controller plugin name or path (overrides the scene)");
   c->add_flag("--no-plots", compare_no_plots, "do not draw the error plot");

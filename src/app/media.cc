@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -76,16 +78,40 @@ bool on_path(const std::string& program) {
   return false;
 }
 
+namespace {
+// libpng reports errors through this instead of printing them: the caller names the file.
+extern "C" void png_quiet_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+extern "C" void png_quiet_warning(png_structp, png_const_charp) {}
+
+// The statvfs view of why a write may have failed: "No space left on device" when the disk is full.
+std::string disk_full_cause(const std::string& path) {
+  struct statvfs v;
+  const std::string dir = fs::path(path).parent_path().string();
+  if (::statvfs(dir.empty() ? "." : dir.c_str(), &v) == 0 && v.f_bavail * v.f_frsize < 64 * 1024)
+    return std::strerror(ENOSPC);
+  return "";
+}
+}  // namespace
+
 void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height) {
   FILE* f = std::fopen(path.c_str(), "wbe");
   if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_quiet_error, png_quiet_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    const int err = errno;
+  auto fail = [&](int err) {
     std::fclose(f);
-    throw std::runtime_error("cannot write '" + path + "': " + (err ? std::strerror(err) : "libpng failed"));
+    std::remove(path.c_str());  // No half-written frame is left behind.
+    const std::string full = disk_full_cause(path);
+    throw std::runtime_error("cannot write '" + path + "': " +
+                             (err             ? std::strerror(err)
+                              : !full.empty() ? full
+                                              : "libpng failed"));
+  };
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    const int err = errno;
+    png_destroy_write_struct(&png, &info);
+    fail(err);
   }
   errno = 0;
   png_init_io(png, f);
@@ -98,10 +124,52 @@ void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int wid
     png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<size_t>(y) * width * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  errno = 0;
   const bool flushed = std::fflush(f) == 0 && !std::ferror(f);
   const int err = errno;
-  if (std::fclose(f) != 0 || !flushed)
-    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(flushed ? errno : err));
+  if (!flushed) fail(err);
+  if (std::fclose(f) != 0) {
+    const int e = errno;
+    std::remove(path.c_str());
+    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(e));
+  }
+}
+
+bool png_complete(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  char head[8], tail[12];
+  if (!in.read(head, 8) || std::memcmp(head, kSignature, 8) != 0) return false;
+  in.seekg(-12, std::ios::end);
+  // The last chunk is IEND: length 0, type "IEND", its CRC.
+  return in.read(tail, 12) && std::memcmp(tail, "\0\0\0\0IEND", 8) == 0;
+}
+
+bool mp4_complete(const std::string& path) {
+  // Top-level boxes (32-bit big-endian size, 4-character type) must tile the file exactly, and one
+  // of them is the movie header 'moov' (written last by ffmpeg, so a cut file has none).
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  std::streamoff at = 0;
+  bool moov = false;
+  for (int boxes = 0; at < size && boxes < 10000; ++boxes) {
+    unsigned char h[16];
+    in.seekg(at);
+    if (!in.read(reinterpret_cast<char*>(h), 8)) return false;
+    uint64_t box = (uint64_t(h[0]) << 24) | (uint64_t(h[1]) << 16) | (uint64_t(h[2]) << 8) | h[3];
+    if (box == 1) {  // A 64-bit size follows the type.
+      if (!in.read(reinterpret_cast<char*>(h + 8), 8)) return false;
+      box = 0;
+      for (int i = 8; i < 16; ++i) box = (box << 8) | h[i];
+    } else if (box == 0) {
+      box = static_cast<uint64_t>(size - at);  // To the end of the file.
+    }
+    if (box < 8 || box > static_cast<uint64_t>(size - at)) return false;
+    if (std::memcmp(h + 4, "moov", 4) == 0) moov = true;
+    at += static_cast<std::streamoff>(box);
+  }
+  return moov && at == size;
 }
 
 namespace {
@@ -340,6 +408,17 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
         fs::remove(fs::path(dir) / kPartialMovie, ec);
       } else if (done == ChildProcess::Result::kFailed) {
         ffmpeg_failed("failed");
+      } else if (!mp4_complete(dir + "/" + kPartialMovie)) {
+        // ffmpeg said it finished, yet the file is cut short: a full disk is a write failure of the
+        // run; anything else is ffmpeg's (a warning).
+        const std::string full = disk_full_cause(dir + "/movie.mp4");
+        fs::remove(fs::path(dir) / kPartialMovie, ec);
+        if (!full.empty()) {
+          result.error = "cannot write '" + dir + "/movie.mp4': " + full;
+          result.stage = "encoding";
+        } else {
+          result.warnings.push_back("ffmpeg wrote an incomplete movie (no 'moov' box); no movie.mp4");
+        }
       } else {
         fs::rename(fs::path(dir) / kPartialMovie, fs::path(dir) / "movie.mp4", ec);
         result.movie_written = !ec;
@@ -357,7 +436,8 @@ namespace {
 // Runs gnuplot in DIR with the look every plot shares, then body. The script names files only
 // relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
 // parser. what names the output in the warning when gnuplot is missing or fails.
-PlotResult gnuplot(const std::string& dir, const std::string& body, const std::string& what) {
+PlotResult gnuplot(const std::string& dir, const std::string& body, const std::string& what,
+                   const std::vector<std::string>& files) {
   PlotResult r;
   if (!on_path("gnuplot")) {
     r.warnings.push_back("gnuplot is not on PATH; no " + what);
@@ -383,6 +463,20 @@ PlotResult gnuplot(const std::string& dir, const std::string& body, const std::s
     }
   } catch (const std::exception& e) {
     r.warnings.push_back(std::string("could not start gnuplot: ") + e.what() + "; no " + what);
+    return r;
+  }
+  // gnuplot does not report a failed write: check every picture is whole.
+  if (r.stop_signal || !r.warnings.empty()) return r;
+  for (const std::string& f : files) {
+    const std::string path = dir + "/" + f;
+    if (png_complete(path)) continue;
+    const std::string full = disk_full_cause(path);
+    std::remove(path.c_str());  // Every cut picture goes; the first one names the failure.
+    if (!full.empty()) {
+      if (r.error.empty()) r.error = "cannot write '" + path + "': " + full;
+    } else {
+      r.warnings.push_back("gnuplot left '" + path + "' incomplete; removed it");
+    }
   }
   return r;
 }
@@ -440,7 +534,9 @@ PlotResult write_plots(const Scene& scene, const std::string& dir) {
          << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
     gp << "\n";
   }
-  return gnuplot(dir, gp.str(), "plots");
+  std::vector<std::string> files;
+  for (const Plot& p : plots) files.push_back(std::string("plots/") + p.file + ".png");
+  return gnuplot(dir, gp.str(), "plots", files);
 }
 
 PlotResult write_compare_plot(const std::string& dir, double tolerance) {
@@ -458,7 +554,7 @@ PlotResult write_compare_plot(const std::string& dir, double tolerance) {
     gp << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
        << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
   gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
-  return gnuplot(dir, gp.str(), "error plot");
+  return gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png"});
 }
 
 }  // namespace hummingbird

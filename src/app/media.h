@@ -66,6 +66,7 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
 struct PlotResult {
   std::vector<std::string> warnings;
   int stop_signal = 0;  // A stop request ended gnuplot.
+  std::string error;    // A picture could not be written (a full disk): the run fails.
 };
 // The six plots of homework problem 4 from DIR/state.csv into DIR/plots.
 PlotResult write_plots(const Scene& scene, const std::string& dir);
@@ -77,7 +78,12 @@ double grid_spacing(double half_extent);
 
 // Whether an executable of this name is on PATH.
 bool on_path(const std::string& program);
-// Writes RGB pixels (rows top to bottom) as a PNG, fast compression. Throws std::runtime_error.
+// Whether a PNG file is whole (signature and a final IEND chunk), and whether an MP4 file is (its
+// top-level boxes tile it and one is 'moov'): gnuplot and ffmpeg do not always report a failed write.
+bool png_complete(const std::string& path);
+bool mp4_complete(const std::string& path);
+// Writes RGB pixels (rows top to bottom) as a PNG, fast compression; a failed write leaves no file.
+// Throws std::runtime_error naming the file and the cause.
 void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height);
 
 }  // namespace hummingbird

@@ -1,5 +1,7 @@
 // The output folder's life: lock, clean our own stale staging folders, classify what is there
 // (absent, empty, our previous result, or someone else's files), stage, commit. See output_folder.h.
+// Every path below the target is checked component by component with lstat(2): nothing is removed,
+// written or moved through a symbolic link.
 #include "app/output_folder.h"
 
 #include <fcntl.h>
@@ -10,13 +12,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
+
+#include "flight/stop.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -27,8 +30,10 @@ namespace {
 constexpr const char* kPartialMarker = ".hummingbird-partial";
 // Entries walked when classifying a folder; a folder with more is treated as not ours.
 constexpr size_t kMaxEntries = 1'000'000;
-// Largest manifest read (18000 frames are about 0.6 MB).
+// Largest manifest read (18000 frames are about 2 MB).
 constexpr std::uintmax_t kMaxManifestBytes = 64u << 20;
+// Room reserved per manifest entry.
+constexpr size_t kManifestBytesPerEntry = 160;
 
 // One entry of a folder. A file is identified by its size and modification time as well as its
 // name, so a file replaced or edited since we wrote it (or named in a forged manifest) is not ours.
@@ -41,8 +46,9 @@ struct Entry {
   }
 };
 
-// Every entry under root, relative. Symbolic links are not followed and count as foreign entries
-// (regular_or_dir false): Hummingbird never writes one.
+// Every entry under root, relative (its own name, never a link's target). Symbolic links are not
+// followed and count as foreign entries (regular_or_dir false): Hummingbird never writes one.
+// Throws StopRequested when a stop arrives during a long walk.
 std::vector<Entry> walk(const fs::path& root, bool* complete) {
   std::vector<Entry> out;
   *complete = true;
@@ -57,8 +63,10 @@ std::vector<Entry> walk(const fs::path& root, bool* complete) {
       *complete = false;
       break;
     }
+    if (out.size() % 4096 == 4095)
+      if (const int sig = stop_signal()) throw StopRequested(sig);
     struct stat st;
-    std::string rel = fs::relative(it->path(), root, ec).generic_string();
+    const std::string rel = it->path().lexically_relative(root).generic_string();
     if (::lstat(it->path().c_str(), &st) != 0) {
       out.push_back({rel, false});
     } else if (S_ISDIR(st.st_mode)) {
@@ -69,6 +77,19 @@ std::vector<Entry> walk(const fs::path& root, bool* complete) {
     }
   }
   return out;
+}
+
+// Whether every folder between root and rel's leaf is a real folder (no symbolic link on the way).
+bool real_path_under(const fs::path& root, const std::string& rel) {
+  fs::path p = root;
+  const fs::path r(rel.back() == '/' ? rel.substr(0, rel.size() - 1) : rel);
+  for (auto part = r.begin(); part != r.end(); ++part) {
+    if (std::next(part) == r.end()) break;  // The leaf itself is checked by the caller.
+    p /= *part;
+    struct stat st;
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return false;
+  }
+  return true;
 }
 
 // The files and folders a manifest lists, or nothing when there is none or it is not ours.
@@ -100,7 +121,7 @@ std::vector<Entry> read_manifest(const fs::path& file, const std::string& comman
 }
 
 // Removes exactly the listed entries under root (files first, then folders deepest first, each
-// only when empty). Returns the entries that could not be removed.
+// only when empty), never through a symbolic link. Returns the entries that were kept.
 std::vector<std::string> remove_listed(const fs::path& root, std::vector<std::string> entries) {
   std::sort(entries.begin(), entries.end(), [](const std::string& a, const std::string& b) {
     const bool da = a.back() == '/', db = b.back() == '/';
@@ -109,21 +130,20 @@ std::vector<std::string> remove_listed(const fs::path& root, std::vector<std::st
   });
   std::vector<std::string> kept;
   for (const std::string& rel : entries) {
-    std::error_code ec;
-    const fs::path p = root / (rel.back() == '/' ? rel.substr(0, rel.size() - 1) : rel);
-    const fs::file_status st = fs::symlink_status(p, ec);
-    if (ec || !fs::exists(st)) continue;
     const bool want_dir = rel.back() == '/';
-    if (want_dir ? !fs::is_directory(st) : !fs::is_regular_file(st)) {
+    const fs::path p = root / (want_dir ? rel.substr(0, rel.size() - 1) : rel);
+    struct stat st;
+    if (::lstat(p.c_str(), &st) != 0) continue;  // Gone already.
+    if (!real_path_under(root, rel) || (want_dir ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode))) {
       kept.push_back(rel);  // Something else has taken its place: not ours any more.
       continue;
     }
-    if (!fs::remove(p, ec) || ec) kept.push_back(rel);
+    if ((want_dir ? ::rmdir(p.c_str()) : ::unlink(p.c_str())) != 0) kept.push_back(rel);
   }
   return kept;
 }
 
-void write_manifest(const fs::path& file, const std::string& command, const std::vector<Entry>& entries) {
+std::string manifest_text(const std::string& command, const std::vector<Entry>& entries) {
   nlohmann::json files = nlohmann::json::array();
   for (const Entry& e : entries) {
     if (e.rel.back() == '/')
@@ -131,39 +151,32 @@ void write_manifest(const fs::path& file, const std::string& command, const std:
     else
       files.push_back({{"path", e.rel}, {"size", e.size}, {"mtime_s", e.mtime_s}, {"mtime_ns", e.mtime_ns}});
   }
-  const nlohmann::json j = {{"written_by", std::string("hummingbird ") + HB_VERSION},
-                            {"command", command},
-                            {"note", "Files and folders this command wrote; the next `hummingbird " +
-                                         command + "` into this folder removes exactly these."},
-                            {"files", files}};
-  const std::string text = j.dump(1) + "\n";
-  const std::string tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  bool ok = fd >= 0 && ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-  const int err = errno;
-  if (fd >= 0) ok = ::close(fd) == 0 && ok;
-  if (!ok || ::rename(tmp.c_str(), file.c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    throw OutputError("cannot write '" + file.string() + "': " + std::strerror(err ? err : errno));
-  }
+  const nlohmann::json j = {
+      {"written_by", std::string("hummingbird ") + version()},
+      {"command", command},
+      {"note", "Files and folders this command wrote; the next `hummingbird " + command +
+                   "` into this folder removes exactly these, while they are as written."},
+      {"files", files}};
+  return j.dump(0, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-// Moves src into dst: a rename when dst is free, entry by entry into a folder that exists.
+// Moves src into dst: a rename when dst is free, entry by entry into a real folder that exists.
+// Never replaces or writes through anything that is there already.
 void move_into(const fs::path& src, const fs::path& dst, std::vector<std::string>* warnings) {
-  std::error_code ec;
-  const fs::file_status d = fs::symlink_status(dst, ec);
-  if (!fs::exists(d)) {
-    fs::rename(src, dst, ec);
-    if (ec)
-      warnings->push_back("could not move '" + src.string() + "' to '" + dst.string() + "': " + ec.message());
+  struct stat d, s;
+  if (::lstat(dst.c_str(), &d) != 0) {
+    if (::rename(src.c_str(), dst.c_str()) != 0)
+      warnings->push_back("could not move '" + src.string() + "' to '" + dst.string() +
+                          "': " + std::strerror(errno));
     return;
   }
-  if (fs::is_directory(d) && fs::is_directory(fs::symlink_status(src, ec))) {
+  if (S_ISDIR(d.st_mode) && ::lstat(src.c_str(), &s) == 0 && S_ISDIR(s.st_mode)) {
+    std::error_code ec;
     for (const auto& e : fs::directory_iterator(src, ec))
       move_into(e.path(), dst / e.path().filename(), warnings);
     return;
   }
-  warnings->push_back("kept '" + dst.string() + "' (not written by Hummingbird); the new one is lost");
+  warnings->push_back("kept '" + dst.string() + "' (not written by Hummingbird); the new one is not there");
 }
 
 std::string list_some(const std::vector<std::string>& names) {
@@ -173,14 +186,39 @@ std::string list_some(const std::vector<std::string>& names) {
   return out;
 }
 
+bool same_inode(const std::string& a, const std::string& b) {
+  struct stat x, y;
+  return ::stat(a.c_str(), &x) == 0 && ::stat(b.c_str(), &y) == 0 && x.st_dev == y.st_dev &&
+         x.st_ino == y.st_ino;
+}
+
+// Whether dir is the working folder or one of its ancestors (swapping it would leave the shell that
+// started us in a deleted folder).
+bool holds_cwd(const std::string& dir) {
+  std::error_code ec;
+  for (fs::path p = fs::current_path(ec); !ec && !p.empty(); p = p.parent_path()) {
+    if (same_inode(p.string(), dir)) return true;
+    if (p == p.root_path()) break;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string OutputFolder::manifest_name(const std::string& command) {
   return ".hummingbird-" + command + ".json";
 }
 
+std::string OutputFolder::display(std::string message) const {
+  if (staging_.empty()) return message;
+  for (size_t at = message.find(staging_); at != std::string::npos;
+       at = message.find(staging_, at + shown_.size()))
+    message.replace(at, staging_.size(), shown_);
+  return message;
+}
+
 OutputFolder::OutputFolder(const std::string& target, const std::string& command, bool force,
-                           const std::vector<std::string>& writes)
+                           const std::vector<std::string>& writes, size_t expected_files)
     : shown_(target), command_(command) {
   const std::string shown = "output folder '" + target + "'";
   std::error_code ec;
@@ -202,19 +240,32 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
                       fs::read_symlink(t, ec).string() + ") instead");
   if (fs::exists(st) && !fs::is_directory(st))
     throw OutputError(shown + " cannot be created: a file of that name exists (not a folder)");
-  target_exists_ = fs::exists(st);
+  const bool target_exists = fs::exists(st);
 
-  // One process at a time in this folder.
+  // One process at a time in this folder. The lock file is ours only while it is a plain file
+  // holding nothing but a process id: anything else of that name is left alone and refused.
   const std::string lock = parent_ + "/." + base_ + ".lock";
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw OutputError(shown + " is not writable: " + std::strerror(errno));
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  struct stat ls {};
+  char held[64] = {0};
+  ssize_t n = 0;
+  const bool ours = lock_fd_ >= 0 && ::fstat(lock_fd_, &ls) == 0 && S_ISREG(ls.st_mode) && ls.st_nlink == 1 &&
+                    ls.st_size < 32 && (n = ::pread(lock_fd_, held, sizeof held - 1, 0)) >= 0 &&
+                    std::all_of(held, held + n, [](char c) { return (c >= '0' && c <= '9') || c == '\n'; });
+  if (!ours) {
+    const int err = errno;
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+    lock_fd_ = -1;
+    if (err == EACCES || err == EROFS || err == ENOSPC)
+      throw OutputError(shown + " is not writable: " + std::strerror(err));
+    throw OutputError(shown + ": '" + lock + "' beside it is not a Hummingbird lock file" +
+                      " (a link, a folder or a file with other text); move it away or choose another --out");
+  }
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    char pid[32] = {0};
-    const ssize_t n = ::pread(lock_fd_, pid, sizeof pid - 1, 0);
     ::close(lock_fd_);
     lock_fd_ = -1;
     throw OutputError(shown + " is in use by another hummingbird process" +
-                      (n > 0 ? " (pid " + std::string(pid, std::strcspn(pid, "\n")) + ")" : std::string()) +
+                      (n > 0 ? " (pid " + std::string(held, std::strcspn(held, "\n")) + ")" : std::string()) +
                       "; wait for it to finish or choose another --out");
   }
   const std::string me = std::to_string(::getpid()) + "\n";
@@ -233,27 +284,26 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     }
   };
   remove_stale(parent_, "." + base_ + ".partial-");
-  if (target_exists_) remove_stale(t, ".hummingbird-partial-");
+  if (target_exists) remove_stale(t, ".hummingbird-partial-");
 
   // What is in the folder now, and whether all of it is ours.
   std::vector<std::string> foreign;
-  if (target_exists_) {
+  size_t entries = 0;
+  if (target_exists) {
     const std::vector<Entry> listed = read_manifest(t / manifest_name(command), command);
     std::map<std::string, Entry> by_name;
     for (const Entry& e : listed) by_name[e.rel] = e;
-    std::set<std::string> ours;
     bool complete = false;
     for (const Entry& e : walk(t, &complete)) {
+      ++entries;
       if (e.rel == manifest_name(command) && !listed.empty()) continue;
       const auto it = by_name.find(e.rel);
       const bool mine =
           e.regular_or_dir && it != by_name.end() && (e.rel.back() == '/' || it->second.same_file(e));
-      if (mine) {
-        ours.insert(e.rel);
+      if (mine)
         previous_.push_back(e.rel);
-      } else {
+      else
         foreign.push_back(e.rel);
-      }
     }
     if (!complete) foreign.push_back("(entries that could not be listed)");
     if (!foreign.empty() && !force)
@@ -264,45 +314,59 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     if (!foreign.empty()) {
       // With --force: still never replace a name taken by something we did not write, the
       // manifest's included (one that is not a valid manifest of ours is someone else's file).
-      if (listed.empty() && fs::exists(fs::symlink_status(t / manifest_name(command), ec)))
-        throw OutputError(shown + ": '" + manifest_name(command) +
-                          "' there is not a manifest Hummingbird wrote" +
-                          " and would be replaced; choose another --out");
-      for (const std::string& w : writes) {
+      std::vector<std::string> names = writes;
+      names.push_back(manifest_name(command));
+      for (const std::string& w : names) {
         const bool dir = w.back() == '/';
         const std::string name = dir ? w.substr(0, w.size() - 1) : w;
         if (!fs::exists(fs::symlink_status(t / name, ec))) continue;
-        bool all_ours = ours.count(w) > 0;
+        bool all_ours = std::find(previous_.begin(), previous_.end(), w) != previous_.end() ||
+                        (w == manifest_name(command) && !listed.empty());
         for (const std::string& f : foreign)
-          if (f == w || (dir && f.rfind(w, 0) == 0)) all_ours = false;
+          if (f == w || f == name || (dir && f.rfind(w, 0) == 0)) all_ours = false;
         if (!all_ours)
           throw OutputError(shown + ": '" + name + "' there was not written by `hummingbird " + command +
                             "` and would be replaced; choose another --out");
       }
       beside_ = true;
     }
-    // A mount point cannot be swapped: move entries in one by one instead.
+    // Keep the folder's own inode (its owner, mode and place) where swapping it would lose
+    // something: an empty folder someone made, the working folder, a mount point.
     struct stat a, b;
-    if (::stat(target_.c_str(), &a) == 0 && ::stat(parent_.c_str(), &b) == 0 && a.st_dev != b.st_dev)
+    if (entries == 0 || holds_cwd(target_) ||
+        (::stat(target_.c_str(), &a) == 0 && ::stat(parent_.c_str(), &b) == 0 && a.st_dev != b.st_dev))
       beside_ = true;
   }
 
-  staging_ = beside_ ? target_ + "/.hummingbird-partial-" + std::to_string(::getpid())
-                     : parent_ + "/." + base_ + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(staging_, ec);
-  if (!fs::create_directory(staging_, ec) || ec)
-    throw OutputError(shown +
-                      " is not writable: " + (ec ? ec.message() : "cannot create '" + staging_ + "'"));
-  const int fd = ::open((staging_ + "/" + kPartialMarker).c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  std::string tmpl = beside_ ? target_ + "/.hummingbird-partial-" + std::to_string(::getpid()) + "-XXXXXX"
+                             : parent_ + "/." + base_ + ".partial-" + std::to_string(::getpid()) + "-XXXXXX";
+  if (!::mkdtemp(tmpl.data())) throw OutputError(shown + " is not writable: " + std::strerror(errno));
+  staging_ = tmpl;
+  // mkdtemp makes it 0700; results get the mode a new folder would have (0777 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::chmod(staging_.c_str(), 0777 & ~mask);
+  const int fd =
+      ::open((staging_ + "/" + kPartialMarker).c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
     const int err = errno;
     fs::remove_all(staging_, ec);
+    staging_.clear();
     throw OutputError(shown + " is not writable: " + std::strerror(err));
   }
   ::close(fd);
+  try {
+    manifest_ = std::make_unique<ReservedFile>(staging_, manifest_name(command),
+                                               (expected_files + 64) * kManifestBytesPerEntry);
+  } catch (const OutputError& e) {
+    fs::remove_all(staging_, ec);
+    staging_.clear();
+    throw OutputError(shown + " is not writable: " + e.what());
+  }
 }
 
 OutputFolder::~OutputFolder() {
+  manifest_.reset();
   if (!committed_ && !staging_.empty()) {
     std::error_code ec;
     fs::remove_all(staging_, ec);
@@ -311,44 +375,84 @@ OutputFolder::~OutputFolder() {
 }
 
 std::vector<std::string> OutputFolder::commit() {
-  std::vector<std::string> warnings;
   std::error_code ec;
+  // Anything that appeared in the target during the run is someone else's: keep it where it is and
+  // move our results in beside it instead of swapping the folder away.
+  if (!beside_ && fs::exists(fs::symlink_status(target_, ec))) {
+    bool complete = false;
+    for (const Entry& e : walk(target_, &complete))
+      if (e.rel != manifest_name(command_) &&
+          std::find(previous_.begin(), previous_.end(), e.rel) == previous_.end())
+        beside_ = true;
+    if (!complete) beside_ = true;
+  }
+  if (beside_) return commit_beside();
+
   fs::remove(fs::path(staging_) / kPartialMarker, ec);
   bool complete = false;
   std::vector<Entry> written = walk(staging_, &complete);
+  written.erase(std::remove_if(written.begin(), written.end(),
+                               [&](const Entry& e) { return e.rel.find(".reserved") != std::string::npos; }),
+                written.end());
   std::sort(written.begin(), written.end(), [](const Entry& a, const Entry& b) { return a.rel < b.rel; });
-  const fs::path t(target_);
-  if (!beside_) {
-    write_manifest(fs::path(staging_) / manifest_name(command_), command_, written);
-    const bool exists_now = fs::exists(fs::symlink_status(t, ec));
-    const int rc = exists_now
-                       ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE)
-                       : ::rename(staging_.c_str(), target_.c_str());
-    if (rc != 0) {
-      const int err = errno;
-      fs::remove_all(staging_, ec);
-      throw OutputError("cannot put the results in place at '" + target_ + "': " + std::strerror(err));
+  manifest_->write(manifest_text(command_, written));
+  const bool exists_now = fs::exists(fs::symlink_status(target_, ec));
+  if (exists_now) {
+    // The new folder takes the old one's mode and owner.
+    struct stat st;
+    if (::stat(target_.c_str(), &st) == 0) {
+      ::chmod(staging_.c_str(), st.st_mode & 07777);
+      if (::chown(staging_.c_str(), st.st_uid, st.st_gid) != 0) {
+        // Not permitted (not root): the folder is then the caller's, as a new one would be.
+      }
     }
-    committed_ = true;
-    if (exists_now) {
-      // staging_ now holds the previous results: remove exactly what their manifest lists.
-      std::vector<std::string> old = previous_;
-      old.push_back(manifest_name(command_));
-      const std::vector<std::string> kept = remove_listed(staging_, old);
-      if (!fs::remove(staging_, ec) || ec)
-        warnings.push_back("the previous results' folder is kept at '" + staging_ +
-                           "': it holds files that appeared during the run");
-    }
-    return warnings;
   }
-  // Beside other files: remove our previous results, move the new ones in, then the manifest.
+  const int rc = exists_now
+                     ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE)
+                     : ::rename(staging_.c_str(), target_.c_str());
+  if (rc != 0)
+    throw OutputError("cannot put the results in place at '" + shown_ + "': " + std::strerror(errno));
+  committed_ = true;
+  std::vector<std::string> warnings;
+  if (exists_now) {
+    // staging_ now holds the previous results: remove exactly what their manifest lists.
+    std::vector<std::string> old = previous_;
+    old.push_back(manifest_name(command_));
+    remove_listed(staging_, old);
+    if (::rmdir(staging_.c_str()) != 0)
+      warnings.push_back("the previous results' folder is kept at '" + staging_ +
+                         "': it holds files that appeared during the run");
+  }
+  return warnings;
+}
+
+std::vector<std::string> OutputFolder::commit_beside() {
+  std::vector<std::string> warnings;
+  std::error_code ec;
+  const fs::path t(target_), s(staging_);
+  fs::remove(s / kPartialMarker, ec);
+  bool complete = false;
+  std::vector<Entry> written = walk(s, &complete);
+  written.erase(std::remove_if(written.begin(), written.end(),
+                               [&](const Entry& e) { return e.rel.find(".reserved") != std::string::npos; }),
+                written.end());
+  std::sort(written.begin(), written.end(), [](const Entry& a, const Entry& b) { return a.rel < b.rel; });
+  // The manifest first, in the staging folder: if it cannot be written nothing has moved yet.
+  manifest_->write(manifest_text(command_, written));
   std::vector<std::string> old = previous_;
   old.push_back(manifest_name(command_));
   remove_listed(t, old);
-  for (const auto& e : fs::directory_iterator(staging_, ec))
-    move_into(e.path(), t / e.path().filename(), &warnings);
-  write_manifest(t / manifest_name(command_), command_, written);
-  fs::remove_all(staging_, ec);
+  for (const Entry& e : written)
+    if (e.rel.find('/') == std::string::npos ||
+        (e.rel.back() == '/' && e.rel.find('/') == e.rel.size() - 1)) {
+      const std::string name = e.rel.back() == '/' ? e.rel.substr(0, e.rel.size() - 1) : e.rel;
+      move_into(s / name, t / name, &warnings);
+    }
+  // rename() replaces the name itself (never follows a link), and the checks at open() made sure
+  // nothing of ours is replaced but our own manifest.
+  if (::rename((s / manifest_name(command_)).c_str(), (t / manifest_name(command_)).c_str()) != 0)
+    warnings.push_back("cannot put the manifest in place: " + std::string(std::strerror(errno)));
+  fs::remove_all(s, ec);
   committed_ = true;
   return warnings;
 }

@@ -2,17 +2,21 @@
 // - it deletes only what it can prove it wrote: each finished command leaves a manifest
 //   (.hummingbird-run.json, .hummingbird-compare.json) listing every file and folder it wrote, each
 //   file with its size and modification time, and a later command of the same kind removes exactly
-//   those that are still as written (an edited, replaced or hard-linked file is not ours any more);
+//   those that are still as written (an edited, replaced or hard-linked file is not ours any more).
+//   Nothing is ever removed or written through a symbolic link;
 // - a folder that holds anything else is refused (bad input, exit 2) unless force is given; with
 //   force the results are written beside the other files, which are never touched, and a name the
 //   command writes that is already taken by a file it did not write is still refused;
 // - results are written to a fresh staging folder and put in place at commit(): the folder is the
 //   previous complete result or the new one, never a mix (atomic with renameat2(RENAME_EXCHANGE));
+//   an empty folder, the working folder or a mount point keeps its inode: results are moved into it;
 // - one process at a time: a lock file beside the folder (.NAME.lock, flock) refuses a second.
-// A process killed before commit() leaves its staging folder (.NAME.partial-PID beside the target,
-// marked as ours); the next command into the same folder removes it.
+// A process killed before commit() leaves its staging folder (.NAME.partial-PID-XXXXXX beside the
+// target, marked as ours by a .hummingbird-partial file); the next command into the folder removes it.
 #pragma once
 
+#include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,12 +24,20 @@
 
 namespace hummingbird {
 
+// A stop request (SIGINT, SIGTERM) arrived while the folder was being examined.
+struct StopRequested : std::runtime_error {
+  explicit StopRequested(int signal) : std::runtime_error("stop requested"), signal(signal) {}
+  int signal;
+};
+
 class OutputFolder {
  public:
   // command names the manifest ("run", "compare"). writes: the top-level names the command may
-  // write; a trailing '/' marks a folder it owns whole (e.g. "frames/"). Throws OutputError.
+  // write; a trailing '/' marks a folder it owns whole (e.g. "frames/"). expected_files: about how
+  // many files it will write (the manifest's space is reserved for them). Throws OutputError,
+  // StopRequested.
   OutputFolder(const std::string& target, const std::string& command, bool force,
-               const std::vector<std::string>& writes);
+               const std::vector<std::string>& writes, size_t expected_files = 64);
   ~OutputFolder();  // Without commit(): removes the staging folder (everything in it is ours).
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -34,7 +46,8 @@ class OutputFolder {
   const std::string& shown() const { return shown_; }    // As the user or the default gave it.
   // Where to write now: the staging folder.
   const std::string& staging() const { return staging_; }
-  std::string path(const std::string& relative) const { return staging_ + "/" + relative; }
+  // A message about a staged file, naming it where it will be after commit().
+  std::string display(std::string message) const;
 
   // Puts the staged results in place and records them in the manifest; the previous results of
   // this command are removed. Returns warnings (for example a file that appeared during the run
@@ -46,10 +59,11 @@ class OutputFolder {
   static std::string manifest_name(const std::string& command);
 
  private:
+  std::vector<std::string> commit_beside();
   std::string shown_, target_, parent_, base_, command_, staging_;
-  bool beside_ = false;  // Move entries into the target one by one (force, or a mount point).
-  bool target_exists_ = false;
+  bool beside_ = false;  // Move entries into the target one by one (force, empty, cwd, mount point).
   std::vector<std::string> previous_;  // Entries the previous manifest lists and that are still as written.
+  std::unique_ptr<ReservedFile> manifest_;
   int lock_fd_ = -1;
   bool committed_ = false;
 };

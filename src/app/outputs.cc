@@ -77,11 +77,15 @@ void CsvWriter::on_sample(const Sample& s) {
   file_.write_row(row, p - row);
 }
 
-ReservedJson::ReservedJson(const std::string& dir, const std::string& name)
+std::string ReservedFile::dump_json(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+ReservedFile::ReservedFile(const std::string& dir, const std::string& name, size_t bytes)
     : tmp_(dir + "/." + name + ".reserved"), path_(dir + "/" + name) {
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError("cannot write '" + path_ + "': " + std::strerror(errno));
-  const int err = ::posix_fallocate(fd_, 0, kReservedBytes);
+  const int err = ::posix_fallocate(fd_, 0, static_cast<off_t>(std::max(bytes, kMinBytes)));
   if (err != 0 && err != EOPNOTSUPP && err != EINVAL) {
     ::close(fd_);
     ::unlink(tmp_.c_str());
@@ -90,16 +94,15 @@ ReservedJson::ReservedJson(const std::string& dir, const std::string& name)
   }
 }
 
-ReservedJson::~ReservedJson() {
+ReservedFile::~ReservedFile() {
   if (fd_ >= 0) {
     ::close(fd_);
     ::unlink(tmp_.c_str());
   }
 }
 
-void ReservedJson::write(const nlohmann::json& j) {
+void ReservedFile::write(const std::string& text) {
   if (fd_ < 0) throw OutputError("cannot write '" + path_ + "': already written or failed");
-  const std::string text = j.dump(2) + "\n";
   size_t done = 0;
   int err = 0;
   while (done < text.size()) {

@@ -51,17 +51,23 @@ class CsvWriter : public RunObserver {
   RowFile file_;
 };
 
-// A JSON result file whose space is taken on the disk before the work starts: open() allocates
-// kReservedBytes in a hidden file (.NAME.reserved) in dir, write() fills it, cuts it to size and
-// renames it to NAME. Without write() the destructor removes it, so no temporary file is left.
-class ReservedJson {
+// A result file whose space is taken on the disk before the work starts: the constructor allocates
+// `bytes` in a hidden file (.NAME.reserved) in dir, write() fills it, cuts it to size and renames it
+// to NAME. Without write() the destructor removes it, so no temporary file is left.
+class ReservedFile {
  public:
-  static constexpr size_t kReservedBytes = 256 * 1024;
-  ReservedJson(const std::string& dir, const std::string& name);  // Throws OutputError.
-  ~ReservedJson();
-  ReservedJson(const ReservedJson&) = delete;
-  ReservedJson& operator=(const ReservedJson&) = delete;
-  void write(const nlohmann::json& j);  // Throws OutputError; at most once.
+  static constexpr size_t kMinBytes = 256 * 1024;
+  ReservedFile(const std::string& dir, const std::string& name, size_t bytes = kMinBytes);  // OutputError.
+  ~ReservedFile();
+  ReservedFile(const ReservedFile&) = delete;
+  ReservedFile& operator=(const ReservedFile&) = delete;
+  void write(const std::string& text);  // Throws OutputError; at most once.
+  void write(const nlohmann::json& j) { write(dump_json(j)); }
+  const std::string& path() const { return path_; }
+
+  // JSON text as every result file has it: indented, and any text that is not UTF-8 (a file name,
+  // a plugin's message) kept with U+FFFD in place of the bad bytes instead of failing.
+  static std::string dump_json(const nlohmann::json& j);
 
  private:
   std::string tmp_, path_;

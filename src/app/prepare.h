@@ -35,8 +35,14 @@ struct PrepareArgs {
   std::vector<std::string> writes;  // Top-level names the command writes (see OutputFolder).
 };
 
-// Returns false after printing the message when anything is bad input.
-bool prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p);
+// Returns 0 when everything is ready, else the exit status after printing the message: 2 for bad
+// input, 128 + N when signal N asked to stop during preparation (nothing is written then).
+int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p);
+
+// plugin.create() for the scene's vehicle, config and dt, held to controller.time_limit and ended
+// by a stop request (both end the process: a create() that does not return cannot be abandoned).
+std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugin& plugin, const Scene& scene,
+                                                           const char* command);
 
 // A scene path as given, or, when it is relative and does not exist, the installed copy
 // (<exe_dir>/../share/hummingbird/<path>, so `scenes/hover.yaml` works from any folder).

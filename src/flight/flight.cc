@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -39,7 +40,9 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
     msg << "the state is not finite";
     return msg.str();
   }
-  const double o = x.segment<3>(kO).norm(), v = x.segment<3>(kV).norm(), w = x.segment<3>(kW).norm();
+  // stableNorm: |o| of 1e300 m is 1e300, not an overflowed inf.
+  const double o = x.segment<3>(kO).stableNorm(), v = x.segment<3>(kV).stableNorm(),
+               w = x.segment<3>(kW).stableNorm();
   if (o > limits.position) {
     msg << "|o| = " << o << " m exceeds limits.position = " << limits.position << " m";
   } else if (v > limits.speed) {
@@ -54,11 +57,11 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
 
 std::string stop_message(int signal, const std::string& where) {
   if (!signal) return "";
-  return "interrupted by signal " + std::to_string(signal) + " (" +
-         (signal == 2    ? "SIGINT"
-          : signal == 15 ? "SIGTERM"
-                         : "signal") +
-         ") " + where;
+  const char* name = signal == SIGINT    ? "SIGINT"
+                     : signal == SIGTERM ? "SIGTERM"
+                     : signal == SIGHUP  ? "SIGHUP"
+                                         : "signal";
+  return "interrupted by signal " + std::to_string(signal) + " (" + name + ") " + where;
 }
 
 struct ControllerWatchdog::Impl {
@@ -66,6 +69,7 @@ struct ControllerWatchdog::Impl {
   Clock::duration limit, poll;
   Handler on_stuck;
   double time_limit_s;
+  std::string call;
   std::atomic<Clock::rep> armed_at{0};
   std::atomic<double> armed_t{0};
   std::mutex mutex;
@@ -86,7 +90,7 @@ struct ControllerWatchdog::Impl {
       std::ostringstream msg;
       msg.precision(6);
       if (now - since > limit.count()) {
-        msg << "controller update() did not return within controller.time_limit = " << time_limit_s
+        msg << "controller " << call << " did not return within controller.time_limit = " << time_limit_s
             << " s at t = " << armed_t.load() << " s";
         on_stuck(msg.str(), 0);
         return;
@@ -96,7 +100,7 @@ struct ControllerWatchdog::Impl {
         const auto grace =
             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kStopGrace));
         if (now - stop_seen_at > grace.count()) {
-          msg << "at t = " << armed_t.load() << " s, inside the controller's update()";
+          msg << "at t = " << armed_t.load() << " s, inside the controller's " << call;
           on_stuck(stop_message(sig, msg.str()), sig);
           return;
         }
@@ -105,9 +109,10 @@ struct ControllerWatchdog::Impl {
   }
 };
 
-ControllerWatchdog::ControllerWatchdog(double time_limit_s, Handler on_stuck)
+ControllerWatchdog::ControllerWatchdog(double time_limit_s, Handler on_stuck, const char* call)
     : impl_(std::make_unique<Impl>()) {
   using Clock = Impl::Clock;
+  impl_->call = call;
   // The scene caps time_limit far below what a nanosecond count can hold; clamp all the same.
   const double limit = std::min(std::max(time_limit_s, 1e-6), 1e7);
   impl_->time_limit_s = time_limit_s;

@@ -72,7 +72,8 @@ constexpr double kStopGrace = 0.5;
 class ControllerWatchdog {
  public:
   using Handler = std::function<void(const std::string& message, int signal)>;
-  ControllerWatchdog(double time_limit_s, Handler on_stuck);
+  // call names the guarded function in messages ("update()", "create()").
+  ControllerWatchdog(double time_limit_s, Handler on_stuck, const char* call = "update()");
   ~ControllerWatchdog();
   ControllerWatchdog(const ControllerWatchdog&) = delete;
   ControllerWatchdog& operator=(const ControllerWatchdog&) = delete;

@@ -19,6 +19,7 @@ void install_stop_handlers() {
   sa.sa_flags = 0;  // No SA_RESTART: a blocking call in the main thread returns EINTR.
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // The terminal closed: stop as for SIGTERM, keeping the results.
   std::signal(SIGPIPE, SIG_IGN);
 }
 

@@ -418,8 +418,9 @@ OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   r.map(n, k, {"fps", "width", "height", "camera"});
   OutputSettings o;
   r.positive_if_given(n, k, "fps", &o.fps);
-  if (o.fps > kMaxFps)
-    r.fail(n["fps"], k + ".fps", "expected at most " + format_number(kMaxFps) + " frames per second");
+  if (o.fps > kMaxFps || o.fps < kMinFps)
+    r.fail(n["fps"], k + ".fps",
+           "expected from " + format_number(kMinFps) + " to " + format_number(kMaxFps) + " frames per second");
   if (n["width"]) o.width = r.positive_int(n["width"], k + ".width", kMaxWidth);
   if (n["height"]) o.height = r.positive_int(n["height"], k + ".height", kMaxHeight);
   if (o.width % 2 || o.height % 2)

@@ -37,8 +37,10 @@ constexpr double kMinAccuracy = 1e-14;
 // controller.time_limit (s): in [kMinTimeLimit, kMaxTimeLimit] (one day).
 constexpr double kMinTimeLimit = 1e-3;
 constexpr double kMaxTimeLimit = 86'400;
-// output.fps in (0, kMaxFps]; output.width and height in [1, kMaxWidth] and [1, kMaxHeight] (8K).
+// output.fps in [kMinFps, kMaxFps]; output.width and height in [1, kMaxWidth] and [1, kMaxHeight] (8K).
 constexpr double kMaxFps = 1000;
+// Fewest frames per second (fewer gives a movie ffmpeg cannot time, and no picture of the flight).
+constexpr double kMinFps = 1;
 constexpr int kMaxWidth = 7680;
 constexpr int kMaxHeight = 4320;
 // Every vehicle number (mass, gravity, kF, kM, sigma_max, arm_length, inertia entries, rotor

@@ -1,5 +1,5 @@
 # Plugins that misbehave on purpose, one fault each, for the host's tests.
-foreach(name abi_mismatch wrong_size no_entry create_fails update_error nan_output slow)
+foreach(name abi_mismatch wrong_size no_entry create_fails update_error nan_output slow slow_create)
   add_library(${name} MODULE ${name}.c)
   target_link_libraries(${name} PRIVATE hummingbird::sdk)
   target_compile_options(${name} PRIVATE -w)

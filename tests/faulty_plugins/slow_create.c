@@ -1,0 +1,20 @@
+/* create() hangs (sleeps 30 s): the host holds create() to controller.time_limit, and a stop request
+   ends it. */
+#include <unistd.h>
+
+#include "hummingbird/controller.h"
+static double mg;
+static void* create(const hb_vehicle* v, const char* c, double dt, char* e, size_t n) {
+  sleep(30);
+  mg = v->mass * v->gravity;
+  return (void*)&mg;
+}
+static int update(void* s, double t, const double* x, double* u, char* e, size_t n) {
+  u[0] = u[1] = u[2] = 0;
+  u[3] = mg;
+  return HB_OK;
+}
+static void destroy(void* s) {}
+static const hb_controller_api api = {
+    HB_CONTROLLER_ABI_VERSION, sizeof(hb_controller_api), "slow_create", "", create, 0, update, destroy};
+HB_EXPORT const hb_controller_api* hummingbird_controller(void) { return &api; }
