@@ -12,7 +12,7 @@ if ! cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1; 
   cat "$log" >&2
   exit 1
 fi
-[ -x "$root/build/hummingbird" ] || echo "build: compiling; a first build takes about 9 minutes on 2 cores" >&2
+[ -x "$root/build/hummingbird" ] || echo "build: compiling; a first build takes about 4 minutes on 2 cores" >&2
 set +e
 cmake --build "$root/build" -j"$(nproc)" -- --no-print-directory 2>&1 | tee -a "$log" |
   awk '/^\[ *[0-9]+%\] (Building|Linking)/ { print "build: " $0; fflush() }' >&2
