@@ -1,5 +1,6 @@
 # One library per module; each depends only on those to its left:
-# sdk (C header) <- core (Eigen) <- scene (YAML) <- model (Simbody) <- host (dlopen) <- flight <- app.
+# sdk (C header) <- core (Eigen) <- scene (YAML) <- model (Simbody) <- host (dlopen) <- flight <- sweep
+# <- app.
 
 # The plugin SDK: the C ABI header and the C++ helper for writing plugins.
 add_library(hb_sdk INTERFACE)
@@ -68,6 +69,14 @@ add_library(hummingbird::flight ALIAS hb_flight)
 target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads)
 target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
+# Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
+# the metrics of a flight and the thread pool. Writes no files; app/sweep_command.cc does.
+add_library(hb_sweep STATIC sweep/sweep.cc sweep/runner.cc)
+add_library(hummingbird::sweep ALIAS hb_sweep)
+target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVATE nlohmann_json::nlohmann_json
+  Threads::Threads)
+target_compile_options(hb_sweep PRIVATE ${HB_WARNINGS})
+
 # The application: run / analyze / compare / plugins, and everything they write.
 add_library(hb_app STATIC
   app/analyze.cc
@@ -77,9 +86,10 @@ add_library(hb_app STATIC
   app/output_folder.cc
   app/outputs.cc
   app/commands.cc
-  app/media.cc)
+  app/media.cc
+  app/sweep_command.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_reference hb_render nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})

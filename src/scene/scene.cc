@@ -22,6 +22,7 @@
 #include <unordered_map>
 
 #include "core/mixer.h"
+#include "scene/yaml_document.h"
 
 namespace hummingbird {
 
@@ -628,12 +629,11 @@ class DocumentBounds {
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& path) {
-  const Reader r(path);
+YAML::Node load_yaml_document(const std::string& text, const std::string& path, const std::string& noun) {
   if (text.size() > static_cast<size_t>(kMaxSceneBytes))
     throw InputError(path, "", 0, 0,
-                     "the scene is " + std::to_string(text.size()) + " bytes, more than the " +
-                         std::to_string(kMaxSceneBytes) + " (1 MiB) a scene file may have");
+                     "the " + noun + " is " + std::to_string(text.size()) + " bytes, more than the " +
+                         std::to_string(kMaxSceneBytes) + " (1 MiB) a " + noun + " may have");
   YAML::Node loaded;
   try {
     std::istringstream in(text);
@@ -648,16 +648,23 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     } next(&second);
     if (parser.HandleNextDocument(next))
       throw InputError(path, "", second.line + 1, second.column + 1,
-                       "a second YAML document starts here; a scene file holds one document");
+                       "a second YAML document starts here; a " + noun + " holds one document");
     loaded = YAML::Load(text);
   } catch (const EventBounds::Exceeded& e) {
     throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, e.what);
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
   }
-  const YAML::Node root = loaded;  // Const: looking a key up must not add it.
+  if (!loaded.IsNull()) DocumentBounds(path).check(loaded);
+  return loaded;
+}
+
+std::string output_name_problem(const std::string& name) { return name_problem(name); }
+
+Scene parse_scene(const std::string& text, const std::string& path) {
+  const Reader r(path);
+  const YAML::Node root = load_yaml_document(text, path, "scene file");  // Const: a look-up adds no key.
   if (root.IsNull()) throw InputError(path, "", 0, 0, "the scene is empty; see scenes/hover.yaml");
-  DocumentBounds(path).check(root);
   try {
     r.map(root, "",
           {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
@@ -693,16 +700,16 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   }
 }
 
-Scene load_scene(const std::string& path) {
+std::string read_yaml_file(const std::string& path, const std::string& noun) {
   // Look before opening: opening a device can block or have effects, and reading /dev/zero never ends.
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     const int err = errno;
     throw InputError(path, "", 0, 0,
-                     std::string("cannot open the scene file") + (err == ENOENT ? " (does it exist?)" : "") +
+                     "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") +
                          ": " + std::strerror(err));
   }
-  if (S_ISDIR(st.st_mode)) throw InputError(path, "", 0, 0, "is a directory, expected a scene file (YAML)");
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", 0, 0, "is a directory, expected a " + noun + " (YAML)");
   if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
     throw InputError(path, "", 0, 0,
                      std::string("is not a regular file (a ") +
@@ -710,12 +717,12 @@ Scene load_scene(const std::string& path) {
                           : S_ISBLK(st.st_mode)  ? "block device"
                           : S_ISSOCK(st.st_mode) ? "socket"
                                                  : "special file") +
-                         "), expected a scene file (YAML)");
+                         "), expected a " + noun + " (YAML)");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
     throw InputError(path, "", 0, 0,
-                     std::string("cannot open the scene file") + (err == ENOENT ? " (does it exist?)" : "") +
+                     "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") +
                          ": " + std::strerror(err));
   }
   // Read at most one byte more than the cap: enough to tell that a file (or a FIFO) is too large.
@@ -731,12 +738,14 @@ Scene load_scene(const std::string& path) {
   }
   ::close(fd);
   if (err != 0)
-    throw InputError(path, "", 0, 0, std::string("cannot read the scene file: ") + std::strerror(err));
+    throw InputError(path, "", 0, 0, "cannot read the " + noun + ": " + std::strerror(err));
   if (text.size() > static_cast<size_t>(kMaxSceneBytes))
     throw InputError(path, "", 0, 0,
-                     "the scene file is larger than " + std::to_string(kMaxSceneBytes) +
-                         " bytes (1 MiB), the most a scene file may have");
-  return parse_scene(text, path);
+                     "the " + noun + " is larger than " + std::to_string(kMaxSceneBytes) +
+                         " bytes (1 MiB), the most a " + noun + " may have");
+  return text;
 }
+
+Scene load_scene(const std::string& path) { return parse_scene(read_yaml_file(path, "scene file"), path); }
 
 }  // namespace hummingbird

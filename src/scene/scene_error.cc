@@ -36,6 +36,8 @@ InputError::InputError(const std::string& file, const std::string& key, int line
     : std::runtime_error(format(file, key, line, column, what_expected)),
       file_(file),
       key_(key),
+      expected_(what_expected),
+      column_(column),
       line_(line) {}
 
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {

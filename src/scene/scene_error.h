@@ -16,9 +16,13 @@ class InputError : public std::runtime_error {
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }
   int line() const { return line_; }
+  int column() const { return column_; }
+  // What was expected, without the file, line and key.
+  const std::string& expected() const { return expected_; }
 
  private:
-  std::string file_, key_;
+  std::string file_, key_, expected_;
+  int column_;
   int line_;
 };
 

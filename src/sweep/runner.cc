@@ -1,0 +1,85 @@
+// The thread pool of a sweep: workers take the next index from an atomic counter, so the split of
+// flights over threads never changes what a flight computes.
+#include "sweep/runner.h"
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "flight/stop.h"
+
+namespace hummingbird {
+
+FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r) {
+  FlightRecord rec;
+  rec.index = f.index;
+  rec.controller = f.controller;
+  rec.values = f.values;
+  rec.status = to_string(r.outcome);
+  rec.message = r.message;
+  rec.flown = true;
+  rec.metrics = flight_metrics(r, scene_target(f.nominal), sweep.success);
+  return rec;
+}
+
+RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
+                          const std::vector<long>& indices, const RunnerOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<size_t> next{0};
+  std::atomic<long> done{0};
+  std::mutex create_mutex;
+  const long points = sweep.points();
+
+  const auto worker = [&] {
+    while (!stop_signal()) {
+      const size_t k = next.fetch_add(1);
+      if (k >= indices.size()) break;
+      const long index = indices[k];
+      FlightRecord rejected;
+      rejected.index = index;
+      rejected.controller = static_cast<int>(index / points);
+      rejected.values = sweep.values(index % points);
+      rejected.status = "rejected";
+      FlightScenes f;
+      try {
+        f = make_flight(sweep, index);
+      } catch (const InputError& e) {
+        rejected.message = e.what();
+        options.on_done(rejected, nullptr, nullptr);
+        ++done;
+        continue;
+      }
+      std::unique_ptr<ControllerPlugin::Instance> controller;
+      try {
+        std::lock_guard<std::mutex> lock(create_mutex);
+        controller = plugins[f.controller]->create(f.nominal.vehicle, f.nominal.controller.config_json,
+                                                   f.nominal.simulation.dt);
+      } catch (const PluginLoadError& e) {
+        rejected.message = e.what();
+        options.on_done(rejected, nullptr, nullptr);
+        ++done;
+        continue;
+      }
+      const StuckHandler on_stuck = [&](const RunResult& so_far) {
+        options.on_hung(flight_record(sweep, f, so_far), f, so_far, so_far.signal);
+      };
+      const RunResult r = simulate(f.plant, *controller, nullptr, {}, on_stuck);
+      if (r.outcome == Outcome::kInterrupted) continue;  // Not done: --resume flies it again.
+      options.on_done(flight_record(sweep, f, r), &f, &r);
+      ++done;
+    }
+  };
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(indices.size(), 1))));
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  RunnerSummary s;
+  s.done = done;
+  s.signal = stop_signal();
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+}  // namespace hummingbird

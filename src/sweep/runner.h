@@ -1,0 +1,56 @@
+// The sweep's runner: the flights of a sweep on a pool of threads. Each flight is a pure function of
+// (sweep, index): its scenes come from make_flight(), its controller instance is created (serialized:
+// some plugins call LAPACK/SLICOT, which is not known to be reentrant) from the NOMINAL scene, and it
+// flies the PLANT scene through simulate(). Results are handed back per index, in whatever order the
+// flights end; the caller orders them. Writes no files.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "flight/flight.h"
+#include "host/plugin_host.h"
+#include "sweep/sweep.h"
+
+namespace hummingbird {
+
+struct FlightRecord {
+  long index = 0;
+  int controller = 0;
+  std::vector<double> values;
+  // to_string(Outcome) of the flight, or "rejected" when the scene schema or the plugin's create()
+  // refused this flight's values (e.g. a random mass below 0).
+  std::string status;
+  std::string message;
+  bool flown = false;  // metrics hold what was flown.
+  FlightMetrics metrics;
+};
+
+struct RunnerOptions {
+  int jobs = 1;
+  // Called on the worker threads, concurrently, once per finished flight (not for one interrupted by
+  // a stop request: it is not done). scenes and result are null for a rejected flight.
+  std::function<void(const FlightRecord&, const FlightScenes* scenes, const RunResult* result)> on_done;
+  // Called on a watchdog thread when a controller call hangs (past controller.time_limit: status
+  // controller_error; or not returning within kStopGrace after a stop request: signal != 0). The
+  // stuck thread cannot be given back, so this must end the process (after writing what is done).
+  std::function<void(const FlightRecord&, const FlightScenes& scenes, const RunResult& so_far, int signal)>
+      on_hung;
+};
+
+struct RunnerSummary {
+  long done = 0;    // Flights handed to on_done.
+  int signal = 0;   // The stop request that ended the sweep early, if any.
+  double wall_s = 0;
+};
+
+// plugins[c] flies controller c of the sweep. Runs the flights in `indices` (each once); stops taking
+// new flights after a stop request (flight/stop.h), and lets the running ones end.
+RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
+                          const std::vector<long>& indices, const RunnerOptions& options);
+
+// The record of a flown flight.
+FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r);
+
+}  // namespace hummingbird

@@ -1,0 +1,629 @@
+// The sweep file reader, the flights' values (grid and counter-based random numbers), the scene of
+// each flight (the base scene's YAML with the values set, parsed by parse_scene so the scene schema
+// checks it) and the metrics of a flown trajectory.
+#include "sweep/sweep.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "scene/yaml_document.h"
+
+namespace hummingbird {
+namespace fs = std::filesystem;
+
+std::string shortest(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+double grid_value(double from, double to, long count, long k) {
+  if (count <= 1 || k <= 0) return from;
+  if (k >= count - 1) return to;
+  return from + (to - from) * (static_cast<double>(k) / static_cast<double>(count - 1));
+}
+
+namespace {
+
+uint64_t splitmix64(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+double random_unit(uint64_t seed, uint64_t point, uint64_t stream) {
+  const uint64_t h = splitmix64(splitmix64(splitmix64(seed) ^ point) ^ stream);
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+double random_value(const SweepAxis& axis, uint64_t seed, uint64_t point, int axis_index) {
+  const uint64_t stream = 2 * static_cast<uint64_t>(axis_index);
+  if (axis.kind == SweepAxis::Kind::kUniform)
+    return axis.a + (axis.b - axis.a) * random_unit(seed, point, stream);
+  // Box-Muller: u1 in (0, 1] so the logarithm is finite.
+  const double u1 = 1.0 - random_unit(seed, point, stream), u2 = random_unit(seed, point, stream + 1);
+  return axis.a + axis.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+}
+
+long Sweep::points() const {
+  if (random) return samples;
+  long n = 1;
+  for (const auto& a : axes) n *= a.count;  // Checked against the caps when read.
+  return n;
+}
+
+long Sweep::flights() const { return points() * static_cast<long>(controllers.size()); }
+
+std::vector<double> Sweep::values(long point) const {
+  std::vector<double> out(axes.size());
+  if (random) {
+    for (size_t i = 0; i < axes.size(); ++i)
+      out[i] = random_value(axes[i], seed, static_cast<uint64_t>(point), static_cast<int>(i));
+    return out;
+  }
+  // Row-major: the last axis varies fastest.
+  long rest = point;
+  for (size_t j = axes.size(); j-- > 0;) {
+    const long k = rest % axes[j].count;
+    rest /= axes[j].count;
+    out[j] = grid_value(axes[j].a, axes[j].b, axes[j].count, k);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Setting a key in a scene document.
+
+namespace {
+
+struct Segment {
+  bool is_index = false;
+  std::string name;
+  long index = 0;
+};
+
+std::vector<Segment> parse_key(const std::string& key) {
+  std::vector<Segment> out;
+  size_t i = 0;
+  const auto bad = [&](const std::string& why) {
+    throw std::invalid_argument("'" + key + "' is not a key path (" + why +
+                                "); expected names joined by '.' with list elements as [i], e.g. "
+                                "initial_state.theta_deg[1]");
+  };
+  if (key.empty()) bad("it is empty");
+  while (i < key.size()) {
+    if (key[i] == '[') {
+      const size_t close = key.find(']', i);
+      if (close == std::string::npos || close == i + 1) bad("an unclosed or empty [");
+      long v = 0;
+      for (size_t j = i + 1; j < close; ++j) {
+        if (!std::isdigit(static_cast<unsigned char>(key[j]))) bad("a list index is not a whole number");
+        if (v > 100000) bad("a list index is too large");
+        v = v * 10 + (key[j] - '0');
+      }
+      if (out.empty()) bad("it starts with a list index");
+      out.push_back({true, "", v});
+      i = close + 1;
+      if (i < key.size() && key[i] == '.') {
+        ++i;
+        if (i == key.size()) bad("it ends with '.'");
+      }
+      continue;
+    }
+    size_t j = i;
+    while (j < key.size() && (std::isalnum(static_cast<unsigned char>(key[j])) || key[j] == '_')) ++j;
+    if (j == i) bad("an empty name or an unexpected character");
+    out.push_back({false, key.substr(i, j - i), 0});
+    i = j;
+    if (i < key.size() && key[i] == '.') {
+      ++i;
+      if (i == key.size()) bad("it ends with '.'");
+    } else if (i < key.size() && key[i] != '[') {
+      bad("an unexpected character '" + std::string(1, key[i]) + "'");
+    }
+  }
+  return out;
+}
+
+std::string join_path(const std::vector<Segment>& segs, size_t n) {
+  std::string out;
+  for (size_t k = 0; k < n; ++k)
+    out += segs[k].is_index ? "[" + std::to_string(segs[k].index) + "]" : (k ? "." : "") + segs[k].name;
+  return out;
+}
+
+// initial_state.theta <-> theta_deg: the base gives one, the axis names the other.
+void convert_theta(YAML::Node root, const std::string& wanted) {
+  const YAML::Node& croot = root;
+  if (!croot["initial_state"].IsMap()) return;
+  YAML::Node init = root["initial_state"];
+  const YAML::Node& cinit = init;
+  const std::string other = wanted == "theta_deg" ? "theta" : "theta_deg";
+  const YAML::Node given = cinit[other];
+  if (!given.IsDefined() || !given.IsSequence() || given.size() != 3) return;
+  YAML::Node converted(YAML::NodeType::Sequence);
+  for (size_t k = 0; k < 3; ++k) {
+    double v;
+    if (!given[k].IsScalar() || !YAML::convert<double>::decode(given[k], v)) return;  // The scene says why.
+    converted.push_back(shortest(wanted == "theta_deg" ? v * (180 / M_PI) : v * (M_PI / 180)));
+  }
+  init.remove(other);
+  init[wanted] = converted;
+}
+
+}  // namespace
+
+void set_scene_key(YAML::Node root, const std::string& key, const std::string& value) {
+  const std::vector<Segment> segs = parse_key(key);
+  if (!root.IsMap()) throw std::invalid_argument("the base scene is not a mapping");
+  if (segs.size() == 3 && segs[0].name == "initial_state" &&
+      (segs[1].name == "theta" || segs[1].name == "theta_deg") && segs[2].is_index)
+    convert_theta(root, segs[1].name);
+  YAML::Node cur;
+  cur.reset(root);
+  for (size_t k = 0; k + 1 < segs.size(); ++k) {
+    const Segment& s = segs[k];
+    const Segment& next = segs[k + 1];
+    const std::string here = join_path(segs, k + 1);
+    const YAML::Node& ccur = cur;
+    YAML::Node child;
+    if (!s.is_index) {
+      if (!cur.IsMap()) throw std::invalid_argument(join_path(segs, k) + " is not a mapping");
+      child = ccur[s.name];
+      if (!child.IsDefined() || child.IsNull()) {
+        if (next.is_index) {
+          static const char* const kZeroLists[] = {"initial_state.o", "initial_state.v", "initial_state.w",
+                                                   "initial_state.theta", "initial_state.theta_deg"};
+          bool zero = false;
+          for (const char* z : kZeroLists) zero = zero || here == z;
+          if (!zero)
+            throw std::invalid_argument("the base scene gives no list " + here +
+                                        "; give the whole list there, then vary its elements");
+          YAML::Node list(YAML::NodeType::Sequence);
+          for (int i = 0; i < 3; ++i) list.push_back("0");
+          cur[s.name] = list;
+        } else {
+          cur[s.name] = YAML::Node(YAML::NodeType::Map);
+        }
+        child = ccur[s.name];
+      }
+    } else {
+      if (!cur.IsSequence())
+        throw std::invalid_argument(join_path(segs, k) + " is not a list in the base scene");
+      if (s.index >= static_cast<long>(cur.size()))
+        throw std::invalid_argument(join_path(segs, k) + " has " + std::to_string(cur.size()) +
+                                    " elements in the base scene; there is no [" + std::to_string(s.index) +
+                                    "]");
+      child = ccur[static_cast<size_t>(s.index)];
+    }
+    cur.reset(child);
+  }
+  const Segment& last = segs.back();
+  const YAML::Node& ccur = cur;
+  YAML::Node existing;
+  if (!last.is_index) {
+    if (!cur.IsMap()) throw std::invalid_argument(join_path(segs, segs.size() - 1) + " is not a mapping");
+    existing = ccur[last.name];
+  } else {
+    if (!cur.IsSequence())
+      throw std::invalid_argument(join_path(segs, segs.size() - 1) + " is not a list in the base scene");
+    if (last.index >= static_cast<long>(cur.size()))
+      throw std::invalid_argument(join_path(segs, segs.size() - 1) + " has " + std::to_string(cur.size()) +
+                                  " elements in the base scene; there is no [" + std::to_string(last.index) +
+                                  "]");
+    existing = ccur[static_cast<size_t>(last.index)];
+  }
+  if (existing.IsDefined() && (existing.IsMap() || existing.IsSequence()))
+    throw std::invalid_argument(key + " is a " + (existing.IsMap() ? "mapping" : "list") +
+                                ", not a number; vary one of its " + (existing.IsMap() ? "keys" : "elements") +
+                                (existing.IsSequence() ? " (" + key + "[0], ...)" : ""));
+  if (!last.is_index)
+    cur[last.name] = value;
+  else
+    cur[static_cast<size_t>(last.index)] = value;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The scenes of a flight.
+
+namespace {
+
+const char* const kScaleKeys[] = {"mass_scale", "kF_scale", "kM_scale"};
+
+std::string emit(const YAML::Node& doc) {
+  YAML::Emitter out;
+  out << doc;
+  return out.c_str();
+}
+
+// Thrown when a key cannot be set: which axis (-1: the plant block, -2: the controller) and why.
+struct KeyProblem {
+  int axis;
+  std::string why;
+};
+
+// The nominal and plant scenes for `values` (NaN: that axis is not applied, for the checks).
+void build_scenes(const Sweep& sweep, int controller, const std::vector<double>& values, Scene* nominal,
+                  Scene* plant) {
+  YAML::Node doc = YAML::Load(sweep.scene_text);
+  const std::string& plugin = sweep.controllers[controller].plugin;
+  try {
+    if (!plugin.empty()) set_scene_key(doc, "controller.plugin", plugin);
+  } catch (const std::invalid_argument& e) {
+    throw KeyProblem{-2, e.what()};
+  }
+  for (size_t i = 0; i < sweep.axes.size(); ++i) {
+    if (sweep.axes[i].plant() || std::isnan(values[i])) continue;
+    try {
+      set_scene_key(doc, sweep.axes[i].key, shortest(values[i]));
+    } catch (const std::invalid_argument& e) {
+      throw KeyProblem{static_cast<int>(i), e.what()};
+    }
+  }
+  *nominal = parse_scene(emit(doc), sweep.scene_path);
+  // The plant: explicit vehicle keys, then scales of the nominal mass, kF and kM.
+  std::vector<std::pair<std::string, std::string>> keys = sweep.plant_vehicle;
+  std::vector<int> from_axis(keys.size(), -1);
+  for (size_t i = 0; i < sweep.axes.size(); ++i) {
+    if (!sweep.axes[i].plant() || std::isnan(values[i])) continue;
+    keys.emplace_back(sweep.axes[i].key.substr(std::string("plant.vehicle.").size()), shortest(values[i]));
+    from_axis.push_back(static_cast<int>(i));
+  }
+  if (keys.empty()) {
+    *plant = *nominal;
+    return;
+  }
+  for (size_t k = 0; k < keys.size(); ++k) {
+    const auto& [name, text] = keys[k];
+    try {
+      const YAML::Node v = YAML::Load(text);
+      bool scale = false;
+      for (const char* s : kScaleKeys) scale = scale || name == s;
+      if (scale) {
+        double f;
+        if (!v.IsScalar() || !YAML::convert<double>::decode(v, f) || !std::isfinite(f) || !(f > 0))
+          throw std::invalid_argument("plant.vehicle." + name + ": expected a positive number, got '" + text +
+                                      "'");
+        const Vehicle& nv = nominal->vehicle;
+        const std::string target = name.substr(0, name.size() - 6);  // mass, kF, kM.
+        const double base = target == "mass" ? nv.m : target == "kF" ? nv.kF : nv.kM;
+        set_scene_key(doc, "vehicle." + target, shortest(base * f));
+      } else if (v.IsScalar()) {
+        set_scene_key(doc, "vehicle." + name, text);
+      } else {
+        // A whole list or mapping (inertia, rotors): replaces the nominal one.
+        if (name.find_first_of(".[") != std::string::npos)
+          throw std::invalid_argument("plant.vehicle." + name + ": expected a number");
+        doc["vehicle"][name] = v;
+      }
+    } catch (const std::invalid_argument& e) {
+      throw KeyProblem{from_axis[k] >= 0 ? from_axis[k] : -1, e.what()};
+    } catch (const YAML::Exception& e) {
+      throw KeyProblem{from_axis[k] >= 0 ? from_axis[k] : -1, e.what()};
+    }
+  }
+  *plant = parse_scene(emit(doc), sweep.scene_path + " (with the sweep's plant error)");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The sweep file.
+
+class SweepReader {
+ public:
+  explicit SweepReader(const std::string& file) : file_(file) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& msg) const {
+    int line = 0, col = 0;
+    if (at.IsDefined() && at.Mark().line >= 0) {
+      line = at.Mark().line + 1;
+      col = at.Mark().column + 1;
+    }
+    throw InputError(file_, key, line, col, msg);
+  }
+
+  void map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) const {
+    if (!n.IsMap()) fail(n, key, "expected a mapping of keys to values");
+    for (const auto& kv : n) {
+      const std::string k = kv.first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+      std::string msg = "unknown key '" + k.substr(0, 80) + "'";
+      const std::string near = nearest(k, allowed);
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      std::string known;
+      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      fail(kv.first, key.empty() ? k : key + "." + k, msg + "; known keys here: " + known);
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    double v;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+      fail(n, key, "expected a finite number");
+    return v;
+  }
+
+  // A whole number in [lo, hi], checked in floating point first.
+  long whole(const YAML::Node& n, const std::string& key, double lo, double hi) const {
+    const double v = number(n, key);
+    if (v != std::floor(v) || v < lo || v > hi)
+      fail(n, key, "expected a whole number from " + shortest(lo) + " to " + shortest(hi) + ", got " + n.Scalar());
+    return static_cast<long>(v);
+  }
+
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(n, key, "expected a text value");
+    return n.Scalar();
+  }
+
+ private:
+  const std::string& file_;
+};
+
+std::string stem_of(const std::string& path) { return fs::path(path).stem().string(); }
+
+}  // namespace
+
+FlightScenes make_flight(const Sweep& sweep, long index) {
+  FlightScenes f;
+  f.index = index;
+  const long points = sweep.points();
+  f.controller = static_cast<int>(index / points);
+  f.values = sweep.values(index % points);
+  try {
+    build_scenes(sweep, f.controller, f.values, &f.nominal, &f.plant);
+  } catch (const KeyProblem& p) {
+    // The checks at load time make this unreachable for grid values; say so plainly if not.
+    throw InputError(sweep.path, p.axis >= 0 ? sweep.axes[p.axis].key : "plant", 0, 0, p.why);
+  }
+  return f;
+}
+
+Sweep parse_sweep(const std::string& text, const std::string& path) {
+  const SweepReader r(path);
+  const YAML::Node root = load_yaml_document(text, path, "sweep file");
+  if (root.IsNull()) throw InputError(path, "", 0, 0, "the sweep file is empty; see sweeps/roa_tilt.yaml");
+  r.map(root, "", {"name", "scene", "controllers", "vary", "samples", "seed", "plant", "success"});
+  Sweep s;
+  s.path = path;
+  s.text = text;
+  s.name = root["name"] ? r.string(root["name"], "name") : stem_of(path);
+  if (const std::string problem = output_name_problem(s.name); !problem.empty())
+    r.fail(root["name"], "name", problem + ", got '" + s.name.substr(0, 80) + "'");
+
+  if (!root["scene"]) r.fail(root, "scene", "missing: the base scene file, relative to the sweep file");
+  const std::string scene = r.string(root["scene"], "scene");
+  const fs::path dir = fs::path(path).parent_path();
+  s.scene_path = scene[0] == '/' || dir.empty() ? scene : (dir / scene).lexically_normal().string();
+  try {
+    s.scene_text = read_yaml_file(s.scene_path, "scene file");
+    s.base = parse_scene(s.scene_text, s.scene_path);
+  } catch (const InputError& e) {
+    r.fail(root["scene"], "scene", "the base scene is refused: " + std::string(e.what()));
+  }
+
+  if (const YAML::Node c = root["controllers"]) {
+    if (!c.IsSequence() || c.size() == 0)
+      r.fail(c, "controllers", "expected a list of controller plugin names or .so paths");
+    if (c.size() > static_cast<size_t>(kMaxSweepControllers))
+      r.fail(c, "controllers", "at most " + std::to_string(kMaxSweepControllers) + " controllers");
+    for (size_t i = 0; i < c.size(); ++i) {
+      const std::string key = "controllers[" + std::to_string(i) + "]";
+      SweepController sc{r.string(c[i], key), c[i].Mark().line + 1, c[i].Mark().column + 1};
+      for (const auto& other : s.controllers)
+        if (other.plugin == sc.plugin) r.fail(c[i], key, "'" + sc.plugin + "' is listed twice");
+      s.controllers.push_back(sc);
+    }
+  } else {
+    s.controllers.push_back({"", 0, 0});
+  }
+
+  const YAML::Node vary = root["vary"];
+  if (!vary) r.fail(root, "vary", "missing: the list of axes to vary, e.g. [{key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 5}}]");
+  if (!vary.IsSequence()) r.fail(vary, "vary", "expected a list of axes");
+  if (vary.size() == 0) r.fail(vary, "vary", "is empty: give at least one axis");
+  if (vary.size() > static_cast<size_t>(kMaxSweepAxes))
+    r.fail(vary, "vary", "at most " + std::to_string(kMaxSweepAxes) + " axes");
+  bool any_grid = false, any_random = false;
+  double grid_points = 1;
+  for (size_t i = 0; i < vary.size(); ++i) {
+    const YAML::Node a = vary[i];
+    const std::string k = "vary[" + std::to_string(i) + "]";
+    r.map(a, k, {"key", "grid", "uniform", "normal"});
+    SweepAxis axis;
+    if (!a["key"]) r.fail(a, k + ".key", "missing: the scene key this axis varies, e.g. vehicle.mass");
+    axis.key = r.string(a["key"], k + ".key");
+    axis.line = a["key"].Mark().line + 1;
+    axis.column = a["key"].Mark().column + 1;
+    for (const auto& other : s.axes)
+      if (other.key == axis.key) r.fail(a["key"], k + ".key", "'" + axis.key + "' is varied twice");
+    const int kinds = !!a["grid"] + !!a["uniform"] + !!a["normal"];
+    if (kinds != 1) r.fail(a, k, "expected exactly one of grid: {from, to, count}, uniform: [a, b], normal: {mean, std}");
+    if (const YAML::Node g = a["grid"]) {
+      r.map(g, k + ".grid", {"from", "to", "count"});
+      for (const char* need : {"from", "to", "count"})
+        if (!g[need]) r.fail(g, k + ".grid." + need, "missing");
+      axis.kind = SweepAxis::Kind::kGrid;
+      axis.a = r.number(g["from"], k + ".grid.from");
+      axis.b = r.number(g["to"], k + ".grid.to");
+      axis.count = r.whole(g["count"], k + ".grid.count", 1, kMaxGridCount);
+      grid_points *= axis.count;
+      any_grid = true;
+    } else if (const YAML::Node u = a["uniform"]) {
+      if (!u.IsSequence() || u.size() != 2) r.fail(u, k + ".uniform", "expected [a, b]");
+      axis.kind = SweepAxis::Kind::kUniform;
+      axis.a = r.number(u[0], k + ".uniform[0]");
+      axis.b = r.number(u[1], k + ".uniform[1]");
+      if (!(axis.a <= axis.b)) r.fail(u, k + ".uniform", "expected a <= b");
+      any_random = true;
+    } else {
+      const YAML::Node n = a["normal"];
+      r.map(n, k + ".normal", {"mean", "std"});
+      for (const char* need : {"mean", "std"})
+        if (!n[need]) r.fail(n, k + ".normal." + need, "missing");
+      axis.kind = SweepAxis::Kind::kNormal;
+      axis.a = r.number(n["mean"], k + ".normal.mean");
+      axis.b = r.number(n["std"], k + ".normal.std");
+      if (axis.b < 0) r.fail(n["std"], k + ".normal.std", "expected a number >= 0");
+      any_random = true;
+    }
+    if (axis.plant() && axis.key.rfind("plant.vehicle.", 0) != 0)
+      r.fail(a["key"], k + ".key", "a plant axis is plant.vehicle.<key> (e.g. plant.vehicle.mass_scale)");
+    s.axes.push_back(axis);
+  }
+  if (any_grid && any_random)
+    r.fail(vary, "vary",
+           "mixes grid and random axes; a sweep is either a full grid or random samples (samples, seed)");
+  s.random = any_random;
+  if (s.random) {
+    if (!root["seed"]) r.fail(vary, "seed", "random axes need a seed: (a whole number), so every flight's values can be reproduced");
+    if (!root["samples"]) r.fail(vary, "samples", "random axes need samples: (how many points to draw)");
+    s.seed = static_cast<uint64_t>(r.whole(root["seed"], "seed", 0, 9007199254740992.0));
+    s.samples = r.whole(root["samples"], "samples", 1, kMaxSweepFlights);
+  } else {
+    if (root["seed"]) r.fail(root["seed"], "seed", "a grid sweep has no seed (only random axes do)");
+    if (root["samples"]) r.fail(root["samples"], "samples", "a grid sweep has no samples (its size is the product of the counts)");
+  }
+  const double total = (s.random ? static_cast<double>(s.samples) : grid_points) * s.controllers.size();
+  if (total > kMaxSweepFlights)
+    r.fail(vary, "vary",
+           "asks for " + shortest(total) + " flights (points x controllers), more than the " +
+               std::to_string(kMaxSweepFlights) + " a sweep may have");
+
+  if (const YAML::Node p = root["plant"]) {
+    r.map(p, "plant", {"vehicle"});
+    s.plant_line = p.Mark().line + 1;
+    const YAML::Node v = p["vehicle"];
+    if (v) {
+      r.map(v, "plant.vehicle",
+            {"mass_scale", "kF_scale", "kM_scale", "mass", "gravity", "inertia", "kF", "kM", "sigma_max", "rotors",
+             "arm_length"});
+      for (const auto& kv : v) {
+        const std::string name = kv.first.Scalar();
+        for (const char* sc : kScaleKeys)
+          if (name == sc && v[name.substr(0, name.size() - 6)])
+            r.fail(kv.first, "plant.vehicle." + name, "give either " + name.substr(0, name.size() - 6) + " or " + name + ", not both");
+        if (name == "mass_scale" || name == "kF_scale" || name == "kM_scale") {
+          const double f = r.number(kv.second, "plant.vehicle." + name);
+          if (!(f > 0)) r.fail(kv.second, "plant.vehicle." + name, "expected a positive number");
+        }
+        s.plant_vehicle.emplace_back(name, emit(kv.second));
+      }
+    }
+  }
+
+  if (const YAML::Node sc = root["success"]) {
+    r.map(sc, "success", {"position", "angle", "by"});
+    if (sc["position"]) s.success.position = r.number(sc["position"], "success.position");
+    if (sc["angle"]) s.success.angle = r.number(sc["angle"], "success.angle");
+    if (sc["by"]) s.success.by = r.number(sc["by"], "success.by");
+    if (!(s.success.position > 0)) r.fail(sc["position"], "success.position", "expected a positive distance (m)");
+    if (!(s.success.angle > 0)) r.fail(sc["angle"], "success.angle", "expected a positive angle (rad)");
+    if (s.success.by < 0 || s.success.by > s.base.simulation.duration)
+      r.fail(sc["by"], "success.by",
+             "expected a time from 0 to the base scene's duration, " + shortest(s.base.simulation.duration) + " s");
+  } else {
+    s.success.by = s.base.simulation.duration / 2;
+  }
+
+  // Every axis against the scene schema: each applied alone, at its ends (the mean of a normal axis),
+  // then all together at the first point.
+  const auto blame = [&](int axis, const std::string& why) {
+    if (axis >= 0) {
+      const YAML::Node key_node = vary[axis]["key"];
+      r.fail(key_node, "vary[" + std::to_string(axis) + "].key", s.axes[axis].key + ": " + why);
+    }
+    if (axis == -1) r.fail(root["plant"], "plant", why);
+    r.fail(root["controllers"], "controllers", why);
+  };
+  const auto check = [&](int axis, const std::vector<double>& values) {
+    Scene nominal, plant;
+    try {
+      build_scenes(s, 0, values, &nominal, &plant);
+    } catch (const KeyProblem& p) {
+      blame(p.axis, p.why);
+    } catch (const InputError& e) {
+      std::string why = e.expected();
+      if (!e.key().empty() && e.key() != (axis >= 0 ? s.axes[axis].key : "")) why = e.key() + ": " + why;
+      if (axis == -3)
+        r.fail(vary, "vary", "the first flight's scene is refused: " + why);
+      blame(axis, "the scene refuses it: " + why);
+    }
+  };
+  const std::vector<double> none(s.axes.size(), std::nan(""));
+  for (size_t c = 0; c < s.controllers.size(); ++c) {
+    Scene nominal, plant;
+    try {
+      build_scenes(s, static_cast<int>(c), none, &nominal, &plant);
+    } catch (const KeyProblem& p) {
+      r.fail(root["controllers"], "controllers", p.why);
+    } catch (const InputError& e) {
+      if (c == 0 && s.controllers[0].plugin.empty()) r.fail(root["plant"], "plant", "the scene refuses it: " + e.expected());
+      r.fail(root["controllers"], "controllers[" + std::to_string(c) + "]", "the scene refuses it: " + e.expected());
+    }
+  }
+  for (size_t i = 0; i < s.axes.size(); ++i) {
+    const SweepAxis& a = s.axes[i];
+    std::vector<double> ends;
+    if (a.kind == SweepAxis::Kind::kNormal)
+      ends = {a.a};
+    else
+      ends = {a.a, a.b};
+    for (double v : ends) {
+      std::vector<double> values = none;
+      values[i] = v;
+      check(static_cast<int>(i), values);
+    }
+  }
+  check(-3, s.values(0));
+  return s;
+}
+
+Sweep load_sweep(const std::string& path) { return parse_sweep(read_yaml_file(path, "sweep file"), path); }
+
+// ---------------------------------------------------------------------------------------------------
+// Metrics.
+
+Target scene_target(const Scene& scene) {
+  Target t;
+  try {
+    const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json);
+    if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3)
+      for (int i = 0; i < 3; ++i)
+        if (c["o_des"][i].is_number()) t.o(i) = c["o_des"][i].get<double>();
+    if (c.contains("yaw") && c["yaw"].is_number()) t.theta(0) = c["yaw"].get<double>();
+  } catch (const nlohmann::json::exception&) {
+  }
+  return t;
+}
+
+FlightMetrics flight_metrics(const RunResult& r, const Target& target, const SuccessCriterion& c) {
+  FlightMetrics m;
+  const auto& traj = r.trajectory;
+  m.integrator_steps = r.integrator_steps;
+  for (double f : r.saturation_fraction) m.saturation_fraction = std::max(m.saturation_fraction, f);
+  if (traj.empty()) return m;
+  const auto pos_err = [&](const Sample& s) { return (s.x.segment<3>(kO) - target.o).norm(); };
+  const auto ang_err = [&](const Sample& s) { return (s.x.segment<3>(kTheta) - target.theta).cwiseAbs().maxCoeff(); };
+  long last_out = -1;
+  for (size_t i = 0; i < traj.size(); ++i) {
+    const Sample& s = traj[i];
+    const double ct = std::cos(s.x(kTheta + 1)) * std::cos(s.x(kTheta + 2));
+    m.max_tilt = std::max(m.max_tilt, std::acos(std::clamp(ct, -1.0, 1.0)));
+    m.peak_sigma = std::max(m.peak_sigma, s.input.sigma.maxCoeff());
+    // NaN compares false: a non-finite state counts as outside.
+    if (!(pos_err(s) <= c.position && ang_err(s) <= c.angle)) last_out = static_cast<long>(i);
+  }
+  m.final_position_error = pos_err(traj.back());
+  m.final_angle_error = ang_err(traj.back());
+  if (r.ok() && last_out + 1 < static_cast<long>(traj.size())) m.settle_time = traj[last_out + 1].t;
+  m.success = r.ok() && (last_out < 0 || traj[last_out].t < c.by);
+  return m;
+}
+
+}  // namespace hummingbird

@@ -1,0 +1,124 @@
+// A sweep: many flights of one base scene, each a pure function of (sweep file, flight index), so the
+// same index gets the same numbers on any machine and with any number of threads (or, later, ranks).
+// The sweep file (YAML) names the base scene, the controllers, the axes that vary (a full grid, or
+// random samples from a seed), an optional plant error (what Simbody flies differs from what the
+// controller is handed) and the success criterion. Every problem is an InputError naming the sweep
+// file, line, column and key. This module writes no files: src/app/sweep_command.cc does.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flight/flight.h"
+#include "scene/scene.h"
+
+namespace hummingbird {
+
+// Caps, so a typo cannot ask for a year of flights.
+constexpr long kMaxSweepFlights = 1'000'000;  // Points x controllers.
+constexpr long kMaxGridCount = 100'000;       // Values on one grid axis.
+constexpr int kMaxSweepAxes = 16;
+constexpr int kMaxSweepControllers = 16;
+
+struct SweepAxis {
+  enum class Kind { kGrid, kUniform, kNormal };
+  std::string key;      // A scalar scene key path, e.g. initial_state.theta_deg[1]; or plant.vehicle.*.
+  int line = 0, column = 0;  // Where the axis is in the sweep file.
+  Kind kind = Kind::kGrid;
+  double a = 0, b = 0;  // Grid: from, to. Uniform: [a, b]. Normal: mean, std.
+  long count = 1;       // Grid only.
+  bool plant() const { return key.rfind("plant.", 0) == 0; }
+};
+
+struct SuccessCriterion {
+  double position = 0.01;  // m from the target o_des.
+  double angle = 0.01;     // rad: every |theta_i - theta_des_i|.
+  double by = 0;           // s: from this time on, every sample within both.
+};
+
+struct SweepController {
+  std::string plugin;  // Name or path, as given ("" = the base scene's controller.plugin).
+  int line = 0, column = 0;
+};
+
+struct Sweep {
+  std::string path;        // The sweep file.
+  std::string name;        // Names the output folder output/<name>.
+  std::string scene_path;  // The base scene, resolved relative to the sweep file.
+  std::string scene_text;  // Its text (read once, so every flight sees the same scene).
+  Scene base;              // The base scene as parsed.
+  std::vector<SweepController> controllers;  // At least one.
+  std::vector<SweepAxis> axes;
+  bool random = false;
+  long samples = 0;  // Random only.
+  uint64_t seed = 0;
+  // plant.vehicle: mass_scale, kF_scale, kM_scale, or any vehicle key (the YAML text of its value).
+  std::vector<std::pair<std::string, std::string>> plant_vehicle;
+  int plant_line = 0;
+  SuccessCriterion success;
+  std::string text;  // The sweep file's text (its fingerprint for --resume).
+
+  long points() const;   // Grid: the product of the counts; random: samples.
+  long flights() const;  // points() x controllers.size(). Index = controller * points() + point.
+  // The value of each axis at a point (a point is a flight index modulo points()).
+  std::vector<double> values(long point) const;
+};
+
+// Reads and checks a sweep file, its base scene and every axis against the scene schema (each axis
+// applied at its ends to the base scene and parsed). Throws InputError. Does not load plugins.
+Sweep load_sweep(const std::string& path);
+Sweep parse_sweep(const std::string& text, const std::string& path);
+
+// The grid value k of count from `from` to `to` (k = count - 1 gives `to` exactly).
+double grid_value(double from, double to, long count, long k);
+// A counter-based random number: uniform in [0, 1), a pure function of (seed, point, stream).
+double random_unit(uint64_t seed, uint64_t point, uint64_t stream);
+// The value of a random axis (number axis_index) at a point: uniform in [a, b], or normal by Box-Muller.
+double random_value(const SweepAxis& axis, uint64_t seed, uint64_t point, int axis_index);
+
+// One flight's scenes: the controller is created with nominal.vehicle and flies plant (which is
+// nominal with the plant error applied; the same when there is none).
+struct FlightScenes {
+  long index = 0;
+  int controller = 0;  // Index into Sweep::controllers.
+  std::vector<double> values;
+  Scene nominal, plant;
+};
+// Throws InputError (naming the base scene) when the scene schema refuses the values of this flight,
+// e.g. a normal sample that gives a negative mass.
+FlightScenes make_flight(const Sweep& sweep, long index);
+
+// Sets one scalar key path (name(.name|[i])*) in a scene document to `value` (YAML text). Varying an
+// element of initial_state.theta_deg on a document that gives theta (rad) turns theta into theta_deg
+// first (and the other way round); a missing initial_state list starts as zeros. Throws
+// std::invalid_argument saying why the key cannot be set.
+void set_scene_key(YAML::Node root, const std::string& key, const std::string& value);
+
+// Shortest text that reads back to the same double.
+std::string shortest(double x);
+
+// What one flight measured (results.csv's columns after status).
+struct FlightMetrics {
+  bool success = false;
+  double settle_time = -1;  // < 0: never settled.
+  double final_position_error = 0, final_angle_error = 0, max_tilt = 0, peak_sigma = 0;
+  double saturation_fraction = 0;  // Max over rotors.
+  long integrator_steps = 0;
+};
+// The target the criterion measures against: o_des and yaw of controller.config (lqr_hover's keys),
+// else 0.
+struct Target {
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  Eigen::Vector3d theta = Eigen::Vector3d::Zero();
+};
+Target scene_target(const Scene& scene);
+// settle_time: the first sample time from which every later sample is within the criterion (only for
+// a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
+FlightMetrics flight_metrics(const RunResult& r, const Target& target,
+                             const SuccessCriterion& criterion);
+
+}  // namespace hummingbird
