@@ -1,10 +1,11 @@
 // The `hummingbird` command: run a scene, analyze its hover LQR, compare Simbody with the hand-derived
-// ODE, list plugins. Only wiring lives here; each subcommand is in its own file.
+// ODE, sweep many flights, list plugins. Only wiring lives here; each subcommand is in its own file.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "app/commands.h"
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
   using namespace hummingbird;
   // Stop requests are recorded from the first moment; SIGPIPE never kills the program.
   install_stop_handlers();
+  // BLAS inside the program stays single-threaded: an OpenBLAS worker spinning on another core halves
+  // a sweep's scaling (a user's explicit setting wins).
+  ::setenv("OPENBLAS_NUM_THREADS", "1", 0);
   CLI::App app{"Hummingbird: a Simbody quadrotor simulator for AE483 Homework 2"};
   app.set_version_flag("--version", std::string("hummingbird ") + version());
   app.require_subcommand(1);
@@ -70,6 +74,18 @@ int main(int argc, char** argv) {
   auto* pl = app.add_subcommand("plugins", "list the controller plugins found, and where");
   pl->add_flag("--skipped", show_skipped, "also list the .so files that are not plugins, and why");
 
+  SweepArgs sweep;
+  bool sweep_quiet = false;
+  auto* sw = app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
+  sw->add_option("sweep", sweep.sweep, "sweep file (YAML)")->required();
+  sw->add_option("--jobs", sweep.jobs, "threads (default: every core)")->check(CLI::Range(1, 1024));
+  sw->add_option("--out", sweep.out, "output folder (default output/<sweep name>)");
+  sw->add_flag("--resume", sweep.resume, "keep the finished flights of the folder's results; fly the rest");
+  sw->add_option("--keep", sweep.keep, "which flights get flights/<index>/ (default failures)")
+      ->check(CLI::IsMember({"failures", "all", "none"}));
+  sw->add_flag("--quiet", sweep_quiet, "no progress line");
+  sw->add_flag("--force", sweep.force, "write into a folder that holds other files (left untouched)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -97,6 +113,10 @@ int main(int argc, char** argv) {
     if (c->parsed()) {
       compare.plots = !compare_no_plots;
       return cmd_compare(compare, dir);
+    }
+    if (sw->parsed()) {
+      sweep.progress = !sweep_quiet;
+      return cmd_sweep(sweep, dir);
     }
     return cmd_plugins(dir, show_skipped);
   } catch (const std::exception& e) {

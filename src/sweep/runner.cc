@@ -19,7 +19,7 @@ FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunR
   rec.status = to_string(r.outcome);
   rec.message = r.message;
   rec.flown = true;
-  rec.metrics = flight_metrics(r, scene_target(f.nominal), sweep.success);
+  rec.metrics = flight_metrics(r, criterion_target(f.nominal), sweep.success);
   return rec;
 }
 

@@ -589,7 +589,7 @@ Sweep load_sweep(const std::string& path) { return parse_sweep(read_yaml_file(pa
 // ---------------------------------------------------------------------------------------------------
 // Metrics.
 
-Target scene_target(const Scene& scene) {
+Target criterion_target(const Scene& scene) {
   Target t;
   try {
     const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json);

@@ -115,7 +115,7 @@ struct Target {
   Eigen::Vector3d o = Eigen::Vector3d::Zero();
   Eigen::Vector3d theta = Eigen::Vector3d::Zero();
 };
-Target scene_target(const Scene& scene);
+Target criterion_target(const Scene& scene);
 // settle_time: the first sample time from which every later sample is within the criterion (only for
 // a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
 FlightMetrics flight_metrics(const RunResult& r, const Target& target,
