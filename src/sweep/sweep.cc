@@ -172,11 +172,10 @@ void set_scene_key(YAML::Node root, const std::string& key, const std::string& v
     const Segment& next = segs[k + 1];
     const std::string here = join_path(segs, k + 1);
     const YAML::Node& ccur = cur;
-    YAML::Node child;
     if (!s.is_index) {
       if (!cur.IsMap()) throw std::invalid_argument(join_path(segs, k) + " is not a mapping");
-      child = ccur[s.name];
-      if (!child.IsDefined() || child.IsNull()) {
+      const YAML::Node found = ccur[s.name];
+      if (!found.IsDefined() || found.IsNull()) {
         if (next.is_index) {
           static const char* const kZeroLists[] = {"initial_state.o", "initial_state.v", "initial_state.w",
                                                    "initial_state.theta", "initial_state.theta_deg"};
@@ -191,8 +190,9 @@ void set_scene_key(YAML::Node root, const std::string& key, const std::string& v
         } else {
           cur[s.name] = YAML::Node(YAML::NodeType::Map);
         }
-        child = ccur[s.name];
       }
+      const YAML::Node child = ccur[s.name];
+      cur.reset(child);
     } else {
       if (!cur.IsSequence())
         throw std::invalid_argument(join_path(segs, k) + " is not a list in the base scene");
@@ -200,25 +200,23 @@ void set_scene_key(YAML::Node root, const std::string& key, const std::string& v
         throw std::invalid_argument(join_path(segs, k) + " has " + std::to_string(cur.size()) +
                                     " elements in the base scene; there is no [" + std::to_string(s.index) +
                                     "]");
-      child = ccur[static_cast<size_t>(s.index)];
+      const YAML::Node child = ccur[static_cast<size_t>(s.index)];
+      cur.reset(child);
     }
-    cur.reset(child);
   }
   const Segment& last = segs.back();
   const YAML::Node& ccur = cur;
-  YAML::Node existing;
-  if (!last.is_index) {
-    if (!cur.IsMap()) throw std::invalid_argument(join_path(segs, segs.size() - 1) + " is not a mapping");
-    existing = ccur[last.name];
-  } else {
+  if (!last.is_index && !cur.IsMap())
+    throw std::invalid_argument(join_path(segs, segs.size() - 1) + " is not a mapping");
+  if (last.is_index) {
     if (!cur.IsSequence())
       throw std::invalid_argument(join_path(segs, segs.size() - 1) + " is not a list in the base scene");
     if (last.index >= static_cast<long>(cur.size()))
       throw std::invalid_argument(join_path(segs, segs.size() - 1) + " has " + std::to_string(cur.size()) +
                                   " elements in the base scene; there is no [" + std::to_string(last.index) +
                                   "]");
-    existing = ccur[static_cast<size_t>(last.index)];
   }
+  const YAML::Node existing = last.is_index ? ccur[static_cast<size_t>(last.index)] : ccur[last.name];
   if (existing.IsDefined() && (existing.IsMap() || existing.IsSequence()))
     throw std::invalid_argument(key + " is a " + (existing.IsMap() ? "mapping" : "list") +
                                 ", not a number; vary one of its " + (existing.IsMap() ? "keys" : "elements") +
@@ -352,7 +350,9 @@ class SweepReader {
   long whole(const YAML::Node& n, const std::string& key, double lo, double hi) const {
     const double v = number(n, key);
     if (v != std::floor(v) || v < lo || v > hi)
-      fail(n, key, "expected a whole number from " + shortest(lo) + " to " + shortest(hi) + ", got " + n.Scalar());
+      fail(n, key,
+           "expected a whole number from " + std::to_string(static_cast<long long>(lo)) + " to " +
+               std::to_string(static_cast<long long>(hi)) + ", got " + n.Scalar().substr(0, 80));
     return static_cast<long>(v);
   }
 

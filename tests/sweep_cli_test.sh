@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# `hummingbird sweep` end to end: results.csv byte-identical for --jobs 1 and --jobs 2; a sweep stopped
+# by SIGINT and then resumed equals an uninterrupted one; a diverging flight is counted, not lost;
+# every bad sweep file exits 2 naming file, line and key and leaves no result; --keep failures.
+# Usage: sweep_cli_test.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$1; src=$2
+hb="$build/hummingbird"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$src/tests/cli_lib.sh"
+
+# A base scene of short flights from rest at the origin, and a 3 x 3 grid of initial tilts.
+cat >"$tmp/base.yaml" <<'YAML'
+name: base
+initial_state: {o: [0.2, 0, 0], theta: [0, 0, 0]}
+simulation: {duration: 2, dt: 0.01}
+YAML
+cat >"$tmp/grid.yaml" <<'YAML'
+name: grid
+scene: base.yaml
+vary:
+  - key: initial_state.theta_deg[2]
+    grid: {from: -60, to: 60, count: 4}
+  - key: initial_state.theta_deg[1]
+    grid: {from: -60, to: 60, count: 4}
+success: {position: 0.05, angle: 0.05, by: 1.8}
+YAML
+
+# --- Identity: the split over threads changes nothing ----------------------------------------------
+expect_status 0 "jobs 1" -- "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/j1" --quiet
+expect_status 0 "jobs 2" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/j2" --quiet
+cmp -s "$tmp/j1/results.csv" "$tmp/j2/results.csv" && ok || fail "results.csv differs between --jobs 1 and --jobs 2"
+[ "$(($(wc -l <"$tmp/j1/results.csv") - 1))" -eq 16 ] && ok || fail "jobs 1: expected 16 rows"
+whole_rows "jobs 1" "$tmp/j1/results.csv"
+awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$tmp/j1/results.csv" && ok || fail "rows not in index order"
+grep -q '"status": "completed"' "$tmp/j1/sweep.json" && ok || fail "sweep.json: status"
+# --keep failures (the default): flights/<i>/ for exactly the failed rows.
+want=$(awk -F, 'NR>1 && ($5 != "completed" || $6 != 1) {print $1}' "$tmp/j1/results.csv" | sort -n | tr '\n' ' ')
+got=$(ls "$tmp/j1/flights" 2>/dev/null | sort -n | tr '\n' ' ')
+[ "$want" = "$got" ] && ok || fail "--keep failures: flights/ holds '$got', failures are '$want'"
+for i in $got; do [ -s "$tmp/j1/flights/$i/state.csv" ] && [ -s "$tmp/j1/flights/$i/summary.json" ] && ok || fail "flights/$i incomplete"; done
+expect_status 0 "keep none" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/j2" --quiet --keep none
+[ ! -e "$tmp/j2/flights" ] && ok || fail "--keep none wrote flights/"
+
+# --- Interrupted, then resumed, equals uninterrupted ------------------------------------------------
+"$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/int" --quiet --keep all >"$tmp/out" 2>"$tmp/err" &
+pid=$!
+for _ in $(seq 300); do
+  [ "$(ls "$tmp"/.int.partial-*/flights 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.05
+done
+kill -INT $pid; wait $pid; code=$?
+[ "$code" -eq 130 ] && ok || fail "SIGINT: exit $code, expected 130; $(cat "$tmp/err")"
+grep -q '"status": "interrupted"' "$tmp/int/sweep.json" && ok || fail "interrupted: sweep.json status"
+rows=$(($(wc -l <"$tmp/int/results.csv") - 1))
+[ "$rows" -ge 3 ] && [ "$rows" -lt 16 ] && ok || fail "interrupted: $rows rows, expected some but not all"
+whole_rows "interrupted" "$tmp/int/results.csv"
+grep -q ',interrupted,' "$tmp/int/results.csv" && fail "an interrupted flight was written as a result" || ok
+expect_status 0 "resume" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/int" --quiet --resume --keep all
+cmp -s "$tmp/j1/results.csv" "$tmp/int/results.csv" && ok || fail "resumed results.csv differs from the uninterrupted one"
+[ "$(ls "$tmp/int/flights" | wc -l)" -eq 16 ] && ok || fail "resume: flights/ of the first part lost"
+grep -q "\"resumed\": $rows" "$tmp/int/sweep.json" && ok || fail "resume: sweep.json resumed count"
+# A resume of another sweep into the same folder is refused.
+sed 's/count: 4}/count: 3}/' "$tmp/grid.yaml" >"$tmp/grid2.yaml"
+sed -i 's/name: grid/name: grid2/' "$tmp/grid2.yaml"
+expect_status 2 "resume another sweep" -- "$hb" sweep "$tmp/grid2.yaml" --out "$tmp/int" --quiet --resume
+expect_message "resume another sweep" "another sweep"
+
+# --- A diverging flight is a failure, not lost ------------------------------------------------------
+cat >"$tmp/diverge.yaml" <<'YAML'
+name: diverge
+scene: base.yaml
+controllers: [lqr_hover, hover_feedforward]
+vary:
+  - key: initial_state.theta_deg[1]
+    grid: {from: 0, to: 40, count: 2}
+  - key: limits.speed
+    grid: {from: 1, to: 100, count: 2}
+success: {position: 0.3, angle: 0.05, by: 1.5}
+YAML
+expect_status 0 "diverge" -- "$hb" sweep "$tmp/diverge.yaml" --out "$tmp/div" --quiet
+[ "$(($(wc -l <"$tmp/div/results.csv") - 1))" -eq 8 ] && ok || fail "diverge: expected 8 rows"
+grep -q '^6,hover_feedforward,40,1,diverged,0,' "$tmp/div/results.csv" && ok || fail "diverge: flight 6 not diverged: $(cat "$tmp/div/results.csv")"
+[ -d "$tmp/div/flights/6" ] && ok || fail "diverge: flights/6 not kept"
+grep -q '"diverged": ' "$tmp/div/sweep.json" && ok || fail "diverge: sweep.json counts lack diverged"
+grep -q '^4,hover_feedforward,0,1,completed,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
+
+# --- Bad sweep files: exit 2, one message naming file, line and key, no result ----------------------
+bad() { # NAME MESSAGE SWEEP-TEXT
+  printf '%s\n' "$3" >"$tmp/bad_$1.yaml"
+  expect_status 2 "bad $1" -- "$hb" sweep "$tmp/bad_$1.yaml" --out "$tmp/out_$1" --quiet
+  expect_message "bad $1" "bad_$1.yaml:"
+  expect_message "bad $1" "$2"
+  [ ! -e "$tmp/out_$1/results.csv" ] && [ ! -e "$tmp/out_$1/sweep.json" ] && ok || fail "bad $1: left a result"
+}
+bad unknown "4:1: sucess: unknown key 'sucess' (did you mean 'success'?)" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 3}}\nsucess: {by: 1}\n')"
+bad schema "3:11: vary[0].key: vehicle.mas: the scene refuses it: unknown key 'mas' (did you mean 'mass'?)" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mas, grid: {from: 0.4, to: 0.6, count: 3}}\n')"
+bad list "vary[0].key: initial_state.o: initial_state.o is a list, not a number" "$(printf 'scene: base.yaml\nvary:\n  - {key: initial_state.o, grid: {from: 0, to: 1, count: 3}}\n')"
+bad empty "2:7: vary: is empty" "$(printf 'scene: base.yaml\nvary: []\n')"
+bad count0 "vary[0].grid.count: expected a whole number from 1 to" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 0}}\n')"
+bad count_cap "vary[0].grid.count: expected a whole number from 1 to 100000" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 1e9}}\n')"
+bad noseed "seed: random axes need a seed" "$(printf 'scene: base.yaml\nsamples: 10\nvary:\n  - {key: vehicle.mass, uniform: [0.4, 0.6]}\n')"
+bad noscene "1:8: scene: the base scene is refused: " "$(printf 'scene: nope.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 3}}\n')"
+bad duplicate "4:1: scene: duplicate key 'scene' (first at line 1)" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 3}}\nscene: base.yaml\n')"
+bad mixed "vary: mixes grid and random axes" "$(printf 'scene: base.yaml\nseed: 1\nsamples: 4\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 3}}\n  - {key: vehicle.kF, uniform: [1e-5, 2e-5]}\n')"
+bad total "more than the 1000000 a sweep may have" "scene: base.yaml
+vary:
+  - key: initial_state.o[0]
+    grid: {from: 0, to: 1, count: 1000}
+  - key: initial_state.o[1]
+    grid: {from: 0, to: 1, count: 1001}"
+
+echo "sweep_cli: $passes passed, $fails failed"
+[ "$fails" -eq 0 ]
