@@ -45,8 +45,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir);
 
 struct SweepArgs {
   std::string sweep;
-  int jobs = 0;       // 0: std::thread::hardware_concurrency().
-  std::string out;    // Default output/<sweep name>.
+  int jobs = 0;     // 0: std::thread::hardware_concurrency().
+  std::string out;  // Default output/<sweep name>.
   bool resume = false;
   std::string keep = "failures";  // failures | all | none: which flights get flights/<index>/.
   bool progress = true;

@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
 
   SweepArgs sweep;
   bool sweep_quiet = false;
-  auto* sw = app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
+  auto* sw =
+      app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
   sw->add_option("sweep", sweep.sweep, "sweep file (YAML)")->required();
   sw->add_option("--jobs", sweep.jobs, "threads (default: every core)")->check(CLI::Range(1, 1024));
   sw->add_option("--out", sweep.out, "output folder (default output/<sweep name>)");

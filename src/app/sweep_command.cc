@@ -118,10 +118,10 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   for (size_t c = 0; c < sweep.controllers.size(); ++c) {
     const SweepController& sc = sweep.controllers[c];
     const std::string name = sc.plugin.empty() ? sweep.base.controller.plugin : sc.plugin;
-    const std::string where = sc.plugin.empty()
-                                  ? sweep.scene_path + ": controller.plugin: "
-                                  : sweep.path + ":" + std::to_string(sc.line) + ":" + std::to_string(sc.column) +
-                                        ": controllers[" + std::to_string(c) + "]: ";
+    const std::string where = sc.plugin.empty() ? sweep.scene_path + ": controller.plugin: "
+                                                : sweep.path + ":" + std::to_string(sc.line) + ":" +
+                                                      std::to_string(sc.column) + ": controllers[" +
+                                                      std::to_string(c) + "]: ";
     try {
       plugins.push_back(std::make_unique<ControllerPlugin>(resolve_plugin(name, exe_dir)));
       const FlightScenes f = make_flight(sweep, static_cast<long>(c) * points);
@@ -130,8 +130,9 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       std::string blame = sweep.scene_path + ": controller.config: ";
       for (size_t i = 0; i < sweep.axes.size(); ++i)
         if (sweep.axes[i].key.rfind("controller.config.", 0) == 0) {
-          blame = sweep.path + ":" + std::to_string(sweep.axes[i].line) + ":" + std::to_string(sweep.axes[i].column) +
-                  ": vary[" + std::to_string(i) + "].key: " + sweep.axes[i].key + ": ";
+          blame = sweep.path + ":" + std::to_string(sweep.axes[i].line) + ":" +
+                  std::to_string(sweep.axes[i].column) + ": vary[" + std::to_string(i) +
+                  "].key: " + sweep.axes[i].key + ": ";
           break;
         }
       std::cerr << kWho << blame << e.what() << "\n";
@@ -147,8 +148,9 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::unique_ptr<OutputFolder> folder;
   std::unique_ptr<ReservedJson> sweep_json;
   try {
-    folder = std::make_unique<OutputFolder>(args.out.empty() ? "output/" + sweep.name : args.out, "sweep",
-                                            args.force, std::vector<std::string>{"results.csv", "sweep.json", "flights/"});
+    folder = std::make_unique<OutputFolder>(
+        args.out.empty() ? "output/" + sweep.name : args.out, "sweep", args.force,
+        std::vector<std::string>{"results.csv", "sweep.json", "flights/"});
     sweep_json = std::make_unique<ReservedJson>(folder->staging(), "sweep.json");
   } catch (const OutputError& e) {
     std::cerr << kWho << e.what() << "\n";
@@ -167,7 +169,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::map<long, Row> rows;
   long resumed = 0;
   if (args.resume) {
-    const std::string prev_csv = folder->target() + "/results.csv", prev_json = folder->target() + "/sweep.json";
+    const std::string prev_csv = folder->target() + "/results.csv",
+                      prev_json = folder->target() + "/sweep.json";
     std::ifstream in(prev_csv);
     if (in) {
       std::string fp;
@@ -203,8 +206,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         const fs::path kept = fs::path(folder->target()) / "flights" / std::to_string(index);
         if (fs::is_directory(kept, ec)) {
           fs::create_directories(fs::path(folder->staging()) / "flights", ec);
-          fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index), fs::copy_options::recursive,
-                   ec);
+          fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
+                   fs::copy_options::recursive, ec);
         }
       }
       resumed = static_cast<long>(rows.size());
@@ -221,7 +224,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   const bool progress = args.progress && ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start - std::chrono::seconds(1);
-  const int jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs =
+      args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool flights_dir = false;
   std::vector<std::string> warnings;
 
@@ -240,7 +244,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     if (rec.flown) {
       const FlightMetrics& m = rec.metrics;
       t += "," + (m.settle_time >= 0 ? format_double(m.settle_time) : std::string());
-      for (double x : {m.final_position_error, m.final_angle_error, m.max_tilt, m.peak_sigma, m.saturation_fraction})
+      for (double x :
+           {m.final_position_error, m.final_angle_error, m.max_tilt, m.peak_sigma, m.saturation_fraction})
         t += "," + format_double(x);
       t += "," + std::to_string(m.integrator_steps);
     } else {
@@ -275,14 +280,15 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     rows[rec.index] = std::move(row);
     if (progress) {
       const auto now = std::chrono::steady_clock::now();
-      if (now - last_progress > std::chrono::milliseconds(200) || finished == static_cast<long>(todo.size())) {
+      if (now - last_progress > std::chrono::milliseconds(200) ||
+          finished == static_cast<long>(todo.size())) {
         last_progress = now;
         const double wall = std::chrono::duration<double>(now - start).count();
         const double rate = wall > 0 ? finished / wall : 0;
         const double eta = rate > 0 ? (todo.size() - finished) / rate : 0;
         std::fprintf(stderr, "\r%s: %zu/%ld flights, %ld failures, %.1f flights/s, ETA %ldm %02lds   ",
-                     sweep.name.c_str(), rows.size(), sweep.flights(), failures, rate, static_cast<long>(eta) / 60,
-                     static_cast<long>(eta) % 60);
+                     sweep.name.c_str(), rows.size(), sweep.flights(), failures, rate,
+                     static_cast<long>(eta) / 60, static_cast<long>(eta) % 60);
       }
     }
   };
@@ -339,7 +345,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       RowFile csv(folder->path("results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho, e.what(), shown.c_str());
+      std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho, e.what(),
+                   shown.c_str());
       return false;
     }
     try {
@@ -350,11 +357,13 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       return false;
     }
     for (const auto& w : warnings) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
-    std::printf("%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs)\n",
-                sweep.name.c_str(), status.c_str(), rows.size(), sweep.flights(), failures, finished, wall,
-                wall > 0 ? finished / wall : 0.0, jobs);
-    std::printf("outputs: %s/results.csv, %s/sweep.json%s\n", shown.c_str(), shown.c_str(),
-                flights_dir || fs::exists(folder->target() + "/flights") ? (", " + shown + "/flights/").c_str() : "");
+    std::printf(
+        "%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs)\n",
+        sweep.name.c_str(), status.c_str(), rows.size(), sweep.flights(), failures, finished, wall,
+        wall > 0 ? finished / wall : 0.0, jobs);
+    std::printf(
+        "outputs: %s/results.csv, %s/sweep.json%s\n", shown.c_str(), shown.c_str(),
+        flights_dir || fs::exists(folder->target() + "/flights") ? (", " + shown + "/flights/").c_str() : "");
     std::fflush(stdout);
     return true;
   };
@@ -375,7 +384,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     } else {
       record(rec, &f, &so_far);
       message = "flight " + std::to_string(rec.index) + ": controller '" + plugins[rec.controller]->name() +
-                "': " + so_far.message + "; the sweep stops here (the stuck call cannot be ended): --resume "
+                "': " + so_far.message +
+                "; the sweep stops here (the stuck call cannot be ended): --resume "
                 "flies the remaining flights";
     }
     std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, message.c_str());

@@ -705,9 +705,9 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     const int err = errno;
-    throw InputError(path, "", 0, 0,
-                     "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") +
-                         ": " + std::strerror(err));
+    throw InputError(
+        path, "", 0, 0,
+        "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") + ": " + std::strerror(err));
   }
   if (S_ISDIR(st.st_mode)) throw InputError(path, "", 0, 0, "is a directory, expected a " + noun + " (YAML)");
   if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
@@ -721,9 +721,9 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
-    throw InputError(path, "", 0, 0,
-                     "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") +
-                         ": " + std::strerror(err));
+    throw InputError(
+        path, "", 0, 0,
+        "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") + ": " + std::strerror(err));
   }
   // Read at most one byte more than the cap: enough to tell that a file (or a FIFO) is too large.
   std::string text;
@@ -737,8 +737,7 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
     text.append(buf, static_cast<size_t>(got));
   }
   ::close(fd);
-  if (err != 0)
-    throw InputError(path, "", 0, 0, "cannot read the " + noun + ": " + std::strerror(err));
+  if (err != 0) throw InputError(path, "", 0, 0, "cannot read the " + noun + ": " + std::strerror(err));
   if (text.size() > static_cast<size_t>(kMaxSceneBytes))
     throw InputError(path, "", 0, 0,
                      "the " + noun + " is larger than " + std::to_string(kMaxSceneBytes) +

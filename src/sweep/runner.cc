@@ -70,7 +70,8 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
       ++done;
     }
   };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(indices.size(), 1))));
+  const int jobs =
+      std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(indices.size(), 1))));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();

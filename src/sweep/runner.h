@@ -40,8 +40,8 @@ struct RunnerOptions {
 };
 
 struct RunnerSummary {
-  long done = 0;    // Flights handed to on_done.
-  int signal = 0;   // The stop request that ended the sweep early, if any.
+  long done = 0;   // Flights handed to on_done.
+  int signal = 0;  // The stop request that ended the sweep early, if any.
   double wall_s = 0;
 };
 

@@ -218,9 +218,9 @@ void set_scene_key(YAML::Node root, const std::string& key, const std::string& v
   }
   const YAML::Node existing = last.is_index ? ccur[static_cast<size_t>(last.index)] : ccur[last.name];
   if (existing.IsDefined() && (existing.IsMap() || existing.IsSequence()))
-    throw std::invalid_argument(key + " is a " + (existing.IsMap() ? "mapping" : "list") +
-                                ", not a number; vary one of its " + (existing.IsMap() ? "keys" : "elements") +
-                                (existing.IsSequence() ? " (" + key + "[0], ...)" : ""));
+    throw std::invalid_argument(
+        key + " is a " + (existing.IsMap() ? "mapping" : "list") + ", not a number; vary one of its " +
+        (existing.IsMap() ? "keys" : "elements") + (existing.IsSequence() ? " (" + key + "[0], ...)" : ""));
   if (!last.is_index)
     cur[last.name] = value;
   else
@@ -424,7 +424,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   }
 
   const YAML::Node vary = root["vary"];
-  if (!vary) r.fail(root, "vary", "missing: the list of axes to vary, e.g. [{key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 5}}]");
+  if (!vary)
+    r.fail(root, "vary",
+           "missing: the list of axes to vary, e.g. [{key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: "
+           "5}}]");
   if (!vary.IsSequence()) r.fail(vary, "vary", "expected a list of axes");
   if (vary.size() == 0) r.fail(vary, "vary", "is empty: give at least one axis");
   if (vary.size() > static_cast<size_t>(kMaxSweepAxes))
@@ -443,7 +446,8 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     for (const auto& other : s.axes)
       if (other.key == axis.key) r.fail(a["key"], k + ".key", "'" + axis.key + "' is varied twice");
     const int kinds = !!a["grid"] + !!a["uniform"] + !!a["normal"];
-    if (kinds != 1) r.fail(a, k, "expected exactly one of grid: {from, to, count}, uniform: [a, b], normal: {mean, std}");
+    if (kinds != 1)
+      r.fail(a, k, "expected exactly one of grid: {from, to, count}, uniform: [a, b], normal: {mean, std}");
     if (const YAML::Node g = a["grid"]) {
       r.map(g, k + ".grid", {"from", "to", "count"});
       for (const char* need : {"from", "to", "count"})
@@ -481,13 +485,17 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
            "mixes grid and random axes; a sweep is either a full grid or random samples (samples, seed)");
   s.random = any_random;
   if (s.random) {
-    if (!root["seed"]) r.fail(vary, "seed", "random axes need a seed: (a whole number), so every flight's values can be reproduced");
+    if (!root["seed"])
+      r.fail(vary, "seed",
+             "random axes need a seed: (a whole number), so every flight's values can be reproduced");
     if (!root["samples"]) r.fail(vary, "samples", "random axes need samples: (how many points to draw)");
     s.seed = static_cast<uint64_t>(r.whole(root["seed"], "seed", 0, 9007199254740992.0));
     s.samples = r.whole(root["samples"], "samples", 1, kMaxSweepFlights);
   } else {
     if (root["seed"]) r.fail(root["seed"], "seed", "a grid sweep has no seed (only random axes do)");
-    if (root["samples"]) r.fail(root["samples"], "samples", "a grid sweep has no samples (its size is the product of the counts)");
+    if (root["samples"])
+      r.fail(root["samples"], "samples",
+             "a grid sweep has no samples (its size is the product of the counts)");
   }
   const double total = (s.random ? static_cast<double>(s.samples) : grid_points) * s.controllers.size();
   if (total > kMaxSweepFlights)
@@ -501,13 +509,14 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     const YAML::Node v = p["vehicle"];
     if (v) {
       r.map(v, "plant.vehicle",
-            {"mass_scale", "kF_scale", "kM_scale", "mass", "gravity", "inertia", "kF", "kM", "sigma_max", "rotors",
-             "arm_length"});
+            {"mass_scale", "kF_scale", "kM_scale", "mass", "gravity", "inertia", "kF", "kM", "sigma_max",
+             "rotors", "arm_length"});
       for (const auto& kv : v) {
         const std::string name = kv.first.Scalar();
         for (const char* sc : kScaleKeys)
           if (name == sc && v[name.substr(0, name.size() - 6)])
-            r.fail(kv.first, "plant.vehicle." + name, "give either " + name.substr(0, name.size() - 6) + " or " + name + ", not both");
+            r.fail(kv.first, "plant.vehicle." + name,
+                   "give either " + name.substr(0, name.size() - 6) + " or " + name + ", not both");
         if (name == "mass_scale" || name == "kF_scale" || name == "kM_scale") {
           const double f = r.number(kv.second, "plant.vehicle." + name);
           if (!(f > 0)) r.fail(kv.second, "plant.vehicle." + name, "expected a positive number");
@@ -522,11 +531,13 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     if (sc["position"]) s.success.position = r.number(sc["position"], "success.position");
     if (sc["angle"]) s.success.angle = r.number(sc["angle"], "success.angle");
     if (sc["by"]) s.success.by = r.number(sc["by"], "success.by");
-    if (!(s.success.position > 0)) r.fail(sc["position"], "success.position", "expected a positive distance (m)");
+    if (!(s.success.position > 0))
+      r.fail(sc["position"], "success.position", "expected a positive distance (m)");
     if (!(s.success.angle > 0)) r.fail(sc["angle"], "success.angle", "expected a positive angle (rad)");
     if (s.success.by < 0 || s.success.by > s.base.simulation.duration)
       r.fail(sc["by"], "success.by",
-             "expected a time from 0 to the base scene's duration, " + shortest(s.base.simulation.duration) + " s");
+             "expected a time from 0 to the base scene's duration, " + shortest(s.base.simulation.duration) +
+                 " s");
   } else {
     s.success.by = s.base.simulation.duration / 2;
   }
@@ -550,8 +561,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     } catch (const InputError& e) {
       std::string why = e.expected();
       if (!e.key().empty() && e.key() != (axis >= 0 ? s.axes[axis].key : "")) why = e.key() + ": " + why;
-      if (axis == -3)
-        r.fail(vary, "vary", "the first flight's scene is refused: " + why);
+      if (axis == -3) r.fail(vary, "vary", "the first flight's scene is refused: " + why);
       blame(axis, "the scene refuses it: " + why);
     }
   };
@@ -563,8 +573,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     } catch (const KeyProblem& p) {
       r.fail(root["controllers"], "controllers", p.why);
     } catch (const InputError& e) {
-      if (c == 0 && s.controllers[0].plugin.empty()) r.fail(root["plant"], "plant", "the scene refuses it: " + e.expected());
-      r.fail(root["controllers"], "controllers[" + std::to_string(c) + "]", "the scene refuses it: " + e.expected());
+      if (c == 0 && s.controllers[0].plugin.empty())
+        r.fail(root["plant"], "plant", "the scene refuses it: " + e.expected());
+      r.fail(root["controllers"], "controllers[" + std::to_string(c) + "]",
+             "the scene refuses it: " + e.expected());
     }
   }
   for (size_t i = 0; i < s.axes.size(); ++i) {
@@ -609,7 +621,9 @@ FlightMetrics flight_metrics(const RunResult& r, const Target& target, const Suc
   for (double f : r.saturation_fraction) m.saturation_fraction = std::max(m.saturation_fraction, f);
   if (traj.empty()) return m;
   const auto pos_err = [&](const Sample& s) { return (s.x.segment<3>(kO) - target.o).norm(); };
-  const auto ang_err = [&](const Sample& s) { return (s.x.segment<3>(kTheta) - target.theta).cwiseAbs().maxCoeff(); };
+  const auto ang_err = [&](const Sample& s) {
+    return (s.x.segment<3>(kTheta) - target.theta).cwiseAbs().maxCoeff();
+  };
   long last_out = -1;
   for (size_t i = 0; i < traj.size(); ++i) {
     const Sample& s = traj[i];

@@ -26,7 +26,7 @@ constexpr int kMaxSweepControllers = 16;
 
 struct SweepAxis {
   enum class Kind { kGrid, kUniform, kNormal };
-  std::string key;      // A scalar scene key path, e.g. initial_state.theta_deg[1]; or plant.vehicle.*.
+  std::string key;           // A scalar scene key path, e.g. initial_state.theta_deg[1]; or plant.vehicle.*.
   int line = 0, column = 0;  // Where the axis is in the sweep file.
   Kind kind = Kind::kGrid;
   double a = 0, b = 0;  // Grid: from, to. Uniform: [a, b]. Normal: mean, std.
@@ -46,11 +46,11 @@ struct SweepController {
 };
 
 struct Sweep {
-  std::string path;        // The sweep file.
-  std::string name;        // Names the output folder output/<name>.
-  std::string scene_path;  // The base scene, resolved relative to the sweep file.
-  std::string scene_text;  // Its text (read once, so every flight sees the same scene).
-  Scene base;              // The base scene as parsed.
+  std::string path;                          // The sweep file.
+  std::string name;                          // Names the output folder output/<name>.
+  std::string scene_path;                    // The base scene, resolved relative to the sweep file.
+  std::string scene_text;                    // Its text (read once, so every flight sees the same scene).
+  Scene base;                                // The base scene as parsed.
   std::vector<SweepController> controllers;  // At least one.
   std::vector<SweepAxis> axes;
   bool random = false;
@@ -118,7 +118,6 @@ struct Target {
 Target criterion_target(const Scene& scene);
 // settle_time: the first sample time from which every later sample is within the criterion (only for
 // a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
-FlightMetrics flight_metrics(const RunResult& r, const Target& target,
-                             const SuccessCriterion& criterion);
+FlightMetrics flight_metrics(const RunResult& r, const Target& target, const SuccessCriterion& criterion);
 
 }  // namespace hummingbird

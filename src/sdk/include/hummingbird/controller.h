@@ -14,6 +14,14 @@
  *   w     angular velocity w_{0,1} in frame 1 (rad/s)
  * The controller returns the desired input ubar = (u1 u2 u3 u4): u1..u3 the rotor torque in frame 1
  * (N m), u4 the total thrust along -z1 (N). The simulator bounds it through the mixer (homework 1d).
+ *
+ * Running in parallel (`hummingbird sweep --jobs N`): the host opens a plugin once and makes one
+ * instance per flight, and flies several flights at once on different threads. A plugin must
+ * therefore keep all mutable state inside its instance: instances share no mutable state (no
+ * non-const globals or statics, no shared caches without their own locking). reset(), update() and
+ * destroy() of DIFFERENT instances may run at the same time on different threads; calls on ONE
+ * instance never overlap. create() calls are serialized by the host (so a design step may call
+ * non-reentrant libraries such as LAPACK or SLICOT there). The shipped plugins meet this.
  */
 #ifndef HUMMINGBIRD_CONTROLLER_H_
 #define HUMMINGBIRD_CONTROLLER_H_
