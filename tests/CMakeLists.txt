@@ -26,6 +26,7 @@ add_dependencies(compare_test hover_feedforward lqr_hover)
 add_dependencies(model_test hover_feedforward abi_mismatch wrong_size no_entry create_fails
   update_error nan_output throws)
 hb_test(sweep_test hb_sweep)
+add_dependencies(sweep_test lqr_hover pd_hover hover_feedforward slow)
 hb_test(host_test hb_host)
 add_dependencies(host_test lqr_hover pd_hover hover_feedforward abi_mismatch wrong_size no_entry
   create_fails update_error)

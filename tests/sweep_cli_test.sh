@@ -85,6 +85,21 @@ grep -q '^6,hover_feedforward,40,1,diverged,0,' "$tmp/div/results.csv" && ok || 
 grep -q '"diverged": ' "$tmp/div/sweep.json" && ok || fail "diverge: sweep.json counts lack diverged"
 grep -q '^4,hover_feedforward,0,1,completed,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
 
+# --- A hung controller: the flight is a controller_error, the sweep stops with what is done ---------
+printf 'name: b\nsimulation: {duration: 1, dt: 0.01}\ncontroller: {time_limit: 0.3}\n' >"$tmp/base_hang.yaml"
+cat >"$tmp/hang.yaml" <<YAML
+name: hang
+scene: base_hang.yaml
+controllers: [lqr_hover, $build/tests/faulty_plugins/slow.so]
+vary:
+  - key: initial_state.theta_deg[1]
+    grid: {from: 0, to: 10, count: 3}
+YAML
+expect_status 1 "hung controller" -- "$hb" sweep "$tmp/hang.yaml" --out "$tmp/hang" --quiet --jobs 1
+expect_message "hung controller" "did not return within controller.time_limit = 0.3 s"
+grep -q '^3,slow,0,controller_error,0,' "$tmp/hang/results.csv" && ok || fail "hung: flight 3 not recorded: $(cat "$tmp/hang/results.csv")"
+grep -q '"status": "stopped"' "$tmp/hang/sweep.json" && ok || fail "hung: sweep.json status"
+
 # --- Bad sweep files: exit 2, one message naming file, line and key, no result ----------------------
 bad() { # NAME MESSAGE SWEEP-TEXT
   printf '%s\n' "$3" >"$tmp/bad_$1.yaml"

@@ -88,6 +88,7 @@ TEST(Sweep, ThetaDegOnARadianBaseKeepsTheOtherTwo) {
   EXPECT_NEAR(s.x0(kTheta + 2), 0.3, 1e-15);
   // A missing list starts as zeros; a missing key is added (the scene schema then judges it).
   YAML::Node empty = YAML::Load("name: x\n");
+  set_scene_key(empty, "initial_state.theta_deg[1]", "10");
   set_scene_key(empty, "initial_state.o[2]", "-1");
   set_scene_key(empty, "controller.config.z_des", "-1");
   EXPECT_EQ(parse_scene(YAML::Dump(empty), "t.yaml").x0(kO + 2), -1);

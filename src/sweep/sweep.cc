@@ -141,7 +141,8 @@ std::string join_path(const std::vector<Segment>& segs, size_t n) {
 // initial_state.theta <-> theta_deg: the base gives one, the axis names the other.
 void convert_theta(YAML::Node root, const std::string& wanted) {
   const YAML::Node& croot = root;
-  if (!croot["initial_state"].IsMap()) return;
+  const YAML::Node given_init = croot["initial_state"];
+  if (!given_init.IsDefined() || !given_init.IsMap()) return;  // A missing key is a zombie node: test first.
   YAML::Node init = root["initial_state"];
   const YAML::Node& cinit = init;
   const std::string other = wanted == "theta_deg" ? "theta" : "theta_deg";
