@@ -146,12 +146,12 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     }
   }
   std::unique_ptr<OutputFolder> folder;
-  std::unique_ptr<ReservedJson> sweep_json;
+  std::unique_ptr<ReservedFile> sweep_json;
   try {
     folder = std::make_unique<OutputFolder>(
         args.out.empty() ? "output/" + sweep.name : args.out, "sweep", args.force,
         std::vector<std::string>{"results.csv", "sweep.json", "flights/"});
-    sweep_json = std::make_unique<ReservedJson>(folder->staging(), "sweep.json");
+    sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
   } catch (const OutputError& e) {
     std::cerr << kWho << e.what() << "\n";
     return kExitBadInput;
@@ -269,7 +269,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
           CsvWriter csv(dir.string() + "/state.csv");
           for (const Sample& s : r->trajectory) csv.on_sample(s);
         }
-        ReservedJson summary(dir.string(), "summary.json");
+        ReservedFile summary(dir.string(), "summary.json");
         summary.write(summary_json(f->plant, plugins[rec.controller]->name(), *r));
       } catch (const OutputError& e) {
         warnings.push_back(std::string("flight ") + std::to_string(rec.index) + ": " + e.what());
@@ -342,7 +342,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["jobs"] = jobs;
     j["warnings"] = warnings;
     try {
-      RowFile csv(folder->path("results.csv"), header);
+      RowFile csv((folder->staging() + "/results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
     } catch (const OutputError& e) {
       std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho, e.what(),
