@@ -388,14 +388,7 @@ std::vector<std::string> OutputFolder::commit() {
   }
   if (beside_) return commit_beside();
 
-  fs::remove(fs::path(staging_) / kPartialMarker, ec);
-  bool complete = false;
-  std::vector<Entry> written = walk(staging_, &complete);
-  written.erase(std::remove_if(written.begin(), written.end(),
-                               [&](const Entry& e) { return e.rel.find(".reserved") != std::string::npos; }),
-                written.end());
-  std::sort(written.begin(), written.end(), [](const Entry& a, const Entry& b) { return a.rel < b.rel; });
-  manifest_->write(manifest_text(command_, written));
+  write_manifest();
   const bool exists_now = fs::exists(fs::symlink_status(target_, ec));
   if (exists_now) {
     // The new folder takes the old one's mode and owner.
@@ -426,26 +419,33 @@ std::vector<std::string> OutputFolder::commit() {
   return warnings;
 }
 
-std::vector<std::string> OutputFolder::commit_beside() {
-  std::vector<std::string> warnings;
+std::vector<std::string> OutputFolder::write_manifest() {
   std::error_code ec;
-  const fs::path t(target_), s(staging_);
-  fs::remove(s / kPartialMarker, ec);
+  fs::remove(fs::path(staging_) / kPartialMarker, ec);
   bool complete = false;
-  std::vector<Entry> written = walk(s, &complete);
+  std::vector<Entry> written = walk(staging_, &complete);
   written.erase(std::remove_if(written.begin(), written.end(),
                                [&](const Entry& e) { return e.rel.find(".reserved") != std::string::npos; }),
                 written.end());
   std::sort(written.begin(), written.end(), [](const Entry& a, const Entry& b) { return a.rel < b.rel; });
-  // The manifest first, in the staging folder: if it cannot be written nothing has moved yet.
   manifest_->write(manifest_text(command_, written));
+  std::vector<std::string> names;
+  for (const Entry& e : written) names.push_back(e.rel);
+  return names;
+}
+
+std::vector<std::string> OutputFolder::commit_beside() {
+  std::vector<std::string> warnings;
+  std::error_code ec;
+  const fs::path t(target_), s(staging_);
+  // The manifest first, in the staging folder: if it cannot be written nothing has moved yet.
+  const std::vector<std::string> written = write_manifest();
   std::vector<std::string> old = previous_;
   old.push_back(manifest_name(command_));
   remove_listed(t, old);
-  for (const Entry& e : written)
-    if (e.rel.find('/') == std::string::npos ||
-        (e.rel.back() == '/' && e.rel.find('/') == e.rel.size() - 1)) {
-      const std::string name = e.rel.back() == '/' ? e.rel.substr(0, e.rel.size() - 1) : e.rel;
+  for (const std::string& rel : written)
+    if (rel.find('/') == std::string::npos || (rel.back() == '/' && rel.find('/') == rel.size() - 1)) {
+      const std::string name = rel.back() == '/' ? rel.substr(0, rel.size() - 1) : rel;  // Top level only.
       move_into(s / name, t / name, &warnings);
     }
   // rename() replaces the name itself (never follows a link), and the checks at open() made sure

@@ -60,6 +60,8 @@ class OutputFolder {
 
  private:
   std::vector<std::string> commit_beside();
+  // Lists what the staging folder holds into the (reserved) manifest there; returns the entries.
+  std::vector<std::string> write_manifest();
   std::string shown_, target_, parent_, base_, command_, staging_;
   bool beside_ = false;  // Move entries into the target one by one (force, empty, cwd, mount point).
   std::vector<std::string> previous_;  // Entries the previous manifest lists and that are still as written.
