@@ -27,7 +27,7 @@ target_compile_options(hb_core PRIVATE ${HB_WARNINGS})
 set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbird_core)
 
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
-add_library(hb_scene STATIC scene/scene.cc scene/scene_error.cc)
+add_library(hb_scene STATIC scene/scene.cc scene/scene_error.cc scene/yaml_reader.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
 target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})

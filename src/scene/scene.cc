@@ -23,6 +23,7 @@
 
 #include "core/mixer.h"
 #include "scene/yaml_document.h"
+#include "scene/yaml_reader.h"
 
 namespace hummingbird {
 
@@ -56,11 +57,7 @@ std::string format_number(double x) {
 }
 
 // User text inside a message, shortened so a huge value does not flood the terminal.
-std::string shown(const std::string& text) {
-  constexpr size_t kMax = 80;
-  return text.size() <= kMax ? text
-                             : text.substr(0, kMax) + "... (" + std::to_string(text.size()) + " bytes)";
-}
+std::string shown(const std::string& text) { return shown_text(text); }
 
 }  // namespace
 
@@ -86,40 +83,9 @@ long SimulationSettings::samples() const { return checked_sample_count(duration,
 
 namespace {
 
-class Reader {
+class Reader : public YamlReader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& msg) const {
-    int line = 0, col = 0;
-    if (at.IsDefined() && at.Mark().line >= 0) {
-      line = at.Mark().line + 1;
-      col = at.Mark().column + 1;
-    }
-    throw InputError(file_, key, line, col, msg);
-  }
-
-  void map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) const {
-    if (!n.IsMap()) fail(n, key, "expected a mapping of keys to values");
-    for (const auto& kv : n) {
-      const std::string k = kv.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-      std::string msg = "unknown key '" + shown(k) + "'";
-      const std::string near = nearest(k, allowed);
-      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-      std::string known;
-      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
-      fail(kv.first, join(key, k), msg + "; known keys here: " + known);
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double value;
-    if (!YAML::convert<double>::decode(n, value) || !std::isfinite(value))
-      fail(n, key, "expected a finite number, got '" + shown(n.Scalar()) + "'");
-    return value;
-  }
+  using YamlReader::YamlReader;
 
   // x, read from n, as a vehicle number: 0 or of magnitude within [kMinVehicleMagnitude,
   // kMaxVehicleMagnitude], so that W, W^-1, the hover input and the dynamics stay finite.
@@ -198,11 +164,6 @@ class Reader {
     return {v[0], v[1], v[2]};
   }
 
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(n, key, "expected a non-empty text");
-    return n.Scalar();
-  }
-
   bool boolean(const YAML::Node& n, const std::string& key) const {
     bool b;
     if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) fail(n, key, "expected true or false");
@@ -220,13 +181,6 @@ class Reader {
     if (!near.empty()) msg += " (did you mean '" + near + "'?)";
     fail(n, key, msg);
   }
-
-  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
 };
 
 nlohmann::json to_json(const YAML::Node& n) {
@@ -420,8 +374,9 @@ OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   OutputSettings o;
   r.positive_if_given(n, k, "fps", &o.fps);
   if (o.fps > kMaxFps || o.fps < kMinFps)
-    r.fail(n["fps"], k + ".fps",
-           "expected from " + format_number(kMinFps) + " to " + format_number(kMaxFps) + " frames per second");
+    r.fail(
+        n["fps"], k + ".fps",
+        "expected from " + format_number(kMinFps) + " to " + format_number(kMaxFps) + " frames per second");
   if (n["width"]) o.width = r.positive_int(n["width"], k + ".width", kMaxWidth);
   if (n["height"]) o.height = r.positive_int(n["height"], k + ".height", kMaxHeight);
   if (o.width % 2 || o.height % 2)

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "scene/yaml_document.h"
+#include "scene/yaml_reader.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -313,39 +314,9 @@ void build_scenes(const Sweep& sweep, int controller, const std::vector<double>&
 // ---------------------------------------------------------------------------------------------------
 // The sweep file.
 
-class SweepReader {
+class SweepReader : public YamlReader {
  public:
-  explicit SweepReader(const std::string& file) : file_(file) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& msg) const {
-    int line = 0, col = 0;
-    if (at.IsDefined() && at.Mark().line >= 0) {
-      line = at.Mark().line + 1;
-      col = at.Mark().column + 1;
-    }
-    throw InputError(file_, key, line, col, msg);
-  }
-
-  void map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) const {
-    if (!n.IsMap()) fail(n, key, "expected a mapping of keys to values");
-    for (const auto& kv : n) {
-      const std::string k = kv.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-      std::string msg = "unknown key '" + k.substr(0, 80) + "'";
-      const std::string near = nearest(k, allowed);
-      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-      std::string known;
-      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
-      fail(kv.first, key.empty() ? k : key + "." + k, msg + "; known keys here: " + known);
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    double v;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-      fail(n, key, "expected a finite number");
-    return v;
-  }
+  using YamlReader::YamlReader;
 
   // A whole number in [lo, hi], checked in floating point first.
   long whole(const YAML::Node& n, const std::string& key, double lo, double hi) const {
@@ -356,14 +327,6 @@ class SweepReader {
                std::to_string(static_cast<long long>(hi)) + ", got " + n.Scalar().substr(0, 80));
     return static_cast<long>(v);
   }
-
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(n, key, "expected a text value");
-    return n.Scalar();
-  }
-
- private:
-  const std::string& file_;
 };
 
 std::string stem_of(const std::string& path) { return fs::path(path).stem().string(); }
