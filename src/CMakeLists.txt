@@ -87,7 +87,8 @@ add_library(hb_app STATIC
   app/outputs.cc
   app/commands.cc
   app/media.cc
-  app/sweep_command.cc)
+  app/sweep_command.cc
+  app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)
 target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_reference hb_render nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)

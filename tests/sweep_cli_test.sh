@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `hummingbird sweep` end to end: results.csv byte-identical for --jobs 1 and --jobs 2; a sweep stopped
 # by SIGINT and then resumed equals an uninterrupted one; a diverging flight is counted, not lost;
-# every bad sweep file exits 2 naming file, line and key and leaves no result; --keep failures.
+# every bad sweep file exits 2 naming file, line and key and leaves no result; --keep failures; the
+# plots (a region-of-attraction map, a 1-axis plot, a scatter) and a sweep without gnuplot on PATH.
 # Usage: sweep_cli_test.sh BUILD_DIR SOURCE_DIR
 set -u
 build=$1; src=$2
@@ -56,6 +57,7 @@ rows=$(($(wc -l <"$tmp/int/results.csv") - 1))
 [ "$rows" -ge 3 ] && [ "$rows" -lt 16 ] && ok || fail "interrupted: $rows rows, expected some but not all"
 whole_rows "interrupted" "$tmp/int/results.csv"
 grep -q ',interrupted,' "$tmp/int/results.csv" && fail "an interrupted flight was written as a result" || ok
+[ ! -e "$tmp/int/plots" ] && ok || fail "interrupted: wrote plots/ (a map of a part would pass for the whole)"
 expect_status 0 "resume" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/int" --quiet --resume --keep all
 cmp -s "$tmp/j1/results.csv" "$tmp/int/results.csv" && ok || fail "resumed results.csv differs from the uninterrupted one"
 [ "$(ls "$tmp/int/flights" | wc -l)" -eq 16 ] && ok || fail "resume: flights/ of the first part lost"
@@ -99,6 +101,56 @@ expect_status 1 "hung controller" -- "$hb" sweep "$tmp/hang.yaml" --out "$tmp/ha
 expect_message "hung controller" "did not return within controller.time_limit = 0.3 s"
 grep -q '^3,slow,0,controller_error,0,' "$tmp/hang/results.csv" && ok || fail "hung: flight 3 not recorded: $(cat "$tmp/hang/results.csv")"
 grep -q '"status": "stopped"' "$tmp/hang/sweep.json" && ok || fail "hung: sweep.json status"
+
+# --- Plots: a map for a 2-axis grid, success and settle time for 1 axis, a scatter for random -------
+# png_ok NAME FILE: a whole PNG (it ends in the IEND chunk) of more than 10 kB (not blank).
+png_ok() {
+  if [ ! -f "$2" ]; then fail "$1: no $2"; return; fi
+  [ "$(tail -c 8 "$2" | head -c 4)" = IEND ] && ok || fail "$1: $2 is not a whole PNG"
+  [ "$(wc -c <"$2")" -gt 10240 ] && ok || fail "$1: $2 is only $(wc -c <"$2") bytes"
+}
+if command -v gnuplot >/dev/null; then
+  expect_status 0 "tiny" -- "$hb" sweep "$src/sweeps/tiny.yaml" --out "$tmp/tiny" --quiet
+  png_ok "tiny" "$tmp/tiny/plots/roa_lqr_hover.png"
+  grep -q '"plots/roa_lqr_hover.png"' "$tmp/tiny/sweep.json" && ok || fail "tiny: sweep.json lacks the plot"
+  grep -q "plots/" "$tmp/out" && ok || fail "tiny: outputs line lacks plots/: $(cat "$tmp/out")"
+  [ ! -s "$tmp/err" ] && ok || fail "tiny: warnings: $(cat "$tmp/err")"
+  cat >"$tmp/one.yaml" <<'YAML'
+name: one
+scene: base.yaml
+controllers: [lqr_hover, pd_hover]
+vary:
+  - key: initial_state.theta_deg[1]
+    grid: {from: -60, to: 60, count: 5}
+success: {position: 0.05, angle: 0.05, by: 1.8}
+YAML
+  expect_status 0 "1 axis" -- "$hb" sweep "$tmp/one.yaml" --out "$tmp/one" --quiet
+  png_ok "1 axis" "$tmp/one/plots/sweep_lqr_hover.png"
+  png_ok "1 axis" "$tmp/one/plots/sweep_pd_hover.png"
+  cat >"$tmp/random.yaml" <<'YAML'
+name: random
+scene: base.yaml
+samples: 12
+seed: 1
+vary:
+  - {key: "initial_state.o[0]", uniform: [-1, 1]}
+  - {key: "initial_state.theta_deg[1]", uniform: [-60, 60]}
+  - {key: "initial_state.w[2]", uniform: [-1, 1]}
+success: {position: 0.05, angle: 0.05, by: 1.8}
+YAML
+  expect_status 0 "random" -- "$hb" sweep "$tmp/random.yaml" --out "$tmp/random" --quiet
+  png_ok "random" "$tmp/random/plots/scatter_lqr_hover.png"
+else
+  echo "sweep_cli: gnuplot not on PATH, plot checks skipped"
+fi
+# Without gnuplot on PATH the sweep still succeeds, with a warning and no plots/.
+mkdir -p "$tmp/nognuplot"
+for tool in sh cat ls; do ln -sf "$(command -v $tool)" "$tmp/nognuplot/$tool"; done
+PATH="$tmp/nognuplot" command -v gnuplot >/dev/null && fail "nognuplot: gnuplot still on PATH" || ok
+expect_status 0 "no gnuplot" -- env PATH="$tmp/nognuplot" "$hb" sweep "$src/sweeps/tiny.yaml" --out "$tmp/nogp" --quiet
+expect_message "no gnuplot" "warning: gnuplot is not on PATH; no sweep plots"
+[ -s "$tmp/nogp/results.csv" ] && [ -s "$tmp/nogp/sweep.json" ] && ok || fail "no gnuplot: results missing"
+[ ! -e "$tmp/nogp/plots" ] && ok || fail "no gnuplot: left a plots/ folder"
 
 # --- Bad sweep files: exit 2, one message naming file, line and key, no result ----------------------
 bad() { # NAME MESSAGE SWEEP-TEXT

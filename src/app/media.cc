@@ -431,13 +431,8 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   return result;
 }
 
-namespace {
-
-// Runs gnuplot in DIR with the look every plot shares, then body. The script names files only
-// relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
-// parser. what names the output in the warning when gnuplot is missing or fails.
-PlotResult gnuplot(const std::string& dir, const std::string& body, const std::string& what,
-                   const std::vector<std::string>& files) {
+PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
+                       const std::vector<std::string>& files) {
   PlotResult r;
   if (!on_path("gnuplot")) {
     r.warnings.push_back("gnuplot is not on PATH; no " + what);
@@ -480,8 +475,6 @@ PlotResult gnuplot(const std::string& dir, const std::string& body, const std::s
   }
   return r;
 }
-
-}  // namespace
 
 PlotResult write_plots(const Scene& scene, const std::string& dir) {
   struct Plot {
@@ -536,7 +529,7 @@ PlotResult write_plots(const Scene& scene, const std::string& dir) {
   }
   std::vector<std::string> files;
   for (const Plot& p : plots) files.push_back(std::string("plots/") + p.file + ".png");
-  return gnuplot(dir, gp.str(), "plots", files);
+  return run_gnuplot(dir, gp.str(), "plots", files);
 }
 
 PlotResult write_compare_plot(const std::string& dir, double tolerance) {
@@ -554,7 +547,7 @@ PlotResult write_compare_plot(const std::string& dir, double tolerance) {
     gp << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
        << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
   gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
-  return gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png"});
+  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png"});
 }
 
 }  // namespace hummingbird

@@ -68,6 +68,14 @@ struct PlotResult {
   int stop_signal = 0;  // A stop request ended gnuplot.
   std::string error;    // A picture could not be written (a full disk): the run fails.
 };
+// Runs gnuplot in DIR with the look every plot shares (pngcairo 1000x600, sans 11, key outside right,
+// grid, x label 'time t (s)'; body may set others), then body. The script must name files only
+// relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
+// parser; DIR/plots is created. what names the output in the warnings (gnuplot missing or failing:
+// the rest goes on). Every file of files must be a whole PNG afterwards: a cut one is removed, and is
+// an error when the disk is full, else a warning.
+PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
+                       const std::vector<std::string>& files);
 // The six plots of homework problem 4 from DIR/state.csv into DIR/plots.
 PlotResult write_plots(const Scene& scene, const std::string& dir);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.

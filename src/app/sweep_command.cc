@@ -22,6 +22,7 @@
 #include "app/commands.h"
 #include "app/output_folder.h"
 #include "app/outputs.h"
+#include "app/sweep_plots.h"
 #include "flight/stop.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
@@ -150,7 +151,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   try {
     folder = std::make_unique<OutputFolder>(
         args.out.empty() ? "output/" + sweep.name : args.out, "sweep", args.force,
-        std::vector<std::string>{"results.csv", "sweep.json", "flights/"});
+        std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"});
     sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
   } catch (const OutputError& e) {
     std::cerr << kWho << e.what() << "\n";
@@ -228,6 +229,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool flights_dir = false;
   std::vector<std::string> warnings;
+  int plot_signal = 0;  // A stop request ended gnuplot (the flights are all written).
+  std::vector<std::string> plots_written;
 
   const auto keep = [&](const Row& row) {
     return args.keep == "all" || (args.keep == "failures" && row.failure());
@@ -340,7 +343,6 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["wall_time_s"] = wall;
     j["flights_per_second"] = wall > 0 ? finished / wall : 0.0;
     j["jobs"] = jobs;
-    j["warnings"] = warnings;
     try {
       RowFile csv((folder->staging() + "/results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
@@ -349,6 +351,26 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
                    shown.c_str());
       return false;
     }
+    // The maps, from the results.csv just written; only for a whole sweep.
+    if (status == "completed") {
+      std::vector<std::string> names;
+      for (const auto& p : plugins) names.push_back(p->name());
+      const PlotResult p = write_sweep_plots(sweep, names, folder->staging());
+      if (!p.error.empty()) {
+        std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho,
+                     folder->display(p.error).c_str(), shown.c_str());
+        return false;
+      }
+      for (const auto& w : p.warnings) warnings.push_back(folder->display(w));
+      if (p.stop_signal) {
+        plot_signal = p.stop_signal;
+        warnings.push_back(stop_message(p.stop_signal, "while plotting; the plots are incomplete"));
+      }
+      for (const auto& f : sweep_plot_files(sweep, names))
+        if (fs::exists(fs::path(folder->staging()) / f)) plots_written.push_back(f);
+    }
+    j["plots"] = plots_written;
+    j["warnings"] = warnings;
     try {
       sweep_json->write(j);
       for (const auto& w : folder->commit()) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
@@ -362,8 +384,9 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         sweep.name.c_str(), status.c_str(), rows.size(), sweep.flights(), failures, finished, wall,
         wall > 0 ? finished / wall : 0.0, jobs);
     std::printf(
-        "outputs: %s/results.csv, %s/sweep.json%s\n", shown.c_str(), shown.c_str(),
-        flights_dir || fs::exists(folder->target() + "/flights") ? (", " + shown + "/flights/").c_str() : "");
+        "outputs: %s/results.csv, %s/sweep.json%s%s\n", shown.c_str(), shown.c_str(),
+        flights_dir || fs::exists(folder->target() + "/flights") ? (", " + shown + "/flights/").c_str() : "",
+        plots_written.empty() ? "" : (", " + shown + "/plots/").c_str());
     std::fflush(stdout);
     return true;
   };
@@ -406,7 +429,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     if (!finish("interrupted", message)) return kExitRunFailed;
     return 128 + summary.signal;
   }
-  return finish("completed", "") ? kExitOk : kExitRunFailed;
+  if (!finish("completed", "")) return kExitRunFailed;
+  return plot_signal ? 128 + plot_signal : kExitOk;
 }
 
 }  // namespace hummingbird

@@ -1,0 +1,404 @@
+// The sweep's pictures: results.csv is read here once (counts, ranges, the scatter's two keys), and
+// gnuplot draws every picture from results.csv itself, selecting one controller's rows by their index
+// range (index = controller * points + point), so no name from the sweep reaches gnuplot's parser
+// except as a quoted title or label.
+#include "app/sweep_plots.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "app/outputs.h"
+#include "core/euler_ode.h"
+
+namespace hummingbird {
+namespace fs = std::filesystem;
+
+namespace {
+
+// One row of results.csv, as far as the pictures need it.
+struct Flight {
+  std::vector<double> values;  // Of each axis.
+  bool success = false;
+  double settle_time = -1;  // < 0: not settled.
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+// A file name part: letters, digits, '_', '-', '.'; anything else '_'.
+std::string safe_name(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') ? c : '_';
+  if (out.empty() || out[0] == '.') out = "_" + out;
+  return out;
+}
+
+// The file name part of each controller, unique (a repeated name gets _2, _3, ...).
+std::vector<std::string> controller_stems(const std::vector<std::string>& controllers) {
+  std::vector<std::string> out;
+  std::set<std::string> used;
+  for (const std::string& c : controllers) {
+    std::string stem = safe_name(c);
+    for (int k = 2; used.count(stem); ++k) stem = safe_name(c) + "_" + std::to_string(k);
+    used.insert(stem);
+    out.push_back(stem);
+  }
+  return out;
+}
+
+// A gnuplot double-quoted string (shown with noenhanced): '\' and '"' escaped, newlines as \n,
+// other control characters dropped.
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '\\' || c == '"') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (static_cast<unsigned char>(c) >= 0x20) {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string num(double x) { return format_double(x); }
+// For a legend: 6 significant digits (15 rather than 14.999999999999977).
+std::string rounded(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+std::string percent(long part, long whole) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f %%", whole ? 100.0 * part / whole : 0.0);
+  return buf;
+}
+
+// The base scene's value of an axis key, when the key is one of the common ones.
+bool base_value(const Sweep& s, const std::string& key, double* out) {
+  const Scene& b = s.base;
+  struct Vec {
+    const char* name;
+    int offset;
+    double factor;
+  };
+  const double deg = 180.0 / 3.14159265358979323846;
+  for (const Vec& v : {Vec{"initial_state.o", kO, 1}, Vec{"initial_state.v", kV, 1},
+                       Vec{"initial_state.w", kW, 1}, Vec{"initial_state.theta", kTheta, 1},
+                       Vec{"initial_state.theta_deg", kTheta, deg}}) {
+    const std::string p = std::string(v.name) + "[";
+    if (key.size() == p.size() + 2 && key.compare(0, p.size(), p) == 0 && key.back() == ']' &&
+        key[p.size()] >= '0' && key[p.size()] <= '2') {
+      *out = b.x0[v.offset + (key[p.size()] - '0')] * v.factor;
+      return true;
+    }
+  }
+  const auto vehicle = [&](const std::string& name, double* o) {
+    if (name == "mass") *o = b.vehicle.m;
+    else if (name == "kF") *o = b.vehicle.kF;
+    else if (name == "kM") *o = b.vehicle.kM;
+    else if (name == "gravity") *o = b.vehicle.g;
+    else if (name == "sigma_max") *o = b.vehicle.sigma_max;
+    else return false;
+    return true;
+  };
+  if (key.rfind("vehicle.", 0) == 0) return vehicle(key.substr(8), out);
+  if (key.rfind("plant.vehicle.", 0) == 0) {
+    const std::string name = key.substr(14);
+    for (const auto& [k, text] : s.plant_vehicle)  // The sweep's fixed plant error, if it sets this key.
+      if (k == name) {
+        char* end = nullptr;
+        *out = std::strtod(text.c_str(), &end);
+        return end && *end == '\0' && std::isfinite(*out);
+      }
+    if (name == "mass_scale" || name == "kF_scale" || name == "kM_scale") {
+      *out = 1;
+      return true;
+    }
+    return vehicle(name, out);
+  }
+  return false;
+}
+
+std::string unit_of(const std::string& key) {
+  std::string last = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
+  last = last.substr(0, last.find('['));
+  static const std::vector<std::pair<std::string, std::string>> units = {
+      {"theta_deg", "deg"}, {"theta", "rad"}, {"o", "m"}, {"v", "m/s"}, {"w", "rad/s"},
+      {"mass", "kg"}, {"gravity", "m/s^2"}, {"kF", "N/(rad/s)^2"}, {"kM", "N m/(rad/s)^2"},
+      {"sigma_max", "rad/s"}, {"arm_length", "m"}, {"inertia", "kg m^2"}, {"duration", "s"},
+      {"dt", "s"}, {"time_limit", "s"}, {"position", "m"}, {"speed", "m/s"}, {"angular_speed", "rad/s"},
+      {"o_des", "m"}, {"yaw", "rad"}};
+  // limits.position and friends are the only keys named position/speed.
+  for (const auto& [name, unit] : units)
+    if (last == name) return unit;
+  return "";
+}
+
+struct Range {
+  double lo = 0, hi = 0;
+};
+Range range_of(const std::vector<Flight>& flights, size_t axis) {
+  Range r{INFINITY, -INFINITY};
+  for (const Flight& f : flights)
+    if (std::isfinite(f.values[axis])) {
+      r.lo = std::min(r.lo, f.values[axis]);
+      r.hi = std::max(r.hi, f.values[axis]);
+    }
+  if (!(r.lo <= r.hi)) r = {0, 1};
+  return r;
+}
+
+// Half the width of a grid axis' cell (a one-value axis: 5 % of its value, or 0.5).
+double half_cell(const SweepAxis& a) {
+  if (a.count > 1) return std::fabs(a.b - a.a) / (a.count - 1) / 2;
+  return a.a != 0 ? std::fabs(a.a) * 0.05 : 0.5;
+}
+
+// gnuplot's selection of controller c's rows: lo <= index < hi, with more conditions.
+std::string sel(long lo, long hi, const std::string& more = "") {
+  return "($1 >= " + std::to_string(lo) + " && $1 < " + std::to_string(hi) + (more.empty() ? "" : " && " + more) +
+         ")";
+}
+
+// The terminal of the sweep's pictures (the six plots' font; a taller picture for the maps).
+const char* const kTerminal = "set terminal pngcairo size 900,700 enhanced font 'sans,11'\n";
+
+}  // namespace
+
+std::string sweep_axis_label(const std::string& key) {
+  const std::string unit = unit_of(key);
+  return unit.empty() ? key : key + " (" + unit + ")";
+}
+
+double sweep_influence(const std::vector<double>& x, const std::vector<bool>& success) {
+  const auto r = [&](const std::vector<double>& a) {
+    double n = 0, ma = 0, ms = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (std::isfinite(a[i])) {
+        n += 1;
+        ma += a[i];
+        ms += success[i];
+      }
+    if (n < 2) return 0.0;
+    ma /= n;
+    ms /= n;
+    double sab = 0, saa = 0, sbb = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (std::isfinite(a[i])) {
+        const double da = a[i] - ma, db = success[i] - ms;
+        sab += da * db;
+        saa += da * da;
+        sbb += db * db;
+      }
+    return saa > 0 && sbb > 0 ? std::fabs(sab / std::sqrt(saa * sbb)) : 0.0;
+  };
+  double mean = 0, n = 0;
+  for (double v : x)
+    if (std::isfinite(v)) mean += v, n += 1;
+  if (n) mean /= n;
+  std::vector<double> folded(x.size());
+  for (size_t i = 0; i < x.size(); ++i) folded[i] = std::fabs(x[i] - mean);
+  return std::max(r(x), r(folded));
+}
+
+std::vector<std::string> sweep_plot_files(const Sweep& sweep, const std::vector<std::string>& controllers) {
+  const size_t n = sweep.axes.size();
+  std::string kind;
+  if (n == 1) kind = "sweep_";
+  else if (n == 2 && !sweep.random) kind = "roa_";
+  else if (n >= 2 && sweep.random) kind = "scatter_";
+  else return {};
+  std::vector<std::string> files;
+  for (const std::string& stem : controller_stems(controllers)) files.push_back("plots/" + kind + stem + ".png");
+  return files;
+}
+
+PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
+                             const std::string& dir) {
+  PlotResult result;
+  const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
+  if (files.empty()) return result;
+  const size_t n = sweep.axes.size();
+  const long points = sweep.points();
+
+  // results.csv: index, controller, the axes, status, success, settle_time, ...
+  std::vector<std::vector<Flight>> flights(controllers.size());
+  {
+    std::ifstream in(dir + "/results.csv");
+    std::string line;
+    if (!in || !std::getline(in, line) || split(line).size() != n + 11) {
+      result.warnings.push_back("cannot read results.csv back; no plots");
+      return result;
+    }
+    while (std::getline(in, line)) {
+      const auto f = split(line);
+      if (f.size() != n + 11) continue;
+      const long index = std::strtol(f[0].c_str(), nullptr, 10);
+      const long c = index / points;
+      if (index < 0 || c >= static_cast<long>(controllers.size())) continue;
+      Flight fl;
+      for (size_t i = 0; i < n; ++i) fl.values.push_back(std::strtod(f[2 + i].c_str(), nullptr));
+      fl.success = f[n + 3] == "1";
+      fl.settle_time = f[n + 4].empty() ? -1 : std::strtod(f[n + 4].c_str(), nullptr);
+      flights[c].push_back(fl);
+    }
+  }
+  // gnuplot's columns (1-based): the axis i, success, settle time.
+  // Every column as an expression ("($3)"): gnuplot takes a bare "$3" in a using spec for an error.
+  const auto col = [](size_t i) { return "($" + std::to_string(3 + i) + ")"; };
+  const std::string S = "$" + std::to_string(n + 4), T = "$" + std::to_string(n + 5);
+
+  std::ostringstream gp;
+  gp << kTerminal;
+  for (size_t c = 0; c < controllers.size(); ++c) {
+    const std::vector<Flight>& fl = flights[c];
+    const long lo = static_cast<long>(c) * points, hi = lo + points;
+    long ok = 0;
+    double tmin = INFINITY, tmax = -INFINITY;
+    for (const Flight& f : fl) {
+      ok += f.success;
+      if (f.success && f.settle_time >= 0) {
+        tmin = std::min(tmin, f.settle_time);
+        tmax = std::max(tmax, f.settle_time);
+      }
+    }
+    const long failed = static_cast<long>(fl.size()) - ok;
+    const std::string title = sweep.name + ": " + controllers[c] + "\n" + std::to_string(ok) + " of " +
+                              std::to_string(fl.size()) + " flights succeed (" +
+                              percent(ok, static_cast<long>(fl.size())) + ")";
+    gp << "reset\nset datafile separator ','\nset output '" << files[c] << "'\n"
+       << "set title " << quoted(title) << " noenhanced\n";
+
+    if (n == 2 && !sweep.random) {
+      // The region-of-attraction map: one cell per flight.
+      const SweepAxis &ax = sweep.axes[0], &ay = sweep.axes[1];
+      const double hx = half_cell(ax), hy = half_cell(ay);
+      // The failed cells' crosses: about half a cell (0.6 for 33 cells a side).
+      const std::string cross = rounded(std::clamp(20.0 / std::max(ax.count, ay.count), 0.6, 3.0));
+      const Range rx = range_of(fl, 0), ry = range_of(fl, 1);
+      if (tmin > tmax) tmin = 0, tmax = 1;
+      if (tmin == tmax) tmin -= 0.5, tmax += 0.5;
+      gp << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
+         << "set ylabel " << quoted(sweep_axis_label(ay.key)) << " noenhanced\n"
+         << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
+         << "set yrange [" << num(ry.lo - hy) << ":" << num(ry.hi + hy) << "]\n"
+         << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
+         << "set cblabel 'settle time (s)'\n"
+         << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
+         << "set key outside below center horizontal\nset tics out\nset grid front lc rgb 'gray30' lw 0.5\n";
+      if (unit_of(ax.key) == unit_of(ay.key) && !unit_of(ax.key).empty()) gp << "set size square\n";
+      std::vector<std::string> parts;
+      if (ok)
+        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " == 1") + " ? " + col(0) + " : 1/0):" +
+                        col(1) + ":(" + num(hx) + "):(" + num(hy) + "):(" + T + ")" +
+                        " with boxxyerror fs solid 1.0 noborder lc palette notitle");
+      if (failed) {
+        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(0) + " : 1/0):" +
+                        col(1) + ":(" + num(hx) + "):(" + num(hy) +
+                        ") with boxxyerror fs solid 1.0 noborder lc rgb 'gray75' title 'failed'");
+        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(0) + " : 1/0):" +
+                        col(1) + " with points pt 2 ps " + cross + " lc rgb 'black' notitle");
+      }
+      double bx, by;
+      if (base_value(sweep, ax.key, &bx) && base_value(sweep, ay.key, &by)) {
+        gp << "$base << EOD\n" << num(bx) << "," << num(by) << "\nEOD\n";  // The separator is ','.
+        parts.push_back("$base using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'red' title " +
+                        quoted("base scene (" + rounded(bx) + ", " + rounded(by) + ")") + " noenhanced");
+      }
+      gp << "plot ";
+      for (size_t k = 0; k < parts.size(); ++k) gp << (k ? ", \\\n     " : "") << parts[k];
+      gp << "\n";
+    } else if (n == 1) {
+      // Success and settle time against the one axis: two panels.
+      const SweepAxis& ax = sweep.axes[0];
+      const Range rx = range_of(fl, 0);
+      const double hx = sweep.random ? (rx.hi - rx.lo) * 0.02 + 1e-12 : half_cell(ax);
+      const char* style = sweep.random ? "points pt 7 ps 0.5" : "histeps lw 2";
+      gp << "unset key\nset xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
+         << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
+         << "set multiplot layout 2,1 title " << quoted(title) << " noenhanced\nunset title\n"
+         << "set ylabel 'success'\nset yrange [-0.15:1.15]\nset ytics ('failed' 0, 'success' 1)\n"
+         << "plot 'results.csv' skip 1 using (" << sel(lo, hi) << " ? " << col(0) << " : 1/0):(" << S << ")"
+         << " with " << style << " lc rgb '#1f77b4'\n"
+         << "set ylabel 'settle time (s)'\nset ytics autofreq\n";
+      if (ok) {
+        gp << "set yrange [0:*]\nplot 'results.csv' skip 1 using (" << sel(lo, hi, S + " == 1") << " ? " << col(0)
+           << " : 1/0):(" << T << ") with " << (sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.6 lw 2")
+           << " lc rgb '#d62728'\n";
+      } else {
+        gp << "set yrange [0:1]\nset label 1 'no flight succeeded' at graph 0.5, 0.5 center\nplot -1\n"
+              "unset label 1\n";
+      }
+      gp << "unset multiplot\n";
+    } else {
+      // Random samples: the two keys most related to success.
+      std::vector<bool> success;
+      for (const Flight& f : fl) success.push_back(f.success);
+      std::vector<std::pair<double, size_t>> influence;
+      for (size_t i = 0; i < n; ++i) {
+        std::vector<double> x;
+        for (const Flight& f : fl) x.push_back(f.values[i]);
+        influence.emplace_back(sweep_influence(x, success), i);
+      }
+      std::stable_sort(influence.begin(), influence.end(),
+                       [](const auto& a, const auto& b) { return a.first > b.first; });
+      size_t ix = influence[0].second, iy = influence[1].second;
+      double fx = influence[0].first, fy = influence[1].first;
+      if (ix > iy) std::swap(ix, iy), std::swap(fx, fy);  // The sweep file's order on the axes.
+      char sub[160];
+      std::snprintf(sub, sizeof sub,
+                    "\nx, y: the 2 of %zu varied keys most related to success (influence %.2f, %.2f)", n, fx,
+                    fy);
+      const Range rx = range_of(fl, ix), ry = range_of(fl, iy);
+      const double mx = (rx.hi - rx.lo) * 0.02 + 1e-12, my = (ry.hi - ry.lo) * 0.02 + 1e-12;
+      gp << "set title " << quoted(title + sub) << " noenhanced\n"
+         << "set xlabel " << quoted(sweep_axis_label(sweep.axes[ix].key)) << " noenhanced\n"
+         << "set ylabel " << quoted(sweep_axis_label(sweep.axes[iy].key)) << " noenhanced\n"
+         << "set xrange [" << num(rx.lo - mx) << ":" << num(rx.hi + mx) << "]\n"
+         << "set yrange [" << num(ry.lo - my) << ":" << num(ry.hi + my) << "]\n"
+         << "set key outside below center horizontal\nset grid\n";
+      if (unit_of(sweep.axes[ix].key) == unit_of(sweep.axes[iy].key) && !unit_of(sweep.axes[ix].key).empty())
+        gp << "set size square\n";
+      std::vector<std::string> parts;
+      if (ok)
+        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " == 1") + " ? " + col(ix) + " : 1/0):" +
+                        col(iy) + " with points pt 7 ps 0.6 lc rgb '#1a9850' title " +
+                        quoted("success (" + std::to_string(ok) + ")"));
+      if (failed)
+        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(ix) + " : 1/0):" +
+                        col(iy) + " with points pt 2 ps 0.8 lw 1.5 lc rgb '#d73027' title " +
+                        quoted("failure (" + std::to_string(failed) + ")"));
+      gp << "plot ";
+      for (size_t k = 0; k < parts.size(); ++k) gp << (k ? ", \\\n     " : "") << parts[k];
+      gp << "\n";
+    }
+    gp << "unset output\n";
+  }
+  result = run_gnuplot(dir, gp.str(), "sweep plots", files);
+  // run_gnuplot checks the pictures only when gnuplot succeeded: a failed or stopped one may leave an
+  // empty or cut picture, which must not pass for a map.
+  if (!result.warnings.empty() || result.stop_signal)
+    for (const std::string& f : files) {
+      std::error_code ec;
+      if (fs::exists(dir + "/" + f, ec) && !png_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
+    }
+  return result;
+}
+
+}  // namespace hummingbird
