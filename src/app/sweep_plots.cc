@@ -25,6 +25,7 @@ namespace {
 struct Flight {
   std::vector<double> values;  // Of each axis.
   bool success = false;
+  bool completed = false;   // status completed (else diverged, controller_error, rejected).
   double settle_time = -1;  // < 0: not settled.
 };
 
@@ -147,6 +148,7 @@ std::string unit_of(const std::string& key) {
   // limits.position and friends are the only keys named position/speed.
   for (const auto& [name, unit] : units)
     if (last == name) return unit;
+  if (last.size() > 6 && last.compare(last.size() - 6, 6, "_scale") == 0) return "x nominal";
   return "";
 }
 
@@ -255,6 +257,7 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       Flight fl;
       for (size_t i = 0; i < n; ++i) fl.values.push_back(std::strtod(f[2 + i].c_str(), nullptr));
       fl.success = f[n + 3] == "1";
+      fl.completed = f[n + 2] == "completed";
       fl.settle_time = f[n + 4].empty() ? -1 : std::strtod(f[n + 4].c_str(), nullptr);
       flights[c].push_back(fl);
     }
@@ -301,20 +304,32 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
          << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
          << "set cblabel 'settle time (s)'\n"
          << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-         << "set key outside below center horizontal\nset tics out\nset grid front lc rgb 'gray30' lw 0.5\n";
+         << "set key outside below center horizontal maxcols 2\nset tics out\nset grid front lc rgb 'gray30' lw 0.5\n";
       if (unit_of(ax.key) == unit_of(ay.key) && !unit_of(ax.key).empty()) gp << "set size square\n";
       std::vector<std::string> parts;
       if (ok)
         parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " == 1") + " ? " + col(0) + " : 1/0):" +
                         col(1) + ":(" + num(hx) + "):(" + num(hy) + "):(" + T + ")" +
                         " with boxxyerror fs solid 1.0 noborder lc palette notitle");
-      if (failed) {
-        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(0) + " : 1/0):" +
-                        col(1) + ":(" + num(hx) + "):(" + num(hy) +
-                        ") with boxxyerror fs solid 1.0 noborder lc rgb 'gray75' title 'failed'");
+      // Failures in two greys, both crossed: a flight that ran its whole time without meeting the
+      // criterion (light), and one that diverged, erred or was rejected (dark).
+      const std::string flew = "strcol(" + std::to_string(n + 3) + ") eq 'completed'";
+      long unsettled = 0;
+      for (const Flight& f : fl) unsettled += !f.success && f.completed;
+      const struct {
+        long count;
+        std::string when, colour, title;
+      } kinds[] = {{unsettled, flew, "#cfcfcf", "failed: flew, not within the criterion"},
+                   {failed - unsettled, "!(" + flew + ")", "#6e6e6e", "failed: diverged or error"}};
+      for (const auto& k : kinds)
+        if (k.count)
+          parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1 && " + k.when) + " ? " + col(0) +
+                          " : 1/0):" + col(1) + ":(" + num(hx) + "):(" + num(hy) +
+                          ") with boxxyerror fs solid 1.0 noborder lc rgb '" + k.colour + "' title '" + k.title +
+                          "'");
+      if (failed)
         parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(0) + " : 1/0):" +
                         col(1) + " with points pt 2 ps " + cross + " lc rgb 'black' notitle");
-      }
       double bx, by;
       if (base_value(sweep, ax.key, &bx) && base_value(sweep, ay.key, &by)) {
         gp << "$base << EOD\n" << num(bx) << "," << num(by) << "\nEOD\n";  // The separator is ','.
@@ -329,17 +344,23 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       const SweepAxis& ax = sweep.axes[0];
       const Range rx = range_of(fl, 0);
       const double hx = sweep.random ? (rx.hi - rx.lo) * 0.02 + 1e-12 : half_cell(ax);
-      const char* style = sweep.random ? "points pt 7 ps 0.5" : "histeps lw 2";
       gp << "unset key\nset xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
          << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
          << "set multiplot layout 2,1 title " << quoted(title) << " noenhanced\nunset title\n"
          << "set ylabel 'success'\nset yrange [-0.15:1.15]\nset ytics ('failed' 0, 'success' 1)\n"
-         << "plot 'results.csv' skip 1 using (" << sel(lo, hi) << " ? " << col(0) << " : 1/0):(" << S << ")"
-         << " with " << style << " lc rgb '#1f77b4'\n"
+         << "set boxwidth " << num(2 * hx) << " absolute\nplot ";
+      // A grid: a bar over each successful value's cell (0/1 steps); every flight a point at 0 or 1.
+      if (!sweep.random)
+        gp << "'results.csv' skip 1 using (" << sel(lo, hi) << " ? " << col(0) << " : 1/0):(" << S
+           << ") with boxes fs solid 0.35 noborder lc rgb '#1a9850', ";
+      gp << "'results.csv' skip 1 using (" << sel(lo, hi, S + " == 1") << " ? " << col(0)
+         << " : 1/0):(1) with points pt 7 ps 0.8 lc rgb '#1a9850', "
+         << "'results.csv' skip 1 using (" << sel(lo, hi, S + " != 1") << " ? " << col(0)
+         << " : 1/0):(0) with points pt 2 ps 1 lw 1.5 lc rgb '#d73027'\n"
          << "set ylabel 'settle time (s)'\nset ytics autofreq\n";
       if (ok) {
         gp << "set yrange [0:*]\nplot 'results.csv' skip 1 using (" << sel(lo, hi, S + " == 1") << " ? " << col(0)
-           << " : 1/0):(" << T << ") with " << (sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.6 lw 2")
+           << " : 1/0):(" << T << ") with " << (sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.8 lw 2")
            << " lc rgb '#d62728'\n";
       } else {
         gp << "set yrange [0:1]\nset label 1 'no flight succeeded' at graph 0.5, 0.5 center\nplot -1\n"
@@ -378,7 +399,7 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       std::vector<std::string> parts;
       if (ok)
         parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " == 1") + " ? " + col(ix) + " : 1/0):" +
-                        col(iy) + " with points pt 7 ps 0.6 lc rgb '#1a9850' title " +
+                        col(iy) + " with points pt 7 ps 0.8 lc rgb '#1a9850' title " +
                         quoted("success (" + std::to_string(ok) + ")"));
       if (failed)
         parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(ix) + " : 1/0):" +

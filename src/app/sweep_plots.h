@@ -29,7 +29,7 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
                              const std::string& dir);
 
 // An axis label: the key and, when known from its last name, its unit ("initial_state.theta_deg[2]
-// (deg)", "plant.vehicle.mass (kg)"; scales and unknown keys get none).
+// (deg)", "plant.vehicle.mass (kg)", "plant.vehicle.kF_scale (x nominal)"; unknown keys get none).
 std::string sweep_axis_label(const std::string& key);
 
 // How strongly success (0/1) depends on the values x of one axis: the larger of |r(x, success)| and
