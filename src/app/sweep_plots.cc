@@ -304,7 +304,7 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
          << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
          << "set cblabel 'settle time (s)'\n"
          << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-         << "set key outside below center horizontal maxcols 2\nset tics out\nset grid front lc rgb 'gray30' lw 0.5\n";
+         << "set key outside below center horizontal maxcols 2\nset bmargin 7\nset tics out\nset grid front lc rgb 'gray30' lw 0.5\n";
       if (unit_of(ax.key) == unit_of(ay.key) && !unit_of(ax.key).empty()) gp << "set size square\n";
       std::vector<std::string> parts;
       if (ok)
