@@ -177,5 +177,25 @@ vary:
   - key: initial_state.o[1]
     grid: {from: 0, to: 1, count: 1001}"
 
+bad plugin_key "vary[0].key: 'controller.plugin' cannot be varied" "$(printf 'scene: base.yaml\nvary:\n  - {key: controller.plugin, grid: {from: 1, to: 2, count: 2}}\n')"
+bad long_key "vary[0].key: expected a scene key of at most 200 characters" "$(printf 'scene: base.yaml\nvary:\n  - key: controller.config.%s\n    grid: {from: 0, to: 1, count: 2}\n' "$(printf 'a.%.0s' $(seq 300))b")"
+# Two controllers that report the same name could not be told apart in the results: refused.
+cp "$build/plugins/lqr_hover.so" "$tmp/lqr_copy.so"
+printf 'scene: base.yaml\ncontrollers: [lqr_hover, %s]\nvary:\n  - {key: vehicle.mass, grid: {from: 0.45, to: 0.55, count: 2}}\n' "$tmp/lqr_copy.so" >"$tmp/dupname.yaml"
+expect_status 2 "same controller name twice" -- "$hb" sweep "$tmp/dupname.yaml" --out "$tmp/out_dupname" --quiet
+expect_message "same controller name twice" "has the same name as controllers[0]"
+# A flight that ends before success.by has no window to judge: not a success.
+printf 'scene: base.yaml\nvary:\n  - key: simulation.duration\n    grid: {from: 0.1, to: 1, count: 2}\nsuccess: {position: 0.5, angle: 0.5, by: 0.9}\n' >"$tmp/short.yaml"
+expect_status 0 "flight shorter than by" -- "$hb" sweep "$tmp/short.yaml" --out "$tmp/out_short" --quiet
+awk -F, 'NR==2 { exit !($4 == "completed" && $5 == "0") }' "$tmp/out_short/results.csv" && ok || fail "a flight shorter than by counted: $(sed -n 2p "$tmp/out_short/results.csv")"
+# create() is held to controller.time_limit in a sweep too.
+printf 'scene: base.yaml\ncontrollers: [%s]\nvary:\n  - {key: vehicle.mass, grid: {from: 0.45, to: 0.55, count: 2}}\n' "$build/tests/faulty_plugins/slow_create.so" >"$tmp/slowcreate.yaml"
+sed 's/^controller:.*//' "$tmp/base.yaml" >"$tmp/base_tl.yaml"; printf 'controller: {time_limit: 0.5}\n' >>"$tmp/base_tl.yaml"
+sed -i "s/^scene: base.yaml/scene: base_tl.yaml/" "$tmp/slowcreate.yaml"
+t0=$(date +%s)
+expect_status 2 "sweep create() time limit" -- timeout 30 "$hb" sweep "$tmp/slowcreate.yaml" --out "$tmp/out_slowcreate" --quiet
+expect_message "sweep create() time limit" "create() did not return within controller.time_limit = 0.5 s"
+[ $(( $(date +%s) - t0 )) -lt 10 ] && ok || fail "sweep create() time limit: not enforced in time"
+
 echo "sweep_cli: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]

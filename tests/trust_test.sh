@@ -140,6 +140,23 @@ echo "my notes" >"$d/notes.txt"
 wait $pid; got=$?
 [ "$got" -eq 0 ] && [ "$(cat "$d/notes.txt" 2>/dev/null)" = "my notes" ] && grep -q '"samples": 3001' "$d/summary.json" \
   && ok || fail "a file added during the run: exit $got, $(ls -A "$d")"
+# A result the user edits while the next run is going is the user's: kept as edited.
+d="$tmp/editing"
+expect_status 0 "run before editing during" -- "$hb" run "$hover" --out "$d" "${short[@]}"
+"$hb" run "$hover" --out "$d" --duration 30 --no-frames --no-movie --no-plots --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do compgen -G "$tmp/.editing.partial-*/state.csv" >/dev/null && break; sleep 0.05; done
+echo "MY ANNOTATION" >>"$d/state.csv"
+wait $pid
+grep -q "MY ANNOTATION" "$d/state.csv" && ok || fail "an edit made during the run was lost"
+# A run into n/a does not touch the staging folder of a run going on into n/a.partial-1.
+mkdir -p "$tmp/nest"
+"$hb" run "$hover" --out "$tmp/nest/a.partial-1" --duration 20 --no-frames --no-movie --no-plots --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do compgen -G "$tmp/nest/.a.partial-1.partial-*/state.csv" >/dev/null && break; sleep 0.05; done
+expect_status 0 "run beside a look-alike" -- "$hb" run "$hover" --out "$tmp/nest/a" "${short[@]}"
+wait $pid; got=$?
+[ "$got" -eq 0 ] && [ -f "$tmp/nest/a.partial-1/summary.json" ] && ok || fail "a look-alike staging folder was removed: exit $got"
 # An empty folder the user made keeps its inode, owner and mode; so does the working folder.
 mkdir -p "$tmp/private" && chmod 0700 "$tmp/private"
 inode=$(stat -c '%i %a' "$tmp/private")
@@ -304,6 +321,16 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/small" && mount -t tmpfs -o size=2m tm
     done
     if [ -e "$d/movie.mp4" ]; then ffprobe -v error "$d/movie.mp4" && ok || fail "full disk while $1: movie.mp4 is broken"; fi
     if grep -q "partial-" "$tmp/err"; then fail "full disk while $1: the message names the staging folder: $(cat "$tmp/err")"; else ok; fi
+  done
+  # A sweep whose kept flight records fill the disk: exit 1, no flight folder left half written.
+  printf 'scene: %s\nvary:\n  - key: initial_state.theta_deg[2]\n    grid: {from: 10, to: 30, count: 1}\n' "$hover" >"$tmp/one_sweep.yaml"
+  fill_leaving 800
+  expect_status 1 "full disk, sweep flights" -- "$hb" sweep "$tmp/one_sweep.yaml" --out "$tmp/small/s" --keep all --jobs 1 --quiet
+  expect_message "full disk, sweep flights" "No space left on device"
+  if grep -q "partial-" "$tmp/err"; then fail "full disk, sweep: the message names the staging folder"; else ok; fi
+  for f in "$tmp/small/s"/flights/*/; do
+    [ -d "$f" ] || continue
+    [ -f "$f/state.csv" ] && [ -f "$f/summary.json" ] && ok || fail "full disk, sweep: $f is half written"
   done
   rm -rf "$tmp/small"/* "$tmp/small"/.[!.]*
   # Already full before the run: refused as an output folder that cannot be written.

@@ -127,7 +127,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     return 128 + c.signal;
   }
   if (!finish(compare_json(c, scene, plugin->name(), folder))) return kExitRunFailed;
-  if (c.status != "completed")
+  if (c.status != "completed" && c.status != "output_error")  // An output error was said already.
     std::fprintf(stderr, "hummingbird compare: %s\n", folder.display(c.message).c_str());
 
   std::printf("compare %s (%s, %s) against the hand-derived Euler-angle ODEs, tolerance %g\n",

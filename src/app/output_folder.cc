@@ -5,6 +5,7 @@
 #include "app/output_folder.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -120,9 +121,21 @@ std::vector<Entry> read_manifest(const fs::path& file, const std::string& comman
   }
 }
 
+using Stamps = std::map<std::string, std::array<long long, 3>>;
+
+// Whether the file at p still has the size and modification time it had when it was checked.
+bool unchanged(const struct stat& st, const Stamps& stamps, const std::string& rel) {
+  const auto it = stamps.find(rel);
+  return it != stamps.end() && it->second[0] == static_cast<long long>(st.st_size) &&
+         it->second[1] == static_cast<long long>(st.st_mtim.tv_sec) &&
+         it->second[2] == static_cast<long long>(st.st_mtim.tv_nsec) && st.st_nlink == 1;
+}
+
 // Removes exactly the listed entries under root (files first, then folders deepest first, each
-// only when empty), never through a symbolic link. Returns the entries that were kept.
-std::vector<std::string> remove_listed(const fs::path& root, std::vector<std::string> entries) {
+// only when empty), never through a symbolic link, and a file only while it is as it was checked
+// (stamps; none given: any regular file). Returns the entries that were kept.
+std::vector<std::string> remove_listed(const fs::path& root, std::vector<std::string> entries,
+                                       const Stamps* stamps = nullptr) {
   std::sort(entries.begin(), entries.end(), [](const std::string& a, const std::string& b) {
     const bool da = a.back() == '/', db = b.back() == '/';
     if (da != db) return db;  // Files before folders.
@@ -134,7 +147,8 @@ std::vector<std::string> remove_listed(const fs::path& root, std::vector<std::st
     const fs::path p = root / (want_dir ? rel.substr(0, rel.size() - 1) : rel);
     struct stat st;
     if (::lstat(p.c_str(), &st) != 0) continue;  // Gone already.
-    if (!real_path_under(root, rel) || (want_dir ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode))) {
+    if (!real_path_under(root, rel) || (want_dir ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode)) ||
+        (!want_dir && stamps && stamps->count(rel) && !unchanged(st, *stamps, rel))) {
       kept.push_back(rel);  // Something else has taken its place: not ours any more.
       continue;
     }
@@ -278,7 +292,17 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     std::error_code e;
     for (const auto& entry : fs::directory_iterator(dir, e)) {
       const std::string name = entry.path().filename().string();
-      if (name.rfind(prefix, 0) == 0 && fs::is_directory(entry.symlink_status(e)) &&
+      // Exactly PREFIX<pid>-XXXXXX, of a process that is gone, carrying our marker.
+      if (name.rfind(prefix, 0) != 0) continue;
+      const std::string rest = name.substr(prefix.size());
+      const size_t dash = rest.find('-');
+      if (dash == 0 || dash == std::string::npos || rest.size() != dash + 7 ||
+          !std::all_of(rest.begin(), rest.begin() + dash, [](char c) { return c >= '0' && c <= '9'; }) ||
+          dash > 9)
+        continue;
+      const long pid = std::stol(rest.substr(0, dash));
+      if (pid <= 0 || !(::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) continue;
+      if (fs::is_directory(entry.symlink_status(e)) &&
           fs::is_regular_file(fs::symlink_status(entry.path() / kPartialMarker, e)))
         fs::remove_all(entry.path(), e);
     }
@@ -300,9 +324,10 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
       const auto it = by_name.find(e.rel);
       const bool mine =
           e.regular_or_dir && it != by_name.end() && (e.rel.back() == '/' || it->second.same_file(e));
-      if (mine)
+      if (mine) {
         previous_.push_back(e.rel);
-      else
+        if (e.rel.back() != '/') previous_stamps_[e.rel] = {e.size, e.mtime_s, e.mtime_ns};
+      } else
         foreign.push_back(e.rel);
     }
     if (!complete) foreign.push_back("(entries that could not be listed)");
@@ -382,8 +407,11 @@ std::vector<std::string> OutputFolder::commit() {
     bool complete = false;
     for (const Entry& e : walk(target_, &complete))
       if (e.rel != manifest_name(command_) &&
-          std::find(previous_.begin(), previous_.end(), e.rel) == previous_.end())
-        beside_ = true;
+          (std::find(previous_.begin(), previous_.end(), e.rel) == previous_.end() ||
+           (e.rel.back() != '/' && !previous_stamps_.count(e.rel)) ||
+           (e.rel.back() != '/' &&
+            previous_stamps_.at(e.rel) != std::array<long long, 3>{e.size, e.mtime_s, e.mtime_ns})))
+        beside_ = true;  // New, or one of ours changed since it was checked: the user's now.
     if (!complete) beside_ = true;
   }
   if (beside_) return commit_beside();
@@ -411,7 +439,7 @@ std::vector<std::string> OutputFolder::commit() {
     // staging_ now holds the previous results: remove exactly what their manifest lists.
     std::vector<std::string> old = previous_;
     old.push_back(manifest_name(command_));
-    remove_listed(staging_, old);
+    remove_listed(staging_, old, &previous_stamps_);
     if (::rmdir(staging_.c_str()) != 0)
       warnings.push_back("the previous results' folder is kept at '" + staging_ +
                          "': it holds files that appeared during the run");
@@ -442,7 +470,9 @@ std::vector<std::string> OutputFolder::commit_beside() {
   const std::vector<std::string> written = write_manifest();
   std::vector<std::string> old = previous_;
   old.push_back(manifest_name(command_));
-  remove_listed(t, old);
+  const std::vector<std::string> kept = remove_listed(t, old, &previous_stamps_);
+  for (const std::string& rel : kept)
+    warnings.push_back("kept '" + (t / rel).string() + "': it changed during the run, so it is yours now");
   for (const std::string& rel : written)
     if (rel.find('/') == std::string::npos || (rel.back() == '/' && rel.find('/') == rel.size() - 1)) {
       const std::string name = rel.back() == '/' ? rel.substr(0, rel.size() - 1) : rel;  // Top level only.

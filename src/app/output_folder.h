@@ -15,6 +15,8 @@
 // target, marked as ours by a .hummingbird-partial file); the next command into the folder removes it.
 #pragma once
 
+#include <array>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -65,6 +67,9 @@ class OutputFolder {
   std::string shown_, target_, parent_, base_, command_, staging_;
   bool beside_ = false;  // Move entries into the target one by one (force, empty, cwd, mount point).
   std::vector<std::string> previous_;  // Entries the previous manifest lists and that are still as written.
+  // Size and modification time (s, ns) of each previous file when it was checked: a file changed
+  // since (during the run) is the user's and is kept.
+  std::map<std::string, std::array<long long, 3>> previous_stamps_;
   std::unique_ptr<ReservedFile> manifest_;
   int lock_fd_ = -1;
   bool committed_ = false;

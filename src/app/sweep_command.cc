@@ -22,6 +22,7 @@
 #include "app/commands.h"
 #include "app/output_folder.h"
 #include "app/outputs.h"
+#include "app/prepare.h"
 #include "app/sweep_plots.h"
 #include "flight/stop.h"
 #include "sweep/runner.h"
@@ -126,7 +127,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     try {
       plugins.push_back(std::make_unique<ControllerPlugin>(resolve_plugin(name, exe_dir)));
       const FlightScenes f = make_flight(sweep, static_cast<long>(c) * points);
-      plugins.back()->create(f.nominal.vehicle, f.nominal.controller.config_json, f.nominal.simulation.dt);
+      guarded_create(*plugins.back(), f.nominal, "sweep");  // Held to the time limit; a stop ends it.
     } catch (const ConfigRejected& e) {
       std::string blame = sweep.scene_path + ": controller.config: ";
       for (size_t i = 0; i < sweep.axes.size(); ++i)
@@ -145,7 +146,16 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       std::cerr << kWho << e.what() << "\n";
       return kExitBadInput;
     }
+    // results.csv and sweep.json tell controllers apart by the name the plugin reports.
+    for (size_t other = 0; other + 1 < plugins.size(); ++other)
+      if (plugins[other]->name() == plugins.back()->name()) {
+        std::cerr << kWho << where << "controller '" << plugins.back()->name() << "' ("
+                  << plugins.back()->path() << ") has the same name as controllers[" << other << "] ("
+                  << plugins[other]->path() << "); the results could not tell them apart\n";
+        return kExitBadInput;
+      }
   }
+  if (const int sig = stop_signal()) return 128 + sig;
   std::unique_ptr<OutputFolder> folder;
   std::unique_ptr<ReservedFile> sweep_json;
   try {
@@ -228,6 +238,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   const int jobs =
       args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool flights_dir = false;
+  std::string output_error;  // The first flights/ record that could not be written (a full disk).
   std::vector<std::string> warnings;
   int plot_signal = 0;  // A stop request ended gnuplot (the flights are all written).
   std::vector<std::string> plots_written;
@@ -275,7 +286,10 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         ReservedFile summary(dir.string(), "summary.json");
         summary.write(summary_json(f->plant, plugins[rec.controller]->name(), *r));
       } catch (const OutputError& e) {
-        warnings.push_back(std::string("flight ") + std::to_string(rec.index) + ": " + e.what());
+        // A flight's record that cannot be written whole is not left half there; the sweep fails.
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        if (output_error.empty()) output_error = folder->display(e.what());
       }
     }
     failures += row.failure();
@@ -428,6 +442,11 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, message.c_str());
     if (!finish("interrupted", message)) return kExitRunFailed;
     return 128 + summary.signal;
+  }
+  if (!output_error.empty()) {
+    std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, output_error.c_str());
+    finish("output_error", output_error);
+    return kExitRunFailed;
   }
   if (!finish("completed", "")) return kExitRunFailed;
   return plot_signal ? 128 + plot_signal : kExitOk;

@@ -53,8 +53,21 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
       std::unique_ptr<ControllerPlugin::Instance> controller;
       try {
         std::lock_guard<std::mutex> lock(create_mutex);
+        // create() is held to controller.time_limit, and a stop request ends it, as update() is.
+        ControllerWatchdog watchdog(
+            f.nominal.controller.time_limit,
+            [&](const std::string& message, int signal) {
+              RunResult so_far;
+              so_far.outcome = signal ? Outcome::kInterrupted : Outcome::kControllerError;
+              so_far.signal = signal;
+              so_far.message = message;
+              options.on_hung(flight_record(sweep, f, so_far), f, so_far, signal);
+            },
+            "create()");
+        watchdog.arm(0);
         controller = plugins[f.controller]->create(f.nominal.vehicle, f.nominal.controller.config_json,
                                                    f.nominal.simulation.dt);
+        watchdog.disarm();
       } catch (const PluginLoadError& e) {
         rejected.message = e.what();
         options.on_done(rejected, nullptr, nullptr);

@@ -405,6 +405,16 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     SweepAxis axis;
     if (!a["key"]) r.fail(a, k + ".key", "missing: the scene key this axis varies, e.g. vehicle.mass");
     axis.key = r.string(a["key"], k + ".key");
+    if (axis.key.size() > kMaxKeyLength || std::count(axis.key.begin(), axis.key.end(), '.') > 16)
+      r.fail(a["key"], k + ".key",
+             "expected a scene key of at most " + std::to_string(kMaxKeyLength) +
+                 " characters and 16 levels, got " + shown_text(axis.key));
+    for (const char* fixed : {"controller.plugin", "name"})
+      if (axis.key == fixed || axis.key.rfind(std::string(fixed) + ".", 0) == 0)
+        r.fail(a["key"], k + ".key",
+               std::string("'") + fixed + "' cannot be varied" +
+                   (std::string(fixed) == "name" ? " (the sweep's own name names its folder)"
+                                                 : " (list the controllers under controllers: instead)"));
     axis.line = a["key"].Mark().line + 1;
     axis.column = a["key"].Mark().column + 1;
     for (const auto& other : s.axes)
@@ -600,7 +610,9 @@ FlightMetrics flight_metrics(const RunResult& r, const Target& target, const Suc
   m.final_position_error = pos_err(traj.back());
   m.final_angle_error = ang_err(traj.back());
   if (r.ok() && last_out + 1 < static_cast<long>(traj.size())) m.settle_time = traj[last_out + 1].t;
-  m.success = r.ok() && (last_out < 0 || traj[last_out].t < c.by);
+  // A flight that ends before `by` has no window to judge: not a success.
+  m.success =
+      r.ok() && !traj.empty() && traj.back().t >= c.by - 1e-12 && (last_out < 0 || traj[last_out].t < c.by);
   return m;
 }
 

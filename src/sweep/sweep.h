@@ -23,6 +23,7 @@ constexpr long kMaxSweepFlights = 1'000'000;  // Points x controllers.
 constexpr long kMaxGridCount = 100'000;       // Values on one grid axis.
 constexpr int kMaxSweepAxes = 16;
 constexpr int kMaxSweepControllers = 16;
+constexpr size_t kMaxKeyLength = 200;  // Characters of one varied key.
 
 struct SweepAxis {
   enum class Kind { kGrid, kUniform, kNormal };
