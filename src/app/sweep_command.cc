@@ -46,15 +46,6 @@ std::string fingerprint(const Sweep& s) {
   return buf;
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
 // One row of results.csv, and what sweep.json counts of it.
 struct Row {
   std::string text;  // Ends in '\n'.
@@ -201,7 +192,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       const size_t status_col = 2 + sweep.axes.size();
       while (std::getline(in, line)) {
         if (in.eof()) break;  // A last line without '\n' is not a whole row.
-        const auto f = split(line);
+        const auto f = split_csv_row(line);
         if (f.size() != status_col + 9) continue;
         char* end = nullptr;
         const long index = std::strtol(f[0].c_str(), &end, 10);

@@ -29,15 +29,6 @@ struct Flight {
   double settle_time = -1;  // < 0: not settled.
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
 // A file name part: letters, digits, '_', '-', '.'; anything else '_'.
 std::string safe_name(const std::string& s) {
   std::string out;
@@ -244,12 +235,12 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
   {
     std::ifstream in(dir + "/results.csv");
     std::string line;
-    if (!in || !std::getline(in, line) || split(line).size() != n + 11) {
+    if (!in || !std::getline(in, line) || split_csv_row(line).size() != n + 11) {
       result.warnings.push_back("cannot read results.csv back; no plots");
       return result;
     }
     while (std::getline(in, line)) {
-      const auto f = split(line);
+      const auto f = split_csv_row(line);
       if (f.size() != n + 11) continue;
       const long index = std::strtol(f[0].c_str(), nullptr, 10);
       const long c = index / points;
@@ -420,6 +411,15 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       if (fs::exists(dir + "/" + f, ec) && !png_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
     }
   return result;
+}
+
+std::vector<std::string> split_csv_row(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
 }
 
 }  // namespace hummingbird

@@ -37,4 +37,7 @@ std::string sweep_axis_label(const std::string& key);
 // for an initial angle) counts as well as a one-sided one. 0 when either does not vary.
 double sweep_influence(const std::vector<double>& x, const std::vector<bool>& success);
 
+// The fields of one results.csv row (no quoting: results.csv holds none), a trailing empty one kept.
+std::vector<std::string> split_csv_row(const std::string& line);
+
 }  // namespace hummingbird
