@@ -17,7 +17,8 @@ add_library(hb_core STATIC
   core/mixer.cc
   core/linearize.cc
   core/dlqr.cc
-  core/lqr_design.cc)
+  core/lqr_design.cc
+  core/wind.cc)
 add_library(hummingbird::core ALIAS hb_core)
 target_include_directories(hb_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -64,7 +65,7 @@ target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
 
 # One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
 # Writes no files; `run`, `compare` and sweeps all stand on it.
-add_library(hb_flight STATIC flight/flight.cc flight/stop.cc)
+add_library(hb_flight STATIC flight/flight.cc flight/sensors.cc flight/stop.cc)
 add_library(hummingbird::flight ALIAS hb_flight)
 target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads)
 target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})

@@ -33,6 +33,26 @@ TEST(Scene, HoverSceneIsHomeworkProblem4) {
 }
 
 // If this fails, theta_deg is not converted to radians.
+// If this fails, the shipped windy scene does not carry RotorPy's values into the effects, or the
+// homework's scene has an effect switched on.
+TEST(Scene, WindySceneCarriesEveryEffectAndHoverNone) {
+  const Scene w = load_scene(std::string(HB_SOURCE_DIR) + "/scenes/windy.yaml");
+  EXPECT_EQ(w.effects.motors.time_constant, 0.005);
+  EXPECT_EQ(w.effects.aero.rotor_drag, 1.19e-4);
+  EXPECT_EQ(w.effects.aero.body_drag, Eigen::Vector3d(0.5e-2, 0.5e-2, 1e-2));
+  EXPECT_EQ(w.effects.wind.velocity, Eigen::Vector3d(3, 0, 0));
+  EXPECT_TRUE(w.effects.wind.gusts.on());
+  EXPECT_EQ(w.effects.wind.gusts.seed, 1u);
+  EXPECT_EQ(w.sensors.delay_samples, 1);
+  EXPECT_EQ(w.sensors.std_o, 0.001);
+  EXPECT_EQ(w.sensors.seed, 7u);
+  const Scene h = load_scene(std::string(HB_SOURCE_DIR) + "/scenes/hover.yaml");
+  EXPECT_FALSE(h.effects.any());
+  EXPECT_FALSE(h.sensors.on());
+  // A time constant of 0 is the homework's instant rotors.
+  EXPECT_FALSE(parse_scene("motors: {time_constant: 0}\n", "t.yaml").effects.motors.on());
+}
+
 TEST(Scene, ThetaInDegrees) {
   const Scene s = parse_scene("initial_state: {theta_deg: [-45, 30, 15]}", "t.yaml");
   EXPECT_NEAR(s.x0(kTheta + 1), M_PI / 6, 1e-15);
@@ -66,6 +86,28 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BadScene,
     testing::Values(
         BadCase{"vehicle:\n  mass: [1, 2\n", "", 3, "YAML syntax error"},
+        // The realism sections (motors, aero, wind, sensors).
+        BadCase{"motors:\n  time_constant: -0.01\n", "motors.time_constant", 2, "expected a number >= 0"},
+        BadCase{"motors:\n  time_constant: 1e-6\n", "motors.time_constant", 2, "from 0.0001 to 10 s"},
+        BadCase{"motors:\n  time_constant: 11\n", "motors.time_constant", 2, "from 0.0001 to 10 s"},
+        BadCase{"motors:\n  tau: 0.01\n", "motors.tau", 2, "unknown key"},
+        BadCase{"aero:\n  rotor_drag: -1e-4\n", "aero.rotor_drag", 2, "rotor drag coefficient"},
+        BadCase{"aero:\n  body_drag: [0.005, 0.005]\n", "aero.body_drag", 2, "list of 3 numbers"},
+        BadCase{"aero:\n  body_drag: [0.005, .nan, 0.01]\n", "aero.body_drag[1]", 2, "finite number"},
+        BadCase{"wind:\n  velocity: [3, 0]\n", "wind.velocity", 2, "list of 3 numbers"},
+        BadCase{"wind:\n  velocity: [300, 0, 0]\n", "wind.velocity[0]", 2, "wind speed (m/s)"},
+        BadCase{"wind:\n  gusts: {std: [1, 1, -1]}\n", "wind.gusts.std[2]", 2, "standard deviation"},
+        BadCase{"wind:\n  gusts:\n    std: [.nan, 1, 1]\n", "wind.gusts.std[0]", 3, "finite number"},
+        BadCase{"wind:\n  gusts:\n    correlation_time: 0\n", "wind.gusts.correlation_time", 3, "correlation time"},
+        BadCase{"wind:\n  gusts:\n    seed: 1.5\n", "wind.gusts.seed", 3, "whole number"},
+        BadCase{"wind:\n  gusts:\n    seed: -1\n", "wind.gusts.seed", 3, "whole number"},
+        BadCase{"sensors:\n  noise_std: {o: .nan}\n", "sensors.noise_std.o", 2, "finite number"},
+        BadCase{"sensors:\n  noise_std:\n    theta: -0.1\n", "sensors.noise_std.theta", 3, "standard deviation (rad)"},
+        BadCase{"sensors:\n  noise_std: {x: 1}\n", "sensors.noise_std.x", 2, "unknown key"},
+        BadCase{"sensors:\n  delay_samples: 1.5\n", "sensors.delay_samples", 2, "whole number"},
+        BadCase{"sensors:\n  delay_samples: 1001\n", "sensors.delay_samples", 2, "from 0 to 1000"},
+        BadCase{"sensors:\n  seed: seven\n", "sensors.seed", 2, "finite number"},
+        BadCase{"sensors:\n  seed: 0.5\n", "sensors.seed", 2, "whole number"},
         BadCase{"vehicle:\n  mas: 1\n", "vehicle.mas", 2, "did you mean 'mass'"},
         BadCase{"vehicle: {mass: -1}\n", "vehicle.mass", 1, "positive"},
         BadCase{"vehicle:\n  mass: .nan\n", "vehicle.mass", 2, "finite"},

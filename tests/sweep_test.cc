@@ -112,7 +112,7 @@ TEST(Sweep, PlantErrorLeavesTheNominalVehicleAlone) {
 TEST(Sweep, SuccessCriterionOnSyntheticTrajectories) {
   RunResult r;
   for (int i = 0; i <= 100; ++i) {
-    Sample s{0.0, State12::Zero(), Eigen::Matrix3d::Identity(), {}};
+    Sample s{0.0, State12::Zero(), Eigen::Matrix3d::Identity(), {}, Eigen::Vector4d::Zero(), State12::Zero()};
     s.input.u_desired = s.input.s_desired = s.input.s = s.input.u = Eigen::Vector4d::Zero();
     s.t = i * 0.1;
     s.x = State12::Zero();

@@ -152,7 +152,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
                  "",
                  args.force,
                  args.frames || args.movie,
-                 {"state.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
+                 {"state.csv", "measured.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
   if (const int code = prepare(pa, exe_dir, &prep)) return code;
   const Scene& scene = prep.scene;
   OutputFolder& folder = *prep.folder;
@@ -163,12 +163,14 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
 
   std::unique_ptr<ReservedFile> summary_file;
   std::unique_ptr<CsvWriter> csv;
+  std::unique_ptr<MeasuredCsvWriter> measured;
   try {
     // The summary holds the scene and its controller config: reserve room for them twice over.
     summary_file = std::make_unique<ReservedFile>(
         out, "summary.json",
         ReservedFile::kMinBytes + 2 * (scene.controller.config_json.size() + scene.path.size()));
-    csv = std::make_unique<CsvWriter>(out + "/state.csv");
+    csv = std::make_unique<CsvWriter>(out + "/state.csv", scene.effects.motors.on());
+    if (scene.sensors.on()) measured = std::make_unique<MeasuredCsvWriter>(out + "/measured.csv");
   } catch (const OutputError& e) {
     std::cerr << "hummingbird run: output folder '" << shown << "': " << folder.display(e.what()) << "\n";
     return kExitBadInput;
@@ -197,8 +199,12 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   // One observer writes the CSV, the other keeps the state at each frame time for rendering.
   struct Both : RunObserver {
     CsvWriter* csv;
+    MeasuredCsvWriter* measured;
     FrameRecorder* frames;
-    void on_sample(const Sample& s) override { csv->on_sample(s); }
+    void on_sample(const Sample& s) override {
+      csv->on_sample(s);
+      if (measured) measured->on_sample(s);
+    }
     void on_observe(double t, const State12& x, const Eigen::Vector4d& sigma,
                     const std::vector<Primitive>& d) override {
       if (frames) frames->on_observe(t, x, sigma, d);
@@ -208,6 +214,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   const bool render = args.frames || args.movie;
   Both both;
   both.csv = csv.get();
+  both.measured = measured.get();
   both.frames = render ? &recorder : nullptr;
   // A controller stuck in update() (past its time limit, or after a stop request): the summary is
   // written from the watchdog's thread, the folder put in place, then the process ends.
@@ -226,6 +233,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
                            : std::vector<double>{},
                     on_stuck);
   csv.reset();
+  measured.reset();
 
   // Frames, movie and plots show whatever was flown, also when the run stopped early; not after a
   // stop request or a write error.

@@ -4,6 +4,7 @@
 
 #include "app/prepare.h"
 #include "core/mixer.h"
+#include "flight/sensors.h"
 #include "flight/stop.h"
 
 namespace hummingbird {
@@ -65,7 +66,9 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
     c.message = "the Simbody run stopped: " + sim.message;
   }
   const ReferenceModel ref(scene.vehicle, scene.compare.reference_accuracy, scene.compare.singular_cos_theta2,
-                           model_errors);
+                           model_errors, scene.effects);
+  // The reference's own sensors: the same seeded noise and delay, applied to the reference's states.
+  Sensors ref_sensors(scene.sensors, model_errors.sensor_noise_reseeded ? 1 : 0);
   const Mixer mixer(scene.vehicle);
   std::unique_ptr<ControllerPlugin::Instance> ref_controller;
   if (mode == "closed-loop") {
@@ -83,7 +86,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
           on_stuck(stuck);
         });
   const std::function<bool()> should_stop = [] { return stop_signal() != 0; };
-  State12 x_ref = scene.x0;
+  RefState x_ref{scene.x0, initial_sigma(scene)};
   for (size_t i = 0; i < sim.trajectory.size(); ++i) {
     if (const int sig = stop_signal()) {
       c.status = "interrupted";
@@ -94,7 +97,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
       break;
     }
     const Sample& s = sim.trajectory[i];
-    CompareRow row{s.t, s.x, x_ref, errors_between(s.x, s.R_1in0, x_ref)};
+    CompareRow row{s.t, s.x, x_ref.x, errors_between(s.x, s.R_1in0, x_ref.x)};
     c.rows.push_back(row);
     for (int k = 0; k < kMeasures; ++k)
       if (!(row.error[k] <= c.max_error[k])) {  // NaN counts as a new maximum.
@@ -102,11 +105,11 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
         c.t_max_error[k] = s.t;
       }
     if (i + 1 == sim.trajectory.size()) break;
-    Eigen::Vector4d s_held = s.input.s;
+    BoundedInput held = s.input;
     if (ref_controller) {
       try {
         if (watchdog) watchdog->arm(s.t);
-        s_held = mixer.bound(ref_controller->update(s.t, x_ref)).s;
+        held = mixer.bound(ref_controller->update(s.t, ref_sensors.measure(static_cast<long>(i), x_ref.x)));
         if (watchdog) watchdog->disarm();
       } catch (const ControllerError& e) {
         if (watchdog) watchdog->disarm();
@@ -116,7 +119,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
       }
     }
     try {
-      x_ref = ref.advance(x_ref, s_held, s.t, sim.trajectory[i + 1].t, should_stop);
+      x_ref = ref.advance(x_ref, held, s.t, sim.trajectory[i + 1].t, should_stop);
     } catch (const ReferenceStopped& e) {
       c.status = "interrupted";
       c.stage = "reference";

@@ -57,8 +57,10 @@ void RowFile::write_row(const char* data, size_t size) {
   size_ += static_cast<off_t>(size);
 }
 
-CsvWriter::CsvWriter(const std::string& path)
-    : file_(path, std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4\n") {}
+CsvWriter::CsvWriter(const std::string& path, bool motor_lag)
+    : file_(path, std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4" +
+                      (motor_lag ? ",sigma_cmd1,sigma_cmd2,sigma_cmd3,sigma_cmd4" : "") + "\n"),
+      motor_lag_(motor_lag) {}
 
 void CsvWriter::on_sample(const Sample& s) {
   char row[1024];
@@ -71,8 +73,27 @@ void CsvWriter::on_sample(const Sample& s) {
   put(s.t);
   for (int i = 0; i < 12; ++i) put(s.x(i));
   for (int i = 0; i < 4; ++i) put(s.input.u(i));
-  for (int i = 0; i < 4; ++i) put(s.input.sigma(i));
+  for (int i = 0; i < 4; ++i) put(motor_lag_ ? s.sigma(i) : s.input.sigma(i));
   for (int i = 0; i < 4; ++i) put(s.input.u_desired(i));
+  if (motor_lag_)
+    for (int i = 0; i < 4; ++i) put(s.input.sigma(i));
+  p[-1] = '\n';
+  file_.write_row(row, p - row);
+}
+
+MeasuredCsvWriter::MeasuredCsvWriter(const std::string& path)
+    : file_(path, "t,o1,o2,o3,theta1,theta2,theta3,v1,v2,v3,w1,w2,w3\n") {}
+
+void MeasuredCsvWriter::on_sample(const Sample& s) {
+  char row[512];
+  char* p = row;
+  char* const end = row + sizeof row;
+  auto put = [&](double x) {
+    p = std::to_chars(p, end, x).ptr;
+    *p++ = ',';
+  };
+  put(s.t);
+  for (int i = 0; i < 12; ++i) put(s.y(i));
   p[-1] = '\n';
   file_.write_row(row, p - row);
 }

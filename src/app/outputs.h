@@ -41,10 +41,22 @@ class RowFile {
   std::string path_;
 };
 
-// state.csv: one row per control sample.
+// state.csv: one row per control sample. With motor_lag, sigma1..4 are the achieved spin rates at t
+// and four more columns, sigma_cmd1..4, hold the command.
 class CsvWriter : public RunObserver {
  public:
-  explicit CsvWriter(const std::string& path);  // Throws OutputError.
+  explicit CsvWriter(const std::string& path, bool motor_lag = false);  // Throws OutputError.
+  void on_sample(const Sample& s) override;
+
+ private:
+  RowFile file_;
+  bool motor_lag_;
+};
+
+// measured.csv: t and the state the controller was handed at t (o1..w3), one row per sample.
+class MeasuredCsvWriter : public RunObserver {
+ public:
+  explicit MeasuredCsvWriter(const std::string& path);  // Throws OutputError.
   void on_sample(const Sample& s) override;
 
  private:

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include "core/linearize.h"
+#include "flight/sensors.h"
 #include "flight/stop.h"
 #include "model/simbody_model.h"
 
@@ -137,12 +139,19 @@ void ControllerWatchdog::arm(double t) {
 }
 void ControllerWatchdog::disarm() { impl_->armed_at.store(0, std::memory_order_release); }
 
+Eigen::Vector4d initial_sigma(const Scene& scene) {
+  if (!scene.effects.motors.on()) return Eigen::Vector4d::Zero();
+  const Mixer mixer(scene.vehicle);
+  return hover_point(scene.vehicle, mixer).bounded.sigma;
+}
+
 RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, RunObserver* observer,
                    const std::vector<double>& observe_times, const StuckHandler& on_stuck) {
   const auto start = std::chrono::steady_clock::now();
   const Mixer mixer(scene.vehicle);
-  SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy);
-  model.initialize(scene.x0);
+  SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects);
+  model.initialize(scene.x0, initial_sigma(scene));
+  Sensors sensors(scene.sensors);
   controller.reset();
 
   RunResult r;
@@ -179,7 +188,7 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
 
   for (long i = 0; i <= N; ++i) {
     const double t = i * dt;
-    Sample s{t, model.state(), model.R_1in0(), {}};
+    Sample s{t, model.state(), model.R_1in0(), {}, model.sigma(), {}};
     if (const std::string d = divergence(s.x, t, scene.limits); !d.empty()) {
       r.outcome = Outcome::kDiverged;
       r.message = d;
@@ -191,9 +200,11 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
     }
     try {
       if (watchdog) watchdog->arm(t);
-      const Eigen::Vector4d ubar = controller.update(t, s.x);
+      s.y = sensors.measure(i, s.x);
+      const Eigen::Vector4d ubar = controller.update(t, s.y);
       if (watchdog) watchdog->disarm();
       s.input = mixer.bound(ubar);
+      if (!model.motor_lag()) s.sigma = s.input.sigma;
     } catch (const ControllerError& e) {
       if (watchdog) watchdog->disarm();
       r.outcome = Outcome::kControllerError;

@@ -33,7 +33,10 @@ struct Sample {
   double t;
   State12 x;               // State at t.
   Eigen::Matrix3d R_1in0;  // Orientation at t from Simbody's quaternion (not from theta).
-  BoundedInput input;      // ubar asked at t, and the s, sigma, u held over [t, t + dt).
+  BoundedInput input;      // ubar asked at t, and the s, sigma, u held over [t, t + dt) (with motor
+                           // lag: the command sigma_cmd and its s, u).
+  Eigen::Vector4d sigma;   // The rotors' achieved spin rates at t (rad/s); input.sigma without lag.
+  State12 y;               // What the controller was handed at t (sensors; x without them).
 };
 
 class RunObserver {
@@ -90,6 +93,10 @@ class ControllerWatchdog {
 RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller,
                    RunObserver* observer = nullptr, const std::vector<double>& observe_times = {},
                    const StuckHandler& on_stuck = nullptr);
+
+// The rotors' spin rates at t = 0: with motor lag the vehicle's hover spin rates (it was hovering
+// before the flight began), else zero (the held command takes over at once).
+Eigen::Vector4d initial_sigma(const Scene& scene);
 
 // The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits);

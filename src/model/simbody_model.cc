@@ -3,13 +3,17 @@
 // 2 initialize(): fit q and u to the homework's (o, theta, v, w)
 // 3 hold(): write sigma into the state and reinitialize the integrator at Stage::Dynamics
 // 4 advance_to(): stepTo the next sample with the command held
+// Effects: rotor drag inside each RotorForce, BodyDrag a fifth element, the lagged rotor speeds a
+// Measure_<Vec4>::Integrate whose derivative measure is (sigma_cmd - sigma) / tau.
 #include "model/simbody_model.h"
 
 #include <Simbody.h>
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 
+#include "core/wind.h"
 #include "model/decorations.h"
 
 namespace hummingbird {
@@ -32,12 +36,16 @@ constexpr double kRotorDiscRadius = 0.1;  // m: the Hummingbird's 8-inch propell
 SimTK::Rotation y_onto(const Vec3& d) { return SimTK::Rotation(SimTK::UnitVec3(d), SimTK::YAxis); }
 
 // One rotor: thrust kF sigma^2 a at p, reaction torque (-1 CCW / +1 CW) kM sigma^2 a, both given in
-// frame 1 and applied to the body in ground (frame 0) coordinates.
+// frame 1 and applied to the body in ground (frame 0) coordinates. With rotor drag k_d > 0 also
+// -k_d sigma (va - (a . va) a) at p, va the velocity of the point p relative to the air.
 class RotorForce : public SimTK::Force::Custom::Implementation {
  public:
-  RotorForce(const SimTK::MobilizedBody& body, const SimTK::Measure_<Vec4>::Variable& sigma, int index,
-             const Rotor& rotor, double kF, double kM, double sigma_max)
+  RotorForce(const SimTK::MobilizedBody& body, const SimTK::Measure_<Vec4>& sigma, int index,
+             const Rotor& rotor, double kF, double kM, double sigma_max, double rotor_drag,
+             std::shared_ptr<const WindField> wind)
       : body_(body),
+        rotor_drag_(rotor_drag),
+        wind_(std::move(wind)),
         ccw_(rotor.spin == Spin::kCcw),
         sigma_max_(sigma_max),
         axis_in1_(to_simtk(rotor.axis)),
@@ -55,6 +63,17 @@ class RotorForce : public SimTK::Force::Custom::Implementation {
     // The moment of the thrust about the CoM comes from applying it at p_i.
     body_.applyForceToBodyPoint(state, p_in1_, R_GB * (s * thrust_per_s_in1_), bodyForcesInG);
     body_.applyBodyTorque(state, R_GB * (s * torque_per_s_in1_), bodyForcesInG);
+    if (rotor_drag_ > 0) {
+      // The hub's velocity in ground relative to the air, then its part in the rotor's plane.
+      Vec3 va_inG = body_.findStationVelocityInGround(state, p_in1_);
+      if (wind_->on()) {
+        const Eigen::Vector3d wind = wind_->at(state.getTime());
+        va_inG -= Vec3(wind.x(), wind.y(), wind.z());
+      }
+      const Vec3 axis_inG = R_GB * axis_in1_;
+      const Vec3 in_plane_inG = va_inG - SimTK::dot(axis_inG, va_inG) * axis_inG;
+      body_.applyForceToBodyPoint(state, p_in1_, -rotor_drag_ * sigma * in_plane_inG, bodyForcesInG);
+    }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
@@ -73,14 +92,40 @@ class RotorForce : public SimTK::Force::Custom::Implementation {
 
  private:
   SimTK::MobilizedBody body_;
+  double rotor_drag_;
+  std::shared_ptr<const WindField> wind_;
   bool ccw_;
   double sigma_max_;
   Vec3 axis_in1_;
-  SimTK::Measure_<Vec4>::Variable sigma_;
+  SimTK::Measure_<Vec4> sigma_;
   int index_;
   Vec3 p_in1_;
   Vec3 thrust_per_s_in1_;
   Vec3 torque_per_s_in1_;
+};
+
+// Quadratic body drag -|va| diag(c) va at the CoM, va the body's velocity relative to the air in
+// frame 1 (the body frame).
+class BodyDrag : public SimTK::Force::Custom::Implementation {
+ public:
+  BodyDrag(const SimTK::MobilizedBody& body, const Eigen::Vector3d& c, std::shared_ptr<const WindField> wind)
+      : body_(body), c_(to_simtk(c)), wind_(std::move(wind)) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForcesInG,
+                 SimTK::Vector_<Vec3>& /*particleForces*/, SimTK::Vector& /*mobilityForces*/) const override {
+    const SimTK::Rotation& R_GB = body_.getBodyRotation(state);
+    Vec3 va_inG = body_.getBodyOriginVelocity(state);
+    if (wind_->on()) va_inG -= to_simtk(wind_->at(state.getTime()));
+    const Vec3 va_inB = ~R_GB * va_inG;
+    const Vec3 f_inB = -va_inB.norm() * Vec3(c_[0] * va_inB[0], c_[1] * va_inB[1], c_[2] * va_inB[2]);
+    body_.applyForceToBodyPoint(state, Vec3(0), R_GB * f_inB, bodyForcesInG);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  SimTK::MobilizedBody body_;
+  Vec3 c_;
+  std::shared_ptr<const WindField> wind_;
 };
 
 std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name,
@@ -101,7 +146,11 @@ struct SimbodyModel::Impl {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::MobilizedBody::Free body;
-  SimTK::Measure_<Vec4>::Variable sigma;
+  SimTK::Measure_<Vec4>::Variable sigma;  // The held value: the spin rates, or with lag the command.
+  SimTK::Measure_<Vec4>::Integrate sigma_lagged;  // With motor lag: the achieved spin rates.
+  // Its initial condition: an integrator's initialize() sets the integral to this value.
+  SimTK::Measure_<Vec4>::Variable sigma_initial;
+  bool lag = false;
   std::unique_ptr<SimTK::Integrator> integ;
   std::string integrator_name;
   double accuracy;
@@ -118,7 +167,8 @@ struct SimbodyModel::Impl {
   std::vector<Primitive> decorations_of(const SimTK::State& s) const;
 };
 
-SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, double accuracy)
+SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, double accuracy,
+                           const Effects& effects)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.integrator_name = integrator;
@@ -130,8 +180,26 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
   m.body = SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), rigid, SimTK::Transform());
   // Changing sigma invalidates Dynamics: forces are recomputed, positions and velocities are not.
   m.sigma = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
+  // What the rotor forces read: the held spin rates, or with motor lag the integrated ones,
+  // sigma' = (sigma_cmd - sigma) / tau (the derivative measure refers to the integral itself, so it
+  // is set after both exist).
+  SimTK::Measure_<Vec4> turning = m.sigma;
+  m.lag = effects.motors.on();
+  if (m.lag) {
+    m.sigma_initial = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
+    m.sigma_lagged = SimTK::Measure_<Vec4>::Integrate(m.forces, SimTK::Measure_<Vec4>::Zero(m.forces),
+                                                      m.sigma_initial, Vec4(0));
+    const SimTK::Measure_<Vec4>::Minus error(m.forces, m.sigma, m.sigma_lagged);
+    m.sigma_lagged.setDerivativeMeasure(
+        SimTK::Measure_<Vec4>::Scale(m.forces, 1 / effects.motors.time_constant, error));
+    turning = m.sigma_lagged;
+  }
+  const auto wind = std::make_shared<const WindField>(effects.wind);
   for (int i = 0; i < 4; ++i)
-    SimTK::Force::Custom(m.forces, new RotorForce(m.body, m.sigma, i, v.rotors[i], v.kF, v.kM, v.sigma_max));
+    SimTK::Force::Custom(m.forces, new RotorForce(m.body, turning, i, v.rotors[i], v.kF, v.kM, v.sigma_max,
+                                                  effects.aero.rotor_drag, wind));
+  if ((effects.aero.body_drag.array() > 0).any())
+    SimTK::Force::Custom(m.forces, new BodyDrag(m.body, effects.aero.body_drag, wind));
   // The vehicle's look: a hub, an arm to each rotor, and the body axes (x red, y green, z blue).
   m.matter.setShowDefaultGeometry(false);
   m.body.addBodyDecoration(SimTK::Transform(),
@@ -150,7 +218,7 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
 
 SimbodyModel::~SimbodyModel() = default;
 
-void SimbodyModel::initialize(const State12& x0) {
+void SimbodyModel::initialize(const State12& x0, const Eigen::Vector4d& sigma0) {
   Impl& m = *impl_;
   SimTK::State state = m.system.getDefaultState();
   const SimTK::Rotation R(SimTK::BodyRotationSequence, x0(kTheta), SimTK::ZAxis, x0(kTheta + 1), SimTK::YAxis,
@@ -160,6 +228,11 @@ void SimbodyModel::initialize(const State12& x0) {
   m.body.setUToFitVelocity(state,
                            SimTK::SpatialVec(R * to_simtk(x0.segment<3>(kW)), to_simtk(x0.segment<3>(kV))));
   m.sigma.setValue(state, Vec4(0));
+  if (m.lag) {
+    const Vec4 sigma0_(sigma0(0), sigma0(1), sigma0(2), sigma0(3));
+    m.sigma_initial.setValue(state, sigma0_);
+    m.sigma_lagged.setValue(state, sigma0_);
+  }
   for (SimTK::Integrator* i : {m.integ.get(), m.probe.get()}) {
     i->setAccuracy(m.accuracy);
     i->setAllowInterpolation(false);  // stepTo lands on each sample; no interpolated states.
@@ -203,6 +276,19 @@ bool step_to(SimTK::Integrator& integ, double t, const std::function<bool()>& sh
 bool SimbodyModel::advance_to(double t, const std::function<bool()>& should_stop) {
   return step_to(*impl_->integ, t, should_stop);
 }
+
+Eigen::Vector4d SimbodyModel::sigma() const {
+  const Impl& m = *impl_;
+  const SimTK::State& s = m.integ->getState();
+  if (!m.lag) {
+    const Vec4 held = m.sigma.getValue(s);
+    return {held[0], held[1], held[2], held[3]};
+  }
+  const Vec4 z = m.sigma_lagged.getValue(m.realized(SimTK::Stage::Time));
+  return {z[0], z[1], z[2], z[3]};
+}
+
+bool SimbodyModel::motor_lag() const { return impl_->lag; }
 
 double SimbodyModel::time() const { return impl_->integ->getTime(); }
 
@@ -252,7 +338,14 @@ SimbodyModel::Snapshot SimbodyModel::peek(double t, const std::function<bool()>&
   if (t <= now.getTime()) return {m.state_of(now), m.decorations_of(now)};
   // A copy of the run's state, integrated with the same held input and settings; the run's own
   // integrator (and so every later sample) is untouched.
-  m.probe->initialize(now);
+  if (m.lag) {
+    // The copy starts from the rotors' speeds now, not from the flight's initial ones.
+    SimTK::State copy = now;
+    m.sigma_initial.setValue(copy, m.sigma_lagged.getValue(m.realized(now, SimTK::Stage::Time)));
+    m.probe->initialize(copy);
+  } else {
+    m.probe->initialize(now);
+  }
   step_to(*m.probe, t, should_stop);
   const SimTK::State& s = m.probe->getState();
   return {m.state_of(s), m.decorations_of(s)};

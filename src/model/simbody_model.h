@@ -2,6 +2,10 @@
 // a MobilizedBody::Free, and one Force::Custom element per rotor that applies kF sigma_i^2 a_i at p_i
 // and the reaction torque -/+ kM sigma_i^2 a_i. The spin rates sigma are held in a discrete state
 // variable that the rotor forces read; hold() changes them only between integrator steps.
+// Effects (all optional): with motor lag the achieved rotor speeds are four continuous states
+// (Measure::Integrate of (sigma_cmd - sigma) / tau) and the held value is the command; each rotor's
+// element also applies its rotor drag at p_i; one more element applies the body drag; both see the
+// air's velocity from the WindField at the state's time.
 // This header carries no Simbody types (pimpl), so only simbody_model.cc pays for Simbody's headers.
 #pragma once
 
@@ -11,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/effects.h"
 #include "core/euler_ode.h"
 #include "core/primitive.h"
 #include "core/vehicle.h"
@@ -20,16 +25,23 @@ namespace hummingbird {
 class SimbodyModel {
  public:
   // integrator: one of kIntegrators' names; accuracy: its relative accuracy.
-  // Throws std::invalid_argument on an unknown integrator.
-  SimbodyModel(const Vehicle& vehicle, const std::string& integrator, double accuracy);
+  // effects: motor lag, drag and wind (off by default). Throws std::invalid_argument on an unknown
+  // integrator.
+  SimbodyModel(const Vehicle& vehicle, const std::string& integrator, double accuracy,
+               const Effects& effects = {});
   ~SimbodyModel();
   SimbodyModel(const SimbodyModel&) = delete;
   SimbodyModel& operator=(const SimbodyModel&) = delete;
 
-  // Puts the vehicle at x0 (o, theta ZYX, v in 0, w in 1) at t = 0 with every rotor stopped.
-  void initialize(const State12& x0);
-  // Holds the rotors' spin rates sigma (rad/s) from now until the next hold().
+  // Puts the vehicle at x0 (o, theta ZYX, v in 0, w in 1) at t = 0 with every rotor stopped; with
+  // motor lag the rotors start turning at sigma0 (rad/s).
+  void initialize(const State12& x0, const Eigen::Vector4d& sigma0 = Eigen::Vector4d::Zero());
+  // Holds the rotors' spin rates sigma (rad/s) from now until the next hold(); with motor lag this is
+  // the command sigma_cmd the rotors approach.
   void hold(const Eigen::Vector4d& sigma);
+  // The rotors' spin rates now (rad/s): the achieved ones with motor lag, else the held ones.
+  Eigen::Vector4d sigma() const;
+  bool motor_lag() const;
   // Integrates with the held sigma to time t (s), landing exactly on t. Simbody is stepped in chunks
   // of at most kStepsPerCall steps so that should_stop (when given) is asked between them; returns
   // false, somewhere short of t, when it said stop. Throws std::runtime_error when Simbody gives up or

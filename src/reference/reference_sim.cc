@@ -7,11 +7,12 @@
 #include <cmath>
 #include <string>
 
+#include "core/effects_ode.h"
 #include "core/mixer.h"
 
 namespace hummingbird {
 namespace odeint = boost::numeric::odeint;
-using OdeState = std::array<double, 12>;
+using OdeState = std::array<double, 16>;  // x (12), then sigma (4) with motor lag.
 
 // Rejected steps allowed in one control period before the reference gives up.
 constexpr int kMaxRejectedSteps = 100000;
@@ -23,8 +24,11 @@ SingularityReached::SingularityReached(double t_, double theta2_)
       theta2(theta2_) {}
 
 ReferenceModel::ReferenceModel(const Vehicle& vehicle, double accuracy, double singular_cos_theta2,
-                               const ModelErrors& errors)
-    : vehicle_(vehicle), accuracy_(accuracy), singular_cos_(singular_cos_theta2), errors_(errors) {
+                               const ModelErrors& errors, const Effects& effects)
+    : vehicle_(vehicle),
+      effects_(effects),
+      wind_(effects.wind),
+      accuracy_(accuracy), singular_cos_(singular_cos_theta2), errors_(errors) {
   Vehicle for_mixer = vehicle;
   if (errors.flip_kM) for_mixer.kM = -vehicle.kM;
   W_ = build_W(for_mixer);
@@ -32,14 +36,39 @@ ReferenceModel::ReferenceModel(const Vehicle& vehicle, double accuracy, double s
 
 State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, double t0, double t1,
                                 const std::function<bool()>& should_stop) const {
-  const Input4 u = W_ * s;
-  auto rhs = [&](const OdeState& x, OdeState& dxdt, double) {
-    const State12 xdot = euler_ode<double>(vehicle_, Eigen::Map<const State12>(x.data()), u, errors_);
+  BoundedInput held;
+  held.s = s;
+  held.sigma = s.cwiseSqrt();
+  return advance(RefState{x0, held.sigma}, held, t0, t1, should_stop).x;
+}
+
+RefState ReferenceModel::advance(const RefState& x0, const BoundedInput& held, double t0, double t1,
+                                 const std::function<bool()>& should_stop) const {
+  const bool lag = effects_.motors.on(), aero = effects_.aero.on();
+  const Input4 u_held = W_ * held.s;
+  auto rhs = [&](const OdeState& x, OdeState& dxdt, double t) {
+    const Eigen::Map<const State12> x12(x.data());
+    const Eigen::Map<const Eigen::Vector4d> sigma(x.data() + 12);
+    // Without lag the rotors turn at the held command; with it sigma is a state and s = sigma^2.
+    const Input4 u = lag ? Input4(W_ * sigma.cwiseAbs2()) : u_held;
+    State12 xdot = euler_ode<double>(vehicle_, x12, u, errors_);
+    if (aero) {
+      const Eigen::Matrix3d R = R_ZYX(x12(kTheta), x12(kTheta + 1), x12(kTheta + 2));
+      const Eigen::Vector4d sigma_now = lag ? Eigen::Vector4d(sigma) : held.sigma;
+      const Wrench a = aero_wrench(vehicle_, effects_.aero, R, x12.segment<3>(kV), x12.segment<3>(kW),
+                                   wind_.at(t), sigma_now, errors_);
+      // Superposition on the homework's Newton and Euler equations.
+      xdot.segment<3>(kV) += R * a.f_in1 / vehicle_.m;
+      xdot.segment<3>(kW) += vehicle_.J.inverse() * a.tau_in1;
+    }
     Eigen::Map<State12>(dxdt.data()) = xdot;
+    Eigen::Map<Eigen::Vector4d>(dxdt.data() + 12) =
+        lag ? motor_lag_rate(effects_.motors, held.sigma, sigma, errors_) : Eigen::Vector4d::Zero();
   };
   auto stepper = odeint::make_controlled<odeint::runge_kutta_dopri5<OdeState>>(accuracy_, accuracy_);
   OdeState x;
-  Eigen::Map<State12>(x.data()) = x0;
+  Eigen::Map<State12>(x.data()) = x0.x;
+  Eigen::Map<Eigen::Vector4d>(x.data() + 12) = lag ? x0.sigma : held.sigma;
   double t = t0, h = (t1 - t0) / 4;
   int rejected = 0;
   long tries = 0;
@@ -59,7 +88,7 @@ State12 ReferenceModel::advance(const State12& x0, const Eigen::Vector4d& s, dou
     }
     if (std::abs(std::cos(x[kTheta + 1])) < singular_cos_) throw SingularityReached(t, x[kTheta + 1]);
   }
-  return Eigen::Map<const State12>(x.data());
+  return RefState{Eigen::Map<const State12>(x.data()), Eigen::Map<const Eigen::Vector4d>(x.data() + 12)};
 }
 
 double rotation_angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {

@@ -435,6 +435,97 @@ CompareSettings read_compare(const Reader& r, const YAML::Node& n) {
   return c;
 }
 
+// A seed: a whole number in [0, kMaxSeed].
+uint64_t read_seed(const Reader& r, const YAML::Node& n, const std::string& key) {
+  const double x = r.number(n, key);
+  if (!(x >= 0) || x != std::floor(x) || x > kMaxSeed)
+    r.fail(n, key, "expected a whole number from 0 to 2^53 (a seed), got " + shown(n.Scalar()));
+  return static_cast<uint64_t>(x);
+}
+
+MotorModel read_motors(const Reader& r, const YAML::Node& n) {
+  const std::string k = "motors";
+  r.map(n, k, {"time_constant"});
+  MotorModel m;
+  if (const YAML::Node tau = n["time_constant"]) {
+    m.time_constant = r.non_negative(tau, k + ".time_constant");
+    if (m.time_constant != 0 &&
+        (m.time_constant < kMinMotorTimeConstant || m.time_constant > kMaxMotorTimeConstant))
+      r.fail(tau, k + ".time_constant",
+             "expected 0 (no lag) or a time constant from " + format_number(kMinMotorTimeConstant) + " to " +
+                 format_number(kMaxMotorTimeConstant) + " s, got " + shown(tau.Scalar()));
+  }
+  return m;
+}
+
+AeroModel read_aero(const Reader& r, const YAML::Node& n) {
+  const std::string k = "aero";
+  r.map(n, k, {"rotor_drag", "body_drag"});
+  AeroModel a;
+  if (const YAML::Node kd = n["rotor_drag"])
+    a.rotor_drag = r.in_range(kd, k + ".rotor_drag", 0, kMaxRotorDrag, false, "a rotor drag coefficient (kg/rad)");
+  if (const YAML::Node c = n["body_drag"]) {
+    r.numbers(c, k + ".body_drag", 3);
+    for (int i = 0; i < 3; ++i)
+      a.body_drag(i) = r.in_range(c[i], k + ".body_drag[" + std::to_string(i) + "]", 0, kMaxBodyDrag, false,
+                                  "a body drag coefficient (N/(m/s)^2)");
+  }
+  return a;
+}
+
+// A list of 3 numbers of magnitude at most max (or in [0, max] when non_negative).
+Eigen::Vector3d bounded_vec3(const Reader& r, const YAML::Node& n, const std::string& key, double max,
+                             bool non_negative, const std::string& what) {
+  r.numbers(n, key, 3);
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v(i) = r.in_range(n[i], key + "[" + std::to_string(i) + "]", non_negative ? 0 : -max, max, false, what);
+  return v;
+}
+
+WindModel read_wind(const Reader& r, const YAML::Node& n) {
+  const std::string k = "wind";
+  r.map(n, k, {"velocity", "gusts"});
+  WindModel w;
+  if (n["velocity"]) w.velocity = bounded_vec3(r, n["velocity"], k + ".velocity", kMaxWindSpeed, false, "a wind speed (m/s)");
+  if (const YAML::Node g = n["gusts"]) {
+    const std::string gk = k + ".gusts";
+    r.map(g, gk, {"std", "correlation_time", "seed"});
+    if (g["std"]) w.gusts.std = bounded_vec3(r, g["std"], gk + ".std", kMaxWindSpeed, true, "a standard deviation (m/s)");
+    if (g["correlation_time"])
+      w.gusts.correlation_time = r.in_range(g["correlation_time"], gk + ".correlation_time", kMinGustCorrelationTime,
+                                            kMaxGustCorrelationTime, false, "a correlation time (s)");
+    if (g["seed"]) w.gusts.seed = read_seed(r, g["seed"], gk + ".seed");
+  }
+  return w;
+}
+
+SensorModel read_sensors(const Reader& r, const YAML::Node& n) {
+  const std::string k = "sensors";
+  r.map(n, k, {"noise_std", "delay_samples", "seed"});
+  SensorModel m;
+  if (const YAML::Node sd = n["noise_std"]) {
+    const std::string sk = k + ".noise_std";
+    r.map(sd, sk, {"o", "theta", "v", "w"});
+    const auto read = [&](const char* name, double max, const char* what, double* out) {
+      if (const YAML::Node x = sd[name]) *out = r.in_range(x, sk + "." + name, 0, max, false, what);
+    };
+    read("o", kMaxNoiseStdPosition, "a standard deviation (m)", &m.std_o);
+    read("theta", kMaxNoiseStdAngle, "a standard deviation (rad)", &m.std_theta);
+    read("v", kMaxNoiseStdSpeed, "a standard deviation (m/s)", &m.std_v);
+    read("w", kMaxNoiseStdAngularSpeed, "a standard deviation (rad/s)", &m.std_w);
+  }
+  if (const YAML::Node d = n["delay_samples"]) {
+    const double x = r.number(d, k + ".delay_samples");
+    if (!(x >= 0) || x != std::floor(x) || x > kMaxDelaySamples)
+      r.fail(d, k + ".delay_samples",
+             "expected a whole number of control periods from 0 to " + std::to_string(kMaxDelaySamples) +
+                 ", got " + shown(d.Scalar()));
+    m.delay_samples = static_cast<int>(x);
+  }
+  if (n["seed"]) m.seed = read_seed(r, n["seed"], k + ".seed");
+  return m;
+}
+
 std::string stem(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -624,7 +715,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   try {
     r.map(root, "",
           {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
-           "compare"});
+           "compare", "motors", "aero", "wind", "sensors"});
     Scene s;
     s.path = path;
     if (root["name"]) {
@@ -650,6 +741,10 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (root["output"]) s.output = read_output(r, root["output"]);
     s.analysis = read_analysis(r, root["analysis"] ? root["analysis"] : YAML::Node(YAML::NodeType::Map));
     if (root["compare"]) s.compare = read_compare(r, root["compare"]);
+    if (root["motors"]) s.effects.motors = read_motors(r, root["motors"]);
+    if (root["aero"]) s.effects.aero = read_aero(r, root["aero"]);
+    if (root["wind"]) s.effects.wind = read_wind(r, root["wind"]);
+    if (root["sensors"]) s.sensors = read_sensors(r, root["sensors"]);
     return s;
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, e.msg);

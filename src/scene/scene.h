@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/effects.h"
 #include "core/euler_ode.h"
 #include "core/linearize.h"
 #include "core/vehicle.h"
@@ -50,6 +51,28 @@ constexpr int kMaxHeight = 4320;
 // directions only and may be of any finite non-zero size.
 constexpr double kMinVehicleMagnitude = 1e-50;
 constexpr double kMaxVehicleMagnitude = 1e50;
+// The realism effects (motors, aero, wind, sensors): every number is checked against one of these.
+// motors.time_constant: 0 (off) or in [kMinMotorTimeConstant, kMaxMotorTimeConstant] s (a faster
+// motor makes the system stiff for the explicit integrators; a slower one is not a motor).
+constexpr double kMinMotorTimeConstant = 1e-4;
+constexpr double kMaxMotorTimeConstant = 10;
+// aero.rotor_drag (kg/rad) and each aero.body_drag entry (N/(m/s)^2): in [0, this].
+constexpr double kMaxRotorDrag = 1;
+constexpr double kMaxBodyDrag = 100;
+// Each entry of wind.velocity and wind.gusts.std (m/s): magnitude at most this.
+constexpr double kMaxWindSpeed = 100;
+// wind.gusts.correlation_time (s).
+constexpr double kMinGustCorrelationTime = 1e-2;
+constexpr double kMaxGustCorrelationTime = 1e4;
+// sensors.noise_std.o (m), .theta (rad), .v (m/s), .w (rad/s): in [0, this].
+constexpr double kMaxNoiseStdPosition = 100;
+constexpr double kMaxNoiseStdAngle = 10;
+constexpr double kMaxNoiseStdSpeed = 100;
+constexpr double kMaxNoiseStdAngularSpeed = 1000;
+// sensors.delay_samples: a whole number in [0, this].
+constexpr int kMaxDelaySamples = 1000;
+// Every seed: a whole number in [0, kMaxSeed] (2^53, so it reads back exactly from YAML and JSON).
+constexpr double kMaxSeed = 9007199254740992.0;
 
 // The number of control samples N + 1 (t_i = i dt, i = 0..N) of a flight of `duration` seconds at
 // control period `dt` seconds, checked: both positive and finite, dt <= duration, N + 1 <= kMaxSamples,
@@ -114,6 +137,8 @@ struct Scene {
   OutputSettings output;
   AnalysisSettings analysis;
   CompareSettings compare;
+  Effects effects;      // motors, aero, wind: what the plant flies beyond the homework's model.
+  SensorModel sensors;  // sensors: what the controller is handed.
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was
