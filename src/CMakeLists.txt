@@ -55,12 +55,23 @@ add_library(hummingbird::reference ALIAS hb_reference)
 target_link_libraries(hb_reference PUBLIC hb_core Boost::boost)
 target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 
-# Offscreen rendering (OSMesa), no Simbody.
-add_library(hb_render STATIC render/renderer.cc)
+# Offscreen rendering, no Simbody, in two parts. hb_render: the camera maths and the loader, free of
+# GL. hummingbird_render.so: the OSMesa drawing, a module dlopen()ed only by a process that draws, so
+# run --no-frames --no-movie, compare, analyze and sweep never load OSMesa and the LLVM under it.
+add_library(hb_render STATIC render/camera.cc)
 add_library(hummingbird::render ALIAS hb_render)
-target_link_libraries(hb_render PUBLIC hb_core PRIVATE PkgConfig::OSMESA)
-target_include_directories(hb_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(hb_render PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_render PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+  HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
+add_library(hb_render_module MODULE render/renderer.cc)
+target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
+target_include_directories(hb_render_module SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_compile_options(hb_render_module PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_render_module PRIVATE HB_VERSION="${HB_VERSION_STRING}")
+set_target_properties(hb_render_module PROPERTIES OUTPUT_NAME hummingbird_render PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS hb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hummingbird)
 
 # One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
 # Writes no files; `run`, `compare` and sweeps all stand on it.
@@ -96,6 +107,7 @@ target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
 
 add_executable(hummingbird app/main.cc)
+add_dependencies(hummingbird hb_render_module)
 target_link_libraries(hummingbird PRIVATE hb_app CLI11::CLI11)
 target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
 # Plugins are found next to the executable (build/plugins) or in the install prefix.

@@ -218,5 +218,30 @@ expect_status 2 "compare bad mode" -- "$hb" compare "$src/scenes/hover.yaml" --m
 expect_status 2 "compare bad scene" -- "$hb" compare "$tmp/typo.yaml" --out "$tmp/cmpbad"
 expect_no_result "compare bad scene" "$tmp/cmpbad"
 
+# --- the rendering module is loaded only by a process that draws -----------------------------------
+# LD_DEBUG=libs makes the dynamic loader name every library it loads, dlopen()ed ones included.
+loads_render() { LD_DEBUG=libs "$@" 2>&1 >/dev/null | grep -qE 'hummingbird_render\.so|libOSMesa'; }
+for what in "run --no-frames --no-movie" "run --no-frames --no-movie --no-plots"; do
+  # shellcheck disable=SC2086
+  loads_render "$hb" $what "$src/scenes/hover.yaml" --duration 1 --out "$tmp/lazy" --quiet \
+    && fail "$what loaded the rendering module" || ok
+done
+loads_render "$hb" compare "$src/scenes/hover.yaml" --out "$tmp/lazycmp" && fail "compare loaded the rendering module" || ok
+loads_render "$hb" analyze "$src/scenes/hover.yaml" && fail "analyze loaded the rendering module" || ok
+loads_render "$hb" sweep "$src/sweeps/tiny.yaml" --out "$tmp/lazysweep" --quiet && fail "sweep loaded the rendering module" || ok
+# The check can fail: a run that draws frames does load it.
+loads_render "$hb" run "$src/scenes/hover.yaml" --duration 0.2 --out "$tmp/lazyframes" --no-movie --no-plots --quiet \
+  && ok || fail "a run with frames did not load the rendering module"
+# Without the module beside it, a drawing run still flies and writes state.csv, and says why there are
+# no frames (an installed module of another version is refused by its version).
+mkdir -p "$tmp/bin" && cp "$hb" "$tmp/bin/hummingbird"
+expect_status 0 "no rendering module" -- "$tmp/bin/hummingbird" run "$src/scenes/hover.yaml" --duration 0.2 \
+  --controller "$build/plugins/lqr_hover.so" --out "$tmp/nomodule" --no-movie --no-plots
+if [ ! -e "$(dirname "$hb")/../lib/hummingbird/hummingbird_render.so" ]; then
+  grep -qE "rendering failed: the rendering module hummingbird_render.so was not found|not the rendering module of hummingbird" \
+    "$tmp/out" "$tmp/err" && ok || fail "no rendering module: no warning: $(cat "$tmp/err")"
+  [ -s "$tmp/nomodule/state.csv" ] && ok || fail "no rendering module: no state.csv"
+fi
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

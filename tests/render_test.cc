@@ -115,7 +115,8 @@ TEST_F(RenderedRun, HubFollowsProjectedTrajectory) {
   FrameRecorder rec;
   simulate(scene, *c, &rec, FrameRecorder::frame_times(1.0, scene.output.fps));
   ASSERT_EQ(rec.frames().size(), 31u);
-  Renderer renderer(scene.output.width, scene.output.height);
+  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(scene.output.width, scene.output.height);
+  Renderer& renderer = *renderer_ptr;
   renderer.set_camera(scene_camera(scene, rec.frames(), scene_target(scene)));
   Eigen::Vector2d first = Eigen::Vector2d::Zero(), last = Eigen::Vector2d::Zero();
   for (int k : {0, 10, 20, 30}) {

@@ -320,7 +320,8 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     }
   }
 
-  Renderer renderer(W, H);
+  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
+  Renderer& renderer = *renderer_ptr;
   const Eigen::Vector3d target = scene_target(scene);
   const Camera camera = scene_camera(scene, frames, target);
   Grid grid;

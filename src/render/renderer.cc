@@ -1,12 +1,14 @@
 // Legacy (fixed-function) OpenGL on an OSMesa context: unit meshes in display lists, scaled and placed
 // by each Primitive's transform; lines and text unlit. The view and projection matrices are computed
-// here with Eigen and loaded into GL, so project() uses exactly what GL used.
+// in camera.cc with Eigen and loaded into GL, so project() uses exactly what GL used. Built as the
+// module hummingbird_render.so, loaded only by processes that draw (see load_renderer()).
 #include "render/renderer.h"
 
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #define STB_EASY_FONT_IMPLEMENTATION
@@ -26,36 +28,6 @@ void load(const Eigen::Matrix4d& M) {
   Eigen::Map<Eigen::Matrix4d> view(m);  // Column-major, as GL wants.
   view = M;
   glLoadMatrixd(m);
-}
-
-Eigen::Matrix4d look_at(const Camera& c) {
-  const Eigen::Vector3d f = (c.target - c.eye).normalized();
-  // Looking along up (a top-down camera): take frame 0's +x as the screen's up instead, so the view
-  // stays defined and the picture is drawn (north up on a map).
-  Eigen::Vector3d up = c.up;
-  if (f.cross(up).norm() < 1e-6 * up.norm()) up = Eigen::Vector3d::UnitX();
-  if (f.cross(up).norm() < 1e-6) up = Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d s = f.cross(up).normalized();
-  const Eigen::Vector3d u = s.cross(f);
-  Eigen::Matrix4d V = Eigen::Matrix4d::Identity();
-  V.block<1, 3>(0, 0) = s.transpose();
-  V.block<1, 3>(1, 0) = u.transpose();
-  V.block<1, 3>(2, 0) = -f.transpose();
-  V(0, 3) = -s.dot(c.eye);
-  V(1, 3) = -u.dot(c.eye);
-  V(2, 3) = f.dot(c.eye);
-  return V;
-}
-
-Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near, double far) {
-  const double f = 1 / std::tan(fov_y_deg * M_PI / 360);
-  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
-  P(0, 0) = f / aspect;
-  P(1, 1) = f;
-  P(2, 2) = (far + near) / (near - far);
-  P(2, 3) = 2 * far * near / (near - far);
-  P(3, 2) = -1;
-  return P;
 }
 
 void color(const Eigen::Vector3d& c, double alpha = 1) { glColor4d(c.x(), c.y(), c.z(), alpha); }
@@ -135,15 +107,24 @@ void multiply(const Eigen::Isometry3d& X) {
   glMultMatrixd(m);
 }
 
-}  // namespace
-
-struct Renderer::Impl {
+struct Meshes {
   OSMesaContext ctx = nullptr;
   std::vector<uint8_t> rgba;
   GLuint cylinder = 0, sphere = 0, cube = 0, cone = 0;
 };
 
-Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
+class OsmesaRenderer final : public Renderer {
+ public:
+  OsmesaRenderer(int width, int height);
+  ~OsmesaRenderer() override;
+  void draw(const FrameContent& content) override;
+  void read_rgb(std::vector<uint8_t>& out) const override;
+
+ private:
+  std::unique_ptr<Meshes> impl_ = std::make_unique<Meshes>();
+};
+
+OsmesaRenderer::OsmesaRenderer(int width, int height) : Renderer(width, height) {
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!impl_->ctx) throw std::runtime_error("OSMesa could not create a rendering context");
   impl_->rgba.resize(static_cast<size_t>(width) * height * 4);
@@ -180,25 +161,13 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), wid
   set_camera(Camera{});
 }
 
-Renderer::~Renderer() {
+OsmesaRenderer::~OsmesaRenderer() {
   if (!impl_->ctx) return;
   for (GLuint id : {impl_->cylinder, impl_->sphere, impl_->cube, impl_->cone}) glDeleteLists(id, 1);
   OSMesaDestroyContext(impl_->ctx);
 }
 
-void Renderer::set_camera(const Camera& camera) {
-  view_ = look_at(camera);
-  const double range = (camera.target - camera.eye).norm();
-  projection_ = perspective(camera.fov_y_deg, double(width_) / height_, range / 100, range * 20);
-}
-
-Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector4d clip = projection_ * view_ * p.homogeneous();
-  const Eigen::Vector2d ndc = clip.head<2>() / clip.w();
-  return {(ndc.x() + 1) / 2 * width_, (1 - ndc.y()) / 2 * height_};
-}
-
-void Renderer::draw(const FrameContent& content) {
+void OsmesaRenderer::draw(const FrameContent& content) {
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
@@ -354,7 +323,7 @@ void Renderer::draw(const FrameContent& content) {
   glFinish();
 }
 
-void Renderer::read_rgb(std::vector<uint8_t>& out) const {
+void OsmesaRenderer::read_rgb(std::vector<uint8_t>& out) const {
   out.resize(static_cast<size_t>(width_) * height_ * 3);
   const uint8_t* src = impl_->rgba.data();
   for (int y = 0; y < height_; ++y) {
@@ -368,20 +337,20 @@ void Renderer::read_rgb(std::vector<uint8_t>& out) const {
   }
 }
 
-Camera frame_points(const std::vector<Eigen::Vector3d>& points, double margin, double aspect) {
-  Eigen::Vector3d lo = points.empty() ? Eigen::Vector3d::Zero() : points.front(), hi = lo;
-  for (const auto& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  Camera c;
-  c.target = (lo + hi) / 2;
-  const double radius = (hi - lo).norm() / 2 + margin;
-  // Look from behind-left and above (z is down, so above is -z).
-  const Eigen::Vector3d direction = Eigen::Vector3d(-1.0, -0.75, -0.7).normalized();
-  const double half_fov = std::min(c.fov_y_deg, c.fov_y_deg * aspect) * M_PI / 360;
-  c.eye = c.target + direction * radius / std::sin(half_fov);
-  return c;
-}
-
+}  // namespace
 }  // namespace hummingbird
+
+// The module's entry points, found by load_renderer() with dlsym. C++ types cross here: the module
+// is built with the program, from the same sources, and its version is checked before use.
+extern "C" __attribute__((visibility("default"))) const char* hb_render_module_version() {
+  return HB_VERSION;
+}
+extern "C" __attribute__((visibility("default"))) hummingbird::Renderer* hb_render_module_create(
+    int width, int height, char* error, unsigned long error_size) {
+  try {
+    return new hummingbird::OsmesaRenderer(width, height);
+  } catch (const std::exception& e) {
+    std::snprintf(error, error_size, "%s", e.what());
+    return nullptr;
+  }
+}

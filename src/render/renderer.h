@@ -35,32 +35,41 @@ struct FrameContent {
   std::vector<std::string> overlay;       // Text lines, top left.
 };
 
+// Draws frames offscreen. The OSMesa implementation lives in a separately loaded module
+// (hummingbird_render.so, src/render/renderer.cc): linking OSMesa pulls LLVM into a process (about
+// 95 ms at start-up), so only a process that draws loads it, through load_renderer(). The camera
+// maths (view, projection, project()) is here, free of GL, so both sides use the same matrices.
 class Renderer {
  public:
-  // Throws std::runtime_error when OSMesa cannot make a context.
-  Renderer(int width, int height);
-  ~Renderer();
+  virtual ~Renderer() = default;
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   void set_camera(const Camera& camera);
   void set_grid(const Grid& grid) { grid_ = grid; }
-  void draw(const FrameContent& content);
+  virtual void draw(const FrameContent& content) = 0;
   // The last frame as RGB, rows top to bottom (GL's are bottom-up).
-  void read_rgb(std::vector<uint8_t>& out) const;
+  virtual void read_rgb(std::vector<uint8_t>& out) const = 0;
   // Pixel coordinates (x right, y down, origin top left) of a point in frame 0.
   Eigen::Vector2d project(const Eigen::Vector3d& p_in0) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+ protected:
+  Renderer(int width, int height);
   int width_, height_;
   Grid grid_;
   Eigen::Matrix4d view_ = Eigen::Matrix4d::Identity(), projection_ = Eigen::Matrix4d::Identity();
 };
+
+// Loads the rendering module (once per process) and makes a width x height renderer. The module is
+// looked for beside the executable, one folder up (tests), and in the install prefix's
+// lib/hummingbird. Throws std::runtime_error naming every place tried and why, or when OSMesa
+// cannot make a context.
+std::unique_ptr<Renderer> load_renderer(int width, int height);
+// Whether a process has loaded the rendering module (tests: commands that draw nothing must not).
+bool renderer_loaded();
 
 // A camera that frames every point given (the whole flight plus the vehicle's size) from above and
 // to the side, looking at their centre.

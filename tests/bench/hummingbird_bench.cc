@@ -88,7 +88,8 @@ void BM_RenderAndEncodeFrame(benchmark::State& st) {
   auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
   FrameRecorder rec;
   simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
-  Renderer r(f.scene.output.width, f.scene.output.height);
+  const std::unique_ptr<Renderer> r_ptr = load_renderer(f.scene.output.width, f.scene.output.height);
+  Renderer& r = *r_ptr;
   r.set_camera(scene_camera(f.scene, rec.frames(), scene_target(f.scene)));
   FrameContent content;
   std::vector<uint8_t> rgb;
