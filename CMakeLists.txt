@@ -46,6 +46,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+# Open MPI (Debian's libopenmpi-dev) spreads a sweep over the ranks of `mpirun` or `srun`. Optional:
+# without it `hummingbird sweep` runs as one process; -DHB_MPI=OFF builds without it on purpose.
+option(HB_MPI "Build hummingbird sweep with MPI when it is found" ON)
+if(HB_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "Hummingbird: sweeps run across MPI ranks (${MPI_C_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "Hummingbird: no MPI; sweeps run in one process")
+endif()
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 # The version every summary.json and compare.json records: the project's, and the commit when built

@@ -17,6 +17,7 @@ packages=(
   libgtest-dev libbenchmark-dev      # tests, benchmarks
   libosmesa6-dev libpng-dev libstb-dev   # headless rendering, PNG frames, overlay font
   gnuplot-nox ffmpeg                 # plots, movie
+  libopenmpi-dev openmpi-bin         # sweeps across machines: mpirun / srun ranks
   valgrind                           # the Simbody heap-safety test
   clang-14 libclang-rt-14-dev        # the libFuzzer scene fuzzer (and LeakSanitizer's runtime)
 )

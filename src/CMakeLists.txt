@@ -88,6 +88,16 @@ target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVAT
   Threads::Threads)
 target_compile_options(hb_sweep PRIVATE ${HB_WARNINGS})
 
+# The processes of a sweep: one, or the ranks of an MPI launch. No MPI type in its header.
+add_library(hb_cluster STATIC cluster/cluster.cc)
+target_include_directories(hb_cluster PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_compile_options(hb_cluster PRIVATE ${HB_WARNINGS})
+if(MPI_C_FOUND)
+  target_link_libraries(hb_cluster PRIVATE MPI::MPI_C)
+  # The C API only: OMPI_SKIP_MPICXX keeps the deprecated C++ bindings out of mpi.h.
+  target_compile_definitions(hb_cluster PRIVATE HB_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
+
 # The application: run / analyze / compare / plugins, and everything they write.
 add_library(hb_app STATIC
   app/analyze.cc
@@ -101,7 +111,7 @@ add_library(hb_app STATIC
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_reference hb_render nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})

@@ -4,9 +4,16 @@
 // order, full precision, no wall times: byte-identical for any --jobs), sweep.json and flights/<i>/
 // into an OutputFolder, as `run` does. A stop request keeps every finished flight; --resume flies
 // only the missing ones.
+//
+// Under mpirun or srun (src/cluster) the same command runs on every rank: each rank checks the input,
+// rank 0 alone owns the output folder and hands out the flights to fly (the k-th missing flight to
+// rank k mod R, each rank with its own thread pool), and the other ranks stream their finished rows
+// and kept flights to it. The flights run on a thread of their own; the main thread of each rank
+// does all the messaging (MPI_THREAD_FUNNELED), the progress line and, on rank 0, the writing.
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,8 +21,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -24,6 +33,7 @@
 #include "app/outputs.h"
 #include "app/prepare.h"
 #include "app/sweep_plots.h"
+#include "cluster/cluster.h"
 #include "flight/stop.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
@@ -54,6 +64,54 @@ struct Row {
   bool success = false;
   double settle_time = -1;
   bool failure() const { return status != "completed" || !success; }
+};
+
+// A whole results.csv row (without its '\n') read back: for --resume, and from another rank.
+std::optional<Row> parse_row(const std::string& line, const Sweep& sweep) {
+  const size_t status_col = 2 + sweep.axes.size();
+  const auto f = split_csv_row(line);
+  if (f.size() != status_col + 9) return std::nullopt;
+  char* end = nullptr;
+  const long index = std::strtol(f[0].c_str(), &end, 10);
+  if (*end || f[0].empty() || index < 0 || index >= sweep.flights()) return std::nullopt;
+  Row r;
+  r.text = line + "\n";
+  r.controller = static_cast<int>(index / sweep.points());
+  r.status = f[status_col];
+  r.success = f[status_col + 1] == "1";
+  r.settle_time = f[status_col + 2].empty() ? -1 : std::strtod(f[status_col + 2].c_str(), nullptr);
+  return r;
+}
+long row_index(const std::string& text) { return std::strtol(text.c_str(), nullptr, 10); }
+
+// flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all.
+void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::string& controller,
+                         const RunResult& r) {
+  std::error_code ec;
+  fs::create_directory(dir, ec);
+  if (ec) throw OutputError("cannot create '" + dir.string() + "': " + ec.message());
+  {
+    CsvWriter csv(dir.string() + "/state.csv");
+    for (const Sample& s : r.trajectory) csv.on_sample(s);
+  }
+  ReservedFile summary(dir.string(), "summary.json");
+  summary.write(summary_json(f.plant, controller, r));
+}
+
+std::string read_whole(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (!in && !in.eof()) throw OutputError("cannot read '" + path.string() + "'");
+  return ss.str();
+}
+
+// What the ranks say to each other (MPI tags).
+enum Tag : int {
+  kRowsTag = 1,  // rank -> 0: finished rows of results.csv, each ending in '\n'.
+  kFileTag = 2,  // rank -> 0: "<index>\n<name>\n<bytes>", one file of flights/<index>/.
+  kDoneTag = 3,  // rank -> 0: "<signal>\n<message>": the rank has sent everything and is leaving.
+  kStopTag = 4,  // 0 -> rank: stop taking flights (a stop request, or a stuck controller elsewhere).
 };
 
 std::string csv_safe(std::string s) {
@@ -97,15 +155,16 @@ nlohmann::json resolved_sweep(const Sweep& s, const std::vector<std::unique_ptr<
 
 }  // namespace
 
-int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
-  // 1. Everything that can be bad input, before any flight.
-  Sweep sweep;
-  std::vector<std::unique_ptr<ControllerPlugin>> plugins;
+namespace {
+
+// Everything that can be bad input, before any flight: the sweep file, the base scene, each
+// controller plugin (opened once) and its create() on the first flight. The message, or "".
+std::string check_input(const SweepArgs& args, const std::string& exe_dir, Sweep& sweep,
+                        std::vector<std::unique_ptr<ControllerPlugin>>& plugins) {
   try {
     sweep = load_sweep(args.sweep);
   } catch (const InputError& e) {
-    std::cerr << kWho << e.what() << "\n";
-    return kExitBadInput;
+    return e.what();
   }
   const long points = sweep.points();
   for (size_t c = 0; c < sweep.controllers.size(); ++c) {
@@ -128,96 +187,146 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
                   "].key: " + sweep.axes[i].key + ": ";
           break;
         }
-      std::cerr << kWho << blame << e.what() << "\n";
-      return kExitBadInput;
+      return blame + e.what();
     } catch (const PluginLoadError& e) {
-      std::cerr << kWho << where << e.what() << "\n";
-      return kExitBadInput;
+      return where + e.what();
     } catch (const InputError& e) {
-      std::cerr << kWho << e.what() << "\n";
-      return kExitBadInput;
+      return e.what();
     }
     // results.csv and sweep.json tell controllers apart by the name the plugin reports.
     for (size_t other = 0; other + 1 < plugins.size(); ++other)
       if (plugins[other]->name() == plugins.back()->name()) {
-        std::cerr << kWho << where << "controller '" << plugins.back()->name() << "' ("
-                  << plugins.back()->path() << ") has the same name as controllers[" << other << "] ("
-                  << plugins[other]->path() << "); the results could not tell them apart\n";
-        return kExitBadInput;
+        return where + "controller '" + plugins.back()->name() + "' (" + plugins.back()->path() +
+               ") has the same name as controllers[" + std::to_string(other) + "] (" +
+               plugins[other]->path() + "); the results could not tell them apart";
       }
   }
-  if (const int sig = stop_signal()) return 128 + sig;
+  return "";
+}
+
+}  // namespace
+
+int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
+  Cluster& cluster = Cluster::init();
+  const bool root = cluster.rank() == 0;
+  const int ranks = cluster.size();
+  // A collective verdict: every rank reaches it, rank 0 decides, all act alike. code 0 goes on.
+  const auto agree = [&](int code, const std::string& message) {
+    if (!cluster.distributed()) {
+      if (!message.empty()) std::cerr << kWho << message << "\n";
+      return code;
+    }
+    const std::vector<std::string> all = cluster.gather(std::to_string(code) + "\n" + message);
+    std::string verdict = "0\n";
+    if (root) {
+      for (int r = 0; r < ranks; ++r) {
+        const std::string& m = all[r];
+        if (std::atoi(m.c_str()) == 0) continue;
+        const std::string text = m.substr(m.find('\n') + 1);
+        if (!text.empty()) std::cerr << kWho << (r ? "rank " + std::to_string(r) + ": " : "") << text << "\n";
+        verdict = m.substr(0, m.find('\n')) + "\n";
+        break;
+      }
+    }
+    cluster.broadcast(verdict);
+    return std::atoi(verdict.c_str());
+  };
+
+  // 1. Everything that can be bad input, on every rank (a rank may see other files).
+  Sweep sweep;
+  std::vector<std::unique_ptr<ControllerPlugin>> plugins;
+  {
+    const std::string problem = check_input(args, exe_dir, sweep, plugins);
+    int code = problem.empty() ? 0 : kExitBadInput;
+    if (!code && stop_signal()) code = 128 + stop_signal();
+    if (const int verdict = agree(code, problem)) return verdict;
+  }
+  // 2. Rank 0: the output folder and, with --resume, the finished rows already in it. Then every
+  // rank learns which flights are left.
   std::unique_ptr<OutputFolder> folder;
   std::unique_ptr<ReservedFile> sweep_json;
-  try {
-    folder = std::make_unique<OutputFolder>(
-        args.out.empty() ? "output/" + sweep.name : args.out, "sweep", args.force,
-        std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"});
-    sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
-  } catch (const OutputError& e) {
-    std::cerr << kWho << e.what() << "\n";
-    return kExitBadInput;
-  }
-  const std::string& shown = folder->shown();
-
+  std::string shown;
   std::string header = "index,controller";
   for (const auto& a : sweep.axes) header += "," + a.key;
   header +=
       ",status,success,settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,"
       "saturation_fraction,integrator_steps\n";
   const std::string print_fp = fingerprint(sweep);
-
-  // 2. --resume: the finished rows of the previous results in this (our) folder.
   std::map<long, Row> rows;
   long resumed = 0;
-  if (args.resume) {
-    const std::string prev_csv = folder->target() + "/results.csv",
-                      prev_json = folder->target() + "/sweep.json";
-    std::ifstream in(prev_csv);
-    if (in) {
-      std::string fp;
-      try {
-        std::ifstream js(prev_json);
-        fp = nlohmann::json::parse(js).value("fingerprint", "");
-      } catch (const std::exception&) {
-      }
-      std::string line;
-      std::getline(in, line);
-      if (fp != print_fp || line + "\n" != header) {
-        std::cerr << kWho << "--resume: '" << shown
-                  << "' holds the results of another sweep (or of this sweep file before it was edited, or "
-                     "of another base scene); run without --resume to replace them\n";
-        return kExitBadInput;
-      }
-      const size_t status_col = 2 + sweep.axes.size();
-      while (std::getline(in, line)) {
-        if (in.eof()) break;  // A last line without '\n' is not a whole row.
-        const auto f = split_csv_row(line);
-        if (f.size() != status_col + 9) continue;
-        char* end = nullptr;
-        const long index = std::strtol(f[0].c_str(), &end, 10);
-        if (*end || index < 0 || index >= sweep.flights()) continue;
-        Row r;
-        r.text = line + "\n";
-        r.controller = static_cast<int>(index / points);
-        r.status = f[status_col];
-        r.success = f[status_col + 1] == "1";
-        r.settle_time = f[status_col + 2].empty() ? -1 : std::strtod(f[status_col + 2].c_str(), nullptr);
-        rows[index] = r;
-        std::error_code ec;
-        const fs::path kept = fs::path(folder->target()) / "flights" / std::to_string(index);
-        if (fs::is_directory(kept, ec)) {
-          fs::create_directories(fs::path(folder->staging()) / "flights", ec);
-          fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
-                   fs::copy_options::recursive, ec);
+  std::vector<long> todo;
+  const auto open_output = [&](std::string& problem) -> int {
+    try {
+      folder = std::make_unique<OutputFolder>(
+          args.out.empty() ? "output/" + sweep.name : args.out, "sweep", args.force,
+          std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"});
+      sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
+    } catch (const OutputError& e) {
+      problem = e.what();
+      return kExitBadInput;
+    }
+    shown = folder->shown();
+
+    // --resume: the finished rows of the previous results in this (our) folder.
+    if (args.resume) {
+      const std::string prev_csv = folder->target() + "/results.csv",
+                        prev_json = folder->target() + "/sweep.json";
+      std::ifstream in(prev_csv);
+      if (in) {
+        std::string fp;
+        try {
+          std::ifstream js(prev_json);
+          fp = nlohmann::json::parse(js).value("fingerprint", "");
+        } catch (const std::exception&) {
         }
+        std::string line;
+        std::getline(in, line);
+        if (fp != print_fp || line + "\n" != header) {
+          problem = "--resume: '" + shown +
+                    "' holds the results of another sweep (or of this sweep file before it was edited, or "
+                    "of another base scene); run without --resume to replace them";
+          return kExitBadInput;
+        }
+        while (std::getline(in, line)) {
+          if (in.eof()) break;  // A last line without '\n' is not a whole row.
+          const std::optional<Row> r = parse_row(line, sweep);
+          if (!r) continue;
+          const long index = row_index(line);
+          rows[index] = *r;
+          std::error_code ec;
+          const fs::path kept = fs::path(folder->target()) / "flights" / std::to_string(index);
+          if (fs::is_directory(kept, ec)) {
+            fs::create_directories(fs::path(folder->staging()) / "flights", ec);
+            fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
+                     fs::copy_options::recursive, ec);
+          }
+        }
+        resumed = static_cast<long>(rows.size());
       }
-      resumed = static_cast<long>(rows.size());
+    }
+    for (long i = 0; i < sweep.flights(); ++i)
+      if (!rows.count(i)) todo.push_back(i);
+    return 0;
+  };
+
+  {
+    int code = 0;
+    std::string problem;
+    if (root) code = open_output(problem);
+    if (const int verdict = agree(code, problem)) return verdict;
+    std::string plan;
+    if (root)
+      for (long i : todo) plan += std::to_string(i) + "\n";
+    cluster.broadcast(plan);
+    if (!root) {
+      std::istringstream in(plan);
+      for (long i; in >> i;) todo.push_back(i);
     }
   }
-  std::vector<long> todo;
-  for (long i = 0; i < sweep.flights(); ++i)
-    if (!rows.count(i)) todo.push_back(i);
+  // This rank's share: every ranks-th flight left, so slow and fast parts of a grid are spread.
+  std::vector<long> mine;
+  for (size_t k = static_cast<size_t>(cluster.rank()); k < todo.size(); k += static_cast<size_t>(ranks))
+    mine.push_back(todo[k]);
 
   // 3. The flights.
   std::mutex mutex;  // rows, the counters, flights/, the progress line.
@@ -259,45 +368,64 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     row.text = t + "\n";
     return row;
   };
-  // Called with the mutex held.
+  // Rank 0, mutex held: the progress line, at most five times a second.
+  const auto show_progress = [&] {
+    if (!progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_progress > std::chrono::milliseconds(200) || finished == static_cast<long>(todo.size())) {
+      last_progress = now;
+      const double wall = std::chrono::duration<double>(now - start).count();
+      const double rate = wall > 0 ? finished / wall : 0;
+      const double eta = rate > 0 ? (todo.size() - finished) / rate : 0;
+      std::fprintf(stderr, "\r%s: %zu/%ld flights, %ld failures, %.1f flights/s, ETA %ldm %02lds   ",
+                   sweep.name.c_str(), rows.size(), sweep.flights(), failures, rate,
+                   static_cast<long>(eta) / 60, static_cast<long>(eta) % 60);
+    }
+  };
+  // Rank 0, mutex held: one finished row, of this rank's pool or sent by another rank.
+  const auto add_row = [&](long index, Row row) {
+    failures += row.failure();
+    ++finished;
+    rows[index] = std::move(row);
+    show_progress();
+  };
+  // Another rank keeps its flights/<index>/ in a scratch folder of its own until they are sent.
+  std::string scratch;
+  if (!root) {
+    std::string tmpl = (fs::temp_directory_path() / "hummingbird-rank-XXXXXX").string();
+    if (::mkdtemp(tmpl.data())) scratch = tmpl;
+  }
+  std::string outbox_rows;                 // Another rank: rows not sent yet. Mutex held.
+  std::vector<std::string> outbox_files;   // Another rank: kFileTag messages not sent yet.
+  // Mutex held: a finished flight of this rank.
   const auto record = [&](const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
     Row row = make_row(rec);
     if (f && r && keep(row)) {
-      const fs::path dir = fs::path(folder->staging()) / "flights" / std::to_string(rec.index);
+      const std::string name = std::to_string(rec.index);
+      const fs::path dir = root ? fs::path(folder->staging()) / "flights" / name : fs::path(scratch) / name;
       try {
         std::error_code ec;
-        if (!flights_dir) fs::create_directory(fs::path(folder->staging()) / "flights", ec);
+        if (root && !flights_dir) fs::create_directory(fs::path(folder->staging()) / "flights", ec);
         flights_dir = true;
-        fs::create_directory(dir, ec);
-        if (ec) throw OutputError("cannot create '" + dir.string() + "': " + ec.message());
-        {
-          CsvWriter csv(dir.string() + "/state.csv");
-          for (const Sample& s : r->trajectory) csv.on_sample(s);
-        }
-        ReservedFile summary(dir.string(), "summary.json");
-        summary.write(summary_json(f->plant, plugins[rec.controller]->name(), *r));
+        if (!root && scratch.empty()) throw OutputError("cannot make a scratch folder for kept flights");
+        write_flight_record(dir, *f, plugins[rec.controller]->name(), *r);
+        if (!root)
+          for (const char* file : {"state.csv", "summary.json"})
+            outbox_files.push_back(name + "\n" + file + "\n" + read_whole(dir / file));
       } catch (const OutputError& e) {
         // A flight's record that cannot be written whole is not left half there; the sweep fails.
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-        if (output_error.empty()) output_error = folder->display(e.what());
+        if (output_error.empty())
+          output_error = root ? folder->display(e.what())
+                              : "rank " + std::to_string(cluster.rank()) + ": " + e.what();
       }
+      std::error_code ec;
+      if (!root || !output_error.empty()) fs::remove_all(dir, ec);
     }
-    failures += row.failure();
-    ++finished;
-    rows[rec.index] = std::move(row);
-    if (progress) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_progress > std::chrono::milliseconds(200) ||
-          finished == static_cast<long>(todo.size())) {
-        last_progress = now;
-        const double wall = std::chrono::duration<double>(now - start).count();
-        const double rate = wall > 0 ? finished / wall : 0;
-        const double eta = rate > 0 ? (todo.size() - finished) / rate : 0;
-        std::fprintf(stderr, "\r%s: %zu/%ld flights, %ld failures, %.1f flights/s, ETA %ldm %02lds   ",
-                     sweep.name.c_str(), rows.size(), sweep.flights(), failures, rate,
-                     static_cast<long>(eta) / 60, static_cast<long>(eta) % 60);
-      }
+    if (root) {
+      add_row(rec.index, std::move(row));
+    } else {
+      outbox_rows += row.text;
+      ++finished;
     }
   };
 
@@ -348,6 +476,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["wall_time_s"] = wall;
     j["flights_per_second"] = wall > 0 ? finished / wall : 0.0;
     j["jobs"] = jobs;
+    j["ranks"] = ranks;
+    if (cluster.distributed()) j["mpi"] = Cluster::library();
     try {
       RowFile csv((folder->staging() + "/results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
@@ -385,9 +515,10 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     }
     for (const auto& w : warnings) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
     std::printf(
-        "%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs)\n",
+        "%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs%s)\n",
         sweep.name.c_str(), status.c_str(), rows.size(), sweep.flights(), failures, finished, wall,
-        wall > 0 ? finished / wall : 0.0, jobs);
+        wall > 0 ? finished / wall : 0.0, jobs,
+        ranks > 1 ? (" on each of " + std::to_string(ranks) + " ranks").c_str() : "");
     std::printf(
         "outputs: %s/results.csv, %s/sweep.json%s%s\n", shown.c_str(), shown.c_str(),
         flights_dir || fs::exists(folder->target() + "/flights") ? (", " + shown + "/flights/").c_str() : "",
@@ -396,43 +527,186 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     return true;
   };
 
+  // A stuck controller call (its thread cannot be given back): the first one's message, and whether
+  // a stop request caused it. The main thread then ends the sweep with every finished flight.
+  std::string stuck;
+  int stuck_signal = 0;
+  std::condition_variable wake;  // The main thread: a flight ended, the pool ended, or one is stuck.
+  bool flying = true;
+  std::atomic<bool> halt{false};  // Take no new flights (another rank's controller is stuck).
   RunnerOptions opts;
   opts.jobs = jobs;
+  opts.halt = &halt;
   opts.on_done = [&](const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
     std::lock_guard<std::mutex> lock(mutex);
     record(rec, f, r);
+    wake.notify_one();
   };
-  // A controller stuck in update(): its thread cannot be given back, so the sweep ends here with
-  // every finished flight written (and the stuck one, as controller_error, unless it was a stop).
   opts.on_hung = [&](const FlightRecord& rec, const FlightScenes& f, const RunResult& so_far, int signal) {
-    std::lock_guard<std::mutex> lock(mutex);
-    std::string message;
-    if (signal) {
-      message = "flight " + std::to_string(rec.index) + ": " + so_far.message;
-    } else {
-      record(rec, &f, &so_far);
-      message = "flight " + std::to_string(rec.index) + ": controller '" + plugins[rec.controller]->name() +
-                "': " + so_far.message +
-                "; the sweep stops here (the stuck call cannot be ended): --resume "
-                "flies the remaining flights";
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      std::string message = "flight " + std::to_string(rec.index) + ": ";
+      if (signal) {
+        message += so_far.message;
+      } else {
+        record(rec, &f, &so_far);
+        message += "controller '" + plugins[rec.controller]->name() + "': " + so_far.message +
+                   "; the sweep stops here (the stuck call cannot be ended): --resume flies the remaining "
+                   "flights";
+      }
+      if (stuck.empty()) {
+        stuck = message;
+        stuck_signal = signal;
+      }
+      wake.notify_one();
     }
-    std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, message.c_str());
-    const bool written = finish(signal ? "interrupted" : "stopped", message);
-    std::fflush(stdout);
-    std::_Exit(signal ? 128 + signal : (written ? kExitRunFailed : kExitRunFailed));
+    for (;;) ::pause();  // The main thread writes what is done and ends the process.
   };
   std::vector<const ControllerPlugin*> raw;
   for (const auto& p : plugins) raw.push_back(p.get());
-  const RunnerSummary summary = run_flights(sweep, raw, todo, opts);
+  RunnerSummary summary;
+  std::thread pool([&] {
+    summary = run_flights(sweep, raw, mine, opts);
+    std::lock_guard<std::mutex> lock(mutex);
+    flying = false;
+    wake.notify_one();
+  });
 
-  std::lock_guard<std::mutex> lock(mutex);
-  if (summary.signal) {
-    const std::string message = stop_message(summary.signal, "after " + std::to_string(rows.size()) + " of " +
-                                                                 std::to_string(sweep.flights()) +
-                                                                 " flights; --resume flies the rest");
+  // The main thread: messages between ranks, until every rank has reported or the wait after a stop
+  // is over. A rank that never reports (it died) leaves its unfinished flights missing.
+  constexpr auto kGatherGrace = std::chrono::seconds(3);
+  std::vector<char> reported(static_cast<size_t>(ranks), 0);
+  reported[0] = 1;
+  int left = ranks - 1;
+  bool stop_sent = false;
+  std::chrono::steady_clock::time_point deadline{};
+  std::string remote_failure;  // A rank's output error or stuck controller, as it said it.
+  bool remote_stuck = false;
+  auto last_send = std::chrono::steady_clock::now();
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mutex);
+    wake.wait_for(lock, std::chrono::milliseconds(20));
+    const bool own_over = !flying || !stuck.empty();
+    if (root) {
+      int from = 0, tag = 0;
+      std::string bytes;
+      while (cluster.poll(&from, &tag, &bytes)) {
+        if (tag == kRowsTag) {
+          std::istringstream in(bytes);
+          for (std::string line; std::getline(in, line);)
+            if (std::optional<Row> r = parse_row(line, sweep)) add_row(row_index(line), std::move(*r));
+        } else if (tag == kFileTag) {
+          const size_t a = bytes.find('\n'), b = bytes.find('\n', a + 1);
+          const std::string index = bytes.substr(0, a), file = bytes.substr(a + 1, b - a - 1);
+          const fs::path dir = fs::path(folder->staging()) / "flights" / index;
+          try {
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            flights_dir = true;
+            ReservedFile out(dir.string(), file, bytes.size() - b - 1);
+            out.write(bytes.substr(b + 1));
+          } catch (const OutputError& e) {
+            std::error_code ec;
+            fs::remove_all(dir, ec);
+            if (output_error.empty()) output_error = folder->display(e.what());
+          }
+        } else if (tag == kDoneTag && from > 0 && !reported[from]) {
+          reported[from] = 1;
+          --left;
+          std::istringstream in(bytes);
+          std::string signal_text, kind, message;
+          std::getline(in, signal_text);
+          std::getline(in, kind);
+          std::getline(in, message, '\0');
+          if (kind != "ok" && remote_failure.empty()) {
+            remote_failure = message;
+            remote_stuck = kind == "stuck";
+          }
+        }
+      }
+      if (cluster.distributed() && !stop_sent && (stop_signal() || !stuck.empty() || remote_stuck)) {
+        stop_sent = true;
+        deadline = std::chrono::steady_clock::now() + kGatherGrace;
+        if (remote_stuck) halt = true;
+        for (int r = 1; r < ranks; ++r)
+          if (!reported[r]) cluster.send(r, kStopTag, std::to_string(stuck.empty() ? stop_signal() : 0));
+      }
+      if (own_over && left == 0) break;
+      if (stop_sent && std::chrono::steady_clock::now() > deadline) break;
+    } else {
+      int from = 0, tag = 0;
+      std::string bytes;
+      while (cluster.poll(&from, &tag, &bytes))
+        if (tag == kStopTag) {
+          const int signal = std::atoi(bytes.c_str());
+          if (signal) request_stop(signal);
+          halt = true;
+        }
+      const auto now = std::chrono::steady_clock::now();
+      if (own_over || outbox_rows.size() > 64 * 1024 || !outbox_files.empty() ||
+          (!outbox_rows.empty() && now - last_send > std::chrono::milliseconds(200))) {
+        std::string rows_out = std::move(outbox_rows);
+        std::vector<std::string> files_out = std::move(outbox_files);
+        outbox_rows.clear();
+        outbox_files.clear();
+        lock.unlock();  // Sending may wait for rank 0; the flights go on meanwhile.
+        if (!rows_out.empty()) cluster.send(0, kRowsTag, rows_out);
+        for (const std::string& f : files_out) cluster.send(0, kFileTag, f);
+        last_send = now;
+        lock.lock();
+      }
+      if (own_over && outbox_rows.empty() && outbox_files.empty()) {
+        const std::string kind = !stuck.empty() ? "stuck" : !output_error.empty() ? "output_error" : "ok";
+        const std::string message = !stuck.empty() ? "rank " + std::to_string(cluster.rank()) + ": " + stuck
+                                                   : output_error;
+        cluster.send(0, kDoneTag, std::to_string(stop_signal()) + "\n" + kind + "\n" + message);
+        const bool stuck_here = !stuck.empty();
+        lock.unlock();
+        std::error_code ec;
+        if (!scratch.empty()) fs::remove_all(scratch, ec);
+        if (stuck_here) {  // The stuck thread cannot be joined.
+          cluster.finalize();
+          std::_Exit(kExitOk);
+        }
+        pool.join();
+        return stop_signal() && !halt ? 128 + stop_signal() : kExitOk;
+      }
+    }
+  }
+
+  // Rank 0 from here, mutex held.
+  std::unique_lock<std::mutex> lock(mutex);
+  std::string missing;
+  for (int r = 1; r < ranks; ++r)
+    if (!reported[r]) missing += (missing.empty() ? "" : ", ") + std::to_string(r);
+  if (!missing.empty()) {
+    missing = "rank" + std::string(left > 1 ? "s " : " ") + missing +
+              " did not report (killed or dead): the flights it had not sent are missing; --resume flies them";
+    std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, missing.c_str());
+    warnings.push_back(missing);
+  }
+  if (!stuck.empty() || remote_stuck) {
+    const std::string message = !stuck.empty() ? stuck : remote_failure;
     std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, message.c_str());
+    const int signal = !stuck.empty() ? stuck_signal : 0;
+    finish(signal ? "interrupted" : "stopped", message);
+    std::fflush(stdout);
+    cluster.finalize();
+    std::_Exit(signal ? 128 + signal : kExitRunFailed);  // A stuck thread cannot be joined.
+  }
+  lock.unlock();
+  pool.join();
+  lock.lock();
+  if (output_error.empty() && !remote_failure.empty()) output_error = remote_failure;
+  const int signal = stop_signal() ? stop_signal() : summary.signal;
+  if (signal || !missing.empty()) {
+    const std::string message =
+        signal ? stop_message(signal, "after " + std::to_string(rows.size()) + " of " +
+                                          std::to_string(sweep.flights()) + " flights; --resume flies the rest")
+               : missing;
+    if (signal) std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, message.c_str());
     if (!finish("interrupted", message)) return kExitRunFailed;
-    return 128 + summary.signal;
+    return signal ? 128 + signal : kExitRunFailed;
   }
   if (!output_error.empty()) {
     std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, output_error.c_str());

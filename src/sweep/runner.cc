@@ -32,7 +32,7 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
   const long points = sweep.points();
 
   const auto worker = [&] {
-    while (!stop_signal()) {
+    while (!stop_signal() && !(options.halt && *options.halt)) {
       const size_t k = next.fetch_add(1);
       if (k >= indices.size()) break;
       const long index = indices[k];

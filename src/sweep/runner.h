@@ -5,6 +5,7 @@
 // flights end; the caller orders them. Writes no files.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct FlightRecord {
 
 struct RunnerOptions {
   int jobs = 1;
+  // When set and true, no new flight is taken (the running ones end normally and are reported).
+  const std::atomic<bool>* halt = nullptr;
   // Called on the worker threads, concurrently, once per finished flight (not for one interrupted by
   // a stop request: it is not done). scenes and result are null for a rejected flight.
   std::function<void(const FlightRecord&, const FlightScenes* scenes, const RunResult* result)> on_done;
@@ -46,7 +49,7 @@ struct RunnerSummary {
 };
 
 // plugins[c] flies controller c of the sweep. Runs the flights in `indices` (each once); stops taking
-// new flights after a stop request (flight/stop.h), and lets the running ones end.
+// new flights after a stop request (flight/stop.h) or a halt, and lets the running ones end.
 RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
                           const std::vector<long>& indices, const RunnerOptions& options);
 
