@@ -68,6 +68,75 @@ sed -i 's/name: grid/name: grid2/' "$tmp/grid2.yaml"
 expect_status 2 "resume another sweep" -- "$hb" sweep "$tmp/grid2.yaml" --out "$tmp/int" --quiet --resume
 expect_message "resume another sweep" "another sweep"
 
+# --- Killed outright (SIGKILL), then resumed, equals uninterrupted ---------------------------------
+# Rank 0 journals every finished row in its staging folder; --resume takes them from a dead run's.
+journal_rows() { cat "$tmp"/."$1".partial-*/journal.csv 2>/dev/null | tail -n +3 | wc -l; }
+"$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/kill" --quiet --keep all >"$tmp/out" 2>"$tmp/err" &
+pid=$!
+for _ in $(seq 300); do [ "$(journal_rows kill)" -ge 3 ] && break; sleep 0.05; done
+kill -KILL $pid; wait $pid 2>/dev/null
+kept=$(journal_rows kill)
+[ "$kept" -ge 3 ] && [ "$kept" -lt 16 ] && ok || fail "SIGKILL: journal holds $kept rows, expected some but not all"
+[ ! -e "$tmp/kill/results.csv" ] && ok || fail "SIGKILL: a results.csv was put in place"
+expect_status 0 "resume after SIGKILL" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/kill" --quiet --resume --keep all
+cmp -s "$tmp/j1/results.csv" "$tmp/kill/results.csv" && ok || fail "resumed after SIGKILL: results.csv differs from the uninterrupted one"
+grep -q "\"resumed\": $kept" "$tmp/kill/sweep.json" && ok || fail "resume after SIGKILL: resumed is not $kept: $(grep resumed "$tmp/kill/sweep.json")"
+[ "$(ls "$tmp/kill/flights" | wc -l)" -eq 16 ] && ok || fail "resume after SIGKILL: flights/ incomplete"
+ls -d "$tmp"/.kill.partial-* >/dev/null 2>&1 && fail "resume after SIGKILL: the dead run's staging folder is left" || ok
+[ ! -e "$tmp/kill/journal.csv" ] && ok || fail "the journal was left in the results"
+# Without --resume the dead run's journal is not taken: every flight is flown again.
+"$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/kill2" --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 300); do [ "$(journal_rows kill2)" -ge 2 ] && break; sleep 0.05; done
+kill -KILL $pid; wait $pid 2>/dev/null
+expect_status 0 "rerun after SIGKILL" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/kill2" --quiet
+grep -q '"resumed": 0' "$tmp/kill2/sweep.json" && ok || fail "a run without --resume took the journal"
+cmp -s "$tmp/j1/results.csv" "$tmp/kill2/results.csv" && ok || fail "rerun after SIGKILL differs"
+
+# --- Across MPI ranks ---------------------------------------------------------------------------------
+# mpirun as root in CI needs --allow-run-as-root; two ranks on a small machine need --oversubscribe.
+if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
+  mpi=(mpirun --allow-run-as-root --oversubscribe -n 2)
+  expect_status 0 "mpirun -n 2" -- "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/m2" --quiet --keep all
+  cmp -s "$tmp/j1/results.csv" "$tmp/m2/results.csv" && ok || fail "results.csv differs between --jobs 1 and mpirun -n 2"
+  grep -q '"ranks": 2' "$tmp/m2/sweep.json" && ok || fail "mpirun: sweep.json does not say 2 ranks"
+  grep -q '"mpi": "Open MPI' "$tmp/m2/sweep.json" && ok || fail "mpirun: sweep.json does not name the MPI library"
+  # Kept flights of both ranks (odd indices are rank 1's) reach rank 0 whole and identical.
+  expect_status 0 "jobs 1 keep all" -- "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/j1all" --quiet --keep all
+  [ "$(cd "$tmp/m2/flights" && md5sum */state.csv | sort -k2)" = "$(cd "$tmp/j1all/flights" && md5sum */state.csv | sort -k2)" ] \
+    && ok || fail "mpirun: flights/*/state.csv differ from --jobs 1"
+  [ "$(ls "$tmp/m2/flights" | wc -l)" -eq 16 ] && ok || fail "mpirun: flights/ lacks some flights"
+  expect_status 0 "mpirun -n 2 jobs 2" -- "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/m22" --quiet
+  cmp -s "$tmp/j1/results.csv" "$tmp/m22/results.csv" && ok || fail "results.csv differs for mpirun -n 2 --jobs 2"
+  # Bad input: every rank refuses it, one message, exit 2, no folder.
+  printf 'name: bad\nscene: base.yaml\nvary:\n  - {key: initial_state.nope, grid: {from: 0, to: 1, count: 2}}\n' >"$tmp/mpibad.yaml"
+  expect_status 2 "mpirun bad sweep" -- "${mpi[@]}" "$hb" sweep "$tmp/mpibad.yaml" --out "$tmp/mpibad" --quiet
+  [ "$(grep -c 'initial_state.nope' "$tmp/err")" -eq 1 ] && ok || fail "mpirun bad sweep: expected one message: $(cat "$tmp/err")"
+  [ ! -e "$tmp/mpibad" ] && ok || fail "mpirun bad sweep: left an output folder"
+  # A stop (SIGTERM to mpirun, which passes it to every rank) keeps the finished flights of both.
+  "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/mint" --quiet --keep all >"$tmp/out" 2>"$tmp/err" &
+  pid=$!
+  for _ in $(seq 300); do [ "$(journal_rows mint)" -ge 4 ] && break; sleep 0.05; done
+  kill -TERM $pid; wait $pid; code=$?
+  [ "$code" -ne 0 ] && ok || fail "mpirun SIGTERM: exit 0"
+  expect_status 0 "mpirun resume" -- "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/mint" --quiet --resume --keep all
+  cmp -s "$tmp/j1/results.csv" "$tmp/mint/results.csv" && ok || fail "mpirun: resumed after SIGTERM differs from uninterrupted"
+  grep -q '"resumed": 0,' "$tmp/mint/sweep.json" && fail "mpirun SIGTERM: nothing was kept" || ok
+  # A rank killed outright: mpirun ends the job; the rows rank 0 received are kept for --resume.
+  "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/mkill" --quiet --keep all >"$tmp/out" 2>"$tmp/err" &
+  pid=$!
+  for _ in $(seq 300); do [ "$(journal_rows mkill)" -ge 4 ] && break; sleep 0.05; done
+  rank1=$(pgrep -P $pid -f "sweep $tmp/grid.yaml" | sort -n | tail -1)
+  kill -KILL "$rank1"; wait $pid; code=$?
+  [ "$code" -ne 0 ] && ok || fail "mpirun with a killed rank: exit 0"
+  grep -q "rank 1" "$tmp/err" && ok || fail "mpirun with a killed rank: not reported: $(cat "$tmp/err")"
+  expect_status 0 "mpirun resume after a dead rank" -- "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/mkill" --quiet --resume --keep all
+  cmp -s "$tmp/j1/results.csv" "$tmp/mkill/results.csv" && ok || fail "mpirun: resumed after a dead rank differs from uninterrupted"
+  [ "$(ls "$tmp/mkill/flights" | wc -l)" -eq 16 ] && ok || fail "mpirun: resumed after a dead rank: flights/ incomplete"
+else
+  echo "SKIPPED: MPI sweeps (no mpirun on PATH, or hummingbird built without MPI)"
+fi
+
 # --- A diverging flight is a failure, not lost ------------------------------------------------------
 cat >"$tmp/diverge.yaml" <<'YAML'
 name: diverge

@@ -11,6 +11,7 @@
 
 #include "app/commands.h"
 #include "app/outputs.h"
+#include "cluster/cluster.h"
 #include "flight/stop.h"
 
 namespace {
@@ -49,7 +50,9 @@ int main(int argc, char** argv) {
   // a sweep's scaling (a user's explicit setting wins).
   ::setenv("OPENBLAS_NUM_THREADS", "1", 0);
   CLI::App app{"Hummingbird: a Simbody quadrotor simulator for AE483 Homework 2"};
-  app.set_version_flag("--version", std::string("hummingbird ") + version());
+  const std::string mpi = Cluster::library();
+  app.set_version_flag("--version", std::string("hummingbird ") + version() +
+                                        (mpi.empty() ? "" : " (sweeps across MPI ranks: " + mpi + ")"));
   app.require_subcommand(1);
 
   RunArgs run;

@@ -232,7 +232,8 @@ std::string OutputFolder::display(std::string message) const {
 }
 
 OutputFolder::OutputFolder(const std::string& target, const std::string& command, bool force,
-                           const std::vector<std::string>& writes, size_t expected_files)
+                           const std::vector<std::string>& writes, size_t expected_files,
+                           bool keep_stale)
     : shown_(target), command_(command) {
   const std::string shown = "output folder '" + target + "'";
   std::error_code ec;
@@ -303,12 +304,17 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
       const long pid = std::stol(rest.substr(0, dash));
       if (pid <= 0 || !(::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) continue;
       if (fs::is_directory(entry.symlink_status(e)) &&
-          fs::is_regular_file(fs::symlink_status(entry.path() / kPartialMarker, e)))
-        fs::remove_all(entry.path(), e);
+          fs::is_regular_file(fs::symlink_status(entry.path() / kPartialMarker, e))) {
+        if (keep_stale)
+          stale_.push_back(entry.path().string());
+        else
+          fs::remove_all(entry.path(), e);
+      }
     }
   };
   remove_stale(parent_, "." + base_ + ".partial-");
   if (target_exists) remove_stale(t, ".hummingbird-partial-");
+  std::sort(stale_.begin(), stale_.end());
 
   // What is in the folder now, and whether all of it is ours.
   std::vector<std::string> foreign;
@@ -388,6 +394,12 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
     staging_.clear();
     throw OutputError(shown + " is not writable: " + e.what());
   }
+}
+
+void OutputFolder::drop_stale() {
+  std::error_code ec;
+  for (const std::string& d : stale_) fs::remove_all(d, ec);
+  stale_.clear();
 }
 
 OutputFolder::~OutputFolder() {

@@ -38,8 +38,10 @@ class OutputFolder {
   // write; a trailing '/' marks a folder it owns whole (e.g. "frames/"). expected_files: about how
   // many files it will write (the manifest's space is reserved for them). Throws OutputError,
   // StopRequested.
+  // keep_stale: the staging folders of killed runs into this folder are kept (listed by stale())
+  // for the caller to salvage, and removed by drop_stale(), instead of being removed at once.
   OutputFolder(const std::string& target, const std::string& command, bool force,
-               const std::vector<std::string>& writes, size_t expected_files = 64);
+               const std::vector<std::string>& writes, size_t expected_files = 64, bool keep_stale = false);
   ~OutputFolder();  // Without commit(): removes the staging folder (everything in it is ours).
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -56,6 +58,9 @@ class OutputFolder {
   // and so was kept). Throws OutputError when the results cannot be put in place.
   std::vector<std::string> commit();
   bool committed() const { return committed_; }
+  // The staging folders of killed runs (ours: they carry the marker), oldest name first.
+  const std::vector<std::string>& stale() const { return stale_; }
+  void drop_stale();
 
   // The manifest's file name for a command.
   static std::string manifest_name(const std::string& command);
@@ -73,6 +78,7 @@ class OutputFolder {
   std::unique_ptr<ReservedFile> manifest_;
   int lock_fd_ = -1;
   bool committed_ = false;
+  std::vector<std::string> stale_;
 };
 
 }  // namespace hummingbird

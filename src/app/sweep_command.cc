@@ -44,6 +44,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kWho = "hummingbird sweep: ";
+constexpr const char* kJournal = "journal.csv";
 
 std::string fingerprint(const Sweep& s) {
   uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sweep file and the base scene.
@@ -255,12 +256,17 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::map<long, Row> rows;
   long resumed = 0;
   std::vector<long> todo;
+  // Rank 0 appends every finished row here as it comes (one write each), so a sweep killed outright
+  // leaves them for --resume; removed before results.csv is written.
+  std::unique_ptr<RowFile> journal;
   const auto open_output = [&](std::string& problem) -> int {
     try {
       folder = std::make_unique<OutputFolder>(
           args.out.empty() ? "output/" + sweep.name : args.out, "sweep", args.force,
-          std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"});
+          std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"}, 64,
+          /*keep_stale=*/true);
       sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
+      journal = std::make_unique<RowFile>(folder->staging() + "/" + kJournal, "# " + print_fp + "\n" + header);
     } catch (const OutputError& e) {
       problem = e.what();
       return kExitBadInput;
@@ -301,9 +307,42 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
                      fs::copy_options::recursive, ec);
           }
         }
-        resumed = static_cast<long>(rows.size());
       }
+      // The journals of killed runs of this sweep into this folder (SIGKILL, a dead machine): their
+      // rows are finished flights too, with their kept flights/<index>/ when those are whole.
+      for (const std::string& stale : folder->stale()) {
+        std::ifstream jin(stale + "/" + kJournal);
+        std::string first, second, line;
+        if (!std::getline(jin, first) || first != "# " + print_fp || !std::getline(jin, second) ||
+            second + "\n" != header)
+          continue;
+        while (std::getline(jin, line)) {
+          if (jin.eof()) break;  // Cut by the kill.
+          std::optional<Row> r = parse_row(line, sweep);
+          const long index = row_index(line);
+          if (!r || rows.count(index)) continue;
+          std::error_code ec;
+          const fs::path kept = fs::path(stale) / "flights" / std::to_string(index);
+          if (fs::exists(kept, ec)) {
+            if (!fs::is_regular_file(kept / "state.csv", ec) || !fs::is_regular_file(kept / "summary.json", ec))
+              continue;  // Killed while writing it: fly it again.
+            fs::create_directories(fs::path(folder->staging()) / "flights", ec);
+            fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
+                     fs::copy_options::recursive, ec);
+          }
+          rows[index] = std::move(*r);
+        }
+      }
+      resumed = static_cast<long>(rows.size());
     }
+    for (const auto& [i, r] : rows)
+      if (journal) {
+        try {
+          journal->write_row(r.text.data(), r.text.size());
+        } catch (const OutputError&) {
+          journal.reset();
+        }
+      }
     for (long i = 0; i < sweep.flights(); ++i)
       if (!rows.count(i)) todo.push_back(i);
     return 0;
@@ -384,6 +423,14 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   };
   // Rank 0, mutex held: one finished row, of this rank's pool or sent by another rank.
   const auto add_row = [&](long index, Row row) {
+    if (journal) {
+      try {
+        journal->write_row(row.text.data(), row.text.size());
+      } catch (const OutputError& e) {  // results.csv is still written at the end, if it can be.
+        warnings.push_back(folder->display(e.what()) + "; finished flights are no longer journaled");
+        journal.reset();
+      }
+    }
     failures += row.failure();
     ++finished;
     rows[index] = std::move(row);
@@ -478,6 +525,9 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["jobs"] = jobs;
     j["ranks"] = ranks;
     if (cluster.distributed()) j["mpi"] = Cluster::library();
+    journal.reset();
+    std::error_code journal_ec;
+    fs::remove(folder->staging() + "/" + kJournal, journal_ec);
     try {
       RowFile csv((folder->staging() + "/results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
@@ -509,6 +559,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     try {
       sweep_json->write(j);
       for (const auto& w : folder->commit()) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
+      folder->drop_stale();  // Their rows are in the results now (with --resume), or replaced.
     } catch (const OutputError& e) {
       std::fprintf(stderr, "%s%s\n", kWho, e.what());
       return false;
