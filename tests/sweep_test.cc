@@ -2,6 +2,9 @@
 // radian base), the plant error leaving the nominal vehicle alone, and the success criterion.
 #include "sweep/sweep.h"
 
+#include "flight/flight.h"
+#include "host/plugin_host.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -107,6 +110,34 @@ TEST(Sweep, PlantErrorLeavesTheNominalVehicleAlone) {
   EXPECT_EQ(f.nominal.x0, f.plant.x0);
   EXPECT_NEAR(f.nominal.x0(kTheta), 0.1, 1e-15);
   EXPECT_EQ(f.nominal.x0(kTheta + 1), 0);
+}
+
+// If this fails, model error is not a real mismatch: the onboard mixer must turn ubar into s with
+// the NOMINAL W (what the controller knows), and the plant's kF make the thrust. With kF 20 % high,
+// the feed-forward hover thrust m g becomes 1.2 m g and the vehicle climbs at 0.2 g.
+TEST(Sweep, OnboardMixerIsNominalSoAPlantKfErrorIsFelt) {
+  write_file("mixer_base.yaml",
+             "name: base\ninitial_state: {theta: [0, 0, 0]}\ncontroller: {plugin: hover_feedforward}\n"
+             "simulation: {duration: 1, dt: 0.01}\n");
+  const Sweep s = load_sweep(write_file(
+      "mixer_sweep.yaml",
+      "scene: mixer_base.yaml\nvary:\n  - key: vehicle.mass\n    grid: {from: 0.5, to: 0.5, count: 1}\n"
+      "plant:\n  vehicle: {kF_scale: 1.2}\n"));
+  const FlightScenes f = make_flight(s, 0);
+  const ControllerPlugin plugin(resolve_plugin("hover_feedforward", HB_BUILD_DIR));
+  const double mg = f.nominal.vehicle.m * f.nominal.vehicle.g;
+  auto c = plugin.create(f.nominal.vehicle, f.nominal.controller.config_json, f.nominal.simulation.dt);
+  const RunResult r = simulate(f.plant, *c, nullptr, {}, nullptr, &f.nominal.vehicle);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.trajectory[0].input.u_desired(3), mg, 1e-12);
+  EXPECT_NEAR(r.trajectory[0].input.u(3), 1.2 * mg, 1e-9 * mg);
+  // o3 (z down) after 1 s at a net 0.2 g upward: -0.1 g t^2.
+  EXPECT_NEAR(r.trajectory.back().x(kO + 2), -0.1 * f.nominal.vehicle.g, 1e-6);
+  // The mixer of the plant itself (no onboard vehicle) would have hidden the error.
+  auto c2 = plugin.create(f.nominal.vehicle, f.nominal.controller.config_json, f.nominal.simulation.dt);
+  const RunResult hidden = simulate(f.plant, *c2, nullptr, {}, nullptr);
+  EXPECT_NEAR(hidden.trajectory[0].input.u(3), mg, 1e-9 * mg);
+  EXPECT_NEAR(hidden.trajectory.back().x(kO + 2), 0, 1e-9);
 }
 
 TEST(Sweep, SuccessCriterionOnSyntheticTrajectories) {

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -138,9 +139,13 @@ void ControllerWatchdog::arm(double t) {
 void ControllerWatchdog::disarm() { impl_->armed_at.store(0, std::memory_order_release); }
 
 RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, RunObserver* observer,
-                   const std::vector<double>& observe_times, const StuckHandler& on_stuck) {
+                   const std::vector<double>& observe_times, const StuckHandler& on_stuck,
+                   const Vehicle* onboard) {
   const auto start = std::chrono::steady_clock::now();
-  const Mixer mixer(scene.vehicle);
+  // The onboard mixer knows the vehicle the controller was designed for; the rotors are the plant's.
+  const Mixer mixer(onboard ? *onboard : scene.vehicle);
+  const std::optional<Mixer> plant_mixer =
+      onboard ? std::optional<Mixer>(std::in_place, scene.vehicle) : std::nullopt;
   SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy);
   model.initialize(scene.x0);
   controller.reset();
@@ -194,6 +199,16 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
       const Eigen::Vector4d ubar = controller.update(t, s.x);
       if (watchdog) watchdog->disarm();
       s.input = mixer.bound(ubar);
+      if (plant_mixer) {
+        // A plant's rotor saturates at its own sigma_max; u is what its kF and kM make of s.
+        for (int k = 0; k < 4; ++k)
+          if (s.input.s[k] > plant_mixer->s_max()) {
+            s.input.s[k] = plant_mixer->s_max();
+            s.input.sigma[k] = std::sqrt(s.input.s[k]);
+            s.input.clipped[k] = true;
+          }
+        s.input.u = plant_mixer->W() * s.input.s;
+      }
     } catch (const ControllerError& e) {
       if (watchdog) watchdog->disarm();
       r.outcome = Outcome::kControllerError;

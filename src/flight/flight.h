@@ -86,10 +86,12 @@ class ControllerWatchdog {
 };
 
 // observe_times must be increasing and inside [0, duration]. Without on_stuck no watchdog runs
-// (the controller's time limit is then not enforced).
+// (the controller's time limit is then not enforced). onboard: the vehicle the onboard mixer
+// (W^-1 and the bound on s) believes in, when it is not the one flown, scene.vehicle (model error:
+// a sweep's plant); the plant's rotors still saturate at its own sigma_max, and u is W_plant s.
 RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller,
                    RunObserver* observer = nullptr, const std::vector<double>& observe_times = {},
-                   const StuckHandler& on_stuck = nullptr);
+                   const StuckHandler& on_stuck = nullptr, const Vehicle* onboard = nullptr);
 
 // The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits);

@@ -77,7 +77,8 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
       const StuckHandler on_stuck = [&](const RunResult& so_far) {
         options.on_hung(flight_record(sweep, f, so_far), f, so_far, so_far.signal);
       };
-      const RunResult r = simulate(f.plant, *controller, nullptr, {}, on_stuck);
+      // The mixer onboard is the nominal vehicle's, as the controller is: the error is all the plant's.
+      const RunResult r = simulate(f.plant, *controller, nullptr, {}, on_stuck, &f.nominal.vehicle);
       if (r.outcome == Outcome::kInterrupted) continue;  // Not done: --resume flies it again.
       options.on_done(flight_record(sweep, f, r), &f, &r);
       ++done;
