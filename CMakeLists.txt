@@ -18,6 +18,12 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG: Simbody 3.7 ABI)" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
 set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
+# The other side of the same rule: against a Simbody built as Release (scripts/setup.sh
+# --release-simbody), whose StateImpl has the NDEBUG layout, every file is compiled with NDEBUG.
+option(HB_SIMBODY_NDEBUG "Simbody was built with NDEBUG (a Release build): compile with NDEBUG too" OFF)
+if(HB_SIMBODY_NDEBUG)
+  add_compile_definitions(NDEBUG)
+endif()
 
 option(HB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HB_FUZZ "Build only the libFuzzer scene target (needs clang)" OFF)

@@ -2,19 +2,35 @@
 # Shared by run.sh and test.sh: install missing packages, configure and build in build/ (Release,
 # optimized without NDEBUG: see README, "Known pitfalls"). Shows one line per stage and the build's
 # own progress lines; the full output is kept in build/build.log and shown when something fails.
+#
+# scripts/build.sh --release-simbody builds in build-fast/ against the Simbody 3.7 Release build that
+# `scripts/setup.sh --release-simbody` makes, compiling everything with NDEBUG to match it.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/setup.sh"
-mkdir -p "$root/build"
-log="$root/build/build.log"
-echo "build: configuring build/ (Release, without NDEBUG)" >&2
-if ! cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1; then
+dir=build
+config=(-DCMAKE_BUILD_TYPE=Release)
+what="Release, without NDEBUG"
+if [ "${1:-}" = "--release-simbody" ]; then
+  "$root/scripts/setup.sh" --release-simbody
+  dir=build-fast
+  config+=(-DHB_SIMBODY_NDEBUG=ON -DSimbody_DIR="$root/.deps/simbody-3.7-release/lib/cmake/simbody")
+  what="Release with NDEBUG, against Simbody 3.7 Release in .deps/"
+elif [ -n "${1:-}" ]; then
+  echo "build: unknown option '$1' (expected --release-simbody)" >&2
+  exit 2
+else
+  "$root/scripts/setup.sh"
+fi
+mkdir -p "$root/$dir"
+log="$root/$dir/build.log"
+echo "build: configuring $dir/ ($what)" >&2
+if ! cmake -S "$root" -B "$root/$dir" "${config[@]}" >"$log" 2>&1; then
   cat "$log" >&2
   exit 1
 fi
-[ -x "$root/build/hummingbird" ] || echo "build: compiling; a first build takes about 4 minutes on 2 cores" >&2
+[ -x "$root/$dir/hummingbird" ] || echo "build: compiling; a first build takes about 4 minutes on 2 cores" >&2
 set +e
-cmake --build "$root/build" -j"$(nproc)" -- --no-print-directory 2>&1 | tee -a "$log" |
+cmake --build "$root/$dir" -j"$(nproc)" -- --no-print-directory 2>&1 | tee -a "$log" |
   awk '/^\[ *[0-9]+%\] (Building|Linking)/ { print "build: " $0; fflush() }' >&2
 status=${PIPESTATUS[0]}
 set -e

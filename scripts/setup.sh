@@ -2,7 +2,20 @@
 # Installs the Debian 12 packages Hummingbird builds and runs with, if any is missing.
 # Idempotent and quiet when everything is present; needs root (or sudo) only when it installs.
 # Each package and why it is here is listed in README.md ("Dependencies").
+#
+# scripts/setup.sh --release-simbody additionally builds Simbody 3.7 from Debian's own source package
+# (apt-get source simbody, with Debian's patches) as an optimized Release build (-O3, NDEBUG) into
+# .deps/simbody-3.7-release, for large sweeps; `scripts/build.sh --release-simbody` then builds the
+# project against it in build-fast/. The default build stays on Debian's libsimbody-dev.
 set -euo pipefail
+release_simbody=0
+for arg in "$@"; do
+  case "$arg" in
+    --release-simbody) release_simbody=1 ;;
+    *) echo "setup: unknown option '$arg' (expected --release-simbody)" >&2; exit 2 ;;
+  esac
+done
+root=$(cd "$(dirname "$0")/.." && pwd)
 
 packages=(
   build-essential cmake pkg-config   # toolchain
@@ -26,13 +39,52 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-
-echo "setup: installing ${missing[*]}" >&2
 SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
-# Another apt-get (an unattended upgrade, a second terminal) may hold the dpkg lock: wait for it,
-# up to 10 minutes, instead of failing at once.
-$SUDO apt-get -o DPkg::Lock::Timeout=600 update -qq
-$SUDO apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  # Another apt-get (an unattended upgrade, a second terminal) may hold the dpkg lock: wait for it,
+  # up to 10 minutes, instead of failing at once.
+  $SUDO apt-get -o DPkg::Lock::Timeout=600 update -qq
+  $SUDO apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+[ "$release_simbody" -eq 1 ] || exit 0
+
+# --- Simbody 3.7 Release from Debian's source package ----------------------------------------------
+prefix="$root/.deps/simbody-3.7-release"
+if [ -f "$prefix/lib/cmake/simbody/SimbodyConfig.cmake" ] || [ -f "$prefix/lib/x86_64-linux-gnu/cmake/simbody/SimbodyConfig.cmake" ]; then
+  echo "setup: Simbody 3.7 Release is in $prefix" >&2
+  exit 0
+fi
+start=$(date +%s)
+src="$root/.deps/src"
+mkdir -p "$src"
+# apt-get source needs a deb-src entry for Debian's main archive; add one when none answers.
+if ! (cd "$src" && apt-get source --print-uris simbody >/dev/null 2>&1) ||
+   [ -z "$(cd "$src" && apt-get source --print-uris simbody 2>/dev/null | grep -m1 "simbody_")" ]; then
+  echo "setup: adding a deb-src entry for Debian's sources (/etc/apt/sources.list.d/hummingbird-deb-src.sources)" >&2
+  codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
+  printf 'Types: deb-src\nURIs: http://deb.debian.org/debian\nSuites: %s\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
+    "$codename" | $SUDO tee /etc/apt/sources.list.d/hummingbird-deb-src.sources >/dev/null
+  $SUDO apt-get -o DPkg::Lock::Timeout=600 update -qq
+fi
+dpkg-query -W -f='${Status}' dpkg-dev 2>/dev/null | grep -q "install ok installed" ||
+  $SUDO apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends dpkg-dev >/dev/null
+if ! ls -d "$src"/simbody-3.7* >/dev/null 2>&1; then
+  echo "setup: fetching Debian's simbody source package (apt-get source simbody)" >&2
+  (cd "$src" && apt-get source -qq simbody >/dev/null 2>&1)
+fi
+tree=$(ls -d "$src"/simbody-3.7*/ | head -1)
+echo "setup: building Simbody 3.7 Release (-O3, NDEBUG) from $tree into $prefix; about 25 minutes on 2 cores" >&2
+log="$root/.deps/simbody-build.log"
+if ! { cmake -S "$tree" -B "$root/.deps/simbody-build" -DCMAKE_BUILD_TYPE=Release \
+         -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib -DBUILD_TESTING=OFF \
+         -DBUILD_EXAMPLES=OFF -DBUILD_VISUALIZER=OFF -DINSTALL_DOCS=OFF &&
+       cmake --build "$root/.deps/simbody-build" -j"$(nproc)" &&
+       cmake --install "$root/.deps/simbody-build"; } >"$log" 2>&1; then
+  tail -40 "$log" >&2
+  echo "setup: the Simbody build failed; all of it is in $log" >&2
+  exit 1
+fi
+echo "setup: Simbody 3.7 Release installed in $prefix in $(( ($(date +%s) - start) / 60 )) min" >&2

@@ -2,6 +2,8 @@
 // 1 a 10 s hover flight (scenes/hover.yaml) without outputs, and with state.csv written
 // 2 the hover LQR design (linearize, discretize, both Riccati solvers) and the Riccati solve alone
 // 3 compare on the hover scene (replay), to set against the plain run
+// 4 sweeps: one flight of sweeps/roa_tilt.yaml whole and its set-up alone (the per-flight overhead),
+//   and the thread pool with 1 and 2 threads (flights per second: the scaling)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -12,6 +14,8 @@
 #include "app/outputs.h"
 #include "core/lqr_design.h"
 #include "flight/flight.h"
+#include "sweep/runner.h"
+#include "sweep/sweep.h"
 
 namespace hummingbird {
 namespace {
@@ -121,6 +125,43 @@ void BM_RenderFramesPipelined(benchmark::State& st) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_RenderFramesPipelined)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
+
+// One sweep flight as the pool flies it: its scenes from (sweep, index), the plugin's create() with
+// its dlqr, then simulate(). With duration one sample, what is left is the per-flight set-up (scene
+// copy and parse, Simbody topology and initialization, create()): set against the whole flight.
+const std::string kRoa = std::string(HB_SOURCE_DIR) + "/sweeps/roa_tilt.yaml";
+void sweep_flight(benchmark::State& st, bool setup_only) {
+  const Sweep sweep = load_sweep(kRoa);
+  const ControllerPlugin plugin(resolve_plugin("lqr_hover", HB_BUILD_DIR));
+  const long index = 16 * 33 + 20;  // theta3 0 deg, theta2 20 deg: recovers, a whole 10 s flight.
+  for (auto _ : st) {
+    FlightScenes f = make_flight(sweep, index);
+    if (setup_only) f.plant.simulation.duration = f.plant.simulation.dt;
+    auto c = plugin.create(f.nominal.vehicle, f.nominal.controller.config_json, f.nominal.simulation.dt);
+    const RunResult r = simulate(f.plant, *c, nullptr, {}, nullptr, &f.nominal.vehicle);
+    benchmark::DoNotOptimize(r.trajectory.back().x(0));
+  }
+}
+void BM_SweepFlight(benchmark::State& st) { sweep_flight(st, false); }
+void BM_SweepFlightSetupOnly(benchmark::State& st) { sweep_flight(st, true); }
+BENCHMARK(BM_SweepFlight)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_SweepFlightSetupOnly)->Unit(benchmark::kMillisecond)->MinTime(2);
+
+// The pool: the 5 x 33 flights of roa_tilt's lqr_hover half around zero roll, with 1 and 2 threads.
+void BM_SweepPool(benchmark::State& st) {
+  const Sweep sweep = load_sweep(kRoa);
+  const ControllerPlugin plugin(resolve_plugin("lqr_hover", HB_BUILD_DIR));
+  std::vector<long> indices;
+  for (long i = 14 * 33; i < 19 * 33; ++i) indices.push_back(i);
+  RunnerOptions opts;
+  opts.jobs = static_cast<int>(st.range(0));
+  opts.on_done = [](const FlightRecord&, const FlightScenes*, const RunResult*) {};
+  opts.on_hung = [](const FlightRecord&, const FlightScenes&, const RunResult&, int) { std::abort(); };
+  long flights = 0;
+  for (auto _ : st) flights += run_flights(sweep, {&plugin}, indices, opts).done;
+  st.counters["flights_per_s"] = benchmark::Counter(static_cast<double>(flights), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepPool)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->MinTime(10);
 
 }  // namespace
 }  // namespace hummingbird
