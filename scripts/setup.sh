@@ -80,7 +80,8 @@ echo "setup: building Simbody 3.7 Release (-O3, NDEBUG) from $tree into $prefix;
 log="$root/.deps/simbody-build.log"
 if ! { cmake -S "$tree" -B "$root/.deps/simbody-build" -DCMAKE_BUILD_TYPE=Release \
          -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib -DBUILD_TESTING=OFF \
-         -DBUILD_EXAMPLES=OFF -DBUILD_VISUALIZER=OFF -DINSTALL_DOCS=OFF &&
+         -DBUILD_EXAMPLES=OFF -DBUILD_VISUALIZER=OFF -DINSTALL_DOCS=OFF \
+         -DSIMBODY_VISUALIZER_INSTALL_DIR="$prefix/libexec/simbody" &&
        cmake --build "$root/.deps/simbody-build" -j"$(nproc)" &&
        cmake --install "$root/.deps/simbody-build"; } >"$log" 2>&1; then
   tail -40 "$log" >&2

@@ -2,8 +2,8 @@
 # kF from -30 % to +30 % of the nominal 1e-5, while lqr_hover is designed on the nominal vehicle of
 # homework 4 (0.5 kg, kF = 1e-5) and flies from homework 4's start. The LQR has no integral action:
 # a mass error leaves a steady altitude offset (1.52 m per kg), so success here is within 25 cm and
-# 0.01 rad from t = 8 s. (The flight loop mixes u into spin rates with the flown vehicle's kF, so a kF
-# error shows only through saturation.)
+# 0.01 rad from t = 8 s. The onboard mixer turns u into spin rates with the nominal W (kF = 1e-5), so
+# a kF error is a real thrust error, as a mass error is.
 name: mass_error
 scene: ../scenes/hover.yaml
 controllers: [lqr_hover]
