@@ -96,7 +96,11 @@ cmp -s "$tmp/j1/results.csv" "$tmp/kill2/results.csv" && ok || fail "rerun after
 # --- Across MPI ranks ---------------------------------------------------------------------------------
 # mpirun as root in CI needs --allow-run-as-root; two ranks on a small machine need --oversubscribe.
 if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
-  mpi=(mpirun --allow-run-as-root --oversubscribe -n 2)
+  # Under the sanitizer suite, LeakSanitizer is off for the ranks only: Open MPI's components leak at
+  # exit from modules already unloaded, which LSan can neither name nor suppress. ASan and UBSan stay
+  # on; our own code's leaks are checked on the same paths by the one-process sweeps above.
+  mpi=(env "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+       mpirun --allow-run-as-root --oversubscribe -n 2)
   expect_status 0 "mpirun -n 2" -- "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/m2" --quiet --keep all
   cmp -s "$tmp/j1/results.csv" "$tmp/m2/results.csv" && ok || fail "results.csv differs between --jobs 1 and mpirun -n 2"
   grep -q '"ranks": 2' "$tmp/m2/sweep.json" && ok || fail "mpirun: sweep.json does not say 2 ranks"
