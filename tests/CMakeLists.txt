@@ -45,5 +45,10 @@ if(VALGRIND)
   add_test(NAME simbody_valgrind COMMAND ${VALGRIND} --error-exitcode=99 --quiet
     $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --duration 0.3
     --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-movie --no-plots --quiet)
+  # The same with every realism effect on (rotor speeds as Measure::Integrate states, two more force
+  # kinds).
+  add_test(NAME simbody_valgrind_effects COMMAND ${VALGRIND} --error-exitcode=99 --quiet
+    $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/windy.yaml --duration 0.05
+    --out ${PROJECT_BINARY_DIR}/valgrind_run_effects --no-frames --no-movie --no-plots --quiet)
 endif()
 add_subdirectory(bench)

@@ -33,6 +33,16 @@ grep -v -e '^sensors:' -e '^  noise_std:' -e '^  delay_samples:' -e '^  seed: 7'
 expect_status 0 quiet -- "$hb" run "$tmp/quiet.yaml" --duration 1 --out "$tmp/windy" --no-frames --no-movie --no-plots --quiet
 [ ! -e "$tmp/windy/measured.csv" ] && ok || fail "a stale measured.csv stayed"
 
+# Frames peek at copies of the state: with the rotor speeds as states too, state.csv is the same
+# with or without them.
+expect_status 0 frames -- "$hb" run "$src/scenes/windy.yaml" --duration 0.5 --out "$tmp/framed" --no-movie --no-plots --quiet
+expect_status 0 noframes -- "$hb" run "$src/scenes/windy.yaml" --duration 0.5 --out "$tmp/unframed" --no-frames --no-movie --no-plots --quiet
+cmp -s "$tmp/framed/state.csv" "$tmp/unframed/state.csv" && ok || fail "frames changed windy's state.csv"
+[ "$(ls "$tmp/framed/frames" | wc -l)" -eq 16 ] && ok || fail "frames: $(ls "$tmp/framed/frames" | wc -l)"
+# summary.json records the effects as flown.
+grep -q '"time_constant": 0.005' "$tmp/unframed/summary.json" && grep -q '"delay_samples": 1' "$tmp/unframed/summary.json" \
+  && ok || fail "summary.json lacks the effects"
+
 # 3. Bad values: exit 2, file:line, key.
 bad() {  # NAME YAML KEY PHRASE
   printf '%s\n' "$2" > "$tmp/bad.yaml"

@@ -191,6 +191,19 @@ nlohmann::json scene_json(const Scene& s) {
   if (s.output.camera_target) camera["target"] = vec(*s.output.camera_target);
   j["output"] = {
       {"fps", s.output.fps}, {"width", s.output.width}, {"height", s.output.height}, {"camera", camera}};
+  // The realism effects as flown (all zero: the homework's ideal model).
+  const Effects& e = s.effects;
+  j["motors"] = {{"time_constant", e.motors.time_constant}};
+  j["aero"] = {{"rotor_drag", e.aero.rotor_drag}, {"body_drag", vec(e.aero.body_drag)}};
+  j["wind"] = {{"velocity", vec(e.wind.velocity)},
+               {"gusts",
+                {{"std", vec(e.wind.gusts.std)},
+                 {"correlation_time", e.wind.gusts.correlation_time},
+                 {"seed", e.wind.gusts.seed}}}};
+  j["sensors"] = {{"noise_std",
+                   {{"o", s.sensors.std_o}, {"theta", s.sensors.std_theta}, {"v", s.sensors.std_v}, {"w", s.sensors.std_w}}},
+                  {"delay_samples", s.sensors.delay_samples},
+                  {"seed", s.sensors.seed}};
   return j;
 }
 
