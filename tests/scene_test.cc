@@ -486,6 +486,20 @@ std::vector<NumericKey> numeric_keys() {
                     "analysis: {bounding_examples: [" + vec(i, {"0", "0", "0", "5"}) + "]}\n"});
   for (const char* k : {"reference_accuracy", "simulation_accuracy", "singular_cos_theta2"})
     keys.push_back({std::string("compare.") + k, std::string("compare: {") + k + ": @}\n"});
+  // The realism effects.
+  keys.push_back({"motors.time_constant", "motors: {time_constant: @}\n"});
+  keys.push_back({"aero.rotor_drag", "aero: {rotor_drag: @}\n"});
+  for (int i = 0; i < 3; ++i) {
+    keys.push_back({"aero.body_drag" + idx(i), "aero: {body_drag: " + vec(i, {"0.005", "0.005", "0.01"}) + "}\n"});
+    keys.push_back({"wind.velocity" + idx(i), "wind: {velocity: " + vec(i, {"3", "0", "0"}) + "}\n"});
+    keys.push_back({"wind.gusts.std" + idx(i), "wind: {gusts: {std: " + vec(i, {"0.5", "0.5", "0.2"}) + "}}\n"});
+  }
+  keys.push_back({"wind.gusts.correlation_time", "wind: {gusts: {correlation_time: @}}\n"});
+  keys.push_back({"wind.gusts.seed", "wind: {gusts: {seed: @}}\n"});
+  for (const char* k : {"o", "theta", "v", "w"})
+    keys.push_back({std::string("sensors.noise_std.") + k, std::string("sensors: {noise_std: {") + k + ": @}}\n"});
+  keys.push_back({"sensors.delay_samples", "sensors: {delay_samples: @}\n"});
+  keys.push_back({"sensors.seed", "sensors: {seed: @}\n"});
   return keys;
 }
 
