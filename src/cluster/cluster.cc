@@ -1,7 +1,9 @@
 #include "cluster/cluster.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
 #ifdef HB_WITH_MPI
 #include <mpi.h>
@@ -66,7 +68,16 @@ std::string Cluster::library() {
 void Cluster::send(int to, int tag, const std::string& bytes) {
 #ifdef HB_WITH_MPI
   if (bytes.size() > static_cast<size_t>(INT32_MAX)) throw std::runtime_error("MPI: message over 2 GiB");
-  check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD), "MPI_Send");
+  // Non-blocking, then tested with short sleeps: a blocking MPI_Send of a large message spins on
+  // its core until the receiver polls, which would take the core from this rank's flights.
+  MPI_Request request;
+  check(MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD, &request),
+        "MPI_Isend");
+  for (int done = 0;;) {
+    check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "MPI_Test");
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
 #else
   (void)to, (void)tag, (void)bytes;
   throw std::logic_error("Cluster::send without MPI");

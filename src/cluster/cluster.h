@@ -25,7 +25,7 @@ class Cluster {
   // "Open MPI 4.1.4" style name of the library, or "" when built without MPI.
   static std::string library();
 
-  // Point to point, blocking until the message is handed over (the receiver polls).
+  // Point to point; returns when the message is handed over (the receiver polls), sleeping meanwhile.
   void send(int to, int tag, const std::string& bytes);
   // A message waiting from anyone, received; false when there is none.
   bool poll(int* from, int* tag, std::string* bytes);
