@@ -98,11 +98,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"wind:\n  velocity: [300, 0, 0]\n", "wind.velocity[0]", 2, "wind speed (m/s)"},
         BadCase{"wind:\n  gusts: {std: [1, 1, -1]}\n", "wind.gusts.std[2]", 2, "standard deviation"},
         BadCase{"wind:\n  gusts:\n    std: [.nan, 1, 1]\n", "wind.gusts.std[0]", 3, "finite number"},
-        BadCase{"wind:\n  gusts:\n    correlation_time: 0\n", "wind.gusts.correlation_time", 3, "correlation time"},
+        BadCase{"wind:\n  gusts:\n    correlation_time: 0\n", "wind.gusts.correlation_time", 3,
+                "correlation time"},
         BadCase{"wind:\n  gusts:\n    seed: 1.5\n", "wind.gusts.seed", 3, "whole number"},
         BadCase{"wind:\n  gusts:\n    seed: -1\n", "wind.gusts.seed", 3, "whole number"},
         BadCase{"sensors:\n  noise_std: {o: .nan}\n", "sensors.noise_std.o", 2, "finite number"},
-        BadCase{"sensors:\n  noise_std:\n    theta: -0.1\n", "sensors.noise_std.theta", 3, "standard deviation (rad)"},
+        BadCase{"sensors:\n  noise_std:\n    theta: -0.1\n", "sensors.noise_std.theta", 3,
+                "standard deviation (rad)"},
         BadCase{"sensors:\n  noise_std: {x: 1}\n", "sensors.noise_std.x", 2, "unknown key"},
         BadCase{"sensors:\n  delay_samples: 1.5\n", "sensors.delay_samples", 2, "whole number"},
         BadCase{"sensors:\n  delay_samples: 1001\n", "sensors.delay_samples", 2, "from 0 to 1000"},
@@ -490,14 +492,17 @@ std::vector<NumericKey> numeric_keys() {
   keys.push_back({"motors.time_constant", "motors: {time_constant: @}\n"});
   keys.push_back({"aero.rotor_drag", "aero: {rotor_drag: @}\n"});
   for (int i = 0; i < 3; ++i) {
-    keys.push_back({"aero.body_drag" + idx(i), "aero: {body_drag: " + vec(i, {"0.005", "0.005", "0.01"}) + "}\n"});
+    keys.push_back(
+        {"aero.body_drag" + idx(i), "aero: {body_drag: " + vec(i, {"0.005", "0.005", "0.01"}) + "}\n"});
     keys.push_back({"wind.velocity" + idx(i), "wind: {velocity: " + vec(i, {"3", "0", "0"}) + "}\n"});
-    keys.push_back({"wind.gusts.std" + idx(i), "wind: {gusts: {std: " + vec(i, {"0.5", "0.5", "0.2"}) + "}}\n"});
+    keys.push_back(
+        {"wind.gusts.std" + idx(i), "wind: {gusts: {std: " + vec(i, {"0.5", "0.5", "0.2"}) + "}}\n"});
   }
   keys.push_back({"wind.gusts.correlation_time", "wind: {gusts: {correlation_time: @}}\n"});
   keys.push_back({"wind.gusts.seed", "wind: {gusts: {seed: @}}\n"});
   for (const char* k : {"o", "theta", "v", "w"})
-    keys.push_back({std::string("sensors.noise_std.") + k, std::string("sensors: {noise_std: {") + k + ": @}}\n"});
+    keys.push_back(
+        {std::string("sensors.noise_std.") + k, std::string("sensors: {noise_std: {") + k + ": @}}\n"});
   keys.push_back({"sensors.delay_samples", "sensors: {delay_samples: @}\n"});
   keys.push_back({"sensors.seed", "sensors: {seed: @}\n"});
   return keys;

@@ -201,7 +201,10 @@ nlohmann::json scene_json(const Scene& s) {
                  {"correlation_time", e.wind.gusts.correlation_time},
                  {"seed", e.wind.gusts.seed}}}};
   j["sensors"] = {{"noise_std",
-                   {{"o", s.sensors.std_o}, {"theta", s.sensors.std_theta}, {"v", s.sensors.std_v}, {"w", s.sensors.std_w}}},
+                   {{"o", s.sensors.std_o},
+                    {"theta", s.sensors.std_theta},
+                    {"v", s.sensors.std_v},
+                    {"w", s.sensors.std_w}}},
                   {"delay_samples", s.sensors.delay_samples},
                   {"seed", s.sensors.seed}};
   return j;

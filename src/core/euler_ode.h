@@ -27,11 +27,11 @@ struct ModelErrors {
   bool transpose_S = false;      // Use S(theta)^T in place of S(theta).
   bool R_in_xyz = false;         // Build R_1^0 as Rx Ry Rz instead of Rz Ry Rx.
   // Mistakes in the realism terms (core/effects_ode.h, flight/sensors.h).
-  bool lag_tau_doubled = false;      // sigma' = (sigma_cmd - sigma) / (2 tau).
+  bool lag_tau_doubled = false;         // sigma' = (sigma_cmd - sigma) / (2 tau).
   bool rotor_drag_no_rotation = false;  // Rotor drag from the CoM's air velocity, without w x p_i.
-  bool body_drag_linear = false;     // Body drag -diag(c) va, without the |va| factor.
-  bool wind_sign = false;            // Air velocity v + wind instead of v - wind.
-  bool sensor_noise_reseeded = false;  // The reference's sensors draw their noise with seed + 1.
+  bool body_drag_linear = false;        // Body drag -diag(c) va, without the |va| factor.
+  bool wind_sign = false;               // Air velocity v + wind instead of v - wind.
+  bool sensor_noise_reseeded = false;   // The reference's sensors draw their noise with seed + 1.
 };
 
 // R_1^0 for ZYX angles (theta1 about z, theta2 about y, theta3 about x): the seed's matrix (3).

@@ -146,7 +146,8 @@ struct SimbodyModel::Impl {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::MobilizedBody::Free body;
-  SimTK::Measure_<Vec4>::Variable sigma;  // The held value: the spin rates, or with lag the command.
+  // The held value: the spin rates, or with motor lag the command.
+  SimTK::Measure_<Vec4>::Variable sigma;
   SimTK::Measure_<Vec4>::Integrate sigma_lagged;  // With motor lag: the achieved spin rates.
   // Its initial condition: an integrator's initialize() sets the integral to this value.
   SimTK::Measure_<Vec4>::Variable sigma_initial;

@@ -28,7 +28,9 @@ ReferenceModel::ReferenceModel(const Vehicle& vehicle, double accuracy, double s
     : vehicle_(vehicle),
       effects_(effects),
       wind_(effects.wind),
-      accuracy_(accuracy), singular_cos_(singular_cos_theta2), errors_(errors) {
+      accuracy_(accuracy),
+      singular_cos_(singular_cos_theta2),
+      errors_(errors) {
   Vehicle for_mixer = vehicle;
   if (errors.flip_kM) for_mixer.kM = -vehicle.kM;
   W_ = build_W(for_mixer);

@@ -13,8 +13,8 @@
 #include "core/effects.h"
 #include "core/euler_ode.h"
 #include "core/mixer.h"
-#include "core/wind.h"
 #include "core/vehicle.h"
+#include "core/wind.h"
 
 namespace hummingbird {
 

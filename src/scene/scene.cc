@@ -463,7 +463,8 @@ AeroModel read_aero(const Reader& r, const YAML::Node& n) {
   r.map(n, k, {"rotor_drag", "body_drag"});
   AeroModel a;
   if (const YAML::Node kd = n["rotor_drag"])
-    a.rotor_drag = r.in_range(kd, k + ".rotor_drag", 0, kMaxRotorDrag, false, "a rotor drag coefficient (kg/rad)");
+    a.rotor_drag =
+        r.in_range(kd, k + ".rotor_drag", 0, kMaxRotorDrag, false, "a rotor drag coefficient (kg/rad)");
   if (const YAML::Node c = n["body_drag"]) {
     r.numbers(c, k + ".body_drag", 3);
     for (int i = 0; i < 3; ++i)
@@ -478,7 +479,8 @@ Eigen::Vector3d bounded_vec3(const Reader& r, const YAML::Node& n, const std::st
                              bool non_negative, const std::string& what) {
   r.numbers(n, key, 3);
   Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) v(i) = r.in_range(n[i], key + "[" + std::to_string(i) + "]", non_negative ? 0 : -max, max, false, what);
+  for (int i = 0; i < 3; ++i)
+    v(i) = r.in_range(n[i], key + "[" + std::to_string(i) + "]", non_negative ? 0 : -max, max, false, what);
   return v;
 }
 
@@ -486,14 +488,17 @@ WindModel read_wind(const Reader& r, const YAML::Node& n) {
   const std::string k = "wind";
   r.map(n, k, {"velocity", "gusts"});
   WindModel w;
-  if (n["velocity"]) w.velocity = bounded_vec3(r, n["velocity"], k + ".velocity", kMaxWindSpeed, false, "a wind speed (m/s)");
+  if (n["velocity"])
+    w.velocity = bounded_vec3(r, n["velocity"], k + ".velocity", kMaxWindSpeed, false, "a wind speed (m/s)");
   if (const YAML::Node g = n["gusts"]) {
     const std::string gk = k + ".gusts";
     r.map(g, gk, {"std", "correlation_time", "seed"});
-    if (g["std"]) w.gusts.std = bounded_vec3(r, g["std"], gk + ".std", kMaxWindSpeed, true, "a standard deviation (m/s)");
+    if (g["std"])
+      w.gusts.std = bounded_vec3(r, g["std"], gk + ".std", kMaxWindSpeed, true, "a standard deviation (m/s)");
     if (g["correlation_time"])
-      w.gusts.correlation_time = r.in_range(g["correlation_time"], gk + ".correlation_time", kMinGustCorrelationTime,
-                                            kMaxGustCorrelationTime, false, "a correlation time (s)");
+      w.gusts.correlation_time =
+          r.in_range(g["correlation_time"], gk + ".correlation_time", kMinGustCorrelationTime,
+                     kMaxGustCorrelationTime, false, "a correlation time (s)");
     if (g["seed"]) w.gusts.seed = read_seed(r, g["seed"], gk + ".seed");
   }
   return w;
