@@ -87,6 +87,7 @@ add_library(hb_app STATIC
   app/outputs.cc
   app/commands.cc
   app/media.cc
+  app/plots.cc
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)

@@ -118,7 +118,7 @@ paper=$(tree_sum "$tmp/paper")
 expect_status 2 "symlinked plots/" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet
 expect_message "symlinked plots/" "'plots'"
 expect_status 2 "symlinked plots/, --force" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet --force
-[ "$(tree_sum "$tmp/paper")" = "$paper" ] && [ "$(ls "$tmp/paper" | wc -l)" -eq 6 ] && ok || fail "symlinked plots/: the linked figures changed"
+[ "$(tree_sum "$tmp/paper")" = "$paper" ] && [ "$(ls "$tmp/paper" | wc -l)" -eq 7 ] && ok || fail "symlinked plots/: the linked figures changed"
 # The lock beside the folder is never written through a link or over someone's file.
 mkdir -p "$tmp/locks" && echo "precious data" >"$tmp/locks/precious.txt" && ln -s precious.txt "$tmp/locks/.res.lock"
 echo "my notes" >"$tmp/locks/.res2.lock"

@@ -15,6 +15,7 @@
 
 #include "app/media.h"
 #include "app/outputs.h"
+#include "app/plots.h"
 #include "app/prepare.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
@@ -257,7 +258,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   }
   bool plots_written = false;
   if (args.plots && outcome != Outcome::kInterrupted && outcome != Outcome::kOutputError) {
-    const PlotResult p = write_plots(scene, out);
+    const PlotResult p = write_plots(scene, out, controller_name);
     if (p.stop_signal) {
       outcome = Outcome::kInterrupted;
       signal = p.stop_signal;

@@ -145,6 +145,27 @@ bool png_complete(const std::string& path) {
   return in.read(tail, 12) && std::memcmp(tail, "\0\0\0\0IEND", 8) == 0;
 }
 
+bool pdf_complete(const std::string& path) {
+  // A PDF starts with "%PDF-" and its trailer ends with "%%EOF" (and maybe an end of line): a file
+  // cut short by a full disk has no trailer.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  if (size < 16) return false;
+  char head[5], tail[8];
+  in.seekg(0);
+  if (!in.read(head, 5) || std::memcmp(head, "%PDF-", 5) != 0) return false;
+  in.seekg(size - 8);
+  if (!in.read(tail, 8)) return false;
+  const std::string t(tail, 8);
+  return t.find("%%EOF") != std::string::npos;
+}
+
+bool picture_complete(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".pdf" ? pdf_complete(path) : png_complete(path);
+}
+
 bool mp4_complete(const std::string& path) {
   // Top-level boxes (32-bit big-endian size, 4-character type) must tile the file exactly, and one
   // of them is the movie header 'moov' (written last by ffmpeg, so a cut file has none).
@@ -464,7 +485,7 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
   if (r.stop_signal || !r.warnings.empty()) return r;
   for (const std::string& f : files) {
     const std::string path = dir + "/" + f;
-    if (png_complete(path)) continue;
+    if (picture_complete(path)) continue;
     const std::string full = disk_full_cause(path);
     std::remove(path.c_str());  // Every cut picture goes; the first one names the failure.
     if (!full.empty()) {
@@ -476,78 +497,27 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
   return r;
 }
 
-PlotResult write_plots(const Scene& scene, const std::string& dir) {
-  struct Plot {
-    const char* file;
-    const char* title;
-    const char* ylabel;
-    std::vector<std::pair<int, const char*>> columns;  // 1-based CSV column, legend.
-    bool held = false;          // u and sigma are held over each period: drawn as steps.
-    bool sigma_limits = false;  // Draw 0 and sigma_max, and fix the y range around them.
-  };
-  const std::vector<Plot> plots = {
-      {"position", "Position o_1^0", "position (m)", {{2, "o_1"}, {3, "o_2"}, {4, "o_3 (down)"}}},
-      {"orientation",
-       "Orientation: ZYX Euler angles",
-       "angle (rad)",
-       {{5, "theta_1 (yaw, about z)"}, {6, "theta_2 (pitch, about y)"}, {7, "theta_3 (roll, about x)"}}},
-      {"velocity", "Linear velocity v_{0,1}^0", "velocity (m/s)", {{8, "v_1"}, {9, "v_2"}, {10, "v_3"}}},
-      {"angular_velocity",
-       "Angular velocity w_{0,1}^1",
-       "angular velocity (rad/s)",
-       {{11, "w_1"}, {12, "w_2"}, {13, "w_3"}}},
-      {"input",
-       "Input u (achieved, after bounding)",
-       "u_1..u_3 (N m), u_4 (N)",
-       {{14, "u_1 (N m)"}, {15, "u_2 (N m)"}, {16, "u_3 (N m)"}, {17, "u_4 (N)"}},
-       true},
-      {"spin_rates",
-       "Propeller spin rates",
-       "spin rate (rad/s)",
-       {{18, "sigma_1"}, {19, "sigma_2"}, {20, "sigma_3"}, {21, "sigma_4"}},
-       true,
-       true},
-  };
-  const double sigma_max = scene.vehicle.sigma_max;
-  std::ostringstream gp;
-  for (const Plot& p : plots) {
-    gp << "set output 'plots/" << p.file << ".png'\n"
-       << "set title '" << p.title << " - " << scene.name << "' noenhanced\n"
-       << "set ylabel '" << p.ylabel << "'\n";
-    if (p.sigma_limits)
-      gp << "set yrange [-0.05*" << sigma_max << ":1.08*" << sigma_max << "]\n";
-    else
-      gp << "set autoscale y\n";
-    gp << "plot ";
-    for (size_t i = 0; i < p.columns.size(); ++i)
-      gp << (i ? ", " : "") << "'state.csv' using 1:" << p.columns[i].first << " skip 1 with "
-         << (p.held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
-    if (p.sigma_limits)
-      gp << ", " << sigma_max
-         << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
-    gp << "\n";
-  }
-  std::vector<std::string> files;
-  for (const Plot& p : plots) files.push_back(std::string("plots/") + p.file + ".png");
-  return run_gnuplot(dir, gp.str(), "plots", files);
-}
-
 PlotResult write_compare_plot(const std::string& dir, double tolerance) {
   // compare.csv: t, 12 simulated and 12 reference state columns, then the four errors.
   constexpr int kFirstErrorColumn = 1 + 2 * 12 + 1;
   std::ostringstream gp;
   gp << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
      << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
-     << "set output 'plots/compare_errors.png'\n"
-     << "f(x) = x > 0 ? x : 1/0\n"
-     << "plot ";
+     << "f(x) = x > 0 ? x : 1/0\n";
+  std::ostringstream plot;
+  plot << "plot ";
   const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
                          "|{/Symbol D}w| (rad/s)"};
   for (int k = 0; k < 4; ++k)
-    gp << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
-       << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
-  gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
-  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png"});
+    plot << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
+         << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
+  plot << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
+  // The same plot as PNG and as PDF.
+  gp << "set output 'plots/compare_errors.png'\n"
+     << plot.str() << "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n"
+     << "set output 'plots/compare_errors.pdf'\n"
+     << plot.str() << "unset output\n";
+  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png", "plots/compare_errors.pdf"});
 }
 
 }  // namespace hummingbird

@@ -72,12 +72,10 @@ struct PlotResult {
 // grid, x label 'time t (s)'; body may set others), then body. The script must name files only
 // relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
 // parser; DIR/plots is created. what names the output in the warnings (gnuplot missing or failing:
-// the rest goes on). Every file of files must be a whole PNG afterwards: a cut one is removed, and is
-// an error when the disk is full, else a warning.
+// the rest goes on). Every file of files must be a whole PNG (or PDF, by its extension) afterwards:
+// a cut one is removed, and is an error when the disk is full, else a warning.
 PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
                        const std::vector<std::string>& files);
-// The six plots of homework problem 4 from DIR/state.csv into DIR/plots.
-PlotResult write_plots(const Scene& scene, const std::string& dir);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
 // The grid spacing (m) for a ground grid of this half extent: 0.25 m while that draws at most
@@ -89,6 +87,10 @@ bool on_path(const std::string& program);
 // Whether a PNG file is whole (signature and a final IEND chunk), and whether an MP4 file is (its
 // top-level boxes tile it and one is 'moov'): gnuplot and ffmpeg do not always report a failed write.
 bool png_complete(const std::string& path);
+// Whether a PDF is whole: "%PDF-" first and "%%EOF" in its last bytes.
+bool pdf_complete(const std::string& path);
+// png_complete or pdf_complete, by the file's extension.
+bool picture_complete(const std::string& path);
 bool mp4_complete(const std::string& path);
 // Writes RGB pixels (rows top to bottom) as a PNG, fast compression; a failed write leaves no file.
 // Throws std::runtime_error naming the file and the cause.

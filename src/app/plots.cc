@@ -1,0 +1,254 @@
+// 1 a Region is a part of the page (screen fractions); margins() puts the plot area at fixed
+//   fractions of it, so every figure's axes sit in the same place;
+// 2 one function per figure writes its settings and plot commands for a region (input: two panels);
+// 3 plots_script() draws each figure alone as PNG and as PDF, then all six tiled on the overview.
+// state.csv's columns (src/app/outputs.cc): t, o 2-4, theta 5-7, v 8-10, w 11-13, u 14-17,
+// sigma 18-21, ubar 22-25.
+#include "app/plots.h"
+
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace hummingbird {
+namespace {
+
+// Columns of state.csv (1-based, as gnuplot counts).
+constexpr int kColO = 2, kColTheta = 5, kColV = 8, kColW = 11, kColU = 14, kColSigma = 18,
+              kColUbar = 22;
+
+// A part of the page in screen fractions (gnuplot's "screen" coordinates: y up).
+struct Region {
+  double x0, y0, x1, y1;
+};
+// The plot area inside every region, as fractions of it: the same for all six, so they tile.
+constexpr double kLeft = 0.10, kRight = 0.74, kBottom = 0.12, kTop = 0.89;
+// The input figure's two panels: torques above, thrust below.
+constexpr double kSplitTop = 0.53, kSplitBottom = 0.49;
+// Pixel size of one figure alone, and the overview's page (two columns of three).
+constexpr int kFigureW = 1000, kFigureH = 600, kOverviewTitleH = 50;
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+// The plot area's margins and the legend's place (right of the plot area, at its top) in a region.
+std::string margins(const Region& r, double bottom = kBottom, double top = kTop) {
+  const double w = r.x1 - r.x0, h = r.y1 - r.y0;
+  return "set lmargin at screen " + num(r.x0 + kLeft * w) + "\nset rmargin at screen " +
+         num(r.x0 + kRight * w) + "\nset bmargin at screen " + num(r.y0 + bottom * h) +
+         "\nset tmargin at screen " + num(r.y0 + top * h) + "\nset key at screen " +
+         num(r.x0 + (kRight + 0.02) * w) + ", " + num(r.y0 + top * h) +
+         " left top Left reverse samplen 3\n";
+}
+
+struct Context {
+  std::string subtitle;  // " - hover, lqr_hover", escaped for enhanced text.
+  std::array<std::optional<double>, 3> target;
+};
+
+// Settings every figure starts from (a figure changes only what it needs after these).
+const char* kFigureDefaults =
+    "set autoscale xy\nset format x '%g'\nset format y '%g'\nset xlabel 'time t (s)'\nunset y2tics\n"
+    "set ytics mirror\nset autoscale xfix\n";
+
+std::string series(int column, const std::string& title, int lt, bool held, const std::string& style = "lw 2") {
+  return "'state.csv' using 1:" + std::to_string(column) + " skip 1 with " + (held ? "steps" : "lines") +
+         " lt " + std::to_string(lt) + " " + style + " title '" + title + "'";
+}
+
+void position(std::ostream& gp, const Context& c, const Region& r) {
+  gp << kFigureDefaults << margins(r) << "set title 'Position o@^0_1" << c.subtitle << "'\n"
+     << "set ylabel 'position (m)'\nplot "
+     << series(kColO, "o_1", 1, false) << ", " << series(kColO + 1, "o_2", 2, false) << ", "
+     << series(kColO + 2, "o_3 (z down)", 3, false);
+  bool first = true;
+  for (int i = 0; i < 3; ++i) {
+    if (!c.target[i]) continue;
+    gp << ", " << num(*c.target[i]) << " with lines lt " << i + 1 << " lw 1.5 dt (8,5) title '"
+       << (first ? "target (dashed)" : "") << "'";
+    first = false;
+  }
+  gp << "\n";
+}
+
+void orientation(std::ostream& gp, const Context& c, const Region& r) {
+  // Unwrapped: each step's change is taken in (-pi, pi], so a crossing of +-pi adds no 2 pi jump;
+  // drawn in degrees (the only axis). gnuplot's comma operator carries the running angle per row.
+  gp << kFigureDefaults << margins(r)
+     << "set title 'Orientation: ZYX Euler angles {/Symbol q}, unwrapped" << c.subtitle << "'\n"
+     << "set ylabel 'angle (deg)'\nplot ";
+  const char* names[] = {"{/Symbol q}_1 (yaw, about z)", "{/Symbol q}_2 (pitch, about y)",
+                         "{/Symbol q}_3 (roll, about x)"};
+  for (int i = 0; i < 3; ++i) {
+    const std::string a = "a" + std::to_string(i + 1), p = "p" + std::to_string(i + 1),
+                      col = "column(" + std::to_string(kColTheta + i) + ")";
+    // first<i> marks the curve's first row (set before each figure).
+    gp << (i ? ", " : "") << "'state.csv' skip 1 using 1:(" << a << " = (first" << i + 1 << " ? " << col
+       << " : " << a << " + wrap(" << col << " - " << p << ")), first" << i + 1 << " = 0, " << p << " = "
+       << col << ", " << a << " * 180 / pi) with lines lt " << i + 1 << " lw 2 title '" << names[i] << "'";
+  }
+  gp << "\n";
+}
+
+void velocity(std::ostream& gp, const Context& c, const Region& r) {
+  gp << kFigureDefaults << margins(r) << "set title 'Linear velocity v@^0_{0,1}" << c.subtitle << "'\n"
+     << "set ylabel 'velocity (m/s)'\nplot " << series(kColV, "v_1", 1, false) << ", "
+     << series(kColV + 1, "v_2", 2, false) << ", " << series(kColV + 2, "v_3", 3, false) << "\n";
+}
+
+void angular_velocity(std::ostream& gp, const Context& c, const Region& r) {
+  gp << kFigureDefaults << margins(r) << "set title 'Angular velocity w@^1_{0,1}" << c.subtitle << "'\n"
+     << "set ylabel 'angular velocity (rad/s)'\nplot " << series(kColW, "w_1", 1, false) << ", "
+     << series(kColW + 1, "w_2", 2, false) << ", " << series(kColW + 2, "w_3", 3, false) << "\n";
+}
+
+// u (achieved, after bounding) as broad translucent steps, ubar (asked) dashed on top in the same
+// colour: where they part, the bounding algorithm clipped.
+std::string achieved_and_asked(int i) {
+  const std::string n = std::to_string(i + 1);
+  return series(kColU + i, "u_" + n, i + 1, true, "lw 5 lc rgb ucolor" + n) + ", " +
+         series(kColUbar + i, "~u{.7-}_" + n + " (asked)", i + 1, true, "lw 1.5 dt (6,4)");
+}
+
+void input(std::ostream& gp, const Context& c, const Region& r) {
+  // Torques above (no x labels, the title), thrust below sharing the time axis.
+  gp << kFigureDefaults << margins(r, kSplitTop, kTop) << "set format x ''\nset xlabel ''\n"
+     << "set title 'Input u: achieved (solid) and asked ~u{.7-} (dashed)" << c.subtitle << "'\n"
+     << "set ylabel 'torque (N m)'\nplot ";
+  for (int i = 0; i < 3; ++i) gp << (i ? ", " : "") << achieved_and_asked(i);
+  gp << "\n" << kFigureDefaults << margins(r, kBottom, kSplitBottom) << "unset title\n"
+     << "set ylabel 'thrust (N)'\nplot " << achieved_and_asked(3) << "\n";
+}
+
+void spin_rates(std::ostream& gp, const Context& c, const Region& r) {
+  // Shaded: the periods in which some sigma_i is held at a limit (0 or sigma_max) by the bounding.
+  gp << kFigureDefaults << margins(r) << "set title 'Propeller spin rates {/Symbol s}" << c.subtitle
+     << "'\nset ylabel 'spin rate (rad/s)'\nset yrange [-0.05*smax:1.1*smax]\nplot "
+     << "'state.csv' skip 1 using ($1+dt/2):(0):($1):($1+dt):(-0.05*smax):(saturated($1) ? 1.1*smax : 1/0) "
+        "with boxxyerror fs transparent solid 0.18 noborder lc rgb '#E41A1C' "
+        "title 'some {/Symbol s}_i at a limit'";
+  for (int i = 0; i < 4; ++i)
+    gp << ", " << series(kColSigma + i, "{/Symbol s}_" + std::to_string(i + 1), i + 1, true);
+  gp << ", smax with lines dt 2 lw 1.5 lc 'black' title '{/Symbol s}_{max}', 0 with lines dt 3 lw 1.5 "
+        "lc 'gray40' title '0'\n";
+}
+
+using Figure = std::function<void(std::ostream&, const Context&, const Region&)>;
+struct Named {
+  const char* file;
+  Figure draw;
+};
+const std::vector<Named>& figures() {
+  static const std::vector<Named> f = {{"position", position},   {"orientation", orientation},
+                                       {"velocity", velocity},   {"angular_velocity", angular_velocity},
+                                       {"input", input},         {"spin_rates", spin_rates}};
+  return f;
+}
+
+}  // namespace
+
+std::string enhanced_literal(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '\'') {
+      out += "''";
+      continue;
+    }
+    if (std::string("_^@&~{}\\").find(ch) != std::string::npos) out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
+std::array<std::optional<double>, 3> plot_target(const Scene& scene, const std::string& controller) {
+  std::array<std::optional<double>, 3> t;
+  const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json, nullptr, false);
+  auto number = [&](const nlohmann::json& j) -> std::optional<double> {
+    if (j.is_number()) return j.get<double>();
+    return std::nullopt;
+  };
+  if (c.is_object() && c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3) {
+    for (int i = 0; i < 3; ++i) t[i] = number(c["o_des"][i]);
+  } else if (c.is_object() && c.contains("z_des")) {
+    t[2] = number(c["z_des"]);
+  } else if (controller == "lqr_hover") {
+    t = {0.0, 0.0, 0.0};
+  } else if (controller == "pd_hover") {
+    t[2] = 0.0;
+  }
+  return t;
+}
+
+std::vector<std::string> plot_files() {
+  std::vector<std::string> files;
+  for (const Named& f : figures())
+    for (const char* ext : {".png", ".pdf"}) files.push_back(std::string("plots/") + f.file + ext);
+  files.push_back("plots/overview.png");
+  files.push_back("plots/overview.pdf");
+  return files;
+}
+
+std::string plots_script(const Scene& scene, const std::string& controller) {
+  Context c;
+  c.subtitle = " — " + enhanced_literal(scene.name) + ", " + enhanced_literal(controller);
+  c.target = plot_target(scene, controller);
+  std::ostringstream gp;
+  gp << "dt = " << num(scene.simulation.dt) << "\nsmax = " << num(scene.vehicle.sigma_max) << "\n"
+     << "wrap(d) = d - 2*pi*floor((d + pi)/(2*pi))\n"
+     << "limit(s) = (s >= smax*(1 - 1e-9) || s <= 0)\n"
+     << "saturated(t) = limit(column(" << kColSigma << ")) || limit(column(" << kColSigma + 1
+     << ")) || limit(column(" << kColSigma + 2 << ")) || limit(column(" << kColSigma + 3 << "))\n"
+     << "first1 = 1\nfirst2 = 1\nfirst3 = 1\n"
+     // A colour-blind-safe palette (Okabe and Ito), one colour per index i of o_i, u_i, sigma_i.
+     << "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
+     << "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
+     << "ucolor1 = '#A00072B2'\nucolor2 = '#A0D55E00'\nucolor3 = '#A0009E73'\nucolor4 = '#A0CC79A7'\n"
+     << "set border lw 1.2 lc 'black'\nset grid lc rgb '#D8D8D8' lw 1 dt 1\n";
+  std::string script = gp.str();
+  auto one = [&](const Named& f, const Region& r) {
+    std::ostringstream s;
+    s << "first1 = 1; first2 = 1; first3 = 1\n";
+    f.draw(s, c, r);
+    return s.str();
+  };
+  std::ostringstream out;
+  out << script;
+  const char* kPng = "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n";
+  const char* kPdf = "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n";
+  for (const Named& f : figures())
+    for (const auto& [terminal, ext] : {std::pair{kPng, ".png"}, std::pair{kPdf, ".pdf"}})
+      out << terminal << "set output 'plots/" << f.file << ext << "'\nset multiplot\n"
+          << one(f, {0, 0, 1, 1}) << "unset multiplot\nunset output\n";
+  // The overview: two columns of three, each cell the size of one figure alone, a title band above.
+  const double page_h = 3.0 * kFigureH + kOverviewTitleH, band = kOverviewTitleH / page_h;
+  const std::string title = "set multiplot title 'Homework 4" + c.subtitle + "' font 'sans,16'\n";
+  char size[96];
+  for (const auto& [terminal, ext] :
+       {std::pair{std::string("set terminal pngcairo size ") + std::to_string(2 * kFigureW) + "," +
+                      std::to_string(static_cast<int>(page_h)) + " enhanced font 'sans,11'\n",
+                  ".png"},
+        std::pair{(std::snprintf(size, sizeof size, "set terminal pdfcairo size 20in,%.4gin enhanced "
+                                                    "font 'sans,11'\n",
+                                 page_h / 100),
+                   std::string(size)),
+                  ".pdf"}}) {
+    out << terminal << "set output 'plots/overview" << ext << "'\n" << title;
+    for (size_t k = 0; k < figures().size(); ++k) {
+      const int col = static_cast<int>(k % 2), row = static_cast<int>(k / 2);
+      const double h = (1 - band) / 3;
+      out << one(figures()[k], {col * 0.5, (2 - row) * h, (col + 1) * 0.5, (3 - row) * h});
+    }
+    out << "unset multiplot\nunset output\n";
+  }
+  return out.str();
+}
+
+PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller) {
+  return run_gnuplot(dir, plots_script(scene, controller), "plots", plot_files());
+}
+
+}  // namespace hummingbird

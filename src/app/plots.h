@@ -1,0 +1,37 @@
+// Homework problem 4's six plots as one gnuplot script: each figure is written once, as a function of
+// the page region it fills, and drawn three ways from the same text: alone as PNG, alone as PDF, and
+// in a 2 x 3 tile on plots/overview.png (and .pdf). Every plot area sits at the same fractions of its
+// region (fixed margins), so the six line up when tiled. Titles and legends use gnuplot's enhanced
+// text for the homework's notation (o^0_1, v^0_{0,1}, theta, sigma), the same in both.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/media.h"
+#include "scene/scene.h"
+
+namespace hummingbird {
+
+// The target the position plot draws dashed, per component of o (m, frame 0): o_des of the
+// controller's config, else z_des for o3, else the defaults of the shipped hover controllers
+// (lqr_hover: the origin; pd_hover: o3 = 0, o1 and o2 not controlled); none for other controllers.
+std::array<std::optional<double>, 3> plot_target(const Scene& scene, const std::string& controller);
+
+// The files write_plots makes, relative to the run's folder: plots/<figure>.png and .pdf for the
+// six figures, then plots/overview.png and plots/overview.pdf.
+std::vector<std::string> plot_files();
+
+// The gnuplot script write_plots runs (in the run's folder, reading state.csv); public for tests.
+std::string plots_script(const Scene& scene, const std::string& controller);
+
+// The six plots of homework problem 4 and their overview from DIR/state.csv into DIR/plots.
+PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller);
+
+// Text for gnuplot's enhanced mode inside a single-quoted string: the characters it would take for
+// markup (_ ^ @ & ~ { } \) are escaped and a quote is doubled, so a name is shown as written.
+std::string enhanced_literal(const std::string& text);
+
+}  // namespace hummingbird

@@ -1,0 +1,258 @@
+// The six plots of homework 4 and their overview, checked on their pixels: each figure exists as a
+// whole PNG and a whole one-page PDF; the plot areas (the black border boxes, found by pixel
+// analysis) are the same in all six so they tile; the input figure has two panels (torques, thrust)
+// and the overview six cells (seven boxes: the input's cell holds two).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/media.h"
+#include "app/plots.h"
+#include "scene/scene.h"
+
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb_image.h>
+
+namespace hummingbird {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kHover = std::string(HB_SOURCE_DIR) + "/scenes/hover.yaml";
+const char* kFigures[] = {"position", "orientation", "velocity", "angular_velocity", "input", "spin_rates"};
+
+struct Image {
+  int w = 0, h = 0;
+  std::vector<uint8_t> rgb;
+  bool dark(int x, int y) const {
+    const uint8_t* p = &rgb[(static_cast<size_t>(y) * w + x) * 3];
+    return p[0] < 110 && p[1] < 110 && p[2] < 110;
+  }
+};
+
+Image decode(const std::string& path) {
+  Image im;
+  int n = 0;
+  unsigned char* data = stbi_load(path.c_str(), &im.w, &im.h, &n, 3);
+  if (data) im.rgb.assign(data, data + static_cast<size_t>(im.w) * im.h * 3);
+  stbi_image_free(data);
+  return im;
+}
+
+struct Box {
+  int x0, y0, x1, y1;
+};
+
+// The plot borders: a box is two long dark horizontal lines with the same ends, joined by dark
+// vertical lines at both ends. Curves, grid lines (light grey) and dashed limits are not that.
+std::vector<Box> plot_boxes(const Image& im) {
+  constexpr int kMinSide = 150;
+  struct Run {
+    int y, x0, x1;
+  };
+  std::vector<Run> runs;
+  for (int y = 0; y < im.h; ++y) {
+    int x = 0;
+    while (x < im.w) {
+      if (!im.dark(x, y)) {
+        ++x;
+        continue;
+      }
+      int e = x;
+      while (e < im.w && im.dark(e, y)) ++e;
+      if (e - x >= kMinSide) {
+        // A border one or two pixels thick gives runs on neighbouring rows: keep the first.
+        bool merged = false;
+        for (const Run& r : runs)
+          if (y - r.y <= 2 && std::abs(r.x0 - x) <= 3 && std::abs(r.x1 - e) <= 3) merged = true;
+        if (!merged) runs.push_back({y, x, e});
+      }
+      x = e;
+    }
+  }
+  auto column_dark = [&](int x, int y0, int y1) {
+    int dark = 0;
+    for (int y = y0; y <= y1; ++y) {
+      bool any = false;
+      for (int dx = -2; dx <= 2; ++dx)
+        if (x + dx >= 0 && x + dx < im.w && im.dark(x + dx, y)) any = true;
+      dark += any;
+    }
+    return dark >= 0.97 * (y1 - y0 + 1);
+  };
+  std::vector<Box> boxes;
+  std::vector<bool> used(runs.size(), false);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (used[i]) continue;
+    // The nearest run below with the same ends whose sides are drawn closes the box.
+    for (size_t j = i + 1; j < runs.size(); ++j) {
+      const Run &a = runs[i], &b = runs[j];
+      if (std::abs(a.x0 - b.x0) > 3 || std::abs(a.x1 - b.x1) > 3 || b.y - a.y < 40) continue;
+      if (column_dark(a.x0 + 1, a.y, b.y) && column_dark(a.x1 - 2, a.y, b.y)) {
+        boxes.push_back({a.x0, a.y, a.x1, b.y});
+        used[j] = true;
+      }
+      break;
+    }
+  }
+  return boxes;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Pages in a PDF: "/Type /Page" objects that are not "/Type /Pages".
+int pdf_pages(const std::string& pdf) {
+  int n = 0;
+  for (size_t at = pdf.find("/Type /Page"); at != std::string::npos; at = pdf.find("/Type /Page", at + 1))
+    n += pdf.compare(at, 12, "/Type /Pages") != 0;
+  return n;
+}
+
+class Plots : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = fs::temp_directory_path() / ("hb_plots_test_" + std::to_string(::getpid()));
+    RunArgs args;
+    args.scene = kHover;
+    args.out = out_;
+    args.duration = 3.0;
+    args.frames = args.movie = false;
+    args.progress = false;
+    status_ = cmd_run(args, HB_BUILD_DIR);
+  }
+  static void TearDownTestSuite() { fs::remove_all(out_); }
+  static std::string out_;
+  static int status_;
+};
+std::string Plots::out_;
+int Plots::status_ = -1;
+
+// If this fails, a figure is missing as PNG or PDF, cut short, or not one page.
+TEST_F(Plots, EachFigureAsPngAndPdf) {
+  ASSERT_EQ(status_, kExitOk);
+  std::vector<std::string> names(std::begin(kFigures), std::end(kFigures));
+  names.push_back("overview");
+  for (const std::string& f : names) {
+    const std::string png = out_ + "/plots/" + f + ".png", pdf = out_ + "/plots/" + f + ".pdf";
+    EXPECT_TRUE(png_complete(png)) << png;
+    EXPECT_TRUE(pdf_complete(pdf)) << pdf;
+    EXPECT_EQ(pdf_pages(slurp(pdf)), 1) << pdf;
+    EXPECT_GT(fs::file_size(pdf), 5000u) << pdf;  // Axes, curves and text, not an empty page.
+  }
+  // plot_files() lists exactly what is there (the manifest and the disk checks use it).
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(out_ + "/plots")) {
+    (void)e;
+    ++n;
+  }
+  EXPECT_EQ(n, plot_files().size());
+  for (const std::string& f : plot_files()) EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
+}
+
+// If this fails, the six figures' plot areas differ, so they do not line up when tiled, or the
+// input figure is not two panels (torques above thrust) sharing the others' outer bounds.
+TEST_F(Plots, SamePlotAreaInAllSixAndTwoPanelsForInput) {
+  ASSERT_EQ(status_, kExitOk);
+  std::optional<Box> reference;
+  for (const char* f : kFigures) {
+    const Image im = decode(out_ + "/plots/" + f + ".png");
+    ASSERT_EQ(im.w, 1000) << f;
+    ASSERT_EQ(im.h, 600) << f;
+    const std::vector<Box> boxes = plot_boxes(im);
+    const bool input = std::string(f) == "input";
+    ASSERT_EQ(boxes.size(), input ? 2u : 1u) << f;
+    // The outer bounds: input's two panels together span the same area as one panel elsewhere.
+    Box outer{boxes.front().x0, boxes.front().y0, boxes.back().x1, boxes.back().y1};
+    if (input) {
+      EXPECT_LT(boxes[0].y1, boxes[1].y0) << "input's panels overlap";
+      EXPECT_NEAR(boxes[0].x0, boxes[1].x0, 1);
+      EXPECT_NEAR(boxes[0].x1, boxes[1].x1, 1);
+    }
+    if (!reference) {
+      reference = outer;
+      continue;
+    }
+    EXPECT_NEAR(outer.x0, reference->x0, 2) << f;
+    EXPECT_NEAR(outer.x1, reference->x1, 2) << f;
+    EXPECT_NEAR(outer.y0, reference->y0, 2) << f;
+    EXPECT_NEAR(outer.y1, reference->y1, 2) << f;
+  }
+}
+
+// If this fails, the overview does not hold the six figures as two columns of three cells (the
+// input's cell with its two panels: seven boxes in all).
+TEST_F(Plots, OverviewHasSixCells) {
+  ASSERT_EQ(status_, kExitOk);
+  const Image im = decode(out_ + "/plots/overview.png");
+  ASSERT_GT(im.w, 0);
+  const std::vector<Box> boxes = plot_boxes(im);
+  ASSERT_EQ(boxes.size(), 7u);
+  // Cells: boxes in the same column whose tops are within one cell's height of each other belong
+  // to one cell only when they are the input's pair (stacked, no gap of a whole cell).
+  int left = 0, right = 0;
+  for (const Box& b : boxes) (b.x0 < im.w / 2 ? left : right) += 1;
+  EXPECT_EQ(left, 4);   // position, velocity, input (two panels).
+  EXPECT_EQ(right, 3);  // orientation, angular velocity, spin rates.
+  std::vector<int> rows;
+  for (const Box& b : boxes) rows.push_back(b.y0 * 3 / im.h);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), 0), 2);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), 1), 2);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), 2), 3);
+}
+
+// If this fails, titles and legends do not render the homework's notation the same way: a title
+// is drawn as plain text (noenhanced) or a scene name with '_' would turn into a subscript.
+TEST(PlotsScript, TitlesAndLegendsBothEnhanced) {
+  Scene scene = load_scene(kHover);
+  scene.name = "my_scene";
+  const std::string gp = plots_script(scene, "lqr_hover");
+  EXPECT_EQ(gp.find("noenhanced"), std::string::npos);
+  EXPECT_NE(gp.find("set title 'Position o@^0_1"), std::string::npos);
+  EXPECT_NE(gp.find("my\\_scene, lqr\\_hover"), std::string::npos);
+  EXPECT_EQ(enhanced_literal("a_b^c{d}'e"), "a\\_b\\^c\\{d\\}''e");
+}
+
+// If this fails, the position plot's dashed target is not the controller's: o_des for the LQR,
+// only o3 = z_des for pd_hover (it does not control o1, o2), none for an open-loop command.
+TEST(PlotsScript, TargetFollowsTheController) {
+  Scene scene = load_scene(kHover);
+  auto t = plot_target(scene, "lqr_hover");
+  ASSERT_TRUE(t[0] && t[1] && t[2]);
+  EXPECT_EQ(*t[2], 0.0);
+  scene.controller.config_json = R"({"o_des": [1, 2, -3]})";
+  t = plot_target(scene, "lqr_hover");
+  EXPECT_EQ(*t[0], 1.0);
+  EXPECT_EQ(*t[2], -3.0);
+  scene.controller.config_json = R"({"z_des": -1.5})";
+  t = plot_target(scene, "pd_hover");
+  EXPECT_FALSE(t[0]);
+  EXPECT_EQ(*t[2], -1.5);
+  scene.controller.config_json = "{}";
+  t = plot_target(scene, "hover_feedforward");
+  EXPECT_FALSE(t[0] || t[1] || t[2]);
+}
+
+// If this fails, a PDF cut short (a full disk) would be taken for a whole one.
+TEST(PlotsFiles, PdfCompleteness) {
+  const std::string p = fs::temp_directory_path() / ("hb_pdf_" + std::to_string(::getpid()) + ".pdf");
+  std::ofstream(p) << "%PDF-1.5\n1 0 obj << >> endobj\ntrailer << >>\n%%EOF\n";
+  EXPECT_TRUE(pdf_complete(p));
+  std::ofstream(p) << "%PDF-1.5\n1 0 obj << >> endobj\ntrailer << >>\n%%EO";
+  EXPECT_FALSE(pdf_complete(p));
+  std::ofstream(p) << "%PNG-1.5\n1 0 obj << >> endobj\ntrailer << >>\n%%EOF\n";
+  EXPECT_FALSE(pdf_complete(p));
+  fs::remove(p);
+}
+
+}  // namespace
+}  // namespace hummingbird
