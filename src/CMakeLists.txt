@@ -56,7 +56,7 @@ target_link_libraries(hb_reference PUBLIC hb_core Boost::boost)
 target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 
 # Offscreen rendering (OSMesa), no Simbody.
-add_library(hb_render STATIC render/renderer.cc)
+add_library(hb_render STATIC render/renderer.cc render/camera.cc render/overlay.cc)
 add_library(hummingbird::render ALIAS hb_render)
 target_link_libraries(hb_render PUBLIC hb_core PRIVATE PkgConfig::OSMESA)
 target_include_directories(hb_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
@@ -87,6 +87,7 @@ add_library(hb_app STATIC
   app/outputs.cc
   app/commands.cc
   app/media.cc
+  app/movie_view.cc
   app/plots.cc
   app/sweep_command.cc
   app/sweep_plots.cc)

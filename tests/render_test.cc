@@ -12,6 +12,7 @@
 
 #include "app/commands.h"
 #include "app/media.h"
+#include "app/movie_view.h"
 #include "host/plugin_host.h"
 
 #define STB_IMAGE_IMPLEMENTATION
@@ -115,14 +116,14 @@ TEST_F(RenderedRun, HubFollowsProjectedTrajectory) {
   FrameRecorder rec;
   simulate(scene, *c, &rec, FrameRecorder::frame_times(1.0, scene.output.fps));
   ASSERT_EQ(rec.frames().size(), 31u);
-  Renderer renderer(scene.output.width, scene.output.height);
-  renderer.set_camera(scene_camera(scene, rec.frames(), scene_target(scene)));
+  const MovieView view = plan_movie(scene, rec.frames(), scene_target(scene));
   Eigen::Vector2d first = Eigen::Vector2d::Zero(), last = Eigen::Vector2d::Zero();
   for (int k : {0, 10, 20, 30}) {
     char name[64];
     std::snprintf(name, sizeof name, "/frames/frame_%05d.png", k);
     const Eigen::Vector2d seen = hub_centroid(decode(out_ + name));
-    const Eigen::Vector2d expected = renderer.project(rec.frames()[k].x.segment<3>(kO));
+    const Eigen::Vector2d expected =
+        project(view.cameras[k], scene.output.width, scene.output.height, rec.frames()[k].x.segment<3>(kO));
     ASSERT_GE(seen.x(), 0) << "no hub in " << name;
     EXPECT_LT((seen - expected).norm(), 3.0)
         << name << ": hub at " << seen.transpose() << ", projected " << expected.transpose();

@@ -239,7 +239,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   const bool go_on = [&] { return outcome != Outcome::kInterrupted && outcome != Outcome::kOutputError; }();
   if (go_on && render && !recorder.frames().empty()) {
     try {
-      media = render_frames(scene, recorder.frames(), out, {args.frames, args.movie, progress});
+      media = render_frames(scene, recorder.frames(), out, {args.frames, args.movie, progress, controller_name});
       warnings = media.warnings;
       if (media.stop_signal) {
         outcome = Outcome::kInterrupted;

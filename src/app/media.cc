@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "app/child_process.h"
+#include "app/movie_view.h"
 #include "app/outputs.h"
 #include "flight/stop.h"
 
@@ -33,8 +34,6 @@ namespace fs = std::filesystem;
 
 // PNG frames waiting for the encoder at most; rendering waits beyond this (bounded memory).
 constexpr size_t kMaxQueuedFrames = 8;
-// Distance of the camera from the vehicle with output.camera: follow (m).
-constexpr double kFollowDistance = 3.0;
 
 std::vector<double> FrameRecorder::frame_times(double duration, double fps) {
   std::vector<double> t;
@@ -53,19 +52,6 @@ Eigen::Vector3d scene_target(const Scene& scene) {
   if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3 && c["o_des"][0].is_number())
     return {c["o_des"][0].get<double>(), c["o_des"][1].get<double>(), c["o_des"][2].get<double>()};
   return Eigen::Vector3d::Zero();
-}
-
-Camera scene_camera(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
-                    const Eigen::Vector3d& target) {
-  const double aspect = double(scene.output.width) / scene.output.height;
-  std::vector<Eigen::Vector3d> points{target};
-  for (const auto& f : frames) points.push_back(f.x.segment<3>(kO));
-  double arm = 0;
-  for (const Rotor& r : scene.vehicle.rotors) arm = std::max(arm, r.position.norm());
-  Camera c = frame_points(points, arm + 0.15, aspect);
-  if (scene.output.camera_target) c.target = *scene.output.camera_target;
-  if (scene.output.camera_position) c.eye = *scene.output.camera_position;
-  return c;
 }
 
 bool on_path(const std::string& program) {
@@ -343,58 +329,21 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
 
   Renderer renderer(W, H);
   const Eigen::Vector3d target = scene_target(scene);
-  const Camera camera = scene_camera(scene, frames, target);
-  Grid grid;
-  // The grid lies on the plane of the lowest point of the flight (largest z), a little below it.
-  double z_floor = target.z();
-  Eigen::Vector3d lo = target, hi = target;
-  for (const auto& f : frames) {
-    z_floor = std::max(z_floor, f.x(kO + 2));
-    lo = lo.cwiseMin(f.x.segment<3>(kO));
-    hi = hi.cwiseMax(f.x.segment<3>(kO));
-  }
-  grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z_floor + 0.3);
-  grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
-  if (!std::isfinite(grid.half_extent) || !grid.center.allFinite()) grid = Grid{};  // Far beyond any view.
-  grid.spacing = grid_spacing(grid.half_extent);
-  renderer.set_grid(grid);
-  renderer.set_camera(camera);  // Fixed for the whole movie unless it follows the vehicle.
-  const Eigen::Vector3d follow_offset = (camera.eye - camera.target).normalized() * kFollowDistance;
+  const MovieView view = plan_movie(scene, frames, target);
+  renderer.set_grid(view.grid);
 
   std::unique_ptr<PngWriter> png;
   if (options.frames) png = std::make_unique<PngWriter>(W, H);
-  FrameContent content;
-  content.target = target;
   std::vector<uint8_t> rgb;
-  char name[64], overlay[160];
+  char name[64];
   for (size_t k = 0; k < frames.size(); ++k) {
     if (const int sig = stop_signal()) {
       result.stop_signal = sig;
       result.stage = "rendering";
       break;
     }
-    const auto& f = frames[k];
-    content.primitives = f.decorations;
-    // The path so far, thinned to at most kMaxPathPoints so a long flight draws in bounded time.
-    if (content.path.size() >= kMaxPathPoints) {
-      std::vector<Eigen::Vector3d> thin;
-      for (size_t i = 0; i < content.path.size(); i += 2) thin.push_back(content.path[i]);
-      content.path.swap(thin);
-    }
-    content.path.push_back(f.x.segment<3>(kO));
-    std::snprintf(overlay, sizeof overlay, "%s   t = %6.3f s", scene.name.c_str(), f.t);
-    content.overlay = {overlay};
-    std::snprintf(overlay, sizeof overlay,
-                  "o = (%+.3f, %+.3f, %+.3f) m   sigma = (%.0f, %.0f, %.0f, %.0f) rad/s", f.x(0), f.x(1),
-                  f.x(2), f.sigma(0), f.sigma(1), f.sigma(2), f.sigma(3));
-    content.overlay.push_back(overlay);
-    if (scene.output.camera_follow) {
-      // Follow: keep the framing direction and a fixed distance, centred on the vehicle.
-      Camera follow = camera;
-      follow.target = f.x.segment<3>(kO);
-      follow.eye = follow.target + follow_offset;
-      renderer.set_camera(follow);
-    }
+    const FrameContent content = frame_content(scene, options.controller, view, frames, k, target);
+    renderer.set_camera(view.cameras[k]);
     renderer.draw(content);
     renderer.read_rgb(rgb);
     if (ffmpeg) {

@@ -31,15 +31,13 @@ class FrameRecorder : public RunObserver {
   std::vector<Frame> frames_;
 };
 
-// The camera of the scene (output.camera), or one framing every frame's position and the target.
-Camera scene_camera(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
-                    const Eigen::Vector3d& target);
 // The hover target drawn in frames: controller.config.o_des when given, else the origin.
 Eigen::Vector3d scene_target(const Scene& scene);
 
 struct MediaOptions {
   bool frames = true, movie = true;
-  bool progress = false;  // A progress bar on stderr.
+  bool progress = false;   // A progress bar on stderr.
+  std::string controller;  // The controller's name, shown in the overlay.
 };
 struct MediaResult {
   int frames_written = 0;
@@ -57,7 +55,7 @@ constexpr int kMaxGridLines = 100;
 // Points of the flown path drawn at most (older points are thinned out evenly).
 constexpr size_t kMaxPathPoints = 4000;
 
-// Renders every recorded frame to DIR/frames (PNG, encoded on a worker thread) and, when ffmpeg is
+// Renders every recorded frame (as app/movie_view.h plans it) to DIR/frames (PNG, encoded on a worker thread) and, when ffmpeg is
 // on PATH, streams them to DIR/movie.mp4 (written as movie.partial.mp4 and renamed when complete).
 // Never throws for a write error or a stop: both are reported in the result.
 MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,

@@ -169,7 +169,8 @@ nlohmann::json scene_json(const Scene& s) {
   if (s.output.camera_position) camera["position"] = vec(*s.output.camera_position);
   if (s.output.camera_target) camera["target"] = vec(*s.output.camera_target);
   j["output"] = {
-      {"fps", s.output.fps}, {"width", s.output.width}, {"height", s.output.height}, {"camera", camera}};
+      {"fps", s.output.fps},       {"width", s.output.width}, {"height", s.output.height},
+      {"antialias", s.output.antialias}, {"camera", camera}};
   return j;
 }
 

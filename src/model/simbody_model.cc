@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/vehicle_look.h"
 #include "model/decorations.h"
 
 namespace hummingbird {
@@ -21,12 +22,10 @@ using SimTK::Vec4;
 Vec3 to_simtk(const Eigen::Vector3d& v) { return Vec3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d to_eigen(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
-// Colours of the drawn vehicle; the hub's magenta is unique in the scene (the renderer test finds it).
-const Vec3 kHubColor(0.85, 0.1, 0.85);
-const Vec3 kArmColor(0.55, 0.55, 0.6);
-const Vec3 kCcwColor(0.15, 0.45, 1.0);
-const Vec3 kCwColor(1.0, 0.5, 0.05);
-constexpr double kRotorDiscRadius = 0.1;  // m: the Hummingbird's 8-inch propellers.
+// Colours of the drawn vehicle (core/vehicle_look.h).
+const Vec3 kHubColor = to_simtk(look::kHub), kArmColor = to_simtk(look::kArm),
+           kFrontArmColor = to_simtk(look::kFrontArm), kRotorLabelColor = to_simtk(look::kRotorLabel);
+constexpr double kRotorDiscRadius = look::kRotorDiscRadius;
 
 // A rotation taking the shape's y axis (Simbody's cylinder axis) onto direction d.
 SimTK::Rotation y_onto(const Vec3& d) { return SimTK::Rotation(SimTK::UnitVec3(d), SimTK::YAxis); }
@@ -67,7 +66,7 @@ class RotorForce : public SimTK::Force::Custom::Implementation {
         body_.getBodyTransform(state) * SimTK::Transform(y_onto(axis_in1_), p_in1_ + 0.015 * axis_in1_);
     SimTK::DecorativeCylinder disc(kRotorDiscRadius, 0.006);
     disc.setTransform(X_GD);
-    disc.setColor((0.25 + 0.75 * level) * (ccw_ ? kCcwColor : kCwColor));
+    disc.setColor(to_simtk(look::spin_shade(ccw_ ? look::kCcw : look::kCw, level)));
     geometry.push_back(disc);
   }
 
@@ -132,17 +131,26 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
   m.sigma = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
   for (int i = 0; i < 4; ++i)
     SimTK::Force::Custom(m.forces, new RotorForce(m.body, m.sigma, i, v.rotors[i], v.kF, v.kM, v.sigma_max));
-  // The vehicle's look: a hub, an arm to each rotor, and the body axes (x red, y green, z blue).
+  // The vehicle's look: a hub, an arm to each rotor (rotor 1's, the front, in its own colour), each
+  // rotor's number beside its disc, and the body axes (x red, y green, z blue) longer than the hub.
   m.matter.setShowDefaultGeometry(false);
   m.body.addBodyDecoration(SimTK::Transform(),
                            SimTK::DecorativeBrick(Vec3(0.07, 0.07, 0.025)).setColor(kHubColor));
-  for (const Rotor& r : v.rotors) {
-    const Vec3 p = to_simtk(r.position);
+  double arm = 0;
+  for (size_t i = 0; i < v.rotors.size(); ++i) {
+    const Vec3 p = to_simtk(v.rotors[i].position);
     if (p.norm() < 1e-9) continue;
-    m.body.addBodyDecoration(SimTK::Transform(y_onto(p), p / 2),
-                             SimTK::DecorativeCylinder(0.012, p.norm() / 2).setColor(kArmColor));
+    arm = std::max(arm, p.norm());
+    m.body.addBodyDecoration(
+        SimTK::Transform(y_onto(p), p / 2),
+        SimTK::DecorativeCylinder(i == 0 ? 0.018 : 0.012, p.norm() / 2).setColor(i == 0 ? kFrontArmColor : kArmColor));
+    // The number just outside the disc, along the arm.
+    const Vec3 label_at = p + (kRotorDiscRadius + 0.07) * p.normalize();
+    m.body.addBodyDecoration(SimTK::Transform(label_at),
+                             SimTK::DecorativeText(std::to_string(i + 1)).setColor(kRotorLabelColor));
   }
-  m.body.addBodyDecoration(SimTK::Transform(), SimTK::DecorativeFrame(0.25));
+  m.body.addBodyDecoration(SimTK::Transform(),
+                           SimTK::DecorativeFrame(arm > 0 ? look::kBodyAxesShare * arm : 0.25));
   m.system.realizeTopology();
   m.integ = make_integrator(integrator, m.system);
   m.probe = make_integrator(integrator, m.system);

@@ -1,25 +1,40 @@
 // Legacy (fixed-function) OpenGL on an OSMesa context: unit meshes in display lists, scaled and placed
-// by each Primitive's transform; lines and text unlit. The view and projection matrices are computed
-// here with Eigen and loaded into GL, so project() uses exactly what GL used.
+// by each Primitive's transform. One frame, in order:
+// 1 the vehicle's shadow on the ground plane (each solid flattened along the key light, in the
+//   background's colour darkened, its edge softened by the supersampling), then the grid over it;
+// 2 the world-axes triad, the path, the target; the solids, lit per vertex by a key light fixed in
+//   frame 0 (so light and shadow agree) and ambient; the body axes on top of everything;
+// 3 with anti-aliasing, all of that is drawn at 2 x 2 the size and box-filtered down; then the
+//   screen-space part is composited in software at the frame's size (render/overlay.h): the model's
+//   text primitives as labels at their projected points, and the overlay panel.
+// The view and projection matrices come from render/camera.h, so project() uses exactly what GL used.
 #include "render/renderer.h"
+
+#include "render/overlay.h"
 
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#define STB_EASY_FONT_IMPLEMENTATION
-#include <stb_easy_font.h>
 
 namespace hummingbird {
 namespace {
 
-constexpr int kSegments = 24;  // Around cylinders, discs and spheres.
+constexpr int kSegments = 24;   // Around cylinders, discs and spheres.
+constexpr int kSupersample = 2;  // Samples per pixel along each axis with anti-aliasing.
+constexpr int kMaxSupersampled = 8192;  // Largest supersampled buffer side (pixels).
 const Eigen::Vector3d kBackground(0.96, 0.97, 0.99);
-const Eigen::Vector3d kGridColor(0.78, 0.8, 0.84);
-const Eigen::Vector3d kPathColor(0.9, 0.75, 0.05);
+const Eigen::Vector3d kGridColor(0.74, 0.76, 0.8);
+const Eigen::Vector3d kPathColor(0.35, 0.35, 0.42);
 const Eigen::Vector3d kTargetColor(0.1, 0.7, 0.2);
+const Eigen::Vector3d kAxisLabelColor(0.12, 0.12, 0.16);
+// Toward the key light, in frame 0 (z down, so -z is up): high above, a little behind-left of the
+// default camera, so lit faces face the viewer and the shadow falls below the vehicle on screen.
+const Eigen::Vector3d kToKeyLight = Eigen::Vector3d(-0.3, -0.2, -1.0).normalized();
+constexpr double kShadowDarkening = 0.28;  // The share of the ground's light the shadow takes.
 
 void load(const Eigen::Matrix4d& M) {
   GLdouble m[16];
@@ -28,34 +43,11 @@ void load(const Eigen::Matrix4d& M) {
   glLoadMatrixd(m);
 }
 
-Eigen::Matrix4d look_at(const Camera& c) {
-  const Eigen::Vector3d f = (c.target - c.eye).normalized();
-  // Looking along up (a top-down camera): take frame 0's +x as the screen's up instead, so the view
-  // stays defined and the picture is drawn (north up on a map).
-  Eigen::Vector3d up = c.up;
-  if (f.cross(up).norm() < 1e-6 * up.norm()) up = Eigen::Vector3d::UnitX();
-  if (f.cross(up).norm() < 1e-6) up = Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d s = f.cross(up).normalized();
-  const Eigen::Vector3d u = s.cross(f);
-  Eigen::Matrix4d V = Eigen::Matrix4d::Identity();
-  V.block<1, 3>(0, 0) = s.transpose();
-  V.block<1, 3>(1, 0) = u.transpose();
-  V.block<1, 3>(2, 0) = -f.transpose();
-  V(0, 3) = -s.dot(c.eye);
-  V(1, 3) = -u.dot(c.eye);
-  V(2, 3) = f.dot(c.eye);
-  return V;
-}
-
-Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near, double far) {
-  const double f = 1 / std::tan(fov_y_deg * M_PI / 360);
-  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
-  P(0, 0) = f / aspect;
-  P(1, 1) = f;
-  P(2, 2) = (far + near) / (near - far);
-  P(2, 3) = 2 * far * near / (near - far);
-  P(3, 2) = -1;
-  return P;
+void multiply(const Eigen::Matrix4d& M) {
+  GLdouble m[16];
+  Eigen::Map<Eigen::Matrix4d> view(m);
+  view = M;
+  glMultMatrixd(m);
 }
 
 void color(const Eigen::Vector3d& c, double alpha = 1) { glColor4d(c.x(), c.y(), c.z(), alpha); }
@@ -128,27 +120,88 @@ void build_cone() {
   glEnd();
 }
 
-void multiply(const Eigen::Isometry3d& X) {
-  GLdouble m[16];
-  Eigen::Map<Eigen::Matrix4d> view(m);
-  view = X.matrix();
-  glMultMatrixd(m);
+bool is_solid(Primitive::Kind k) {
+  using K = Primitive::Kind;
+  return k == K::kBox || k == K::kCylinder || k == K::kSphere || k == K::kEllipsoid || k == K::kCircle ||
+         k == K::kCone || k == K::kTorus;
+}
+
+// Flattens frame 0 onto the plane z = z_ground along the direction of the light (away from it).
+Eigen::Matrix4d shadow_matrix(const Eigen::Vector3d& to_light, double z_ground) {
+  const Eigen::Vector3d d = -to_light;  // Light travels along d; d.z() > 0 (downward).
+  Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
+  S(0, 2) = -d.x() / d.z();
+  S(0, 3) = d.x() / d.z() * z_ground;
+  S(1, 2) = -d.y() / d.z();
+  S(1, 3) = d.y() / d.z() * z_ground;
+  S(2, 2) = 0;
+  S(2, 3) = z_ground;
+  return S;
 }
 
 }  // namespace
 
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
-  std::vector<uint8_t> rgba;
+  std::vector<uint8_t> rgba;     // What GL draws into: width x height, or 2 x 2 that with AA.
+  std::vector<uint8_t> rgb_out;  // The last frame, RGB, top to bottom, at the frame's size.
+  int bound_w = 0, bound_h = 0;
   GLuint cylinder = 0, sphere = 0, cube = 0, cone = 0;
+
+  // Binds a buffer of w x h pixels (only when the size changes).
+  void bind(int w, int h) {
+    if (w == bound_w && h == bound_h) return;
+    rgba.assign(static_cast<size_t>(w) * h * 4, 0);
+    if (!OSMesaMakeCurrent(ctx, rgba.data(), GL_UNSIGNED_BYTE, w, h))
+      throw std::runtime_error("OSMesa could not make its context current");
+    bound_w = w;
+    bound_h = h;
+  }
+  void mesh(const Primitive& p) const;
 };
+
+// One of the unit meshes, scaled to the primitive's size in its own frame (the current matrix is
+// the primitive's frame).
+void Renderer::Impl::mesh(const Primitive& p) const {
+  using K = Primitive::Kind;
+  auto draw = [](GLuint list, double sx, double sy, double sz) {
+    glScaled(sx, sy, sz);
+    glCallList(list);
+  };
+  const Eigen::Vector3d& d = p.size;
+  switch (p.kind) {
+    case K::kBox:
+      draw(cube, d.x(), d.y(), d.z());
+      break;
+    case K::kCylinder:
+      draw(cylinder, d.x(), d.y(), d.z());
+      break;
+    case K::kSphere:
+      draw(sphere, d.x(), d.x(), d.x());
+      break;
+    case K::kEllipsoid:
+      draw(sphere, d.x(), d.y(), d.z());
+      break;
+    case K::kCircle:  // A flat disc in the shape's xy plane.
+      glRotated(90, 1, 0, 0);
+      draw(cylinder, d.x(), 1e-4, d.x());
+      break;
+    case K::kCone:
+      draw(cone, d.x(), d.y(), d.x());
+      break;
+    case K::kTorus:  // Drawn as a flat ring: close enough for a marker.
+      glRotated(90, 1, 0, 0);
+      draw(cylinder, d.x(), d.y(), d.x());
+      break;
+    default:
+      break;
+  }
+}
 
 Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!impl_->ctx) throw std::runtime_error("OSMesa could not create a rendering context");
-  impl_->rgba.resize(static_cast<size_t>(width) * height * 4);
-  if (!OSMesaMakeCurrent(impl_->ctx, impl_->rgba.data(), GL_UNSIGNED_BYTE, width, height))
-    throw std::runtime_error("OSMesa could not make its context current");
+  impl_->bind(width, height);
   auto list = [](void (*build)()) {
     const GLuint id = glGenLists(1);
     glNewList(id, GL_COMPILE);
@@ -160,23 +213,28 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), wid
   impl_->sphere = list(build_sphere);
   impl_->cube = list(build_cube);
   impl_->cone = list(build_cone);
-  glViewport(0, 0, width, height);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_NORMALIZE);
+  glShadeModel(GL_SMOOTH);
   glEnable(GL_COLOR_MATERIAL);
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  // The key light (positioned in frame 0 each frame), a weak fill from the camera, and ambient.
   glEnable(GL_LIGHT0);
   glEnable(GL_LIGHT1);
-  const GLfloat ambient[] = {0.35f, 0.35f, 0.35f, 1}, diffuse[] = {0.7f, 0.7f, 0.7f, 1};
-  const GLfloat fill[] = {0.25f, 0.25f, 0.28f, 1};
-  glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  const GLfloat none[] = {0, 0, 0, 1}, key[] = {0.72f, 0.72f, 0.7f, 1}, fill[] = {0.18f, 0.18f, 0.2f, 1};
+  const GLfloat ambient[] = {0.36f, 0.36f, 0.38f, 1}, specular[] = {0.35f, 0.35f, 0.35f, 1};
+  glLightfv(GL_LIGHT0, GL_AMBIENT, none);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, key);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, specular);
+  glLightfv(GL_LIGHT1, GL_AMBIENT, none);
   glLightfv(GL_LIGHT1, GL_DIFFUSE, fill);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glLightfv(GL_LIGHT1, GL_SPECULAR, none);
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);  // Our meshes have outward normals.
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 40);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glEnable(GL_LINE_SMOOTH);
-  glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
   set_camera(Camera{});
 }
 
@@ -186,50 +244,93 @@ Renderer::~Renderer() {
   OSMesaDestroyContext(impl_->ctx);
 }
 
-void Renderer::set_camera(const Camera& camera) {
-  view_ = look_at(camera);
-  const double range = (camera.target - camera.eye).norm();
-  projection_ = perspective(camera.fov_y_deg, double(width_) / height_, range / 100, range * 20);
-}
+void Renderer::set_camera(const Camera& camera) { camera_ = camera; }
 
 Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector4d clip = projection_ * view_ * p.homogeneous();
-  const Eigen::Vector2d ndc = clip.head<2>() / clip.w();
-  return {(ndc.x() + 1) / 2 * width_, (1 - ndc.y()) / 2 * height_};
+  return hummingbird::project(camera_, width_, height_, p);
 }
 
 void Renderer::draw(const FrameContent& content) {
+  Impl& m = *impl_;
+  // Buffer pixels per frame pixel (frames beyond 4K are drawn once per pixel: memory and GL limits).
+  const int s = content.antialias && width_ * kSupersample <= kMaxSupersampled &&
+                        height_ * kSupersample <= kMaxSupersampled
+                    ? kSupersample
+                    : 1;
+  m.bind(width_ * s, height_ * s);
+  glViewport(0, 0, width_ * s, height_ * s);
+  // Lines are not smoothed by GL: supersampling anti-aliases them with everything else, and without
+  // it no edge is blended (every pixel is one surface's colour).
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
-  load(projection_);
+  load(projection_matrix(camera_, double(width_) / height_));
   glMatrixMode(GL_MODELVIEW);
-  // Lights fixed relative to the camera: a key light from above-left, a fill from the right.
+  // The fill light is fixed to the camera (set with an identity modelview); the key light is fixed in
+  // frame 0 (set after the view), so the shadow falls where the lighting says.
   glLoadIdentity();
-  const GLfloat key[] = {-0.4f, 0.8f, 0.6f, 0}, fill[] = {0.7f, -0.2f, 0.5f, 0};
-  glLightfv(GL_LIGHT0, GL_POSITION, key);
+  const GLfloat fill[] = {0.6f, -0.3f, 0.75f, 0};
   glLightfv(GL_LIGHT1, GL_POSITION, fill);
-  load(view_);
+  const Eigen::Matrix4d view = view_matrix(camera_);
+  load(view);
+  const GLfloat key[] = {float(kToKeyLight.x()), float(kToKeyLight.y()), float(kToKeyLight.z()), 0};
+  glLightfv(GL_LIGHT0, GL_POSITION, key);
 
-  // Ground grid on the plane z = grid.z (frame 0), unlit.
-  glDisable(GL_LIGHTING);
-  glLineWidth(1);
-  color(kGridColor);
-  glBegin(GL_LINES);
+  // 1 The ground: the shadow, then the grid lines over it.
   const Grid& g = grid_;
   const int n = static_cast<int>(std::ceil(g.half_extent / g.spacing));
+  const double half = n * g.spacing, zg = g.center.z();
+  glDisable(GL_LIGHTING);
+  glDisable(GL_BLEND);    // Opaque surfaces skip blending: fill rate is what a software renderer spends.
+  glDepthMask(GL_FALSE);  // The ground is under everything: it never hides what is drawn later.
+  glDisable(GL_DEPTH_TEST);
+  if (content.shadow) {
+    // The ground is the plain background, so the shadow is one opaque colour (the background
+    // darkened), drawn before the grid: overlapping solids darken it once, with no blending, and
+    // supersampling softens its edge.
+    color((1 - kShadowDarkening) * kBackground);
+    glPushMatrix();
+    multiply(shadow_matrix(kToKeyLight, zg));
+    for (const Primitive& p : content.primitives) {
+      if (!is_solid(p.kind) || p.opacity <= 0) continue;
+      glPushMatrix();
+      multiply(p.X_0D.matrix());
+      m.mesh(p);
+      glPopMatrix();
+    }
+    glPopMatrix();
+  }
+  glLineWidth(static_cast<float>(s));
+  color(kGridColor);
+  glBegin(GL_LINES);
   for (int i = -n; i <= n; ++i) {
     const double a = i * g.spacing;
-    glVertex3d(g.center.x() + a, g.center.y() - n * g.spacing, g.center.z());
-    glVertex3d(g.center.x() + a, g.center.y() + n * g.spacing, g.center.z());
-    glVertex3d(g.center.x() - n * g.spacing, g.center.y() + a, g.center.z());
-    glVertex3d(g.center.x() + n * g.spacing, g.center.y() + a, g.center.z());
+    glVertex3d(g.center.x() + a, g.center.y() - half, zg);
+    glVertex3d(g.center.x() + a, g.center.y() + half, zg);
+    glVertex3d(g.center.x() - half, g.center.y() + a, zg);
+    glVertex3d(g.center.x() + half, g.center.y() + a, zg);
   }
   glEnd();
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
 
-  // The path flown so far, and the target as a small cross with its drop line to the grid.
+  // 2 The world axes at the origin of frame 0 (x red, y green, z blue, pointing down), the path, the
+  // target as a small cross with its drop line to the ground.
+  if (g.axes_length > 0) {
+    glLineWidth(static_cast<float>(2.5 * s));
+    glBegin(GL_LINES);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d c = Eigen::Vector3d::Constant(0.15), d = Eigen::Vector3d::Zero();
+      c(k) = 0.85;
+      d(k) = g.axes_length;
+      color(c);
+      vertex(Eigen::Vector3d::Zero());
+      vertex(d);
+    }
+    glEnd();
+  }
   if (content.path.size() > 1) {
-    glLineWidth(2.5f);
+    glLineWidth(static_cast<float>(2 * s));
     color(kPathColor);
     glBegin(GL_LINE_STRIP);
     for (const auto& p : content.path) vertex(p);
@@ -237,7 +338,7 @@ void Renderer::draw(const FrameContent& content) {
   }
   if (content.target) {
     const Eigen::Vector3d& t = *content.target;
-    glLineWidth(2);
+    glLineWidth(static_cast<float>(2 * s));
     color(kTargetColor);
     glBegin(GL_LINES);
     for (int k = 0; k < 3; ++k) {
@@ -247,141 +348,106 @@ void Renderer::draw(const FrameContent& content) {
       vertex(t + d);
     }
     vertex(t);
-    vertex(Eigen::Vector3d(t.x(), t.y(), g.center.z()));
+    vertex(Eigen::Vector3d(t.x(), t.y(), zg));
     glEnd();
   }
 
-  // The model's primitives: lines, points and frames unlit, solids lit.
+  // The model's solids, lit (translucent ones blended); then its lines and points; the body axes
+  // last, over everything.
+  using K = Primitive::Kind;
+  glEnable(GL_LIGHTING);
   for (const Primitive& p : content.primitives) {
-    using K = Primitive::Kind;
-    glLineWidth(static_cast<float>(p.line_width));
-    if (p.kind == K::kLine || p.kind == K::kArrow || p.kind == K::kPoint || p.kind == K::kFrame ||
-        p.kind == K::kText) {
-      glDisable(GL_LIGHTING);
-      if (p.kind == K::kLine || p.kind == K::kArrow) {  // An arrow is drawn as its shaft.
-        color(p.color, p.opacity);
-        glBegin(GL_LINES);
-        vertex(p.p1);
-        vertex(p.p2);
-        glEnd();
-      } else if (p.kind == K::kPoint) {
-        glPointSize(4);
-        color(p.color, p.opacity);
-        glBegin(GL_POINTS);
-        vertex(p.p1);
-        glEnd();
-      } else if (p.kind == K::kFrame) {
-        // Body axes triad: x red, y green, z blue.
-        glLineWidth(3);
-        glBegin(GL_LINES);
-        for (int k = 0; k < 3; ++k) {
-          Eigen::Vector3d c = Eigen::Vector3d::Zero();
-          c(k) = 0.9;
-          color(c);
-          vertex(p.X_0D.translation());
-          vertex(p.X_0D.translation() + p.X_0D.linear().col(k) * p.size(0));
-        }
-        glEnd();
-      }
-      continue;  // Text decorations in the scene are not drawn; the overlay carries text.
-    }
-    glEnable(GL_LIGHTING);
+    if (!is_solid(p.kind)) continue;
+    if (p.opacity < 1)
+      glEnable(GL_BLEND);
+    else
+      glDisable(GL_BLEND);
     color(p.color, p.opacity);
     glPushMatrix();
-    multiply(p.X_0D);
+    multiply(p.X_0D.matrix());
     glPolygonMode(GL_FRONT_AND_BACK, p.wireframe ? GL_LINE : GL_FILL);
-    // One of the unit meshes, scaled to the primitive's size in its own frame.
-    auto mesh = [](GLuint list, double sx, double sy, double sz) {
-      glScaled(sx, sy, sz);
-      glCallList(list);
-    };
-    const Eigen::Vector3d& d = p.size;
-    switch (p.kind) {
-      case K::kBox:
-        mesh(impl_->cube, d.x(), d.y(), d.z());
-        break;
-      case K::kCylinder:
-        mesh(impl_->cylinder, d.x(), d.y(), d.z());
-        break;
-      case K::kSphere:
-        mesh(impl_->sphere, d.x(), d.x(), d.x());
-        break;
-      case K::kEllipsoid:
-        mesh(impl_->sphere, d.x(), d.y(), d.z());
-        break;
-      case K::kCircle:  // A flat disc in the shape's xy plane.
-        glRotated(90, 1, 0, 0);
-        mesh(impl_->cylinder, d.x(), 1e-4, d.x());
-        break;
-      case K::kCone:
-        mesh(impl_->cone, d.x(), d.y(), d.x());
-        break;
-      case K::kTorus:  // Drawn as a flat ring: close enough for a marker.
-        glRotated(90, 1, 0, 0);
-        mesh(impl_->cylinder, d.x(), d.y(), d.x());
-        break;
-      default:
-        break;
-    }
+    m.mesh(p);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glPopMatrix();
   }
-
-  // Text overlay in pixels (stb_easy_font: quads of 16-byte vertices), 2x scale.
-  if (!content.overlay.empty()) {
-    glDisable(GL_LIGHTING);
-    glDisable(GL_DEPTH_TEST);
-    glMatrixMode(GL_PROJECTION);
-    glLoadIdentity();
-    glOrtho(0, width_, height_, 0, -1, 1);
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glScaled(2, 2, 1);
-    static char buffer[99999];
-    float y = 8;
-    glEnableClientState(GL_VERTEX_ARRAY);
-    color(Eigen::Vector3d(0.15, 0.15, 0.2));
-    for (const std::string& line : content.overlay) {
-      const int quads =
-          stb_easy_font_print(8, y, const_cast<char*>(line.c_str()), nullptr, buffer, sizeof buffer);
-      glVertexPointer(2, GL_FLOAT, 16, buffer);
-      glDrawArrays(GL_QUADS, 0, quads * 4);
-      y += 12;
+  glDisable(GL_LIGHTING);
+  glEnable(GL_BLEND);
+  for (const Primitive& p : content.primitives) {
+    glLineWidth(static_cast<float>(p.line_width * s));
+    if (p.kind == K::kLine || p.kind == K::kArrow) {  // An arrow is drawn as its shaft.
+      color(p.color, p.opacity);
+      glBegin(GL_LINES);
+      vertex(p.p1);
+      vertex(p.p2);
+      glEnd();
+    } else if (p.kind == K::kPoint) {
+      glPointSize(static_cast<float>(4 * s));
+      color(p.color, p.opacity);
+      glBegin(GL_POINTS);
+      vertex(p.p1);
+      glEnd();
     }
-    glDisableClientState(GL_VERTEX_ARRAY);
-    glEnable(GL_DEPTH_TEST);
   }
+  glDisable(GL_DEPTH_TEST);
+  for (const Primitive& p : content.primitives) {
+    if (p.kind != K::kFrame) continue;
+    // Body axes triad: x red, y green, z blue, drawn on top so the arms never hide them.
+    glLineWidth(static_cast<float>(4 * s));
+    glBegin(GL_LINES);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d c = Eigen::Vector3d::Constant(0.05);
+      c(k) = 0.9;
+      color(c);
+      vertex(p.X_0D.translation());
+      vertex(p.X_0D.translation() + p.X_0D.linear().col(k) * p.size(0));
+    }
+    glEnd();
+  }
+  glEnable(GL_DEPTH_TEST);
   glFinish();
-}
 
-void Renderer::read_rgb(std::vector<uint8_t>& out) const {
-  out.resize(static_cast<size_t>(width_) * height_ * 3);
-  const uint8_t* src = impl_->rgba.data();
+  // Labels for step 3, while the camera is at hand: the model's text primitives and the world axes'
+  // names, at their projected points (those behind the camera are left out).
+  std::vector<Label> labels;
+  auto label = [&](const std::string& text, const Eigen::Vector3d& at, const Eigen::Vector3d& c) {
+    if (!text.empty() && depth(camera_, at) > 0) labels.push_back({text, project(at), c});
+  };
+  for (const Primitive& p : content.primitives)
+    if (p.kind == K::kText) label(p.text, p.X_0D.translation(), p.color);
+  if (g.axes_length > 0)
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d(k) = 1.25 * g.axes_length;
+      label(std::string(1, char('x' + k)) + "0", d, kAxisLabelColor);
+    }
+
+  // To RGB rows top to bottom (GL's are bottom-up), averaging s x s samples per pixel.
+  m.rgb_out.resize(static_cast<size_t>(width_) * height_ * 3);
+  const size_t stride = static_cast<size_t>(width_) * s * 4;
   for (int y = 0; y < height_; ++y) {
-    const uint8_t* row = src + static_cast<size_t>(height_ - 1 - y) * width_ * 4;
-    uint8_t* dst = out.data() + static_cast<size_t>(y) * width_ * 3;
+    uint8_t* dst = m.rgb_out.data() + static_cast<size_t>(y) * width_ * 3;
+    const uint8_t* row = m.rgba.data() + static_cast<size_t>(height_ - 1 - y) * s * stride;
+    if (s == 1) {
+      for (int x = 0; x < width_; ++x) {
+        dst[3 * x] = row[4 * x];
+        dst[3 * x + 1] = row[4 * x + 1];
+        dst[3 * x + 2] = row[4 * x + 2];
+      }
+      continue;
+    }
+    const uint8_t* row2 = row + stride;
     for (int x = 0; x < width_; ++x) {
-      dst[3 * x] = row[4 * x];
-      dst[3 * x + 1] = row[4 * x + 1];
-      dst[3 * x + 2] = row[4 * x + 2];
+      const uint8_t *a = row + 8 * x, *b = row2 + 8 * x;
+      for (int c = 0; c < 3; ++c) dst[3 * x + c] = static_cast<uint8_t>((a[c] + a[4 + c] + b[c] + b[4 + c] + 2) >> 2);
     }
   }
+
+  // 3 The screen-space part, at the frame's own resolution: labels, then the panel over them.
+  Canvas canvas(m.rgb_out.data(), width_, height_);
+  draw_labels(canvas, labels);
+  panel_ = draw_panel(canvas, content, width_, height_);
 }
 
-Camera frame_points(const std::vector<Eigen::Vector3d>& points, double margin, double aspect) {
-  Eigen::Vector3d lo = points.empty() ? Eigen::Vector3d::Zero() : points.front(), hi = lo;
-  for (const auto& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  Camera c;
-  c.target = (lo + hi) / 2;
-  const double radius = (hi - lo).norm() / 2 + margin;
-  // Look from behind-left and above (z is down, so above is -z).
-  const Eigen::Vector3d direction = Eigen::Vector3d(-1.0, -0.75, -0.7).normalized();
-  const double half_fov = std::min(c.fov_y_deg, c.fov_y_deg * aspect) * M_PI / 360;
-  c.eye = c.target + direction * radius / std::sin(half_fov);
-  return c;
-}
+void Renderer::read_rgb(std::vector<uint8_t>& out) const { out = impl_->rgb_out; }
 
 }  // namespace hummingbird

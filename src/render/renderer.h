@@ -1,6 +1,8 @@
 // Offscreen rendering with OSMesa (Mesa's software rasterizer, llvmpipe): no display, no GPU, so it
-// works in CI. Draws Primitives (whatever the model carries), the ground grid of the z-down frame 0,
-// the hover target, the path flown so far and a text overlay, with lighting and depth.
+// works in CI. Draws Primitives (whatever the model carries; text primitives become screen labels),
+// the ground grid of the z-down frame 0 with a world-axes triad at its origin, the vehicle's soft
+// shadow on the ground, the hover target, the path flown so far and an overlay panel (text, gauges,
+// a colour legend), lit by a key light and ambient, supersampled 2 x 2 for anti-aliasing.
 // The camera's up is -z, so "up" in frame 0 looks up on screen.
 #pragma once
 
@@ -12,27 +14,34 @@
 #include <vector>
 
 #include "core/primitive.h"
+#include "render/camera.h"
 
 namespace hummingbird {
-
-struct Camera {
-  Eigen::Vector3d eye{-2, -2, -2};  // Frame 0 (m).
-  Eigen::Vector3d target{0, 0, 0};  // Frame 0 (m).
-  Eigen::Vector3d up{0, 0, -1};     // Frame 0 is z down.
-  double fov_y_deg = 40;
-};
 
 struct Grid {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // On the plane z = center.z().
   double half_extent = 2;                            // m.
   double spacing = 0.25;                             // m.
+  double axes_length = 0.3;  // m: the world-axes triad at the origin of frame 0 (0: none).
+};
+
+// One bar of the overlay: value against [0, max], with marks at both limits; at a limit it is
+// drawn as saturated.
+struct Gauge {
+  std::string label;
+  double value = 0, max = 1;
+  Eigen::Vector3d color{0.5, 0.5, 0.5};
 };
 
 struct FrameContent {
   std::vector<Primitive> primitives;      // The model's decorations in frame 0.
   std::vector<Eigen::Vector3d> path;      // Positions flown so far.
   std::optional<Eigen::Vector3d> target;  // The hover target, drawn as a small marker.
-  std::vector<std::string> overlay;       // Text lines, top left.
+  std::vector<std::string> overlay;       // Text lines, top left, on a translucent panel.
+  std::vector<Gauge> gauges;              // Bars on the panel, below the text.
+  std::vector<std::pair<std::string, Eigen::Vector3d>> legend;  // Colour swatches on the panel.
+  bool antialias = true;  // Supersample 2 x 2 and filter down; off: one sample per pixel.
+  bool shadow = true;     // The solids' shadow on the ground plane.
 };
 
 class Renderer {
@@ -48,6 +57,9 @@ class Renderer {
   void draw(const FrameContent& content);
   // The last frame as RGB, rows top to bottom (GL's are bottom-up).
   void read_rgb(std::vector<uint8_t>& out) const;
+  // The overlay panel of the last frame drawn (pixels: x, y of its top left corner, width, height);
+  // its text and gauges are clipped to it. All zero when there was no overlay.
+  Eigen::Vector4i overlay_panel() const { return panel_; }
   // Pixel coordinates (x right, y down, origin top left) of a point in frame 0.
   Eigen::Vector2d project(const Eigen::Vector3d& p_in0) const;
 
@@ -59,11 +71,8 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
   int width_, height_;
   Grid grid_;
-  Eigen::Matrix4d view_ = Eigen::Matrix4d::Identity(), projection_ = Eigen::Matrix4d::Identity();
+  Camera camera_;
+  Eigen::Vector4i panel_ = Eigen::Vector4i::Zero();
 };
-
-// A camera that frames every point given (the whole flight plus the vehicle's size) from above and
-// to the side, looking at their centre.
-Camera frame_points(const std::vector<Eigen::Vector3d>& points, double margin, double aspect);
 
 }  // namespace hummingbird

@@ -370,7 +370,7 @@ DivergenceLimits read_limits(const Reader& r, const YAML::Node& n) {
 
 OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   const std::string k = "output";
-  r.map(n, k, {"fps", "width", "height", "camera"});
+  r.map(n, k, {"fps", "width", "height", "camera", "antialias"});
   OutputSettings o;
   r.positive_if_given(n, k, "fps", &o.fps);
   if (o.fps > kMaxFps || o.fps < kMinFps)
@@ -381,6 +381,7 @@ OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   if (n["height"]) o.height = r.positive_int(n["height"], k + ".height", kMaxHeight);
   if (o.width % 2 || o.height % 2)
     r.fail(n, k, "expected an even width and height (H.264 with yuv420p needs them)");
+  if (n["antialias"]) o.antialias = r.boolean(n["antialias"], k + ".antialias");
   if (const YAML::Node cam = n["camera"]) {
     const std::string ck = k + ".camera";
     if (cam.IsScalar() && cam.Scalar() == "follow") {

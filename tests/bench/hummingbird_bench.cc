@@ -2,13 +2,16 @@
 // 1 a 10 s hover flight (scenes/hover.yaml) without outputs, and with state.csv written
 // 2 the hover LQR design (linearize, discretize, both Riccati solvers) and the Riccati solve alone
 // 3 compare on the hover scene (replay), to set against the plain run
+// 4 one movie frame rendered with and without anti-aliasing; with PNG encoding; the whole pipeline
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 #include "app/comparator.h"
 #include "app/media.h"
+#include "app/movie_view.h"
 #include "app/outputs.h"
 #include "core/lqr_design.h"
 #include "flight/flight.h"
@@ -81,25 +84,54 @@ void BM_CompareHoverReplay(benchmark::State& st) {
 }
 BENCHMARK(BM_CompareHoverReplay)->Unit(benchmark::kMillisecond)->MinTime(2);
 
-// Render one 1280x720 frame of the hover flight and encode it as PNG on this thread (the app overlaps
-// the two on two threads; see BM_RenderFramesPipelined).
+// Render one 1280x720 frame of the hover flight as the movie draws it (planned camera, shadow,
+// overlay panel) and read it back, anti-aliased (arg 1, the default: 2 x 2 supersampling) or not
+// (arg 0). The PNG encoding runs on another thread in `run` (see BM_RenderFramesPipelined).
+void BM_RenderFrame(benchmark::State& st) {
+  Fixture f;
+  f.scene.output.antialias = st.range(0) != 0;
+  auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
+  FrameRecorder rec;
+  simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
+  const Eigen::Vector3d target = scene_target(f.scene);
+  const MovieView view = plan_movie(f.scene, rec.frames(), target);
+  Renderer r(f.scene.output.width, f.scene.output.height);
+  r.set_grid(view.grid);
+  std::vector<uint8_t> rgb;
+  size_t k = 0;
+  // Process CPU time (every thread: llvmpipe rasterizes on its own threads): the work per frame,
+  // which a loaded shared machine does not change the way it changes the wall time.
+  const std::clock_t cpu0 = std::clock();
+  for (auto _ : st) {
+    const size_t i = k++ % rec.frames().size();
+    const FrameContent content = frame_content(f.scene, "lqr_hover", view, rec.frames(), i, target);
+    r.set_camera(view.cameras[i]);
+    r.draw(content);
+    r.read_rgb(rgb);
+    benchmark::DoNotOptimize(rgb.data());
+  }
+  st.counters["frames_per_s"] = benchmark::Counter(st.iterations(), benchmark::Counter::kIsRate);
+  st.counters["cpu_ms_per_frame"] = 1e3 * double(std::clock() - cpu0) / CLOCKS_PER_SEC / st.iterations();
+}
+BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+
+// One frame rendered (anti-aliased) and PNG-encoded on this thread.
 void BM_RenderAndEncodeFrame(benchmark::State& st) {
   Fixture f;
   auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
   FrameRecorder rec;
   simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
+  const Eigen::Vector3d target = scene_target(f.scene);
+  const MovieView view = plan_movie(f.scene, rec.frames(), target);
   Renderer r(f.scene.output.width, f.scene.output.height);
-  r.set_camera(scene_camera(f.scene, rec.frames(), scene_target(f.scene)));
-  FrameContent content;
+  r.set_grid(view.grid);
   std::vector<uint8_t> rgb;
   const std::string path = std::filesystem::temp_directory_path() / "hb_bench_frame.png";
   size_t k = 0;
   for (auto _ : st) {
-    const auto& fr = rec.frames()[k++ % rec.frames().size()];
-    content.primitives = fr.decorations;
-    content.path.push_back(fr.x.segment<3>(kO));
-    content.overlay = {"hover   t = 0.000 s"};
-    r.draw(content);
+    const size_t i = k++ % rec.frames().size();
+    r.set_camera(view.cameras[i]);
+    r.draw(frame_content(f.scene, "lqr_hover", view, rec.frames(), i, target));
     r.read_rgb(rgb);
     write_png(path, rgb, r.width(), r.height());
   }
@@ -114,7 +146,7 @@ void BM_RenderFramesPipelined(benchmark::State& st) {
   FrameRecorder rec;
   simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
   const std::string dir = std::filesystem::temp_directory_path() / "hb_bench_frames";
-  for (auto _ : st) render_frames(f.scene, rec.frames(), dir, {true, false, false});
+  for (auto _ : st) render_frames(f.scene, rec.frames(), dir, {true, false, false, "lqr_hover"});
   st.counters["frames_per_s"] =
       benchmark::Counter(double(st.iterations()) * rec.frames().size(), benchmark::Counter::kIsRate);
   std::filesystem::remove_all(dir);

@@ -1,0 +1,44 @@
+// What each frame of the movie shows and from where, as data (no drawing, no files):
+// - the cameras, one per frame: a fixed one framing the whole flight when the vehicle stays at least
+//   kMinVehicleShare of the frame height in it, else one that follows the vehicle and zooms smoothly
+//   so that it does (output.camera overrides both: a fixed position/target, or follow at 3 m);
+// - the ground grid sized to the flight, with the world-axes triad;
+// - each frame's content: the model's decorations, the path so far, the target, and the overlay
+//   panel (scene, controller, t, o, theta in degrees, the grid's spacing, sigma gauges, a legend).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/media.h"
+#include "render/renderer.h"
+
+namespace hummingbird {
+
+// The least share of the frame height the vehicle covers at the default camera.
+constexpr double kMinVehicleShare = 1.0 / 8;
+// The share the following camera aims at (well above the least, so rounding never breaks it).
+constexpr double kFollowVehicleShare = 0.2;
+// Distance of the camera from the vehicle with output.camera: follow (m).
+constexpr double kFollowDistance = 3.0;
+
+// Points of the vehicle's solids, lines and axes (text left out), frame 0: its outline for framing.
+std::vector<Eigen::Vector3d> vehicle_points(const std::vector<Primitive>& decorations);
+// The vehicle's height on screen (pixels, top to bottom of its projected points) for this camera.
+double vehicle_pixel_height(const Camera& camera, int width, int height,
+                            const std::vector<Primitive>& decorations);
+
+struct MovieView {
+  std::vector<Camera> cameras;  // One per frame.
+  Grid grid;
+  bool following = false;  // The default camera follows and zooms (the flight is large).
+};
+MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                     const Eigen::Vector3d& target);
+
+// The content of frame k (path: every position up to it, thinned to kMaxPathPoints).
+FrameContent frame_content(const Scene& scene, const std::string& controller, const MovieView& view,
+                           const std::vector<FrameRecorder::Frame>& frames, size_t k,
+                           const Eigen::Vector3d& target);
+
+}  // namespace hummingbird
