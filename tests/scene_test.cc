@@ -32,6 +32,12 @@ TEST(Scene, HoverSceneIsHomeworkProblem4) {
   EXPECT_EQ(s.controller.plugin, "lqr_hover");
 }
 
+// If this fails, output.antialias is not read (on unless the scene says false).
+TEST(Scene, AntialiasKey) {
+  EXPECT_TRUE(parse_scene("name: a", "t.yaml").output.antialias);
+  EXPECT_FALSE(parse_scene("output: {antialias: false}", "t.yaml").output.antialias);
+}
+
 // If this fails, theta_deg is not converted to radians.
 TEST(Scene, ThetaInDegrees) {
   const Scene s = parse_scene("initial_state: {theta_deg: [-45, 30, 15]}", "t.yaml");
@@ -110,6 +116,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"controller:\n  plugin: [a]\n", "controller.plugin", 2, "non-empty text"},
         BadCase{"controller:\n  config: 3\n", "controller.config", 2, "mapping"},
         BadCase{"output:\n  width: 641\n", "output", 2, "even width"},
+        BadCase{"output:\n  fps: 30\n  antialias: 2x\n", "output.antialias", 3, "true or false"},
         BadCase{"bogus: 1\n", "bogus", 1, "unknown key"},
         BadCase{"controller:\n  config: {k: \"\xae\"}\n", "controller.config", 2, "UTF-8"},
         BadCase{"", "", 0, "empty"}));
