@@ -18,6 +18,12 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG: Simbody 3.7 ABI)" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
 set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
+# The other side of the same rule: against a Simbody built as Release (scripts/setup.sh
+# --release-simbody), whose StateImpl has the NDEBUG layout, every file is compiled with NDEBUG.
+option(HB_SIMBODY_NDEBUG "Simbody was built with NDEBUG (a Release build): compile with NDEBUG too" OFF)
+if(HB_SIMBODY_NDEBUG)
+  add_compile_definitions(NDEBUG)
+endif()
 
 option(HB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HB_FUZZ "Build only the libFuzzer scene target (needs clang)" OFF)
@@ -46,6 +52,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+# Open MPI (Debian's libopenmpi-dev) spreads a sweep over the ranks of `mpirun` or `srun`. Optional:
+# without it `hummingbird sweep` runs as one process; -DHB_MPI=OFF builds without it on purpose.
+option(HB_MPI "Build hummingbird sweep with MPI when it is found" ON)
+if(HB_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "Hummingbird: sweeps run across MPI ranks (${MPI_C_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "Hummingbird: no MPI; sweeps run in one process")
+endif()
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 # The version every summary.json and compare.json records: the project's, and the commit when built

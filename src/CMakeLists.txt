@@ -55,12 +55,24 @@ add_library(hummingbird::reference ALIAS hb_reference)
 target_link_libraries(hb_reference PUBLIC hb_core Boost::boost)
 target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 
-# Offscreen rendering (OSMesa), no Simbody.
-add_library(hb_render STATIC render/renderer.cc render/camera.cc render/overlay.cc)
+# Offscreen rendering, no Simbody, in two parts. hb_render: the camera maths and the loader, free of
+# GL. hummingbird_render.so: the OSMesa drawing and the software overlay composited onto its frames,
+# a module dlopen()ed only by a process that draws, so
+# run --no-frames --no-movie, compare, analyze and sweep never load OSMesa and the LLVM under it.
+add_library(hb_render STATIC render/camera.cc)
 add_library(hummingbird::render ALIAS hb_render)
-target_link_libraries(hb_render PUBLIC hb_core PRIVATE PkgConfig::OSMESA)
-target_include_directories(hb_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(hb_render PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_render PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+  HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
+add_library(hb_render_module MODULE render/renderer.cc render/overlay.cc)
+target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
+target_include_directories(hb_render_module SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_compile_options(hb_render_module PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_render_module PRIVATE HB_VERSION="${HB_VERSION_STRING}")
+set_target_properties(hb_render_module PROPERTIES OUTPUT_NAME hummingbird_render PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS hb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hummingbird)
 
 # One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
 # Writes no files; `run`, `compare` and sweeps all stand on it.
@@ -77,6 +89,16 @@ target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVAT
   Threads::Threads)
 target_compile_options(hb_sweep PRIVATE ${HB_WARNINGS})
 
+# The processes of a sweep: one, or the ranks of an MPI launch. No MPI type in its header.
+add_library(hb_cluster STATIC cluster/cluster.cc)
+target_include_directories(hb_cluster PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_compile_options(hb_cluster PRIVATE ${HB_WARNINGS})
+if(MPI_C_FOUND)
+  target_link_libraries(hb_cluster PRIVATE MPI::MPI_C)
+  # The C API only: OMPI_SKIP_MPICXX keeps the deprecated C++ bindings out of mpi.h.
+  target_compile_definitions(hb_cluster PRIVATE HB_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
+
 # The application: run / analyze / compare / plugins, and everything they write.
 add_library(hb_app STATIC
   app/analyze.cc
@@ -92,12 +114,13 @@ add_library(hb_app STATIC
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_reference hb_render nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
 
 add_executable(hummingbird app/main.cc)
+add_dependencies(hummingbird hb_render_module)
 target_link_libraries(hummingbird PRIVATE hb_app CLI11::CLI11)
 target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
 # Plugins are found next to the executable (build/plugins) or in the install prefix.

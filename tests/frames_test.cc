@@ -66,7 +66,8 @@ FrameContent scene_only(FrameContent c) {
 // with and without the vehicle (no shadow, no overlay, no labels); the rows that differ are its.
 double least_vehicle_share(const Flight& f, int* worst_frame) {
   const int W = f.scene.output.width, H = f.scene.output.height;
-  Renderer r(W, H);
+  const auto rp = load_renderer(W, H);
+  Renderer& r = *rp;
   r.set_grid(f.view.grid);
   double least = 1;
   for (size_t k = 0; k < f.frames.size(); ++k) {
@@ -113,7 +114,8 @@ TEST(Frames, VehicleAtLeastAnEighthOfTheFrameOverWholeFlights) {
 // in frame 15 of the homework's flight: the pixels that the body axes add, of each colour.
 TEST(Frames, BodyAxesVisibleInFrame15) {
   const Flight f = fly("hover.yaml");
-  Renderer r(f.scene.output.width, f.scene.output.height);
+  const auto rp = load_renderer(f.scene.output.width, f.scene.output.height);
+  Renderer& r = *rp;
   r.set_grid(f.view.grid);
   const FrameContent c = frame_content(f.scene, "test", f.view, f.frames, 15, f.target);
   FrameContent no_axes = c;
@@ -152,7 +154,8 @@ FrameContent square() {
 // If this fails, anti-aliasing does not blend edges (no pixel between the square's colour and the
 // background's), or with it off some edge pixel is still blended.
 TEST(Frames, EdgesBlendedWithAntialiasingOnlyWithIt) {
-  Renderer r(320, 240);
+  const auto rp = load_renderer(320, 240);
+  Renderer& r = *rp;
   Grid far;
   far.center = Eigen::Vector3d(0, 0, -1e3);  // Behind the camera: no grid lines in view.
   far.axes_length = 0;
@@ -188,7 +191,8 @@ TEST(Frames, EdgesBlendedWithAntialiasingOnlyWithIt) {
 // under it.
 TEST(Frames, ShadowBelowTheVehicle) {
   const Flight f = fly("hover.yaml");
-  Renderer r(f.scene.output.width, f.scene.output.height);
+  const auto rp = load_renderer(f.scene.output.width, f.scene.output.height);
+  Renderer& r = *rp;
   r.set_grid(f.view.grid);
   for (size_t k : {size_t(0), size_t(15), size_t(150)}) {
     FrameContent c = scene_only(frame_content(f.scene, "test", f.view, f.frames, k, f.target));
@@ -218,7 +222,8 @@ TEST(Frames, ShadowBelowTheVehicle) {
 // the panel), gauges and the legend must all be clipped to the rectangle the renderer reports.
 TEST(Frames, OverlayStaysInsideItsPanel) {
   const Flight f = fly("hover.yaml");
-  Renderer r(f.scene.output.width, f.scene.output.height);
+  const auto rp = load_renderer(f.scene.output.width, f.scene.output.height);
+  Renderer& r = *rp;
   r.set_grid(f.view.grid);
   FrameContent c = frame_content(f.scene, "test", f.view, f.frames, 15, f.target);
   c.overlay.push_back(std::string(300, 'W'));  // Wider than the panel may be.

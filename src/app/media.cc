@@ -327,7 +327,8 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     }
   }
 
-  Renderer renderer(W, H);
+  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
+  Renderer& renderer = *renderer_ptr;
   const Eigen::Vector3d target = scene_target(scene);
   const MovieView view = plan_movie(scene, frames, target);
   renderer.set_grid(view.grid);

@@ -8,6 +8,7 @@
 //   screen-space part is composited in software at the frame's size (render/overlay.h): the model's
 //   text primitives as labels at their projected points, and the overlay panel.
 // The view and projection matrices come from render/camera.h, so project() uses exactly what GL used.
+// Built as the module hummingbird_render.so, loaded only by processes that draw (see load_renderer()).
 #include "render/renderer.h"
 
 #include "render/overlay.h"
@@ -17,6 +18,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 
@@ -139,9 +142,7 @@ Eigen::Matrix4d shadow_matrix(const Eigen::Vector3d& to_light, double z_ground) 
   return S;
 }
 
-}  // namespace
-
-struct Renderer::Impl {
+struct Impl {
   OSMesaContext ctx = nullptr;
   std::vector<uint8_t> rgba;     // What GL draws into: width x height, or 2 x 2 that with AA.
   std::vector<uint8_t> rgb_out;  // The last frame, RGB, top to bottom, at the frame's size.
@@ -162,7 +163,7 @@ struct Renderer::Impl {
 
 // One of the unit meshes, scaled to the primitive's size in its own frame (the current matrix is
 // the primitive's frame).
-void Renderer::Impl::mesh(const Primitive& p) const {
+void Impl::mesh(const Primitive& p) const {
   using K = Primitive::Kind;
   auto draw = [](GLuint list, double sx, double sy, double sz) {
     glScaled(sx, sy, sz);
@@ -198,7 +199,18 @@ void Renderer::Impl::mesh(const Primitive& p) const {
   }
 }
 
-Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
+class OsmesaRenderer final : public Renderer {
+ public:
+  OsmesaRenderer(int width, int height);
+  ~OsmesaRenderer() override;
+  void draw(const FrameContent& content) override;
+  void read_rgb(std::vector<uint8_t>& out) const override;
+
+ private:
+  std::unique_ptr<Impl> impl_ = std::make_unique<Impl>();
+};
+
+OsmesaRenderer::OsmesaRenderer(int width, int height) : Renderer(width, height) {
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!impl_->ctx) throw std::runtime_error("OSMesa could not create a rendering context");
   impl_->bind(width, height);
@@ -235,22 +247,15 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()), wid
   glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 40);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  set_camera(Camera{});
 }
 
-Renderer::~Renderer() {
+OsmesaRenderer::~OsmesaRenderer() {
   if (!impl_->ctx) return;
   for (GLuint id : {impl_->cylinder, impl_->sphere, impl_->cube, impl_->cone}) glDeleteLists(id, 1);
   OSMesaDestroyContext(impl_->ctx);
 }
 
-void Renderer::set_camera(const Camera& camera) { camera_ = camera; }
-
-Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
-  return hummingbird::project(camera_, width_, height_, p);
-}
-
-void Renderer::draw(const FrameContent& content) {
+void OsmesaRenderer::draw(const FrameContent& content) {
   Impl& m = *impl_;
   // Buffer pixels per frame pixel (frames beyond 4K are drawn once per pixel: memory and GL limits).
   const int s = content.antialias && width_ * kSupersample <= kMaxSupersampled &&
@@ -448,6 +453,22 @@ void Renderer::draw(const FrameContent& content) {
   panel_ = draw_panel(canvas, content, width_, height_);
 }
 
-void Renderer::read_rgb(std::vector<uint8_t>& out) const { out = impl_->rgb_out; }
+void OsmesaRenderer::read_rgb(std::vector<uint8_t>& out) const { out = impl_->rgb_out; }
 
+}  // namespace
 }  // namespace hummingbird
+
+// The module's entry points, found by load_renderer() with dlsym. C++ types cross here: the module
+// is built with the program, from the same sources, and its version is checked before use.
+extern "C" __attribute__((visibility("default"))) const char* hb_render_module_version() {
+  return HB_VERSION;
+}
+extern "C" __attribute__((visibility("default"))) hummingbird::Renderer* hb_render_module_create(
+    int width, int height, char* error, unsigned long error_size) {
+  try {
+    return new hummingbird::OsmesaRenderer(width, height);
+  } catch (const std::exception& e) {
+    std::snprintf(error, error_size, "%s", e.what());
+    return nullptr;
+  }
+}

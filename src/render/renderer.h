@@ -1,8 +1,8 @@
 // Offscreen rendering with OSMesa (Mesa's software rasterizer, llvmpipe): no display, no GPU, so it
 // works in CI. Draws Primitives (whatever the model carries; text primitives become screen labels),
-// the ground grid of the z-down frame 0 with a world-axes triad at its origin, the vehicle's soft
-// shadow on the ground, the hover target, the path flown so far and an overlay panel (text, gauges,
-// a colour legend), lit by a key light and ambient, supersampled 2 x 2 for anti-aliasing.
+// the ground grid of the z-down frame 0 with a world-axes triad at its origin, the vehicle's shadow
+// on the ground, the hover target, the path flown so far and an overlay panel (text, gauges, a
+// colour legend), lit by a key light and ambient, supersampled 2 x 2 for anti-aliasing.
 // The camera's up is -z, so "up" in frame 0 looks up on screen.
 #pragma once
 
@@ -44,21 +44,23 @@ struct FrameContent {
   bool shadow = true;     // The solids' shadow on the ground plane.
 };
 
+// Draws frames offscreen. The OSMesa implementation lives in a separately loaded module
+// (hummingbird_render.so, src/render/renderer.cc): linking OSMesa pulls LLVM into a process (about
+// 95 ms at start-up), so only a process that draws loads it, through load_renderer(). The camera
+// maths (render/camera.h) is free of GL, so both sides use the same matrices.
 class Renderer {
  public:
-  // Throws std::runtime_error when OSMesa cannot make a context.
-  Renderer(int width, int height);
-  ~Renderer();
+  virtual ~Renderer() = default;
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   void set_camera(const Camera& camera);
   void set_grid(const Grid& grid) { grid_ = grid; }
-  void draw(const FrameContent& content);
+  virtual void draw(const FrameContent& content) = 0;
   // The last frame as RGB, rows top to bottom (GL's are bottom-up).
-  void read_rgb(std::vector<uint8_t>& out) const;
+  virtual void read_rgb(std::vector<uint8_t>& out) const = 0;
   // The overlay panel of the last frame drawn (pixels: x, y of its top left corner, width, height);
-  // its text and gauges are clipped to it. All zero when there was no overlay.
+  // everything on it is clipped to it. All zero when there was no overlay.
   Eigen::Vector4i overlay_panel() const { return panel_; }
   // Pixel coordinates (x right, y down, origin top left) of a point in frame 0.
   Eigen::Vector2d project(const Eigen::Vector3d& p_in0) const;
@@ -66,13 +68,20 @@ class Renderer {
   int width() const { return width_; }
   int height() const { return height_; }
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+ protected:
+  Renderer(int width, int height);
   int width_, height_;
   Grid grid_;
   Camera camera_;
   Eigen::Vector4i panel_ = Eigen::Vector4i::Zero();
 };
+
+// Loads the rendering module (once per process) and makes a width x height renderer. The module is
+// looked for beside the executable, one folder up (tests), and in the install prefix's
+// lib/hummingbird. Throws std::runtime_error naming every place tried and why, or when OSMesa
+// cannot make a context.
+std::unique_ptr<Renderer> load_renderer(int width, int height);
+// Whether a process has loaded the rendering module (tests: commands that draw nothing must not).
+bool renderer_loaded();
 
 }  // namespace hummingbird
