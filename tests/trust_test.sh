@@ -343,12 +343,12 @@ else
 fi
 
 # --- 5. Paths reach helper programs safely; messages name the real cause -------------------------------
-# Invariant: any output path gives the six plots and the movie; no path is parsed as gnuplot or
-# ffmpeg syntax or as an option.
+# Invariant: any output path gives the plots (six figures as PNG and PDF, and the overview: 14 files)
+# and the movie; no path is parsed as gnuplot or ffmpeg syntax or as an option.
 for name in "it's here" "with space" $'new\nline\nsystem "touch '"$tmp"'/pwned"' "-dash" "quote\"d" 'back\slash'; do
   d="$tmp/paths/$name"
   expect_status 0 "path '$name'" -- "$hb" run "$hover" --out "$d" --duration 1 --quiet --no-frames
-  [ "$(ls "$d/plots" 2>/dev/null | wc -l)" -eq 6 ] && ok || fail "path '$name': $(ls "$d/plots" 2>&1 | wc -l) plots; $(cat "$tmp/err")"
+  [ "$(ls "$d/plots" 2>/dev/null | wc -l)" -eq 14 ] && ok || fail "path '$name': $(ls "$d/plots" 2>&1 | wc -l) plots; $(cat "$tmp/err")"
   [ -s "$d/movie.mp4" ] && ok || fail "path '$name': no movie"
 done
 [ ! -e "$tmp/pwned" ] && ok || fail "a path ran gnuplot commands"

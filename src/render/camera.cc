@@ -102,7 +102,7 @@ CreateFn open_module() {
   const std::string dir = exe_dir();
   const std::string name = "hummingbird_render.so";
   std::string tried;
-  for (const std::string& path : {dir + "/" + name, dir + "/../" + name,
+  for (const std::string& path : {dir + "/" + name, dir + "/../" + name, dir + "/../../" + name,
                                   dir + "/../lib/hummingbird/" + name,
                                   std::string(HB_INSTALL_RENDER_DIR) + "/" + name}) {
     if (::access(path.c_str(), F_OK) != 0) {

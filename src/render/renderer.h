@@ -77,7 +77,7 @@ class Renderer {
 };
 
 // Loads the rendering module (once per process) and makes a width x height renderer. The module is
-// looked for beside the executable, one folder up (tests), and in the install prefix's
+// looked for beside the executable, one or two folders up (tests, benchmarks), and in the install prefix's
 // lib/hummingbird. Throws std::runtime_error naming every place tried and why, or when OSMesa
 // cannot make a context.
 std::unique_ptr<Renderer> load_renderer(int width, int height);

@@ -4,4 +4,4 @@ add_executable(hummingbird_bench hummingbird_bench.cc)
 target_link_libraries(hummingbird_bench PRIVATE hb_app benchmark::benchmark)
 target_compile_definitions(hummingbird_bench PRIVATE HB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HB_BUILD_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(hummingbird_bench lqr_hover)
+add_dependencies(hummingbird_bench lqr_hover hb_render_module)
