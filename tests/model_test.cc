@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/mixer.h"
+#include "core/vehicle_look.h"
 #include "flight/flight.h"
 #include "host/plugin_host.h"
 #include "model/simbody_model.h"
@@ -92,7 +93,8 @@ TEST(SimbodyModel, ThrustMomentFromPosition) {
 }
 
 // If this fails, what the renderer draws is not where the model is: the hub must sit at o, the arms
-// reach the rotors, and each rotor's disc sits at R p_i + o, brighter the faster it spins.
+// reach the rotors, each rotor's disc sits at R p_i + o in its spin's colour, from pale at rest to the
+// full colour at sigma_max, and its number is drawn just outside it.
 TEST(SimbodyModel, DecorationsFollowTheBody) {
   const Vehicle v = hummingbird();
   SimbodyModel m(v, "runge_kutta_merson", 1e-9);
@@ -102,7 +104,7 @@ TEST(SimbodyModel, DecorationsFollowTheBody) {
   m.initialize(x0);
   m.hold(Eigen::Vector4d(1000, 0, 500, 0));
   const std::vector<Primitive> d = m.decorations();
-  int boxes = 0, discs = 0, frames = 0, arms = 0;
+  int boxes = 0, discs = 0, frames = 0, arms = 0, labels = 0;
   const Eigen::Matrix3d R = m.R_1in0();
   for (const Primitive& p : d) {
     if (p.kind == Primitive::Kind::kBox) {
@@ -120,16 +122,28 @@ TEST(SimbodyModel, DecorationsFollowTheBody) {
             (p.X_0D.translation() - (R * v.rotors[best].position + x0.segment<3>(kO))).norm())
           best = i;
       EXPECT_LT((p.X_0D.translation() - (R * v.rotors[best].position + x0.segment<3>(kO))).norm(), 0.02);
-      const double brightness = p.color.maxCoeff();
-      const double expected[4] = {1.0, 0.25, 0.625, 0.25};  // sigma / sigma_max = 1, 0, 0.5, 0.
-      EXPECT_NEAR(brightness, expected[best], 1e-12);
+      // The spin colour, shaded by sigma / sigma_max = 1, 0, 0.5, 0: full at sigma_max, pale at 0.
+      const double level[4] = {1.0, 0.0, 0.5, 0.0};
+      const Eigen::Vector3d expected =
+          look::spin_shade(v.rotors[best].spin == Spin::kCcw ? look::kCcw : look::kCw, level[best]);
+      EXPECT_LT((p.color - expected).norm(), 1e-12) << "rotor " << best + 1;
       ++discs;
+    } else if (p.kind == Primitive::Kind::kText) {
+      // Rotor i's number, just outside its disc along its arm.
+      const int i = std::stoi(p.text) - 1;
+      ASSERT_TRUE(i >= 0 && i < 4) << p.text;
+      const Eigen::Vector3d rotor = R * v.rotors[i].position + x0.segment<3>(kO);
+      const double beyond = (p.X_0D.translation() - rotor).norm();
+      EXPECT_GT(beyond, look::kRotorDiscRadius);
+      EXPECT_LT(beyond, look::kRotorDiscRadius + 0.1);
+      ++labels;
     }
   }
   EXPECT_EQ(boxes, 1);
   EXPECT_EQ(frames, 1);
   EXPECT_EQ(arms, 4);
   EXPECT_EQ(discs, 4);
+  EXPECT_EQ(labels, 4);
 }
 
 Scene level_scene(const std::string& plugin) {
