@@ -386,7 +386,7 @@ expect_status 0 "top-down camera" -- "$hb" run "$tmp/topdown.yaml" --out "$tmp/t
 # --version, and the version in every result.
 expect_status 0 "--version" -- "$hb" --version
 grep -q "^hummingbird [0-9]" "$tmp/out" && ok || fail "--version: $(cat "$tmp/out")"
-v=$(sed 's/^hummingbird //' "$tmp/out")
+v=$(sed 's/^hummingbird //; s/ .*//' "$tmp/out")  # The version, without what follows it (MPI support).
 grep -q "\"version\": \"$v\"" "$tmp/keep/summary.json" && ok || fail "summary.json lacks the version"
 grep -q "\"version\": \"$v\"" "$tmp/slowc/compare.json" && ok || fail "compare.json lacks the version"
 

@@ -300,8 +300,17 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
       if (!ffmpeg->output().empty()) msg += ": " + ffmpeg->output();
       ffmpeg.reset();
     }
-    result.warnings.push_back(msg + "; no movie.mp4 (the rest of the run goes on)");
+    // ffmpeg failing on a full disk (it says so only in its own words) is a write failure of the
+    // run, like a frame that cannot be written; anything else is ffmpeg's (a warning). Checked
+    // before the partial movie is removed, which frees the space.
+    const std::string full = disk_full_cause(dir + "/movie.mp4");
     fs::remove(fs::path(dir) / kPartialMovie, ec);
+    if (!full.empty()) {
+      result.error = "cannot write '" + dir + "/movie.mp4': " + full;
+      result.stage = "encoding";
+    } else {
+      result.warnings.push_back(msg + "; no movie.mp4 (the rest of the run goes on)");
+    }
   };
   if (options.movie) {
     if (on_path("ffmpeg")) {
@@ -354,7 +363,10 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
         result.stage = "encoding";
         break;
       }
-      if (w == ChildProcess::Result::kFailed) ffmpeg_failed("stopped reading frames");
+      if (w == ChildProcess::Result::kFailed) {
+        ffmpeg_failed("stopped reading frames");
+        if (!result.error.empty()) break;
+      }
     }
     if (png) {
       std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
@@ -363,9 +375,12 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     if (options.progress) progress_bar("rendering", static_cast<int>(k + 1), static_cast<int>(frames.size()));
   }
   if (png) {
-    result.error = png->finish();
+    const std::string png_error = png->finish();
     result.frames_written = png->written();
-    if (!result.error.empty()) result.stage = "rendering";
+    if (result.error.empty() && !png_error.empty()) {
+      result.error = png_error;
+      result.stage = "rendering";
+    }
   }
   if (ffmpeg) {
     if (result.stop_signal || !result.error.empty()) {
