@@ -102,7 +102,9 @@ void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int wid
   errno = 0;
   png_init_io(png, f);
   png_set_compression_level(png, 1);  // Speed over size: frames are intermediate output.
-  png_set_filter(png, 0, PNG_FILTER_SUB);
+  // No filter: for these flat-coloured frames both the fastest and the smallest (frame 15 of the
+  // hover flight: 8.2 ms and 74 KB, against 11.4 ms and 78 KB with the Sub filter).
+  png_set_filter(png, 0, PNG_FILTER_NONE);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
