@@ -57,7 +57,8 @@ target_link_libraries(hb_reference PUBLIC hb_core Boost::boost)
 target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 
 # Offscreen rendering, no Simbody, in two parts. hb_render: the camera maths and the loader, free of
-# GL. hummingbird_render.so: the OSMesa drawing, a module dlopen()ed only by a process that draws, so
+# GL. hummingbird_render.so: the OSMesa drawing and the software overlay composited onto its frames,
+# a module dlopen()ed only by a process that draws, so
 # run --no-frames --no-movie, compare, analyze and sweep never load OSMesa and the LLVM under it.
 add_library(hb_render STATIC render/camera.cc)
 add_library(hummingbird::render ALIAS hb_render)
@@ -65,7 +66,7 @@ target_link_libraries(hb_render PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_render PRIVATE HB_VERSION="${HB_VERSION_STRING}"
   HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
-add_library(hb_render_module MODULE render/renderer.cc)
+add_library(hb_render_module MODULE render/renderer.cc render/overlay.cc)
 target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
 target_include_directories(hb_render_module SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_options(hb_render_module PRIVATE ${HB_WARNINGS})
@@ -109,6 +110,8 @@ add_library(hb_app STATIC
   app/outputs.cc
   app/commands.cc
   app/media.cc
+  app/movie_view.cc
+  app/plots.cc
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)

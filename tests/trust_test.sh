@@ -118,7 +118,7 @@ paper=$(tree_sum "$tmp/paper")
 expect_status 2 "symlinked plots/" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet
 expect_message "symlinked plots/" "'plots'"
 expect_status 2 "symlinked plots/, --force" -- "$hb" run "$hover" --out "$d" --duration 0.5 --no-frames --no-movie --quiet --force
-[ "$(tree_sum "$tmp/paper")" = "$paper" ] && [ "$(ls "$tmp/paper" | wc -l)" -eq 6 ] && ok || fail "symlinked plots/: the linked figures changed"
+[ "$(tree_sum "$tmp/paper")" = "$paper" ] && [ "$(ls "$tmp/paper" | wc -l)" -eq 7 ] && ok || fail "symlinked plots/: the linked figures changed"
 # The lock beside the folder is never written through a link or over someone's file.
 mkdir -p "$tmp/locks" && echo "precious data" >"$tmp/locks/precious.txt" && ln -s precious.txt "$tmp/locks/.res.lock"
 echo "my notes" >"$tmp/locks/.res2.lock"
@@ -343,12 +343,12 @@ else
 fi
 
 # --- 5. Paths reach helper programs safely; messages name the real cause -------------------------------
-# Invariant: any output path gives the six plots and the movie; no path is parsed as gnuplot or
-# ffmpeg syntax or as an option.
+# Invariant: any output path gives the plots (six figures as PNG and PDF, and the overview: 14 files)
+# and the movie; no path is parsed as gnuplot or ffmpeg syntax or as an option.
 for name in "it's here" "with space" $'new\nline\nsystem "touch '"$tmp"'/pwned"' "-dash" "quote\"d" 'back\slash'; do
   d="$tmp/paths/$name"
   expect_status 0 "path '$name'" -- "$hb" run "$hover" --out "$d" --duration 1 --quiet --no-frames
-  [ "$(ls "$d/plots" 2>/dev/null | wc -l)" -eq 6 ] && ok || fail "path '$name': $(ls "$d/plots" 2>&1 | wc -l) plots; $(cat "$tmp/err")"
+  [ "$(ls "$d/plots" 2>/dev/null | wc -l)" -eq 14 ] && ok || fail "path '$name': $(ls "$d/plots" 2>&1 | wc -l) plots; $(cat "$tmp/err")"
   [ -s "$d/movie.mp4" ] && ok || fail "path '$name': no movie"
 done
 [ ! -e "$tmp/pwned" ] && ok || fail "a path ran gnuplot commands"

@@ -15,6 +15,7 @@
 
 #include "app/media.h"
 #include "app/outputs.h"
+#include "app/plots.h"
 #include "app/prepare.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
@@ -246,7 +247,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   const bool go_on = [&] { return outcome != Outcome::kInterrupted && outcome != Outcome::kOutputError; }();
   if (go_on && render && !recorder.frames().empty()) {
     try {
-      media = render_frames(scene, recorder.frames(), out, {args.frames, args.movie, progress});
+      media = render_frames(scene, recorder.frames(), out, {args.frames, args.movie, progress, controller_name});
       warnings = media.warnings;
       if (media.stop_signal) {
         outcome = Outcome::kInterrupted;
@@ -265,7 +266,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   }
   bool plots_written = false;
   if (args.plots && outcome != Outcome::kInterrupted && outcome != Outcome::kOutputError) {
-    const PlotResult p = write_plots(scene, out);
+    const PlotResult p = write_plots(scene, out, controller_name);
     if (p.stop_signal) {
       outcome = Outcome::kInterrupted;
       signal = p.stop_signal;

@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "app/child_process.h"
+#include "app/movie_view.h"
 #include "app/outputs.h"
 #include "flight/stop.h"
 
@@ -33,8 +34,6 @@ namespace fs = std::filesystem;
 
 // PNG frames waiting for the encoder at most; rendering waits beyond this (bounded memory).
 constexpr size_t kMaxQueuedFrames = 8;
-// Distance of the camera from the vehicle with output.camera: follow (m).
-constexpr double kFollowDistance = 3.0;
 
 std::vector<double> FrameRecorder::frame_times(double duration, double fps) {
   std::vector<double> t;
@@ -53,19 +52,6 @@ Eigen::Vector3d scene_target(const Scene& scene) {
   if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3 && c["o_des"][0].is_number())
     return {c["o_des"][0].get<double>(), c["o_des"][1].get<double>(), c["o_des"][2].get<double>()};
   return Eigen::Vector3d::Zero();
-}
-
-Camera scene_camera(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
-                    const Eigen::Vector3d& target) {
-  const double aspect = double(scene.output.width) / scene.output.height;
-  std::vector<Eigen::Vector3d> points{target};
-  for (const auto& f : frames) points.push_back(f.x.segment<3>(kO));
-  double arm = 0;
-  for (const Rotor& r : scene.vehicle.rotors) arm = std::max(arm, r.position.norm());
-  Camera c = frame_points(points, arm + 0.15, aspect);
-  if (scene.output.camera_target) c.target = *scene.output.camera_target;
-  if (scene.output.camera_position) c.eye = *scene.output.camera_position;
-  return c;
 }
 
 bool on_path(const std::string& program) {
@@ -116,7 +102,9 @@ void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int wid
   errno = 0;
   png_init_io(png, f);
   png_set_compression_level(png, 1);  // Speed over size: frames are intermediate output.
-  png_set_filter(png, 0, PNG_FILTER_SUB);
+  // No filter: for these flat-coloured frames both the fastest and the smallest (frame 15 of the
+  // hover flight: 8.2 ms and 74 KB, against 11.4 ms and 78 KB with the Sub filter).
+  png_set_filter(png, 0, PNG_FILTER_NONE);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -143,6 +131,27 @@ bool png_complete(const std::string& path) {
   in.seekg(-12, std::ios::end);
   // The last chunk is IEND: length 0, type "IEND", its CRC.
   return in.read(tail, 12) && std::memcmp(tail, "\0\0\0\0IEND", 8) == 0;
+}
+
+bool pdf_complete(const std::string& path) {
+  // A PDF starts with "%PDF-" and its trailer ends with "%%EOF" (and maybe an end of line): a file
+  // cut short by a full disk has no trailer.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  if (size < 16) return false;
+  char head[5], tail[8];
+  in.seekg(0);
+  if (!in.read(head, 5) || std::memcmp(head, "%PDF-", 5) != 0) return false;
+  in.seekg(size - 8);
+  if (!in.read(tail, 8)) return false;
+  const std::string t(tail, 8);
+  return t.find("%%EOF") != std::string::npos;
+}
+
+bool picture_complete(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".pdf" ? pdf_complete(path) : png_complete(path);
 }
 
 bool mp4_complete(const std::string& path) {
@@ -293,8 +302,17 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
       if (!ffmpeg->output().empty()) msg += ": " + ffmpeg->output();
       ffmpeg.reset();
     }
-    result.warnings.push_back(msg + "; no movie.mp4 (the rest of the run goes on)");
+    // ffmpeg failing on a full disk (it says so only in its own words) is a write failure of the
+    // run, like a frame that cannot be written; anything else is ffmpeg's (a warning). Checked
+    // before the partial movie is removed, which frees the space.
+    const std::string full = disk_full_cause(dir + "/movie.mp4");
     fs::remove(fs::path(dir) / kPartialMovie, ec);
+    if (!full.empty()) {
+      result.error = "cannot write '" + dir + "/movie.mp4': " + full;
+      result.stage = "encoding";
+    } else {
+      result.warnings.push_back(msg + "; no movie.mp4 (the rest of the run goes on)");
+    }
   };
   if (options.movie) {
     if (on_path("ffmpeg")) {
@@ -323,58 +341,21 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
   Renderer& renderer = *renderer_ptr;
   const Eigen::Vector3d target = scene_target(scene);
-  const Camera camera = scene_camera(scene, frames, target);
-  Grid grid;
-  // The grid lies on the plane of the lowest point of the flight (largest z), a little below it.
-  double z_floor = target.z();
-  Eigen::Vector3d lo = target, hi = target;
-  for (const auto& f : frames) {
-    z_floor = std::max(z_floor, f.x(kO + 2));
-    lo = lo.cwiseMin(f.x.segment<3>(kO));
-    hi = hi.cwiseMax(f.x.segment<3>(kO));
-  }
-  grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z_floor + 0.3);
-  grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
-  if (!std::isfinite(grid.half_extent) || !grid.center.allFinite()) grid = Grid{};  // Far beyond any view.
-  grid.spacing = grid_spacing(grid.half_extent);
-  renderer.set_grid(grid);
-  renderer.set_camera(camera);  // Fixed for the whole movie unless it follows the vehicle.
-  const Eigen::Vector3d follow_offset = (camera.eye - camera.target).normalized() * kFollowDistance;
+  const MovieView view = plan_movie(scene, frames, target);
+  renderer.set_grid(view.grid);
 
   std::unique_ptr<PngWriter> png;
   if (options.frames) png = std::make_unique<PngWriter>(W, H);
-  FrameContent content;
-  content.target = target;
   std::vector<uint8_t> rgb;
-  char name[64], overlay[160];
+  char name[64];
   for (size_t k = 0; k < frames.size(); ++k) {
     if (const int sig = stop_signal()) {
       result.stop_signal = sig;
       result.stage = "rendering";
       break;
     }
-    const auto& f = frames[k];
-    content.primitives = f.decorations;
-    // The path so far, thinned to at most kMaxPathPoints so a long flight draws in bounded time.
-    if (content.path.size() >= kMaxPathPoints) {
-      std::vector<Eigen::Vector3d> thin;
-      for (size_t i = 0; i < content.path.size(); i += 2) thin.push_back(content.path[i]);
-      content.path.swap(thin);
-    }
-    content.path.push_back(f.x.segment<3>(kO));
-    std::snprintf(overlay, sizeof overlay, "%s   t = %6.3f s", scene.name.c_str(), f.t);
-    content.overlay = {overlay};
-    std::snprintf(overlay, sizeof overlay,
-                  "o = (%+.3f, %+.3f, %+.3f) m   sigma = (%.0f, %.0f, %.0f, %.0f) rad/s", f.x(0), f.x(1),
-                  f.x(2), f.sigma(0), f.sigma(1), f.sigma(2), f.sigma(3));
-    content.overlay.push_back(overlay);
-    if (scene.output.camera_follow) {
-      // Follow: keep the framing direction and a fixed distance, centred on the vehicle.
-      Camera follow = camera;
-      follow.target = f.x.segment<3>(kO);
-      follow.eye = follow.target + follow_offset;
-      renderer.set_camera(follow);
-    }
+    const FrameContent content = frame_content(scene, options.controller, view, frames, k, target);
+    renderer.set_camera(view.cameras[k]);
     renderer.draw(content);
     renderer.read_rgb(rgb);
     if (ffmpeg) {
@@ -384,7 +365,10 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
         result.stage = "encoding";
         break;
       }
-      if (w == ChildProcess::Result::kFailed) ffmpeg_failed("stopped reading frames");
+      if (w == ChildProcess::Result::kFailed) {
+        ffmpeg_failed("stopped reading frames");
+        if (!result.error.empty()) break;
+      }
     }
     if (png) {
       std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
@@ -393,9 +377,12 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     if (options.progress) progress_bar("rendering", static_cast<int>(k + 1), static_cast<int>(frames.size()));
   }
   if (png) {
-    result.error = png->finish();
+    const std::string png_error = png->finish();
     result.frames_written = png->written();
-    if (!result.error.empty()) result.stage = "rendering";
+    if (result.error.empty() && !png_error.empty()) {
+      result.error = png_error;
+      result.stage = "rendering";
+    }
   }
   if (ffmpeg) {
     if (result.stop_signal || !result.error.empty()) {
@@ -465,7 +452,7 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
   if (r.stop_signal || !r.warnings.empty()) return r;
   for (const std::string& f : files) {
     const std::string path = dir + "/" + f;
-    if (png_complete(path)) continue;
+    if (picture_complete(path)) continue;
     const std::string full = disk_full_cause(path);
     std::remove(path.c_str());  // Every cut picture goes; the first one names the failure.
     if (!full.empty()) {
@@ -477,78 +464,27 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
   return r;
 }
 
-PlotResult write_plots(const Scene& scene, const std::string& dir) {
-  struct Plot {
-    const char* file;
-    const char* title;
-    const char* ylabel;
-    std::vector<std::pair<int, const char*>> columns;  // 1-based CSV column, legend.
-    bool held = false;          // u and sigma are held over each period: drawn as steps.
-    bool sigma_limits = false;  // Draw 0 and sigma_max, and fix the y range around them.
-  };
-  const std::vector<Plot> plots = {
-      {"position", "Position o_1^0", "position (m)", {{2, "o_1"}, {3, "o_2"}, {4, "o_3 (down)"}}},
-      {"orientation",
-       "Orientation: ZYX Euler angles",
-       "angle (rad)",
-       {{5, "theta_1 (yaw, about z)"}, {6, "theta_2 (pitch, about y)"}, {7, "theta_3 (roll, about x)"}}},
-      {"velocity", "Linear velocity v_{0,1}^0", "velocity (m/s)", {{8, "v_1"}, {9, "v_2"}, {10, "v_3"}}},
-      {"angular_velocity",
-       "Angular velocity w_{0,1}^1",
-       "angular velocity (rad/s)",
-       {{11, "w_1"}, {12, "w_2"}, {13, "w_3"}}},
-      {"input",
-       "Input u (achieved, after bounding)",
-       "u_1..u_3 (N m), u_4 (N)",
-       {{14, "u_1 (N m)"}, {15, "u_2 (N m)"}, {16, "u_3 (N m)"}, {17, "u_4 (N)"}},
-       true},
-      {"spin_rates",
-       "Propeller spin rates",
-       "spin rate (rad/s)",
-       {{18, "sigma_1"}, {19, "sigma_2"}, {20, "sigma_3"}, {21, "sigma_4"}},
-       true,
-       true},
-  };
-  const double sigma_max = scene.vehicle.sigma_max;
-  std::ostringstream gp;
-  for (const Plot& p : plots) {
-    gp << "set output 'plots/" << p.file << ".png'\n"
-       << "set title '" << p.title << " - " << scene.name << "' noenhanced\n"
-       << "set ylabel '" << p.ylabel << "'\n";
-    if (p.sigma_limits)
-      gp << "set yrange [-0.05*" << sigma_max << ":1.08*" << sigma_max << "]\n";
-    else
-      gp << "set autoscale y\n";
-    gp << "plot ";
-    for (size_t i = 0; i < p.columns.size(); ++i)
-      gp << (i ? ", " : "") << "'state.csv' using 1:" << p.columns[i].first << " skip 1 with "
-         << (p.held ? "steps" : "lines") << " lw 2 title '" << p.columns[i].second << "'";
-    if (p.sigma_limits)
-      gp << ", " << sigma_max
-         << " with lines dt 2 lc 'black' title 'sigma_{max}', 0 with lines dt 2 lc 'gray40' title '0'";
-    gp << "\n";
-  }
-  std::vector<std::string> files;
-  for (const Plot& p : plots) files.push_back(std::string("plots/") + p.file + ".png");
-  return run_gnuplot(dir, gp.str(), "plots", files);
-}
-
 PlotResult write_compare_plot(const std::string& dir, double tolerance) {
   // compare.csv: t, 12 simulated and 12 reference state columns, then the four errors.
   constexpr int kFirstErrorColumn = 1 + 2 * 12 + 1;
   std::ostringstream gp;
   gp << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
      << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
-     << "set output 'plots/compare_errors.png'\n"
-     << "f(x) = x > 0 ? x : 1/0\n"
-     << "plot ";
+     << "f(x) = x > 0 ? x : 1/0\n";
+  std::ostringstream plot;
+  plot << "plot ";
   const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
                          "|{/Symbol D}w| (rad/s)"};
   for (int k = 0; k < 4; ++k)
-    gp << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
-       << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
-  gp << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
-  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png"});
+    plot << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
+         << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
+  plot << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
+  // The same plot as PNG and as PDF.
+  gp << "set output 'plots/compare_errors.png'\n"
+     << plot.str() << "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n"
+     << "set output 'plots/compare_errors.pdf'\n"
+     << plot.str() << "unset output\n";
+  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png", "plots/compare_errors.pdf"});
 }
 
 }  // namespace hummingbird

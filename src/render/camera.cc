@@ -1,19 +1,22 @@
-// The GL-free half of rendering: the view and projection matrices, project(), frame_points(), and
-// the loader of the OSMesa module. A process links this without OSMesa (and so without LLVM).
+// The GL-free half of rendering: the camera maths of render/camera.h (look_at and a symmetric
+// perspective, as gluLookAt and gluPerspective define them, computed with Eigen; project() applies
+// both and the viewport), the Renderer base, and the loader of the OSMesa module. A process links
+// this without OSMesa (and so without LLVM).
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
 
+#include "render/camera.h"
 #include "render/renderer.h"
 
 namespace hummingbird {
-namespace {
 
-Eigen::Matrix4d look_at(const Camera& c) {
+Eigen::Matrix4d view_matrix(const Camera& c) {
   const Eigen::Vector3d f = (c.target - c.eye).normalized();
   // Looking along up (a top-down camera): take frame 0's +x as the screen's up instead, so the view
   // stays defined and the picture is drawn (north up on a map).
@@ -32,8 +35,10 @@ Eigen::Matrix4d look_at(const Camera& c) {
   return V;
 }
 
-Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near, double far) {
-  const double f = 1 / std::tan(fov_y_deg * M_PI / 360);
+Eigen::Matrix4d projection_matrix(const Camera& c, double aspect) {
+  const double range = (c.target - c.eye).norm();
+  const double near = range / 100, far = range * 20;
+  const double f = 1 / std::tan(c.fov_y_deg * M_PI / 360);
   Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
   P(0, 0) = f / aspect;
   P(1, 1) = f;
@@ -43,21 +48,17 @@ Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near, double
   return P;
 }
 
-}  // namespace
-
-Renderer::Renderer(int width, int height) : width_(width), height_(height) { set_camera(Camera{}); }
-
-void Renderer::set_camera(const Camera& camera) {
-  view_ = look_at(camera);
-  const double range = (camera.target - camera.eye).norm();
-  projection_ = perspective(camera.fov_y_deg, double(width_) / height_, range / 100, range * 20);
-}
-
-Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector4d clip = projection_ * view_ * p.homogeneous();
+Eigen::Vector2d project(const Camera& c, int width, int height, const Eigen::Vector3d& p) {
+  const Eigen::Vector4d clip = projection_matrix(c, double(width) / height) * view_matrix(c) * p.homogeneous();
   const Eigen::Vector2d ndc = clip.head<2>() / clip.w();
-  return {(ndc.x() + 1) / 2 * width_, (1 - ndc.y()) / 2 * height_};
+  return {(ndc.x() + 1) / 2 * width, (1 - ndc.y()) / 2 * height};
 }
+
+double depth(const Camera& c, const Eigen::Vector3d& p) {
+  return (p - c.eye).dot((c.target - c.eye).normalized());
+}
+
+Eigen::Vector3d default_eye_direction() { return Eigen::Vector3d(-1.0, -0.75, -0.7).normalized(); }
 
 Camera frame_points(const std::vector<Eigen::Vector3d>& points, double margin, double aspect) {
   Eigen::Vector3d lo = points.empty() ? Eigen::Vector3d::Zero() : points.front(), hi = lo;
@@ -68,11 +69,17 @@ Camera frame_points(const std::vector<Eigen::Vector3d>& points, double margin, d
   Camera c;
   c.target = (lo + hi) / 2;
   const double radius = (hi - lo).norm() / 2 + margin;
-  // Look from behind-left and above (z is down, so above is -z).
-  const Eigen::Vector3d direction = Eigen::Vector3d(-1.0, -0.75, -0.7).normalized();
   const double half_fov = std::min(c.fov_y_deg, c.fov_y_deg * aspect) * M_PI / 360;
-  c.eye = c.target + direction * radius / std::sin(half_fov);
+  c.eye = c.target + default_eye_direction() * radius / std::sin(half_fov);
   return c;
+}
+
+Renderer::Renderer(int width, int height) : width_(width), height_(height) {}
+
+void Renderer::set_camera(const Camera& camera) { camera_ = camera; }
+
+Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
+  return hummingbird::project(camera_, width_, height_, p);
 }
 
 namespace {
@@ -95,7 +102,7 @@ CreateFn open_module() {
   const std::string dir = exe_dir();
   const std::string name = "hummingbird_render.so";
   std::string tried;
-  for (const std::string& path : {dir + "/" + name, dir + "/../" + name,
+  for (const std::string& path : {dir + "/" + name, dir + "/../" + name, dir + "/../../" + name,
                                   dir + "/../lib/hummingbird/" + name,
                                   std::string(HB_INSTALL_RENDER_DIR) + "/" + name}) {
     if (::access(path.c_str(), F_OK) != 0) {
