@@ -22,6 +22,7 @@
 #include <fstream>
 #include <iostream>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -113,6 +114,8 @@ enum Tag : int {
   kFileTag = 2,  // rank -> 0: "<index>\n<name>\n<bytes>", one file of flights/<index>/.
   kDoneTag = 3,  // rank -> 0: "<signal>\n<message>": the rank has sent everything and is leaving.
   kStopTag = 4,  // 0 -> rank: stop taking flights (a stop request, or a stuck controller elsewhere).
+  kWantTag = 5,  // rank -> 0: "<n>": n more flights, please.
+  kWorkTag = 6,  // 0 -> rank: the indices handed out, one per line; none: there are no more.
 };
 
 std::string csv_safe(std::string s) {
@@ -353,19 +356,22 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     std::string problem;
     if (root) code = open_output(problem);
     if (const int verdict = agree(code, problem)) return verdict;
-    std::string plan;
-    if (root)
-      for (long i : todo) plan += std::to_string(i) + "\n";
-    cluster.broadcast(plan);
-    if (!root) {
-      std::istringstream in(plan);
-      for (long i; in >> i;) todo.push_back(i);
-    }
   }
-  // This rank's share: every ranks-th flight left, so slow and fast parts of a grid are spread.
-  std::vector<long> mine;
-  for (size_t k = static_cast<size_t>(cluster.rank()); k < todo.size(); k += static_cast<size_t>(ranks))
-    mine.push_back(todo[k]);
+  // The flights left are handed out by rank 0 as ranks ask (a few at a time, kept ahead of each
+  // rank's threads), so a rank whose flights end early takes more: the split never changes what a
+  // flight computes, only who flies it.
+  std::atomic<size_t> cursor{0};  // Rank 0: the next of todo to hand out.
+  const auto take = [&](long* index) {
+    const size_t k = cursor.fetch_add(1);
+    if (k >= todo.size()) return false;
+    *index = todo[k];
+    return true;
+  };
+  std::mutex work_mutex;          // Another rank: the flights rank 0 handed to it.
+  std::condition_variable work_cv;
+  std::deque<long> work;
+  bool work_exhausted = false;    // Rank 0 has none left for this rank (or a stop).
+  bool work_asked = false;
 
   // 3. The flights.
   std::mutex mutex;  // rows, the counters, flights/, the progress line.
@@ -588,6 +594,22 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   RunnerOptions opts;
   opts.jobs = jobs;
   opts.halt = &halt;
+  if (root) {
+    opts.next = take;
+  } else {
+    opts.next = [&](long* index) {
+      std::unique_lock<std::mutex> lock(work_mutex);
+      for (;;) {
+        if (!work.empty()) {
+          *index = work.front();
+          work.pop_front();
+          return true;
+        }
+        if (work_exhausted || stop_signal() || halt) return false;
+        work_cv.wait_for(lock, std::chrono::milliseconds(20));
+      }
+    };
+  }
   opts.on_done = [&](const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
     std::lock_guard<std::mutex> lock(mutex);
     record(rec, f, r);
@@ -617,7 +639,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   for (const auto& p : plugins) raw.push_back(p.get());
   RunnerSummary summary;
   std::thread pool([&] {
-    summary = run_flights(sweep, raw, mine, opts);
+    summary = run_flights(sweep, raw, {}, opts);
     std::lock_guard<std::mutex> lock(mutex);
     flying = false;
     wake.notify_one();
@@ -661,6 +683,16 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
             fs::remove_all(dir, ec);
             if (output_error.empty()) output_error = folder->display(e.what());
           }
+        } else if (tag == kWantTag) {
+          // A rank asks for n more flights: none once a stop went out.
+          std::string reply;
+          const long n = std::max(1L, std::atol(bytes.c_str()));
+          long index = 0;
+          for (long k = 0; k < n && !stop_sent && !halt && !stop_signal() && take(&index); ++k)
+            reply += std::to_string(index) + "\n";
+          lock.unlock();
+          cluster.send(from, kWorkTag, reply);
+          lock.lock();
         } else if (tag == kDoneTag && from > 0 && !reported[from]) {
           reported[from] = 1;
           --left;
@@ -687,12 +719,34 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     } else {
       int from = 0, tag = 0;
       std::string bytes;
-      while (cluster.poll(&from, &tag, &bytes))
+      while (cluster.poll(&from, &tag, &bytes)) {
         if (tag == kStopTag) {
           const int signal = std::atoi(bytes.c_str());
           if (signal) request_stop(signal);
           halt = true;
+        } else if (tag == kWorkTag) {
+          std::lock_guard<std::mutex> wl(work_mutex);
+          std::istringstream in(bytes);
+          long count = 0;
+          for (long i; in >> i; ++count) work.push_back(i);
+          if (count == 0) work_exhausted = true;
+          work_asked = false;
+          work_cv.notify_all();
         }
+      }
+      {
+        // Keep twice this rank's threads of flights in hand.
+        std::unique_lock<std::mutex> wl(work_mutex);
+        const long want = 2L * jobs - static_cast<long>(work.size());
+        if (!work_asked && !work_exhausted && want > 0 && !halt && !stop_signal()) {
+          work_asked = true;
+          wl.unlock();
+          lock.unlock();
+          cluster.send(0, kWantTag, std::to_string(want));
+          lock.lock();
+        }
+      }
+      if (halt || stop_signal()) work_cv.notify_all();
       const auto now = std::chrono::steady_clock::now();
       if (own_over || outbox_rows.size() > 64 * 1024 || !outbox_files.empty() ||
           (!outbox_rows.empty() && now - last_send > std::chrono::milliseconds(200))) {

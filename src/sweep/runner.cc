@@ -33,9 +33,14 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
 
   const auto worker = [&] {
     while (!stop_signal() && !(options.halt && *options.halt)) {
-      const size_t k = next.fetch_add(1);
-      if (k >= indices.size()) break;
-      const long index = indices[k];
+      long index = 0;
+      if (options.next) {
+        if (!options.next(&index)) break;
+      } else {
+        const size_t k = next.fetch_add(1);
+        if (k >= indices.size()) break;
+        index = indices[k];
+      }
       FlightRecord rejected;
       rejected.index = index;
       rejected.controller = static_cast<int>(index / points);
@@ -84,8 +89,9 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
       ++done;
     }
   };
-  const int jobs =
-      std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(indices.size(), 1))));
+  const int jobs = options.next ? std::max(1, options.jobs)
+                                 : std::max(1, std::min<int>(options.jobs,
+                                                             static_cast<int>(std::max<size_t>(indices.size(), 1))));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();

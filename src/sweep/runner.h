@@ -32,6 +32,9 @@ struct RunnerOptions {
   int jobs = 1;
   // When set and true, no new flight is taken (the running ones end normally and are reported).
   const std::atomic<bool>* halt = nullptr;
+  // When set, the flights come from here instead of `indices`: the next index, or false when there
+  // are no more (it may wait for one). Called on the worker threads, concurrently.
+  std::function<bool(long* index)> next;
   // Called on the worker threads, concurrently, once per finished flight (not for one interrupted by
   // a stop request: it is not done). scenes and result are null for a rejected flight.
   std::function<void(const FlightRecord&, const FlightScenes* scenes, const RunResult* result)> on_done;
@@ -48,7 +51,8 @@ struct RunnerSummary {
   double wall_s = 0;
 };
 
-// plugins[c] flies controller c of the sweep. Runs the flights in `indices` (each once); stops taking
+// plugins[c] flies controller c of the sweep. Runs the flights in `indices` (each once), or those
+// options.next hands out; stops taking
 // new flights after a stop request (flight/stop.h) or a halt, and lets the running ones end.
 RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
                           const std::vector<long>& indices, const RunnerOptions& options);
