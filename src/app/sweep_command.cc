@@ -6,8 +6,8 @@
 // only the missing ones.
 //
 // Under mpirun or srun (src/cluster) the same command runs on every rank: each rank checks the input,
-// rank 0 alone owns the output folder and hands out the flights to fly (the k-th missing flight to
-// rank k mod R, each rank with its own thread pool), and the other ranks stream their finished rows
+// rank 0 alone owns the output folder and hands out the flights to fly as the ranks ask for them
+// (each rank with its own thread pool), and the other ranks stream their finished rows
 // and kept flights to it. The flights run on a thread of their own; the main thread of each rank
 // does all the messaging (MPI_THREAD_FUNNELED), the progress line and, on rank 0, the writing.
 #include <unistd.h>
