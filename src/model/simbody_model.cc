@@ -158,6 +158,12 @@ struct SimbodyModel::Impl {
 
   std::unique_ptr<SimTK::Integrator> probe;  // Integrates copies for peek(), never the run itself.
 
+  // sigma_lagged's derivative, (sigma - sigma_lagged) / tau, holds a handle to sigma_lagged itself:
+  // Simbody's reference-counted measures would never be freed. Break the cycle before they go.
+  ~Impl() {
+    if (lag) sigma_lagged.setDerivativeMeasure(SimTK::Measure_<Vec4>::Zero(forces));
+  }
+
   const SimTK::State& realized(SimTK::Stage stage) const { return realized(integ->getState(), stage); }
   const SimTK::State& realized(const SimTK::State& s, SimTK::Stage stage) const {
     system.realize(s, stage);
