@@ -88,20 +88,34 @@ void BM_CompareHoverReplay(benchmark::State& st) {
 }
 BENCHMARK(BM_CompareHoverReplay)->Unit(benchmark::kMillisecond)->MinTime(2);
 
+// The hover flight's frames as the movie plans them, and a renderer set up for them.
+struct MovieFixture {
+  Fixture f;
+  FrameRecorder rec;
+  Eigen::Vector3d target;
+  MovieView view;
+  std::unique_ptr<Renderer> renderer;
+  explicit MovieFixture(bool antialias) {
+    f.scene.output.antialias = antialias;
+    auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
+    simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
+    target = scene_target(f.scene);
+    view = plan_movie(f.scene, rec.frames(), target);
+    renderer = load_renderer(f.scene.output.width, f.scene.output.height);
+    renderer->set_grid(view.grid);
+  }
+};
+
 // Render one 1280x720 frame of the hover flight as the movie draws it (planned camera, shadow,
 // overlay panel) and read it back, anti-aliased (arg 1, the default: 2 x 2 supersampling) or not
 // (arg 0). The PNG encoding runs on another thread in `run` (see BM_RenderFramesPipelined).
 void BM_RenderFrame(benchmark::State& st) {
-  Fixture f;
-  f.scene.output.antialias = st.range(0) != 0;
-  auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
-  FrameRecorder rec;
-  simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
-  const Eigen::Vector3d target = scene_target(f.scene);
-  const MovieView view = plan_movie(f.scene, rec.frames(), target);
-  const std::unique_ptr<Renderer> r_ptr = load_renderer(f.scene.output.width, f.scene.output.height);
-  Renderer& r = *r_ptr;
-  r.set_grid(view.grid);
+  MovieFixture m(st.range(0) != 0);
+  const Fixture& f = m.f;
+  const FrameRecorder& rec = m.rec;
+  const Eigen::Vector3d& target = m.target;
+  const MovieView& view = m.view;
+  Renderer& r = *m.renderer;
   std::vector<uint8_t> rgb;
   size_t k = 0;
   // Process CPU time (every thread: llvmpipe rasterizes on its own threads): the work per frame,
@@ -122,15 +136,12 @@ BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRea
 
 // One frame rendered (anti-aliased) and PNG-encoded on this thread.
 void BM_RenderAndEncodeFrame(benchmark::State& st) {
-  Fixture f;
-  auto c = f.plugin.create(f.scene.vehicle, f.scene.controller.config_json, f.scene.simulation.dt);
-  FrameRecorder rec;
-  simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
-  const Eigen::Vector3d target = scene_target(f.scene);
-  const MovieView view = plan_movie(f.scene, rec.frames(), target);
-  const std::unique_ptr<Renderer> r_ptr = load_renderer(f.scene.output.width, f.scene.output.height);
-  Renderer& r = *r_ptr;
-  r.set_grid(view.grid);
+  MovieFixture m(true);
+  const Fixture& f = m.f;
+  const FrameRecorder& rec = m.rec;
+  const Eigen::Vector3d& target = m.target;
+  const MovieView& view = m.view;
+  Renderer& r = *m.renderer;
   std::vector<uint8_t> rgb;
   const std::string path = std::filesystem::temp_directory_path() / "hb_bench_frame.png";
   size_t k = 0;
