@@ -46,8 +46,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
-find_package(LAPACK REQUIRED)
-find_library(SLICOT_LIBRARY slicot REQUIRED)
+# The controller designs (dlqr: SLICOT's SB02OD over LAPACK and BLAS) link Debian's reference
+# SLICOT, LAPACK and BLAS statically, from the reference folders themselves (not the
+# update-alternatives links), and keep those symbols to themselves (--exclude-libs, see hb_core).
+# So Kd and every flight are the same bits whichever libblas.so.3 / liblapack.so.3 the machine
+# selects: installing octave switches both to OpenBLAS, which changed Kd in the 14th digit.
+set(HB_LIBDIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE})
+find_library(HB_SLICOT_STATIC NAMES libslicot.a HINTS ${HB_LIBDIR} REQUIRED)
+find_library(HB_LAPACK_STATIC NAMES liblapack.a HINTS ${HB_LIBDIR}/lapack NO_DEFAULT_PATH REQUIRED)
+find_library(HB_BLAS_STATIC NAMES libblas.a HINTS ${HB_LIBDIR}/blas NO_DEFAULT_PATH REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)

@@ -7,12 +7,19 @@
 # (apt-get source simbody, with Debian's patches) as an optimized Release build (-O3, NDEBUG) into
 # .deps/simbody-3.7-release, for large sweeps; `scripts/build.sh --release-simbody` then builds the
 # project against it in build-fast/. The default build stays on Debian's libsimbody-dev.
+#
+# scripts/setup.sh --test also installs what only the tests need: OpenBLAS (libopenblas0), so that
+# tests/blas_test.sh can fly under both the reference BLAS/LAPACK and OpenBLAS and compare the bytes.
+# Debian then selects OpenBLAS for libblas.so.3 and liblapack.so.3 (as installing octave does), so
+# the rest of the suite runs under it too; Hummingbird's results do not depend on the choice.
 set -euo pipefail
 release_simbody=0
+test_packages=0
 for arg in "$@"; do
   case "$arg" in
     --release-simbody) release_simbody=1 ;;
-    *) echo "setup: unknown option '$arg' (expected --release-simbody)" >&2; exit 2 ;;
+    --test) test_packages=1 ;;
+    *) echo "setup: unknown option '$arg' (expected --release-simbody or --test)" >&2; exit 2 ;;
   esac
 done
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -34,6 +41,7 @@ packages=(
   valgrind                           # the Simbody heap-safety test
   clang-14 libclang-rt-14-dev        # the libFuzzer scene fuzzer (and LeakSanitizer's runtime)
 )
+[ "$test_packages" -eq 1 ] && packages+=(libopenblas0)   # tests/blas_test.sh: the second BLAS
 
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=$(nproc)
+"$root/scripts/setup.sh" --test
 "$root/scripts/build.sh"
 echo "== tests (Release) =="
 (cd "$root/build" && ctest -j"$jobs" --output-on-failure --timeout 600 | tee "$root/build/ctest.log")

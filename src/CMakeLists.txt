@@ -23,7 +23,13 @@ add_library(hummingbird::core ALIAS hb_core)
 target_include_directories(hb_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hummingbird>)
-target_link_libraries(hb_core PUBLIC hb_sdk Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
+target_link_libraries(hb_core PUBLIC hb_sdk Eigen3::Eigen
+  PRIVATE ${HB_SLICOT_STATIC} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC} gfortran)
+# A controller plugin (a MODULE, ours or a user's built with find_package(Hummingbird)) keeps its
+# copies to itself: --exclude-libs binds its SLICOT, LAPACK and BLAS calls inside the module, so a
+# libblas.so.3 already in the process (Simbody's SimTKmath loads the system one) cannot replace them.
+target_link_options(hb_core INTERFACE
+  "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>:LINKER:--exclude-libs,libslicot.a:liblapack.a:libblas.a>")
 target_compile_options(hb_core PRIVATE ${HB_WARNINGS})
 set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbird_core)
 
@@ -36,7 +42,13 @@ target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
 # The Simbody model: free body, one Force::Custom per rotor, held input.
 add_library(hb_model STATIC model/simbody_model.cc model/decorations.cc)
 add_library(hummingbird::model ALIAS hb_model)
-target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES})
+# Simbody calls LAPACK inside every flight (dgetrf_/dgetri_ invert the free body's 6x6 articulated
+# inertia, 14 times a sample with Merson). The static reference LAPACK and BLAS follow Simbody's
+# libraries on the link line, so the linker takes from them every routine SimTKmath needs and exports
+# it from the executable, where the dynamic loader finds it before the system libblas.so.3 /
+# liblapack.so.3: the flight is the same bits whichever of those Debian selects (tests/blas_test.sh).
+target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC}
+  gfortran)
 target_include_directories(hb_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
 
