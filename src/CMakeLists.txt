@@ -27,6 +27,25 @@ target_link_libraries(hb_core PUBLIC hb_sdk Eigen3::Eigen PRIVATE ${SLICOT_LIBRA
 target_compile_options(hb_core PRIVATE ${HB_WARNINGS})
 set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbird_core)
 
+# Provenance: the program's version, the BLAS, LAPACK and Simbody this process loaded, and the sha256
+# of input and plugin files, as every result file records it. Beside model (it asks the loaded Simbody
+# for its version); no other module of ours. HB_DESIGNS_LINKAGE says whether hb_core's dlqr carries
+# SLICOT, LAPACK and BLAS statically (then the shipped designs do not depend on the system BLAS).
+get_target_property(HB_CORE_LINKS hb_core LINK_LIBRARIES)
+if(HB_CORE_LINKS MATCHES "slicot[^;]*\\.a(;|$)")
+  set(HB_DESIGNS_LINKAGE "linked statically")
+else()
+  set(HB_DESIGNS_LINKAGE "system LAPACK")
+endif()
+add_library(hb_provenance STATIC provenance/provenance.cc provenance/sha256.cc)
+add_library(hummingbird::provenance ALIAS hb_provenance)
+target_include_directories(hb_provenance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES}
+  ${CMAKE_DL_LIBS})
+target_compile_options(hb_provenance PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+  HB_DESIGNS_LINKAGE="${HB_DESIGNS_LINKAGE}")
+
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
 add_library(hb_scene STATIC scene/scene.cc scene/scene_error.cc scene/yaml_reader.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
@@ -115,7 +134,8 @@ add_library(hb_app STATIC
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_provenance hb_reference hb_render
+  nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})

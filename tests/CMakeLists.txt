@@ -34,6 +34,8 @@ add_dependencies(model_test hover_feedforward abi_mismatch wrong_size no_entry c
   update_error nan_output throws)
 hb_test(sweep_test hb_sweep)
 add_dependencies(sweep_test lqr_hover pd_hover hover_feedforward slow)
+hb_test(provenance_test hb_provenance)
+add_dependencies(provenance_test lqr_hover)
 hb_test(host_test hb_host)
 add_dependencies(host_test lqr_hover pd_hover hover_feedforward abi_mismatch wrong_size no_entry
   create_fails update_error)
@@ -41,6 +43,7 @@ add_dependencies(host_test lqr_hover pd_hover hover_feedforward abi_mismatch wro
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME effects_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/effects_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME provenance_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/provenance_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME trust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trust_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME sdk_out_of_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # Debian's Simbody 3.7 corrupts the heap when its headers see NDEBUG: run a real flight under

@@ -19,6 +19,7 @@
 #include "app/prepare.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
+#include "provenance/provenance.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -161,6 +162,8 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   const std::string out = folder.staging();
   ControllerPlugin::Instance* controller = prep.controller.get();
   const std::string controller_name = prep.plugin->name();
+  // What the result was computed with (numeric environment, the plugin's sha256): in summary.json.
+  const nlohmann::json provenance = to_json(collect_provenance({{controller_name, prep.plugin->path()}}));
 
   std::unique_ptr<ReservedFile> summary_file;
   std::unique_ptr<CsvWriter> csv;
@@ -180,6 +183,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   // Writes summary.json and puts the folder in place; false (with the message printed) when the
   // summary cannot be written, in which case nothing is put in place.
   auto finish = [&](nlohmann::json summary) {
+    summary["provenance"] = provenance;
     try {
       summary_file->write(summary);
     } catch (const OutputError& e) {

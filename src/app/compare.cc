@@ -10,6 +10,7 @@
 #include "app/media.h"
 #include "app/outputs.h"
 #include "app/prepare.h"
+#include "provenance/provenance.h"
 
 namespace hummingbird {
 namespace {
@@ -65,6 +66,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   const std::string& shown = folder.shown();
   const std::string out = folder.staging();
   const ControllerPlugin* plugin = prep.plugin.get();
+  // What the result was computed with (numeric environment, the plugin's sha256): in compare.json.
+  const nlohmann::json provenance = to_json(collect_provenance({{plugin->name(), plugin->path()}}));
   std::unique_ptr<ReservedFile> json_file;
   try {
     json_file =
@@ -74,7 +77,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     return kExitBadInput;
   }
   // Writes compare.json and puts the folder in place; false (message printed) when it cannot.
-  auto finish = [&](const nlohmann::json& j) {
+  auto finish = [&](nlohmann::json j) {
+    j["provenance"] = provenance;
     try {
       json_file->write(j);
       for (const auto& w : folder.commit())

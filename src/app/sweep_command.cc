@@ -16,13 +16,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <condition_variable>
-#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -36,6 +36,7 @@
 #include "app/sweep_plots.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
+#include "provenance/provenance.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
 
@@ -88,7 +89,7 @@ long row_index(const std::string& text) { return std::strtol(text.c_str(), nullp
 
 // flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all.
 void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::string& controller,
-                         const RunResult& r) {
+                         const RunResult& r, const nlohmann::json& provenance) {
   std::error_code ec;
   fs::create_directory(dir, ec);
   if (ec) throw OutputError("cannot create '" + dir.string() + "': " + ec.message());
@@ -97,7 +98,9 @@ void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::
     for (const Sample& s : r.trajectory) csv.on_sample(s);
   }
   ReservedFile summary(dir.string(), "summary.json");
-  summary.write(summary_json(f.plant, controller, r));
+  nlohmann::json j = summary_json(f.plant, controller, r);
+  j["provenance"] = provenance;
+  summary.write(j);
 }
 
 std::string read_whole(const fs::path& path) {
@@ -155,6 +158,46 @@ nlohmann::json resolved_sweep(const Sweep& s, const std::vector<std::unique_ptr<
   j["points"] = s.points();
   j["flights"] = s.flights();
   return j;
+}
+
+// What this rank flies with: the sweep file and base scene as read, and every plugin file.
+Provenance sweep_provenance(const Sweep& s, const std::vector<std::unique_ptr<ControllerPlugin>>& plugins) {
+  std::vector<NamedFile> files;
+  for (const auto& p : plugins) files.push_back({p->name(), p->path()});
+  return collect_provenance(files,
+                            {{"sweep file", s.path, &s.text}, {"base scene", s.scene_path, &s.scene_text}});
+}
+
+std::string joined(const std::vector<std::string>& phrases) {
+  std::string s;
+  for (const std::string& p : phrases) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+
+// One line of JSON (a journal's first line, a message between ranks).
+std::string json_line(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// Every rank (collective): each rank's provenance against rank 0's. On rank 0, the refusal naming
+// the first rank that would fly other input ("" when none) and a warning per numeric difference.
+std::string check_ranks(Cluster& cluster, const Provenance& own, std::vector<std::string>* warnings) {
+  const std::vector<std::string> all = cluster.gather(json_line(to_json(own)));
+  std::string refusal;
+  for (size_t r = 1; r < all.size(); ++r) {
+    Provenance other;
+    try {
+      other = provenance_from_json(nlohmann::json::parse(all[r]));
+    } catch (const std::exception&) {
+    }
+    const std::string rank = "rank " + std::to_string(r);
+    const ProvenanceDiff d = compare_provenance(own, other, "on rank 0", "on " + rank);
+    if (!d.refused.empty() && refusal.empty())
+      refusal = rank + " would fly other input than rank 0: " + joined(d.refused);
+    for (const std::string& w : d.warnings)
+      warnings->push_back(rank + " flies with another numeric environment than rank 0: " + w);
+  }
+  return refusal;
 }
 
 }  // namespace
@@ -245,6 +288,20 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     if (!code && stop_signal()) code = 128 + stop_signal();
     if (const int verdict = agree(code, problem)) return verdict;
   }
+  // Every rank flies the same bytes as rank 0 (sweep file, base scene, plugins, program), or none flies.
+  const Provenance provenance = sweep_provenance(sweep, plugins);
+  std::vector<std::string> provenance_warnings;  // Numeric environments that differ: sweep.json's warnings.
+  if (cluster.distributed()) {
+    const std::string problem = check_ranks(cluster, provenance, &provenance_warnings);
+    if (const int verdict = agree(problem.empty() ? 0 : kExitBadInput, problem)) return verdict;
+  }
+  // flights/<i>/summary.json: the provenance with that flight's plugin only.
+  std::vector<nlohmann::json> flight_provenance;
+  for (size_t c = 0; c < plugins.size(); ++c) {
+    Provenance one = provenance;
+    one.plugins = {provenance.plugins[c]};
+    flight_provenance.push_back(to_json(one));
+  }
   // 2. Rank 0: the output folder and, with --resume, the finished rows already in it. Then every
   // rank learns which flights are left.
   std::unique_ptr<OutputFolder> folder;
@@ -269,28 +326,52 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
           std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"}, 64,
           /*keep_stale=*/true);
       sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
-      journal = std::make_unique<RowFile>(folder->staging() + "/" + kJournal, "# " + print_fp + "\n" + header);
+      journal = std::make_unique<RowFile>(folder->staging() + "/" + kJournal,
+                                          "# " + json_line(to_json(provenance)) + "\n" + header);
     } catch (const OutputError& e) {
       problem = e.what();
       return kExitBadInput;
     }
     shown = folder->shown();
 
+    // --resume continues only a run of the same input bytes and program (what its sweep.json or
+    // journal recorded at its start): the refusal, or "". Numeric differences are warnings.
+    const auto continue_refusal = [&](const nlohmann::json& recorded,
+                                      const std::string& source) -> std::string {
+      const std::string start = "--resume: '" + shown +
+                                "' was started with other input (another sweep, scene, "
+                                "plugin or program version): ";
+      const std::string end = "; run without --resume to replace its results";
+      if (!recorded.is_object() || !recorded.contains("version"))
+        return start + source + " records no provenance (written by an older hummingbird)" + end;
+      const ProvenanceDiff d =
+          compare_provenance(provenance_from_json(recorded), provenance, "when the run started", "now");
+      for (const std::string& w : d.warnings) {
+        const std::string warning = "--resume: the flights already done (" + source +
+                                    ") were flown with another numeric environment: " + w;
+        if (std::find(provenance_warnings.begin(), provenance_warnings.end(), warning) ==
+            provenance_warnings.end())
+          provenance_warnings.push_back(warning);
+      }
+      return d.refused.empty() ? "" : start + joined(d.refused) + " (as " + source + " records)" + end;
+    };
     // --resume: the finished rows of the previous results in this (our) folder.
     if (args.resume) {
       const std::string prev_csv = folder->target() + "/results.csv",
                         prev_json = folder->target() + "/sweep.json";
       std::ifstream in(prev_csv);
       if (in) {
-        std::string fp;
+        nlohmann::json recorded;
         try {
           std::ifstream js(prev_json);
-          fp = nlohmann::json::parse(js).value("fingerprint", "");
+          recorded = nlohmann::json::parse(js).value("provenance", nlohmann::json());
         } catch (const std::exception&) {
         }
+        problem = continue_refusal(recorded, shown + "/sweep.json");
+        if (!problem.empty()) return kExitBadInput;
         std::string line;
         std::getline(in, line);
-        if (fp != print_fp || line + "\n" != header) {
+        if (line + "\n" != header) {
           problem = "--resume: '" + shown +
                     "' holds the results of another sweep (or of this sweep file before it was edited, or "
                     "of another base scene); run without --resume to replace them";
@@ -316,9 +397,15 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       for (const std::string& stale : folder->stale()) {
         std::ifstream jin(stale + "/" + kJournal);
         std::string first, second, line;
-        if (!std::getline(jin, first) || first != "# " + print_fp || !std::getline(jin, second) ||
-            second + "\n" != header)
-          continue;
+        if (!std::getline(jin, first)) continue;  // Killed before its journal began: nothing to take.
+        nlohmann::json recorded;
+        try {
+          if (first.rfind("# ", 0) == 0) recorded = nlohmann::json::parse(first.substr(2));
+        } catch (const std::exception&) {
+        }
+        problem = continue_refusal(recorded, "the journal of a killed run, " + stale + "/" + kJournal);
+        if (!problem.empty()) return kExitBadInput;
+        if (!std::getline(jin, second) || second + "\n" != header) continue;
         while (std::getline(jin, line)) {
           if (jin.eof()) break;  // Cut by the kill.
           std::optional<Row> r = parse_row(line, sweep);
@@ -384,7 +471,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool flights_dir = false;
   std::string output_error;  // The first flights/ record that could not be written (a full disk).
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings = provenance_warnings;
   int plot_signal = 0;  // A stop request ended gnuplot (the flights are all written).
   std::vector<std::string> plots_written;
 
@@ -461,7 +548,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (root && !flights_dir) fs::create_directory(fs::path(folder->staging()) / "flights", ec);
         flights_dir = true;
         if (!root && scratch.empty()) throw OutputError("cannot make a scratch folder for kept flights");
-        write_flight_record(dir, *f, plugins[rec.controller]->name(), *r);
+        write_flight_record(dir, *f, plugins[rec.controller]->name(), *r, flight_provenance[rec.controller]);
         if (!root)
           for (const char* file : {"state.csv", "summary.json"})
             outbox_files.push_back(name + "\n" + file + "\n" + read_whole(dir / file));
@@ -490,6 +577,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["version"] = version();
     j["sweep"] = resolved_sweep(sweep, plugins);
     j["fingerprint"] = print_fp;
+    j["provenance"] = to_json(provenance);
     j["status"] = status;
     if (!message.empty()) j["message"] = message;
     j["flights"] = sweep.flights();
