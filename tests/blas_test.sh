@@ -43,6 +43,17 @@ fly() {  # NAME: every flight of the test with that BLAS forced, into $tmp/NAME
 }
 fly reference
 fly openblas
+# What each process recorded: the shared BLAS it mapped (the one forced), and that its LAPACK and
+# BLAS calls, Simbody's among them, went to the program's own reference copies all the same.
+env_of() { /usr/bin/python3 -c 'import json,sys; n=json.load(open(sys.argv[1]))["provenance"]["numeric_environment"]; print(n["blas"], n["lapack_calls"], n["blas_calls"], n["designs"], sep="|")' "$1"; }
+case "$(env_of "$tmp/reference/hover/summary.json")" in
+  "$lib/blas/libblas.so.3"*"|linked statically|linked statically|linked statically") ok ;;
+  *) fail "reference: summary.json records $(env_of "$tmp/reference/hover/summary.json")" ;;
+esac
+case "$(env_of "$tmp/openblas/hover/summary.json")" in
+  "$lib/openblas-pthread/"*"|linked statically|linked statically|linked statically") ok ;;
+  *) fail "openblas: summary.json records $(env_of "$tmp/openblas/hover/summary.json")" ;;
+esac
 grep -q "$lib/blas/libblas.so.3" "$tmp/reference/ldd" && ok || fail "reference: loader did not pick the reference BLAS: $(grep blas "$tmp/reference/ldd")"
 grep -q "$lib/openblas-pthread/libblas.so.3" "$tmp/openblas/ldd" && ok || fail "openblas: loader did not pick OpenBLAS: $(grep blas "$tmp/openblas/ldd")"
 
@@ -59,7 +70,7 @@ done
 # The comparison can fail: a flight with another Qd gives other bytes (so cmp is not comparing
 # two empty or constant files).
 sed -e 's/^name: hover/name: otherq/' -e 's/^  config: {}/  config: {R: [1, 1, 1, 1]}/' "$src/scenes/hover.yaml" >"$tmp/otherq.yaml"
-"$hb" run "$tmp/otherq.yaml" --out "$tmp/otherq" --no-frames --no-movie --no-plots --quiet 2>/dev/null
+"$hb" run "$tmp/otherq.yaml" --out "$tmp/otherq" --no-frames --no-movie --no-plots --quiet >/dev/null 2>&1
 cmp -s "$tmp/otherq/state.csv" "$tmp/reference/hover/state.csv" && fail "a different Q flew the same bytes" || ok
 
 echo "blas: $passes passed, $fails failed"

@@ -5,6 +5,7 @@
 // `sweep --resume` and the MPI ranks use.
 #include "provenance/provenance.h"
 
+#include <dlfcn.h>
 #include <limits.h>
 #include <link.h>
 #include <stdlib.h>
@@ -127,6 +128,17 @@ void compare_field(const char* name, const std::string& a, const std::string& b,
   out->push_back(std::string(name) + " " + shown(a) + " " + a_label + ", " + shown(b) + " " + b_label);
 }
 
+// The object a global lookup of symbol finds, as SimTKmath's undefined LAPACK and BLAS references
+// are bound: "linked statically" when it is the object this code is linked into (the program).
+std::string calls_bound_to(const char* symbol) {
+  void* f = ::dlsym(RTLD_DEFAULT, symbol);
+  Dl_info where{}, self{};
+  if (!f || !::dladdr(f, &where) || !where.dli_fname) return "none";
+  if (::dladdr(reinterpret_cast<void*>(&calls_bound_to), &self) && self.dli_fbase == where.dli_fbase)
+    return "linked statically";
+  return real_path(where.dli_fname);
+}
+
 }  // namespace
 
 NumericEnvironment numeric_environment() {
@@ -135,6 +147,8 @@ NumericEnvironment numeric_environment() {
   n.blas = loaded_matching(objects, {"libblas.", "libopenblas", "libblis", "libmkl_rt", "libflexiblas"});
   n.lapack = loaded_matching(objects, {"liblapack.", "libopenblas", "libmkl_rt", "libflexiblas"});
   n.designs = HB_DESIGNS_LINKAGE;
+  n.lapack_calls = calls_bound_to("dgetrf_");
+  n.blas_calls = calls_bound_to("dgemm_");
   n.simbody = simbody_build(objects);
   return n;
 }
@@ -153,6 +167,8 @@ nlohmann::json to_json(const NumericEnvironment& n) {
   return {{"blas", n.blas},
           {"lapack", n.lapack},
           {"designs", n.designs},
+          {"lapack_calls", n.lapack_calls},
+          {"blas_calls", n.blas_calls},
           {"simbody",
            {{"version", s.version},
             {"library", s.library},
@@ -176,6 +192,8 @@ Provenance provenance_from_json(const nlohmann::json& j) {
   p.numerics.blas = n.value("blas", "");
   p.numerics.lapack = n.value("lapack", "");
   p.numerics.designs = n.value("designs", "");
+  p.numerics.lapack_calls = n.value("lapack_calls", "");
+  p.numerics.blas_calls = n.value("blas_calls", "");
   const nlohmann::json s = n.value("simbody", nlohmann::json::object());
   p.numerics.simbody = {s.value("version", ""), s.value("library", ""), s.value("build", ""),
                         s.value("origin", ""), s.value("program_ndebug", false)};
@@ -194,6 +212,8 @@ ProvenanceDiff compare_provenance(const Provenance& a, const Provenance& b, cons
   compare_field("BLAS", x.blas, y.blas, a_label, b_label, &d.warnings);
   compare_field("LAPACK", x.lapack, y.lapack, a_label, b_label, &d.warnings);
   compare_field("the designs' LAPACK:", x.designs, y.designs, a_label, b_label, &d.warnings);
+  compare_field("LAPACK calls bound to", x.lapack_calls, y.lapack_calls, a_label, b_label, &d.warnings);
+  compare_field("BLAS calls bound to", x.blas_calls, y.blas_calls, a_label, b_label, &d.warnings);
   compare_field("Simbody", x.simbody.version + " " + x.simbody.build + " " + x.simbody.library,
                 y.simbody.version + " " + y.simbody.build + " " + y.simbody.library, a_label, b_label,
                 &d.warnings);

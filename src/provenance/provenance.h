@@ -34,6 +34,11 @@ struct NumericEnvironment {
   std::string lapack;   // The same for LAPACK.
   std::string designs;  // hb_core's dlqr (the shipped controllers' designs): "linked statically" when
                         // SLICOT, LAPACK and BLAS are linked into it, else "system LAPACK".
+  // Where this process's LAPACK and BLAS calls (Simbody's among them) go: the object the dynamic
+  // loader binds dgetrf_ and dgemm_ to, "linked statically" when that is the program itself (its
+  // reference copies), else that object's real path. This, not `blas`/`lapack`, decides the bits.
+  std::string lapack_calls;
+  std::string blas_calls;
   SimbodyBuild simbody;
 };
 
