@@ -130,6 +130,8 @@ set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The shipped scenes: `hummingbird run scenes/hover.yaml` finds them from any folder (see find_scene).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/hummingbird)
+# The shipped sweeps: their scene: ../scenes/... finds the installed scenes beside them.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sweeps DESTINATION ${CMAKE_INSTALL_DATADIR}/hummingbird)
 install(TARGETS hb_sdk hb_core EXPORT HummingbirdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY sdk/include/hummingbird DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

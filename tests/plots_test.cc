@@ -222,6 +222,23 @@ TEST(PlotsScript, TitlesAndLegendsBothEnhanced) {
   EXPECT_EQ(enhanced_literal("a_b^c{d}'e"), "a\\_b\\^c\\{d\\}''e");
 }
 
+// If this fails, a plugin (or scene) name with a newline or another control character ends a
+// single-quoted gnuplot string mid-title and breaks run's plot script (every line after it fails).
+TEST(PlotsScript, ControlCharactersInNamesStayInsideTheTitle) {
+  Scene scene = load_scene(kHover);
+  for (const std::string& name : {std::string("evil\nset output '/tmp/x'"), std::string("tab\there"),
+                                 std::string("cr\rlf\n"), std::string("bell\x07\x7f")}) {
+    EXPECT_EQ(enhanced_literal(name).find_first_of(std::string("\n\r\t\x07\x7f")), std::string::npos) << name;
+    const std::string gp = plots_script(scene, name);
+    // Every line of the script that holds the subtitle still closes its quote: an even count of '.
+    std::istringstream lines(gp);
+    for (std::string line; std::getline(lines, line);)
+      EXPECT_EQ(std::count(line.begin(), line.end(), '\'') % 2, 0) << name << ": " << line;
+    EXPECT_EQ(gp.find("\nset output '/tmp/x'"), std::string::npos);
+  }
+  EXPECT_EQ(enhanced_literal("a\nb"), "a b");
+}
+
 // If this fails, the position plot's dashed target is not the controller's: o_des for the LQR,
 // only o3 = z_des for pd_hover (it does not control o1, o2), none for an open-loop command.
 TEST(PlotsScript, TargetFollowsTheController) {

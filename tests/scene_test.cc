@@ -114,7 +114,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"sensors:\n  noise_std: {x: 1}\n", "sensors.noise_std.x", 2, "unknown key"},
         BadCase{"sensors:\n  delay_samples: 1.5\n", "sensors.delay_samples", 2, "whole number"},
         BadCase{"sensors:\n  delay_samples: 1001\n", "sensors.delay_samples", 2, "from 0 to 1000"},
-        BadCase{"sensors:\n  seed: seven\n", "sensors.seed", 2, "finite number"},
+        BadCase{"sensors:\n  seed: seven\n", "sensors.seed", 2, "whole number"},
+        // Numbers beyond a double or a seed: refused naming the key, never rounded to another number.
+        BadCase{"sensors:\n  seed: 9007199254740993\n", "sensors.seed", 2, "from 0 to 9007199254740992"},
+        BadCase{"wind:\n  gusts:\n    seed: 9007199254740992.5\n", "wind.gusts.seed", 3, "whole number"},
+        BadCase{"wind:\n  gusts:\n    seed: 1e20\n", "wind.gusts.seed", 3, "whole number"},
+        BadCase{"sensors:\n  delay_samples: 0x10\n", "sensors.delay_samples", 2, "whole number"},
+        BadCase{"vehicle:\n  mass: 1e-400\n", "vehicle.mass", 2, "too small for a double"},
+        BadCase{"vehicle:\n  mass: 1e309\n", "vehicle.mass", 2, "outside what a double can hold"},
+        BadCase{"initial_state:\n  o: [0, -1.5e999, 0]\n", "initial_state.o[1]", 2, "outside what a double"},
+        BadCase{"simulation:\n  duration: 0.0000e-999999999999\n", "simulation.duration", 2, "positive"},
+        BadCase{"output:\n  width: 640.5\n", "output.width", 2, "whole number from 1 to 7680"},
         BadCase{"sensors:\n  seed: 0.5\n", "sensors.seed", 2, "whole number"},
         BadCase{"vehicle:\n  mas: 1\n", "vehicle.mas", 2, "did you mean 'mass'"},
         BadCase{"vehicle: {mass: -1}\n", "vehicle.mass", 1, "positive"},
@@ -393,11 +403,13 @@ TEST(SceneNumberCaps, AccuraciesTimeLimitAndSampleCount) {
                     "controller.time_limit: expected a time limit (s) from 0.001 to 86400, got " + v));
 
   EXPECT_TRUE(has(refusal("simulation:\n  duration: 1e308\n"),
-                  "bad.yaml:2:13: simulation.duration: duration / dt = inf asks for more"))
+                  "bad.yaml:2:13: simulation.duration: duration / dt = inf asks for infinitely many samples"))
       << refusal("simulation:\n  duration: 1e308\n");
   EXPECT_TRUE(
-      has(refusal("simulation:\n  dt: 5e-324\n"), "simulation.dt: duration / dt = inf asks for more"));
-  EXPECT_TRUE(has(refusal("simulation: {duration: 100000, dt: 0.01}"), "more than 10000000 samples"));
+      has(refusal("simulation:\n  dt: 5e-324\n"), "simulation.dt: duration / dt = inf asks for infinitely many"));
+  EXPECT_TRUE(has(refusal("simulation: {duration: 100000, dt: 0.01}"),
+                  "duration / dt = 10000000 asks for 10000001 samples (t = 0, dt, ..., duration), more than the "
+                  "10000000 one flight may have"));
   EXPECT_EQ(parse_scene("simulation: {duration: 99999.99, dt: 0.01}", "ok.yaml").simulation.samples(),
             kMaxSamples);
 }
@@ -407,6 +419,7 @@ TEST(SceneNumberCaps, AccuraciesTimeLimitAndSampleCount) {
 TEST(SceneNumberCaps, CheckedSampleCount) {
   EXPECT_EQ(checked_sample_count(10, 0.01), 1001);
   EXPECT_EQ(checked_sample_count(0.01, 0.01), 2);
+  EXPECT_EQ(checked_sample_count(99999.99, 0.01), 10'000'000);  // The most: N + 1 = 10^7.
   const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
   struct Case {
     double duration, dt;
@@ -414,7 +427,11 @@ TEST(SceneNumberCaps, CheckedSampleCount) {
   };
   for (const Case& c :
        {Case{1, 0.3, "expected duration to be a whole number of control periods dt = 0.3 s"},
-        Case{1e308, 1e-308, "asks for more than 10000000 samples"}, Case{9.3e18, 1, "asks for more than"},
+        Case{1e308, 1e-308, "more than the 10000000 one flight may have"},
+        Case{9.3e18, 1, "duration / dt = 9.3e18 asks for 9300000000000000001 samples"},
+        Case{100000, 0.01, "duration / dt = 10000000 asks for 10000001 samples"},
+        Case{1000, 0.0001, "asks for 10000001 samples (t = 0, dt, ..., duration), more than the 10000000"},
+        Case{20000, 0.001, "duration / dt = 20000000 asks for 20000001 samples"},
         Case{0.01, 1, "expected dt <= duration"}, Case{inf, 0.01, "positive finite duration"},
         Case{nan, 0.01, "positive finite duration"}, Case{-1, 0.01, "positive finite duration"},
         Case{0, 0.01, "positive finite duration"}, Case{1, 0, "positive finite control period"},
@@ -569,7 +586,7 @@ TEST(SceneNumericBattery, EveryNumericKeyEveryExtremeValue) {
   int loaded = 0, refused = 0;
   for (const NumericKey& k : numeric_keys()) {
     for (const char* value : {"1e308", "-1e308", "1e-308", "5e-324", "0", "-0.0", "9.3e18", "-9.3e18", "1e19",
-                              "4294967296", ".inf", ".nan", "1e-15"}) {
+                              "4294967296", ".inf", ".nan", "1e-15", "1e309", "-1e-400", "9007199254740993"}) {
       const std::string yaml = substitute(k.yaml, value);
       try {
         const Scene s = parse_scene(yaml, "n.yaml");

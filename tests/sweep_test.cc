@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -182,6 +183,223 @@ TEST(Sweep, RefusesAKeyTheSceneSchemaRejectsAtTheSweepLine) {
     EXPECT_EQ(e.key(), "vary[0].key");
     EXPECT_NE(std::string(e.what()).find("did you mean 'mass'"), std::string::npos) << e.what();
   }
+}
+
+
+// ---------------------------------------------------------------------------------------------------
+// One spelling, one meaning.
+
+// The sweep file's InputError for `text` (base scene sweep_base.yaml), or "" when it is accepted.
+std::string refusal(const std::string& text, InputError* out = nullptr) {
+  write_file("sweep_base.yaml", "name: base\ninitial_state: {theta_deg: [1, 2, 3]}\n");
+  try {
+    load_sweep(write_file("canon.yaml", "scene: sweep_base.yaml\n" + text));
+  } catch (const InputError& e) {
+    if (out) *out = e;
+    return e.what();
+  }
+  return "";
+}
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// If this fails, two spellings of one scene value could be two axes, and results.csv would show
+// values that were never flown (the later axis wins).
+TEST(SweepKeys, TwoSpellingsOfOneValueAreOneAxis) {
+  const char* pairs[][2] = {{"initial_state.theta_deg[0]", "initial_state.theta[0]"},
+                            {"initial_state.theta[2]", "initial_state.theta_deg[02]"},
+                            {"initial_state.o[0]", "initial_state.o[00]"},
+                            {"initial_state.w[001]", "initial_state.w[1]"},
+                            {"vehicle.mass", "vehicle.mass"},
+                            {"plant.vehicle.mass", "plant.vehicle.mass_scale"},
+                            {"plant.vehicle.kF_scale", "plant.vehicle.kF"},
+                            {"plant.vehicle.kM", "plant.vehicle.kM_scale"},
+                            {"controller.config.o_des[1]", "controller.config.o_des[0001]"}};
+  for (const auto& p : pairs) {
+    InputError e("", "", 0, 0, "");
+    const std::string why = refusal(std::string("vary:\n  - key: ") + p[0] +
+                                        "\n    grid: {from: 1, to: 1.1, count: 2}\n  - key: " + p[1] +
+                                        "\n    grid: {from: 1, to: 1.1, count: 2}\n",
+                                    &e);
+    EXPECT_TRUE(has(why, "sets the same scene value as '" + std::string(p[0]) + "' (vary[0], line 3)"))
+        << p[0] << " / " << p[1] << ": " << why;
+    EXPECT_TRUE(has(why, "'" + std::string(p[1]) + "'")) << why;
+    EXPECT_EQ(e.line(), 5) << why;
+    EXPECT_EQ(e.key(), "vary[1].key") << why;
+  }
+  EXPECT_EQ(canonical_key("initial_state.theta_deg[02]"), "initial_state.theta[2]");
+  EXPECT_EQ(canonical_key("initial_state.o[000]"), "initial_state.o[0]");
+  EXPECT_EQ(canonical_key("plant.vehicle.kF_scale"), "plant.vehicle.kF");
+  EXPECT_EQ(canonical_key("vehicle.kF"), "vehicle.kF");  // The nominal value is another value.
+  // One axis inside another's value: refused too.
+  EXPECT_TRUE(has(refusal("vary:\n  - key: controller.config.a\n    grid: {from: 1, to: 2, count: 2}\n"
+                          "  - key: controller.config.a.b\n    grid: {from: 1, to: 2, count: 2}\n"),
+                  "set parts of one scene value"));
+  // Distinct values stay distinct: the nominal and the plant mass, two theta elements.
+  EXPECT_EQ(refusal("vary:\n  - key: vehicle.mass\n    grid: {from: 0.5, to: 0.6, count: 2}\n"
+                    "  - key: plant.vehicle.mass\n    grid: {from: 0.5, to: 0.6, count: 2}\n"),
+            "");
+}
+
+// If this fails, an axis in degrees beside one in radians (or a degree base under a radian axis)
+// flies a value an ulp away from the one results.csv shows.
+TEST(SweepKeys, MixedThetaUnitsFlyExactlyTheValuesShown) {
+  write_file("theta_base.yaml", "name: base\ninitial_state: {theta_deg: [1, 2, 3]}\n");
+  const Sweep s = load_sweep(write_file("theta_mix.yaml",
+                                        "scene: theta_base.yaml\nvary:\n"
+                                        "  - {key: \"initial_state.theta[0]\", grid: {from: 0.1, to: 0.3, count: 3}}\n"
+                                        "  - {key: \"initial_state.theta_deg[2]\", grid: {from: 7, to: 9, count: 3}}\n"));
+  for (long i = 0; i < s.flights(); ++i) {
+    const FlightScenes f = make_flight(s, i);
+    EXPECT_EQ(f.nominal.x0(kTheta), f.values[0]) << i;
+    EXPECT_EQ(f.nominal.x0(kTheta + 1), 2 * (M_PI / 180)) << i;  // The base's degrees, as the scene reads them.
+    EXPECT_EQ(f.nominal.x0(kTheta + 2), f.values[1] * (M_PI / 180)) << i;
+  }
+}
+
+// If this fails, grid values are not the decimals the grid means (0.019999999999999997 for 0.02),
+// so filtering results.csv on 0.02 finds nothing; or a wide grid overflows to inf.
+TEST(SweepGrid, ValuesAreTheShortestDecimalsTheGridMeans) {
+  struct Case {
+    double from, to;
+    long count, k;
+    const char* want;
+  };
+  for (const Case& c : {Case{0, 0.12, 7, 1, "0.02"}, Case{0, 0.12, 7, 3, "0.06"}, Case{0.3, 0.8, 11, 1, "0.35"},
+                        Case{0.3, 0.8, 11, 7, "0.65"}, Case{0.7, 1.3, 13, 1, "0.75"}, Case{0.7, 1.3, 13, 11, "1.25"},
+                        Case{0, 1, 11, 3, "0.3"}, Case{0, 1, 11, 7, "0.7"}, Case{-0.3, 0.3, 7, 1, "-0.2"},
+                        Case{1e-5, 2e-5, 11, 3, "1.3e-05"}, Case{-80, 80, 33, 1, "-75"},
+                        Case{-1e308, 1e308, 3, 1, "0"}, Case{-1e308, 1e308, 5, 1, "-5e307"},
+                        Case{-1.7976931348623157e308, 1.7976931348623157e308, 3, 1, "0"},
+                        Case{0, 1, 3, 1, "0.5"}, Case{0.1, 0.1, 4, 2, "0.1"}})
+    EXPECT_EQ(grid_value(c.from, c.to, c.count, c.k), std::strtod(c.want, nullptr))
+        << c.from << " " << c.to << " " << c.count << " " << c.k << ": " << shortest(grid_value(c.from, c.to, c.count, c.k));
+  const double big = 1.7976931348623157e308, v = grid_value(-big, big, 5, 3);
+  EXPECT_LE(std::abs(v - big / 2), 2 * (big / 2 - std::nextafter(big / 2, 0.0))) << shortest(v);
+    // The ends are the file's numbers exactly, and every value of a full-range grid is finite.
+  EXPECT_EQ(grid_value(0.1, 0.7, 3, 0), 0.1);
+  EXPECT_EQ(grid_value(0.1, 0.7, 3, 2), 0.7);
+  for (long k = 0; k < 1001; ++k) EXPECT_TRUE(std::isfinite(grid_value(-1.7976931348623157e308, 1.7976931348623157e308, 1001, k)));
+  // Within an ulp of the exact value, never further.
+  for (long k = 0; k < 97; ++k) {
+    const double exact = 0.001 + k * (0.5 - 0.001) / 96, v = grid_value(0.001, 0.5, 97, k);
+    EXPECT_LE(std::abs(v - exact), 2 * (std::nextafter(exact, 1.0) - exact)) << k;
+  }
+  // A random axis as wide as a double is finite too.
+  SweepAxis u;
+  u.kind = SweepAxis::Kind::kUniform;
+  u.a = -1e308;
+  u.b = 1e308;
+  for (int i = 0; i < 100; ++i) EXPECT_TRUE(std::isfinite(random_value(u, 3, i, 0))) << i;
+}
+
+// If this fails, a grid or number the sweep cannot mean is accepted: count 1 ignoring its `to`, a seed
+// rounded to another, a number a double cannot hold read as inf, 0 or the largest double.
+TEST(SweepNumbers, RefusedNamingTheKey) {
+  const std::string axis = "vary:\n  - key: controller.config.k\n";
+  struct Case {
+    std::string text, key, why;
+  };
+  for (const Case& c : {
+           Case{axis + "    grid: {from: 1, to: 2, count: 1}\n", "vary[0].grid.to", "count 1 flies from alone"},
+           Case{axis + "    grid: {from: 0.5, to: 0.50001, count: 1}\n", "vary[0].grid.to", "differs from from"},
+           Case{axis + "    grid: {from: 1e309, to: 2, count: 2}\n", "vary[0].grid.from", "outside what a double can hold"},
+           Case{axis + "    grid: {from: 1, to: -2e400, count: 2}\n", "vary[0].grid.to", "outside what a double can hold"},
+           Case{axis + "    grid: {from: 1e-400, to: 2, count: 2}\n", "vary[0].grid.from", "too small for a double"},
+           Case{axis + "    grid: {from: 0, to: 1, count: 2.5}\n", "vary[0].grid.count", "whole number from 1 to 100000"},
+           Case{axis + "    grid: {from: 0, to: 1, count: 100001}\n", "vary[0].grid.count", "whole number from 1 to 100000"},
+           Case{axis + "    uniform: [-1e309, 1]\nseed: 1\nsamples: 2\n", "vary[0].uniform[0]", "outside what a double"},
+           Case{axis + "    normal: {mean: 0, std: 1e308}\nseed: 1\nsamples: 2\n", "vary[0].normal.std", "beyond what a double"},
+           Case{axis + "    uniform: [0, 1]\nseed: 9007199254740993\nsamples: 2\n", "seed", "from 0 to 9007199254740992"},
+           Case{axis + "    uniform: [0, 1]\nseed: 9007199254740992.5\nsamples: 2\n", "seed", "whole number"},
+           Case{axis + "    uniform: [0, 1]\nseed: 18446744073709551617\nsamples: 2\n", "seed", "whole number"},
+           Case{axis + "    uniform: [0, 1]\nseed: -1\nsamples: 2\n", "seed", "whole number"},
+           Case{axis + "    uniform: [0, 1]\nseed: 0x10\nsamples: 2\n", "seed", "whole number"},
+           Case{axis + "    uniform: [0, 1]\nseed: 1\nsamples: 1000001\n", "samples", "from 1 to 1000000"},
+       }) {
+    InputError e("", "", 0, 0, "");
+    const std::string why = refusal(c.text, &e);
+    EXPECT_EQ(e.key(), c.key) << c.text << why;
+    EXPECT_TRUE(has(why, c.why)) << c.text << why;
+    EXPECT_GT(e.line(), 0) << why;
+  }
+  // The largest seed and whole numbers written as decimals are read exactly.
+  write_file("sweep_base.yaml", "name: base\n");
+  const auto seed_of = [&](const std::string& text) {
+    return load_sweep(write_file("seed.yaml", "scene: sweep_base.yaml\n" + axis + "    uniform: [0, 1]\nseed: " +
+                                                  text + "\nsamples: 2\n"))
+        .seed;
+  };
+  EXPECT_EQ(seed_of("9007199254740992"), 9007199254740992ULL);
+  EXPECT_EQ(seed_of("9007199254740991"), 9007199254740991ULL);
+  EXPECT_EQ(seed_of("1e3"), 1000u);
+  EXPECT_EQ(seed_of("25.0"), 25u);
+  EXPECT_EQ(seed_of("+7"), 7u);
+  // count 1 with to = from is one point.
+  EXPECT_EQ(refusal(axis + "    grid: {from: 0.5, to: 0.5, count: 1}\n"), "");
+}
+
+// If this fails, sweep.json records a plant block value that an axis overrode, so it says the plant
+// flew what it did not.
+TEST(SweepKeys, AxesOverridingThePlantBlockAreNamed) {
+  const Sweep s = grid_sweep(
+      "  - key: plant.vehicle.mass\n    grid: {from: 0.4, to: 0.6, count: 2}\n"
+      "  - key: plant.vehicle.inertia[0]\n    grid: {from: 0.004, to: 0.005, count: 2}\n"
+      "plant:\n  vehicle: {mass_scale: 2, kF: 2.0e-5, inertia: [0.0036, 0.0037, 0.007]}\n");
+  EXPECT_EQ(s.axes_overriding("mass_scale"), std::vector<std::string>{"plant.vehicle.mass"});
+  EXPECT_EQ(s.axes_overriding("inertia"), std::vector<std::string>{"plant.vehicle.inertia[0]"});
+  EXPECT_TRUE(s.axes_overriding("kF").empty());
+  // What is flown is the axis's value (the block's mass_scale 2 is not applied on top).
+  const FlightScenes f = make_flight(s, 0);
+  EXPECT_EQ(f.plant.vehicle.m, f.values[2]);
+  EXPECT_EQ(f.plant.vehicle.J(0, 0), f.values[3]);
+}
+
+// If this fails, a section that does nothing without another (wind without aero drag, a gust or
+// sensor seed without noise) is accepted silently.
+TEST(SceneWarnings, SectionsWithoutEffectNameBoth) {
+  struct Case {
+    const char* yaml;
+    const char* want;  // "" = no warning.
+  };
+  for (const Case& c : {Case{"wind: {velocity: [2, 0, 0]}\n", "t.yaml:2: wind: has no effect without aero:"},
+                        Case{"wind: {gusts: {std: [1, 0, 0]}}\n", "wind: has no effect without aero:"},
+                        Case{"aero: {rotor_drag: 0}\nwind: {velocity: [0, 1, 0]}\n",
+                             "t.yaml:3: wind: has no effect: aero: gives no drag"},
+                        Case{"aero: {body_drag: [0.01, 0, 0]}\nwind: {velocity: [2, 0, 0]}\n", ""},
+                        Case{"aero: {rotor_drag: 0.001}\nwind: {gusts: {seed: 4}}\n",
+                             "wind.gusts.seed: has no effect without wind.gusts.std"},
+                        Case{"sensors: {seed: 3}\n", "sensors.seed: has no effect without sensors.noise_std"},
+                        Case{"sensors: {seed: 3, noise_std: {o: 0.01}}\n", ""}, Case{"wind: {velocity: [0, 0, 0]}\n", ""}}) {
+    const Scene s = parse_scene(std::string("name: x\n") + c.yaml, "t.yaml");
+    if (std::string(c.want).empty()) {
+      EXPECT_TRUE(s.warnings.empty()) << c.yaml << s.warnings[0];
+    } else {
+      ASSERT_EQ(s.warnings.size(), 1u) << c.yaml;
+      EXPECT_TRUE(has(s.warnings[0], c.want)) << s.warnings[0];
+    }
+  }
+  // A sweep axis of wind on a base without aero: one warning naming the axis and aero.
+  write_file("calm_base.yaml", "name: base\nwind: {velocity: [0, 0, 0]}\n");
+  const Sweep s = load_sweep(write_file(
+      "calm.yaml", "scene: calm_base.yaml\nvary:\n  - {key: \"wind.velocity[0]\", grid: {from: 0, to: 4, count: 3}}\n"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_TRUE(has(s.warnings[0], "calm.yaml:3: vary[0].key: wind.velocity[0] has no effect without aero:"))
+      << s.warnings[0];
+}
+
+// If this fails, a sweep's relative scene is not found beside the installed scenes when it is not
+// beside the sweep file (as `run` finds scenes/hover.yaml from any folder).
+TEST(SweepKeys, SceneFallsBackToTheInstalledCopy) {
+  const std::string root = ::testing::TempDir() + "installed_share";
+  std::filesystem::create_directories(root + "/scenes");
+  std::ofstream(root + "/scenes/fallback.yaml") << "name: fallback\n";
+  const std::string sweep = write_file(
+      "elsewhere.yaml", "scene: scenes/fallback.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 2}}\n");
+  EXPECT_THROW(load_sweep(sweep), InputError);  // Without the fallback: not found.
+  const Sweep s = load_sweep(sweep, root);
+  EXPECT_EQ(s.scene_path, root + "/scenes/fallback.yaml");
+  EXPECT_EQ(s.base.name, "fallback");
+  EXPECT_FALSE(s.scene_installed.empty());
 }
 
 }  // namespace

@@ -23,17 +23,25 @@
 namespace hummingbird {
 namespace fs = std::filesystem;
 
-std::string find_scene(const std::string& path, const std::string& exe_dir) {
+std::string installed_data_dir(const std::string& exe_dir) {
+  return (fs::path(exe_dir) / ".." / "share" / "hummingbird").lexically_normal().string();
+}
+
+std::string find_installed(const std::string& path, const std::string& exe_dir, const std::string& noun) {
   std::error_code ec;
   if (path.empty() || path[0] == '/' || fs::exists(path, ec)) return path;
-  const fs::path installed = fs::path(exe_dir) / ".." / "share" / "hummingbird" / path;
+  const fs::path installed = fs::path(installed_data_dir(exe_dir)) / path;
   if (fs::is_regular_file(installed, ec)) {
     const std::string p = installed.lexically_normal().string();
-    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed scene %s\n", path.c_str(),
-                 p.c_str());
+    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed %s %s\n", path.c_str(),
+                 noun.c_str(), p.c_str());
     return p;
   }
   return path;
+}
+
+std::string find_scene(const std::string& path, const std::string& exe_dir) {
+  return find_installed(path, exe_dir, "scene");
 }
 
 std::string folder_safe(const std::string& name) {
@@ -61,7 +69,8 @@ void check_frame_count(const Scene& scene, bool duration_overridden) {
   const double frames = std::floor(scene.simulation.duration * scene.output.fps + 1e-9) + 1;
   if (frames > kMaxFrames)
     throw InputError(
-        scene.path, "output.fps", 0, 0,
+        scene.path, scene.output.fps_line || !scene.simulation.duration_line ? "output.fps" : "simulation.duration",
+        scene.output.fps_line ? scene.output.fps_line : scene.simulation.duration_line, 0,
         std::string("duration x fps asks for ") + format_double(frames) + " frames" +
             (duration_overridden ? " (with --duration)" : "") + "; at most " + format_double(kMaxFrames) +
             " are rendered (10 minutes at 30 frames/s): lower output.fps or the duration, or pass "
@@ -99,6 +108,7 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   try {
     p->scene = load_scene(args.scene);
     Scene& scene = p->scene;
+    for (const auto& w : scene.warnings) std::cerr << who << "warning: " << w << "\n";
     const std::string scene_plugin = scene.controller.plugin;
     plugin_key = args.controller.empty() ? scene.path + ": controller.plugin: " : "--controller: ";
     if (!args.controller.empty()) scene.controller.plugin = args.controller;

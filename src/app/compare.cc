@@ -3,6 +3,7 @@
 // at the end like `run`'s results.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "app/commands.h"
@@ -55,7 +56,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
                  args.controller,
                  std::nullopt,
                  args.out,
-                 "-compare",
+                 "-compare-" + args.mode,  // Each mode its own folder: neither replaces the other.
                  args.force,
                  false,
                  {"compare.csv", "compare.json", "plots/"}};
@@ -109,8 +110,12 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     c.message = e.what();
     output_failed = true;
   }
+  bool plotted = false;
   if (args.plots && !output_failed && c.status != "interrupted") {
     const PlotResult p = write_compare_plot(out, c.tolerance);
+    std::error_code ec;
+    plotted = p.error.empty() && !p.stop_signal && std::filesystem::is_directory(out + "/plots", ec) &&
+              !std::filesystem::is_empty(out + "/plots", ec);
     for (const auto& w : p.warnings) std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
     if (p.stop_signal) {
       c.status = "interrupted";
@@ -137,8 +142,9 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     std::printf("  %-18s %12.3e %10.2f %s %s\n", kMeasureNames[k], c.max_error[k], c.t_max_error[k],
                 kMeasureUnits[k], c.max_error[k] <= c.tolerance ? "ok" : "FAIL");
   if (c.status != "completed") std::printf("  status: %s: %s\n", c.status.c_str(), c.message.c_str());
-  std::printf("verdict: %s\noutputs: %s/compare.csv, %s/compare.json\n", c.passed() ? "PASSED" : "FAILED",
-              shown.c_str(), shown.c_str());
+  std::printf("verdict: %s\noutputs: %s/compare.csv, %s/compare.json%s%s%s\n", c.passed() ? "PASSED" : "FAILED",
+              shown.c_str(), shown.c_str(), plotted ? ", " : "", plotted ? shown.c_str() : "",
+              plotted ? "/plots/" : "");
   if (c.status == "interrupted") return 128 + c.signal;
   return c.passed() ? kExitOk : kExitRunFailed;
 }

@@ -36,11 +36,35 @@ const CLI::Validator positive_finite(
         if (!std::isfinite(x) || !(x > 0)) return "expected a positive finite number, got '" + text + "'";
         if (x < 1e-300) return "expected a positive finite number of normal size, got '" + text + "'";
         return "";
+      } catch (const std::out_of_range&) {
+        return "'" + text + "' is outside what a double can hold (magnitudes from about 2.2e-308 to 1.8e308)";
       } catch (const std::exception&) {
         return "expected a number, got '" + text + "'";
       }
     },
     "POSITIVE");
+
+// An output folder: not empty (an empty --out would silently mean the default folder).
+const CLI::Validator folder_name(
+    [](std::string& text) -> std::string {
+      return text.empty() ? "expected a folder name, got an empty text (leave --out out for the default)" : "";
+    },
+    "FOLDER");
+
+// A whole number of threads in [1, kMaxJobs] (CLI11's Range says "not in range" for "abc").
+constexpr int kMaxJobs = 1024;
+const CLI::Validator job_count(
+    [](std::string& text) -> std::string {
+      const std::string want = "expected a whole number of threads from 1 to " + std::to_string(kMaxJobs);
+      const size_t i = !text.empty() && text[0] == '+' ? 1 : 0;
+      if (text.size() == i || text.find_first_not_of("0123456789", i) != std::string::npos)
+        return "'" + text + "' is not a number; " + want;
+      const std::string digits = text.substr(i);
+      if (digits.size() > 5 || std::stoi(digits) < 1 || std::stoi(digits) > kMaxJobs)
+        return "'" + text + "' is out of range; " + want;
+      return "";
+    },
+    "JOBS");
 
 int main(int argc, char** argv) {
   using namespace hummingbird;
@@ -61,7 +85,7 @@ int main(int argc, char** argv) {
   auto* r =
       app.add_subcommand("run", "simulate a scene; write state.csv, summary.json, frames, movie, plots");
   r->add_option("scene", run.scene, "scene file (YAML)")->required();
-  r->add_option("--out", run.out, "output folder (default output/<scene name>)");
+  r->add_option("--out", run.out, "output folder (default output/<scene name>)")->check(folder_name);
   r->add_option("--controller", run.controller, "controller plugin name or path (overrides the scene)");
   auto* dur = r->add_option("--duration", duration, "flight time in s (overrides the scene)");
   r->add_flag("--no-frames", no_frames, "do not write frames/ (the movie is still made unless --no-movie)");
@@ -85,7 +109,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"replay", "closed-loop"}));
   c->add_option("--tolerance", compare.tolerance, "largest error allowed in each measure's unit")
       ->check(positive_finite);
-  c->add_option("--out", compare.out, "output folder (default output/<scene name>-compare)");
+  c->add_option("--out", compare.out, "output folder (default output/<scene name>-compare-<mode>)")
+      ->check(folder_name);
   c->add_option("--controller", compare.controller, "controller plugin name or path (overrides the scene)");
   c->add_flag("--no-plots", compare_no_plots, "do not draw the error plot");
   c->add_flag("--force", compare.force, "write into a folder that holds other files (left untouched)");
@@ -99,8 +124,8 @@ int main(int argc, char** argv) {
   auto* sw =
       app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
   sw->add_option("sweep", sweep.sweep, "sweep file (YAML)")->required();
-  sw->add_option("--jobs", sweep.jobs, "threads (default: every core)")->check(CLI::Range(1, 1024));
-  sw->add_option("--out", sweep.out, "output folder (default output/<sweep name>)");
+  sw->add_option("--jobs", sweep.jobs, "threads (default: every core)")->check(job_count);
+  sw->add_option("--out", sweep.out, "output folder (default output/<sweep name>)")->check(folder_name);
   sw->add_flag("--resume", sweep.resume, "keep the finished flights of the folder's results; fly the rest");
   sw->add_option("--keep", sweep.keep, "which flights get flights/<index>/ (default failures)")
       ->check(CLI::IsMember({"failures", "all", "none"}));

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +25,28 @@
 
 namespace hummingbird {
 namespace fs = std::filesystem;
+namespace {
+
+// The staging folder beside the target, .<name>.partial-<pid>-XXXXXX, is the longest name made from
+// the folder's: its characters beyond the name (a pid has at most 7 digits, pid_max <= 2^22).
+constexpr size_t kStagingExtra = std::char_traits<char>::length(".") +
+                                 std::char_traits<char>::length(".partial-") + 7 +
+                                 std::char_traits<char>::length("-XXXXXX");
+
+// A name too long for the file system, said as such (and not as a lock file that cannot be made).
+void check_name_length(const std::string& shown, const std::string& parent, const std::string& base) {
+  long name_max = ::pathconf(parent.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = NAME_MAX;
+  const size_t most = static_cast<size_t>(name_max) - kStagingExtra;
+  if (base.size() > most)
+    throw OutputError(shown + ": the folder name is " + std::to_string(base.size()) +
+                      " bytes, too long: the file system allows " + std::to_string(name_max) +
+                      " per name, and the staging folder beside it (." + "<name>.partial-<pid>-XXXXXX) adds " +
+                      std::to_string(kStagingExtra) + ", so at most " + std::to_string(most));
+}
+
+}  // namespace
+
 namespace {
 
 // The marker every staging folder holds from its first moment: only folders with it are removed
@@ -244,6 +267,7 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
   target_ = t.string();
   parent_ = t.parent_path().string();
   base_ = t.filename().string();
+  check_name_length(shown, parent_, base_);
 
   fs::create_directories(parent_, ec);
   if (ec || !fs::is_directory(parent_))

@@ -158,6 +158,12 @@ std::string enhanced_literal(const std::string& text) {
       out += "''";
       continue;
     }
+    // A newline would end the single-quoted string and the command; any control character is shown
+    // as a space.
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      out += ' ';
+      continue;
+    }
     if (std::string("_^@&~{}\\").find(ch) != std::string::npos) out += '\\';
     out += ch;
   }

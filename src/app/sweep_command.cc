@@ -148,9 +148,17 @@ nlohmann::json resolved_sweep(const Sweep& s, const std::vector<std::unique_ptr<
   }
   j["order"] = s.random ? "index = controller * samples + sample"
                         : "index = controller * points + point; the last axis varies fastest";
-  nlohmann::json plant = nlohmann::json::object();
-  for (const auto& [k, v] : s.plant_vehicle) plant[k] = v;
+  // What the plant flies: a block value an axis overrides is not flown; results.csv has the axis's.
+  nlohmann::json plant = nlohmann::json::object(), overridden = nlohmann::json::object();
+  for (const auto& [k, v] : s.plant_vehicle) {
+    const std::vector<std::string> by = s.axes_overriding(k);
+    if (by.empty())
+      plant[k] = v;
+    else
+      overridden[k] = {{"given", v}, {"varied_by", by}};
+  }
   j["plant"] = {{"vehicle", plant}};
+  if (!overridden.empty()) j["plant"]["overridden"] = overridden;
   j["success"] = {{"position", s.success.position}, {"angle", s.success.angle}, {"by", s.success.by}};
   j["points"] = s.points();
   j["flights"] = s.flights();
@@ -166,10 +174,16 @@ namespace {
 std::string check_input(const SweepArgs& args, const std::string& exe_dir, Sweep& sweep,
                         std::vector<std::unique_ptr<ControllerPlugin>>& plugins) {
   try {
-    sweep = load_sweep(args.sweep);
+    sweep = load_sweep(find_installed(args.sweep, exe_dir, "sweep file"), installed_data_dir(exe_dir));
   } catch (const InputError& e) {
     return e.what();
   }
+  if (Cluster::init().rank() == 0)
+    for (const auto* list : {&sweep.base.warnings, &sweep.warnings})
+      for (const auto& w : *list) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
+  if (!sweep.scene_installed.empty() && Cluster::init().rank() == 0)
+    std::fprintf(stderr, "%s'%s' is not there; using the installed scene %s\n", kWho,
+                 sweep.scene_installed.c_str(), sweep.scene_path.c_str());
   const long points = sweep.points();
   for (size_t c = 0; c < sweep.controllers.size(); ++c) {
     const SweepController& sc = sweep.controllers[c];

@@ -81,7 +81,11 @@ std::string resolve_plugin(const std::string& name_or_path, const std::string& e
     // Say why a candidate that is there was passed over; a missing one needs no note.
     if (c.status != PluginFileStatus::kMissing) looked += " (exists but" + describe_problem(c, "") + ")";
   }
+  // The name a plugin reports, as `hummingbird plugins` lists it (lqri_hover in my_controller.so).
+  for (const PluginInfo& p : list_plugins(exe_dir))
+    if (p.name == name_or_path) return p.path;
   throw PluginLoadError("controller plugin '" + name_or_path + "' not found; looked for:" + looked +
+                        "\nand for a plugin that reports this name in every .so file of those folders" +
                         "\n(run `hummingbird plugins` to list the plugins found, or give a path)");
 }
 

@@ -48,6 +48,8 @@ std::vector<std::string> plugin_search_path(const std::string& exe_dir);
 // that name wins; a directory, device or FIFO of that name is passed over. Anything with a '/' or ending
 // in .so is taken as a path. Throws PluginLoadError naming every place it looked (and what it passed
 // over and why), or for a path, why it is not a file: missing, a directory, not a regular file.
+// When no <name>.so is there, the first plugin list_plugins lists under that name (the name the
+// plugin itself reports) is chosen, so every name `hummingbird plugins` shows can be given.
 std::string resolve_plugin(const std::string& name_or_path, const std::string& exe_dir);
 
 // A .so file on the search path that list_plugins did not list, and why.

@@ -61,6 +61,16 @@ std::string shown(const std::string& text) { return shown_text(text); }
 
 }  // namespace
 
+namespace {
+
+// N + 1 for a whole N >= 1, counted exactly (9.3e18 + 1 is 9300000000000000001).
+std::string samples_text(double n) {
+  if (n < 1.8e19) return std::to_string(static_cast<unsigned long long>(n) + 1);
+  return std::isinf(n) ? "infinitely many" : format_number(n) + " + 1";
+}
+
+}  // namespace
+
 long checked_sample_count(double duration, double dt) {
   if (!(duration > 0) || !std::isfinite(duration))
     throw std::invalid_argument("expected a positive finite duration (s), got " + format_number(duration));
@@ -70,12 +80,16 @@ long checked_sample_count(double duration, double dt) {
     throw std::invalid_argument("expected dt <= duration (dt = " + format_number(dt) +
                                 " s, duration = " + format_number(duration) + " s)");
   const double periods = duration / dt;  // Finite or +inf; >= 1.
-  if (!(periods + 1 <= static_cast<double>(kMaxSamples)))
-    throw std::invalid_argument("duration / dt = " + format_number(periods) + " asks for more than " +
-                                std::to_string(kMaxSamples) + " samples (the most one flight may have)");
+  // NaN (inf periods) compares false: such a flight is refused by the cap below.
   if (std::abs(periods - std::round(periods)) > kWholePeriodsTolerance * periods)
     throw std::invalid_argument("expected duration to be a whole number of control periods dt = " +
                                 format_number(dt) + " s (duration / dt = " + format_number(periods) + ")");
+  // t_i = i dt for i = 0..N: N + 1 samples.
+  if (!(std::round(periods) + 1 <= static_cast<double>(kMaxSamples)))
+    throw std::invalid_argument("duration / dt = " + format_number(periods) + " asks for " +
+                                samples_text(std::round(periods)) +
+                                " samples (t = 0, dt, ..., duration), more than the " +
+                                std::to_string(kMaxSamples) + " one flight may have");
   return static_cast<long>(std::round(periods)) + 1;  // periods <= kMaxSamples - 1: no overflow.
 }
 
@@ -145,10 +159,7 @@ class Reader : public YamlReader {
   }
 
   int positive_int(const YAML::Node& n, const std::string& key, int max) const {
-    const double x = positive(n, key);
-    if (x != std::floor(x) || x > max)
-      fail(n, key, "expected a whole number from 1 to " + std::to_string(max) + ", got " + shown(n.Scalar()));
-    return static_cast<int>(x);
+    return static_cast<int>(whole(n, key, 1, max));
   }
 
   std::vector<double> numbers(const YAML::Node& n, const std::string& key, size_t count) const {
@@ -324,6 +335,7 @@ SimulationSettings read_simulation(const Reader& r, const YAML::Node& n) {
   r.map(n, k, {"duration", "dt", "integrator", "accuracy"});
   SimulationSettings s;
   r.positive_if_given(n, k, "duration", &s.duration);
+  if (n["duration"]) s.duration_line = n["duration"].Mark().line + 1;
   r.positive_if_given(n, k, "dt", &s.dt);
   if (n["integrator"]) s.integrator = r.choice(n["integrator"], k + ".integrator", kIntegrators);
   if (n["accuracy"])
@@ -373,6 +385,7 @@ OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   r.map(n, k, {"fps", "width", "height", "camera", "antialias"});
   OutputSettings o;
   r.positive_if_given(n, k, "fps", &o.fps);
+  if (n["fps"]) o.fps_line = n["fps"].Mark().line + 1;
   if (o.fps > kMaxFps || o.fps < kMinFps)
     r.fail(
         n["fps"], k + ".fps",
@@ -438,10 +451,7 @@ CompareSettings read_compare(const Reader& r, const YAML::Node& n) {
 
 // A seed: a whole number in [0, kMaxSeed].
 uint64_t read_seed(const Reader& r, const YAML::Node& n, const std::string& key) {
-  const double x = r.number(n, key);
-  if (!(x >= 0) || x != std::floor(x) || x > kMaxSeed)
-    r.fail(n, key, "expected a whole number from 0 to 2^53 (a seed), got " + shown(n.Scalar()));
-  return static_cast<uint64_t>(x);
+  return static_cast<uint64_t>(r.whole(n, key, 0, kMaxSeed));
 }
 
 MotorModel read_motors(const Reader& r, const YAML::Node& n) {
@@ -521,15 +531,35 @@ SensorModel read_sensors(const Reader& r, const YAML::Node& n) {
     read("w", kMaxNoiseStdAngularSpeed, "a standard deviation (rad/s)", &m.std_w);
   }
   if (const YAML::Node d = n["delay_samples"]) {
-    const double x = r.number(d, k + ".delay_samples");
-    if (!(x >= 0) || x != std::floor(x) || x > kMaxDelaySamples)
-      r.fail(d, k + ".delay_samples",
-             "expected a whole number of control periods from 0 to " + std::to_string(kMaxDelaySamples) +
-                 ", got " + shown(d.Scalar()));
-    m.delay_samples = static_cast<int>(x);
+    m.delay_samples = static_cast<int>(r.whole(d, k + ".delay_samples", 0, kMaxDelaySamples));
   }
   if (n["seed"]) m.seed = read_seed(r, n["seed"], k + ".seed");
   return m;
+}
+
+// Sections and keys that have no effect without another one, each a warning naming both.
+std::vector<std::string> no_effect_warnings(const Scene& s, const YAML::Node& root) {
+  std::vector<std::string> out;
+  const auto at = [&](const YAML::Node& n, const std::string& key) {
+    return s.path + ":" + std::to_string(n.Mark().line + 1) + ": " + key + ": ";
+  };
+  if (s.effects.wind.on() && !s.effects.aero.on())
+    out.push_back(at(root["wind"], "wind") +
+                  (root["aero"] ? "has no effect: aero: gives no drag (rotor_drag and body_drag are 0), and "
+                                : "has no effect without aero: ") +
+                  "the wind moves the vehicle only through aero.rotor_drag and aero.body_drag");
+  const YAML::Node wind = root["wind"];
+  if (wind && wind.IsMap() && wind["gusts"] && !s.effects.wind.gusts.on())
+    for (const char* key : {"seed", "correlation_time"})
+      if (wind["gusts"][key])
+        out.push_back(at(wind["gusts"][key], std::string("wind.gusts.") + key) +
+                      "has no effect without wind.gusts.std (the gusts are off while every std is 0)");
+  const YAML::Node sensors = root["sensors"];
+  if (sensors && sensors.IsMap() && sensors["seed"] && !(s.sensors.std_o > 0 || s.sensors.std_theta > 0 ||
+                                                         s.sensors.std_v > 0 || s.sensors.std_w > 0))
+    out.push_back(at(sensors["seed"], "sensors.seed") +
+                  "has no effect without sensors.noise_std (the seed picks the noise; every std is 0)");
+  return out;
 }
 
 std::string stem(const std::string& path) {
@@ -751,6 +781,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (root["aero"]) s.effects.aero = read_aero(r, root["aero"]);
     if (root["wind"]) s.effects.wind = read_wind(r, root["wind"]);
     if (root["sensors"]) s.sensors = read_sensors(r, root["sensors"]);
+    s.warnings = no_effect_warnings(s, root);
     return s;
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, e.msg);

@@ -71,8 +71,9 @@ constexpr double kMaxNoiseStdSpeed = 100;
 constexpr double kMaxNoiseStdAngularSpeed = 1000;
 // sensors.delay_samples: a whole number in [0, this].
 constexpr int kMaxDelaySamples = 1000;
-// Every seed: a whole number in [0, kMaxSeed] (2^53, so it reads back exactly from YAML and JSON).
-constexpr double kMaxSeed = 9007199254740992.0;
+// Every seed: a whole number in [0, kMaxSeed] (2^53, so it reads back exactly from YAML and JSON),
+// read exactly from its text (2^53 + 1 is refused, not rounded).
+constexpr long long kMaxSeed = 9007199254740992LL;
 
 // The number of control samples N + 1 (t_i = i dt, i = 0..N) of a flight of `duration` seconds at
 // control period `dt` seconds, checked: both positive and finite, dt <= duration, N + 1 <= kMaxSamples,
@@ -88,6 +89,7 @@ struct SimulationSettings {
   std::string integrator = "runge_kutta_merson";  // Simbody integrator, see kIntegrators.
   double accuracy = 1e-9;                         // Integrator's relative accuracy.
   long samples() const;                           // checked_sample_count(duration, dt).
+  int duration_line = 0;                          // Where simulation.duration is (0: not given).
 };
 extern const std::vector<std::string> kIntegrators;
 
@@ -108,6 +110,7 @@ struct DivergenceLimits {
 
 struct OutputSettings {
   double fps = 30;
+  int fps_line = 0;  // Where output.fps is (0: not given), for messages about the frame count.
   int width = 1280;
   int height = 720;
   bool camera_follow = false;
@@ -140,6 +143,9 @@ struct Scene {
   CompareSettings compare;
   Effects effects;      // motors, aero, wind: what the plant flies beyond the homework's model.
   SensorModel sensors;  // sensors: what the controller is handed.
+  // "file:line: key: ..." for a section or key that has no effect without another one (wind: without
+  // aero: drag, a gust seed without gusts). The commands print them as warnings.
+  std::vector<std::string> warnings;
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was

@@ -23,8 +23,12 @@ class YamlReader {
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& msg) const;
   // n is a mapping whose keys are all in allowed.
   void map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) const;
-  // A finite number.
+  // A finite number. A decimal beyond what a double holds (1e309) or so small that it would read as 0
+  // (1e-400) is refused, saying so.
   double number(const YAML::Node& n, const std::string& key) const;
+  // A whole number in [lo, hi], read exactly from the text (9007199254740993 is not 2^53): decimal
+  // digits, or a decimal like 1e3 or 20.0 whose value is whole.
+  long long whole(const YAML::Node& n, const std::string& key, long long lo, long long hi) const;
   // A non-empty text.
   std::string string(const YAML::Node& n, const std::string& key) const;
   // "a.b" (or "b" when a is empty).

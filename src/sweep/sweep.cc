@@ -3,6 +3,7 @@
 // checks it) and the metrics of a flown trajectory.
 #include "sweep/sweep.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -21,10 +22,26 @@ std::string shortest(double x) {
   return std::string(buf, res.ptr);
 }
 
+double shortest_near(double x) {
+  if (!std::isfinite(x) || x == 0) return x;
+  const double a = std::abs(x), up = std::nextafter(a, INFINITY);
+  const double ulp = std::isinf(up) ? a - std::nextafter(a, 0.0) : up - a;
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*e", digits - 1, x);
+    const double y = std::strtod(buf, nullptr);
+    if (std::isfinite(y) && std::abs(y - x) <= ulp) return y;
+  }
+  return x;
+}
+
 double grid_value(double from, double to, long count, long k) {
   if (count <= 1 || k <= 0) return from;
   if (k >= count - 1) return to;
-  return from + (to - from) * (static_cast<double>(k) / static_cast<double>(count - 1));
+  const double t = static_cast<double>(k) / static_cast<double>(count - 1);
+  // to - from overflows for ends near +-1.8e308; the weighted sum of the ends cannot.
+  const double x = std::isfinite(to - from) ? from + (to - from) * t : from * (1 - t) + to * t;
+  return shortest_near(x);
 }
 
 namespace {
@@ -45,8 +62,11 @@ double random_unit(uint64_t seed, uint64_t point, uint64_t stream) {
 
 double random_value(const SweepAxis& axis, uint64_t seed, uint64_t point, int axis_index) {
   const uint64_t stream = 2 * static_cast<uint64_t>(axis_index);
-  if (axis.kind == SweepAxis::Kind::kUniform)
-    return axis.a + (axis.b - axis.a) * random_unit(seed, point, stream);
+  if (axis.kind == SweepAxis::Kind::kUniform) {
+    const double u = random_unit(seed, point, stream);
+    // b - a overflows for ends near +-1.8e308; the weighted sum of the ends cannot.
+    return std::isfinite(axis.b - axis.a) ? axis.a + (axis.b - axis.a) * u : axis.a * (1 - u) + axis.b * u;
+  }
   // Box-Muller: u1 in (0, 1] so the logarithm is finite.
   const double u1 = 1.0 - random_unit(seed, point, stream), u2 = random_unit(seed, point, stream + 1);
   return axis.a + axis.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
@@ -57,6 +77,23 @@ long Sweep::points() const {
   long n = 1;
   for (const auto& a : axes) n *= a.count;  // Checked against the caps when read.
   return n;
+}
+
+std::vector<std::string> Sweep::axes_overriding(const std::string& name) const {
+  std::vector<std::string> out;
+  std::string block;
+  try {
+    block = canonical_key("plant.vehicle." + name);
+  } catch (const std::invalid_argument&) {
+    return out;
+  }
+  for (const auto& a : axes) {
+    const std::string& c = a.canonical;
+    if (c == block || (c.size() > block.size() && c.compare(0, block.size(), block) == 0 &&
+                       (c[block.size()] == '[' || c[block.size()] == '.')))
+      out.push_back(a.key);
+  }
+  return out;
 }
 
 long Sweep::flights() const { return points() * static_cast<long>(controllers.size()); }
@@ -139,34 +176,57 @@ std::string join_path(const std::vector<Segment>& segs, size_t n) {
   return out;
 }
 
-// initial_state.theta <-> theta_deg: the base gives one, the axis names the other.
-void convert_theta(YAML::Node root, const std::string& wanted) {
+// initial_state.theta_deg -> theta: a base that gives degrees is turned into radians, each element
+// v as the double v * (pi/180), exactly what the scene reader makes of theta_deg. (The other way,
+// radians to degrees and back, is not exact.)
+void theta_to_radians(YAML::Node root) {
   const YAML::Node& croot = root;
   const YAML::Node given_init = croot["initial_state"];
   if (!given_init.IsDefined() || !given_init.IsMap()) return;  // A missing key is a zombie node: test first.
   YAML::Node init = root["initial_state"];
   const YAML::Node& cinit = init;
-  const std::string other = wanted == "theta_deg" ? "theta" : "theta_deg";
-  const YAML::Node given = cinit[other];
+  const YAML::Node given = cinit["theta_deg"];
   if (!given.IsDefined() || !given.IsSequence() || given.size() != 3) return;
   YAML::Node converted(YAML::NodeType::Sequence);
   for (size_t k = 0; k < 3; ++k) {
     double v;
     if (!given[k].IsScalar() || !YAML::convert<double>::decode(given[k], v)) return;  // The scene says why.
-    converted.push_back(shortest(wanted == "theta_deg" ? v * (180 / M_PI) : v * (M_PI / 180)));
+    converted.push_back(shortest(v * (M_PI / 180)));
   }
-  init.remove(other);
-  init[wanted] = converted;
+  init.remove("theta_deg");
+  init["theta"] = converted;
+}
+
+bool is_theta_element(const std::vector<Segment>& segs) {
+  return segs.size() == 3 && !segs[0].is_index && segs[0].name == "initial_state" && !segs[1].is_index &&
+         (segs[1].name == "theta" || segs[1].name == "theta_deg") && segs[2].is_index;
 }
 
 }  // namespace
 
+std::string canonical_key(const std::string& key) {
+  std::vector<Segment> segs = parse_key(key);
+  if (is_theta_element(segs)) segs[1].name = "theta";
+  if (segs.size() == 3 && segs[0].name == "plant" && segs[1].name == "vehicle" && !segs[2].is_index)
+    for (const char* q : {"mass", "kF", "kM"})
+      if (segs[2].name == std::string(q) + "_scale") segs[2].name = q;
+  return join_path(segs, segs.size());
+}
+
 void set_scene_key(YAML::Node root, const std::string& key, const std::string& value) {
-  const std::vector<Segment> segs = parse_key(key);
+  std::vector<Segment> segs = parse_key(key);
   if (!root.IsMap()) throw std::invalid_argument("the base scene is not a mapping");
-  if (segs.size() == 3 && segs[0].name == "initial_state" &&
-      (segs[1].name == "theta" || segs[1].name == "theta_deg") && segs[2].is_index)
-    convert_theta(root, segs[1].name);
+  std::string text = value;
+  if (is_theta_element(segs)) {
+    theta_to_radians(root);
+    if (segs[1].name == "theta_deg") {
+      double deg;
+      if (!YAML::convert<double>::decode(YAML::Node(value), deg))
+        throw std::invalid_argument(key + ": expected a number, got '" + value + "'");
+      text = shortest(deg * (M_PI / 180));
+      segs[1].name = "theta";
+    }
+  }
   YAML::Node cur;
   cur.reset(root);
   for (size_t k = 0; k + 1 < segs.size(); ++k) {
@@ -224,9 +284,9 @@ void set_scene_key(YAML::Node root, const std::string& key, const std::string& v
         key + " is a " + (existing.IsMap() ? "mapping" : "list") + ", not a number; vary one of its " +
         (existing.IsMap() ? "keys" : "elements") + (existing.IsSequence() ? " (" + key + "[0], ...)" : ""));
   if (!last.is_index)
-    cur[last.name] = value;
+    cur[last.name] = text;
   else
-    cur[static_cast<size_t>(last.index)] = value;
+    cur[static_cast<size_t>(last.index)] = text;
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -314,22 +374,52 @@ void build_scenes(const Sweep& sweep, int controller, const std::vector<double>&
 // ---------------------------------------------------------------------------------------------------
 // The sweep file.
 
-class SweepReader : public YamlReader {
- public:
-  using YamlReader::YamlReader;
+using SweepReader = YamlReader;
 
-  // A whole number in [lo, hi], checked in floating point first.
-  long whole(const YAML::Node& n, const std::string& key, double lo, double hi) const {
-    const double v = number(n, key);
-    if (v != std::floor(v) || v < lo || v > hi)
-      fail(n, key,
-           "expected a whole number from " + std::to_string(static_cast<long long>(lo)) + " to " +
-               std::to_string(static_cast<long long>(hi)) + ", got " + n.Scalar().substr(0, 80));
-    return static_cast<long>(v);
+// Two axes that set one scene value (initial_state.theta[0] and theta_deg[0], o[0] and o[00],
+// plant.vehicle.mass and mass_scale), or one axis inside another's value, are refused.
+void check_distinct(const SweepReader& r, const YAML::Node& key_node, const std::string& k,
+                    const SweepAxis& axis, const std::vector<SweepAxis>& others) {
+  for (size_t j = 0; j < others.size(); ++j) {
+    const SweepAxis& o = others[j];
+    const std::string first = "'" + o.key + "' (vary[" + std::to_string(j) + "], line " +
+                              std::to_string(o.line) + ")";
+    if (o.canonical == axis.canonical)
+      r.fail(key_node, k,
+             "'" + axis.key + "' sets the same scene value as " + first +
+                 (o.key == axis.key ? "" : " (both mean " + axis.canonical + ")") + "; vary each value once");
+    const auto inside = [](const std::string& a, const std::string& b) {  // b is a part of a.
+      return b.size() > a.size() && b.compare(0, a.size(), a) == 0 && (b[a.size()] == '.' || b[a.size()] == '[');
+    };
+    if (inside(o.canonical, axis.canonical) || inside(axis.canonical, o.canonical))
+      r.fail(key_node, k, "'" + axis.key + "' and " + first + " set parts of one scene value; vary only one");
   }
-};
+}
+
+// The grid's values: count 1 means from alone (to must equal it), and every value must be finite.
+void check_grid(const SweepReader& r, const YAML::Node& g, const std::string& k, const SweepAxis& axis) {
+  if (axis.count == 1 && axis.b != axis.a)
+    r.fail(g["to"], k + ".grid.to",
+           "count 1 flies from alone, yet to (" + shortest(axis.b) + ") differs from from (" +
+               shortest(axis.a) + "); give to = from, or a count of at least 2");
+  for (long i = 0; i < axis.count; ++i)
+    if (!std::isfinite(grid_value(axis.a, axis.b, axis.count, i)))
+      r.fail(g, k + ".grid", "value " + std::to_string(i) + " of the grid is not a finite number");
+}
 
 std::string stem_of(const std::string& path) { return fs::path(path).stem().string(); }
+
+// An axis of wind: on a base scene without aero drag varies nothing the plant feels: one warning.
+void warn_no_effect(Sweep& s, int axis, const Scene& plant) {
+  if (axis < 0 || s.axes[axis].canonical.rfind("wind.", 0) != 0) return;
+  if (!plant.effects.wind.on() || plant.effects.aero.on()) return;
+  const std::string w = s.path + ":" + std::to_string(s.axes[axis].line) + ": vary[" + std::to_string(axis) +
+                        "].key: " + s.axes[axis].key +
+                        " has no effect without aero: (the wind moves the vehicle only through "
+                        "aero.rotor_drag and aero.body_drag, and the base scene " +
+                        s.scene_path + " gives no drag)";
+  if (std::find(s.warnings.begin(), s.warnings.end(), w) == s.warnings.end()) s.warnings.push_back(w);
+}
 
 }  // namespace
 
@@ -348,7 +438,7 @@ FlightScenes make_flight(const Sweep& sweep, long index) {
   return f;
 }
 
-Sweep parse_sweep(const std::string& text, const std::string& path) {
+Sweep parse_sweep(const std::string& text, const std::string& path, const std::string& installed_dir) {
   const SweepReader r(path);
   const YAML::Node root = load_yaml_document(text, path, "sweep file");
   if (root.IsNull()) throw InputError(path, "", 0, 0, "the sweep file is empty; see sweeps/roa_tilt.yaml");
@@ -364,6 +454,14 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   const std::string scene = r.string(root["scene"], "scene");
   const fs::path dir = fs::path(path).parent_path();
   s.scene_path = scene[0] == '/' || dir.empty() ? scene : (dir / scene).lexically_normal().string();
+  std::error_code ec;
+  if (scene[0] != '/' && !installed_dir.empty() && !fs::exists(s.scene_path, ec)) {
+    const fs::path installed = fs::path(installed_dir) / scene;
+    if (fs::is_regular_file(installed, ec)) {
+      s.scene_installed = s.scene_path;
+      s.scene_path = installed.lexically_normal().string();
+    }
+  }
   try {
     s.scene_text = read_yaml_file(s.scene_path, "scene file");
     s.base = parse_scene(s.scene_text, s.scene_path);
@@ -409,16 +507,21 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
       r.fail(a["key"], k + ".key",
              "expected a scene key of at most " + std::to_string(kMaxKeyLength) +
                  " characters and 16 levels, got " + shown_text(axis.key));
+    try {
+      axis.canonical = canonical_key(axis.key);
+    } catch (const std::invalid_argument& e) {
+      r.fail(a["key"], k + ".key", e.what());
+    }
     for (const char* fixed : {"controller.plugin", "name"})
-      if (axis.key == fixed || axis.key.rfind(std::string(fixed) + ".", 0) == 0)
+      if (axis.canonical == fixed || axis.canonical.rfind(std::string(fixed) + ".", 0) == 0 ||
+          axis.canonical.rfind(std::string(fixed) + "[", 0) == 0)
         r.fail(a["key"], k + ".key",
                std::string("'") + fixed + "' cannot be varied" +
                    (std::string(fixed) == "name" ? " (the sweep's own name names its folder)"
                                                  : " (list the controllers under controllers: instead)"));
     axis.line = a["key"].Mark().line + 1;
     axis.column = a["key"].Mark().column + 1;
-    for (const auto& other : s.axes)
-      if (other.key == axis.key) r.fail(a["key"], k + ".key", "'" + axis.key + "' is varied twice");
+    check_distinct(r, a["key"], k + ".key", axis, s.axes);
     const int kinds = !!a["grid"] + !!a["uniform"] + !!a["normal"];
     if (kinds != 1)
       r.fail(a, k, "expected exactly one of grid: {from, to, count}, uniform: [a, b], normal: {mean, std}");
@@ -429,7 +532,8 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
       axis.kind = SweepAxis::Kind::kGrid;
       axis.a = r.number(g["from"], k + ".grid.from");
       axis.b = r.number(g["to"], k + ".grid.to");
-      axis.count = r.whole(g["count"], k + ".grid.count", 1, kMaxGridCount);
+      axis.count = static_cast<long>(r.whole(g["count"], k + ".grid.count", 1, kMaxGridCount));
+      check_grid(r, g, k, axis);
       grid_points *= axis.count;
       any_grid = true;
     } else if (const YAML::Node u = a["uniform"]) {
@@ -448,6 +552,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
       axis.a = r.number(n["mean"], k + ".normal.mean");
       axis.b = r.number(n["std"], k + ".normal.std");
       if (axis.b < 0) r.fail(n["std"], k + ".normal.std", "expected a number >= 0");
+      // Box-Muller's |z| is below 8.6 (u1 >= 2^-53): every sample lies within mean +- 9 std.
+      if (!std::isfinite(std::abs(axis.a) + 9 * axis.b))
+        r.fail(n["std"], k + ".normal.std",
+               "mean +- 9 std (where the samples may reach) is beyond what a double can hold");
       any_random = true;
     }
     if (axis.plant() && axis.key.rfind("plant.vehicle.", 0) != 0)
@@ -463,8 +571,8 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
       r.fail(vary, "seed",
              "random axes need a seed: (a whole number), so every flight's values can be reproduced");
     if (!root["samples"]) r.fail(vary, "samples", "random axes need samples: (how many points to draw)");
-    s.seed = static_cast<uint64_t>(r.whole(root["seed"], "seed", 0, 9007199254740992.0));
-    s.samples = r.whole(root["samples"], "samples", 1, kMaxSweepFlights);
+    s.seed = static_cast<uint64_t>(r.whole(root["seed"], "seed", 0, kMaxSeed));
+    s.samples = static_cast<long>(r.whole(root["samples"], "samples", 1, kMaxSweepFlights));
   } else {
     if (root["seed"]) r.fail(root["seed"], "seed", "a grid sweep has no seed (only random axes do)");
     if (root["samples"])
@@ -530,6 +638,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     Scene nominal, plant;
     try {
       build_scenes(s, 0, values, &nominal, &plant);
+      warn_no_effect(s, axis, plant);
     } catch (const KeyProblem& p) {
       blame(p.axis, p.why);
     } catch (const InputError& e) {
@@ -570,7 +679,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   return s;
 }
 
-Sweep load_sweep(const std::string& path) { return parse_sweep(read_yaml_file(path, "sweep file"), path); }
+Sweep load_sweep(const std::string& path, const std::string& installed_dir) {
+  return parse_sweep(read_yaml_file(path, "sweep file"), path, installed_dir);
+}
 
 // ---------------------------------------------------------------------------------------------------
 // Metrics.

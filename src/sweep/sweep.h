@@ -28,6 +28,7 @@ constexpr size_t kMaxKeyLength = 200;  // Characters of one varied key.
 struct SweepAxis {
   enum class Kind { kGrid, kUniform, kNormal };
   std::string key;           // A scalar scene key path, e.g. initial_state.theta_deg[1]; or plant.vehicle.*.
+  std::string canonical;     // canonical_key(key): the scene value it sets, one spelling per value.
   int line = 0, column = 0;  // Where the axis is in the sweep file.
   Kind kind = Kind::kGrid;
   double a = 0, b = 0;  // Grid: from, to. Uniform: [a, b]. Normal: mean, std.
@@ -63,6 +64,15 @@ struct Sweep {
   SuccessCriterion success;
   std::string text;  // The sweep file's text (its fingerprint for --resume).
 
+  std::vector<std::string> warnings;  // "file:line: key: ..." for an axis that has no effect (wind
+                                      // without aero drag); the base scene's own are base.warnings.
+  std::string scene_installed;  // The scene as given when it was not beside the sweep file and the
+                                // installed copy (scene_path) is flown instead; "" otherwise.
+
+  // The axes (their keys as written) that set all or part of the plant block's vehicle key `name`
+  // (mass_scale is overridden by plant.vehicle.mass as by plant.vehicle.mass_scale): what the plant
+  // flies there is in results.csv, not the block's value.
+  std::vector<std::string> axes_overriding(const std::string& name) const;
   long points() const;   // Grid: the product of the counts; random: samples.
   long flights() const;  // points() x controllers.size(). Index = controller * points() + point.
   // The value of each axis at a point (a point is a flight index modulo points()).
@@ -71,11 +81,17 @@ struct Sweep {
 
 // Reads and checks a sweep file, its base scene and every axis against the scene schema (each axis
 // applied at its ends to the base scene and parsed). Throws InputError. Does not load plugins.
-Sweep load_sweep(const std::string& path);
-Sweep parse_sweep(const std::string& text, const std::string& path);
+// A relative scene: beside the sweep file, else (when installed_dir is given and the file is not
+// there) installed_dir/<scene>, as `run` falls back to the installed scenes.
+Sweep load_sweep(const std::string& path, const std::string& installed_dir = "");
+Sweep parse_sweep(const std::string& text, const std::string& path, const std::string& installed_dir = "");
 
-// The grid value k of count from `from` to `to` (k = count - 1 gives `to` exactly).
+// The grid value k of count from `from` to `to`: from + k (to - from) / (count - 1) as the shortest
+// decimal within an ulp of it (0.02, not 0.019999999999999997); k = 0 and k = count - 1 give `from`
+// and `to` exactly. Computed so that no finite ends overflow (-1e308 to 1e308 gives 0 in the middle).
 double grid_value(double from, double to, long count, long k);
+// The double nearest the shortest decimal (fewest significant digits) within one ulp of x.
+double shortest_near(double x);
 // A counter-based random number: uniform in [0, 1), a pure function of (seed, point, stream).
 double random_unit(uint64_t seed, uint64_t point, uint64_t stream);
 // The value of a random axis (number axis_index) at a point: uniform in [a, b], or normal by Box-Muller.
@@ -98,6 +114,12 @@ FlightScenes make_flight(const Sweep& sweep, long index);
 // first (and the other way round); a missing initial_state list starts as zeros. Throws
 // std::invalid_argument saying why the key cannot be set.
 void set_scene_key(YAML::Node root, const std::string& key, const std::string& value);
+
+// The one spelling of the scene value a key sets: list indices without leading zeros (o[00] is o[0]),
+// initial_state.theta_deg[i] as initial_state.theta[i], plant.vehicle.<q>_scale as plant.vehicle.<q>
+// (q: mass, kF, kM). Two keys set one value exactly when their canonical keys are equal. Throws
+// std::invalid_argument when the key is not a key path.
+std::string canonical_key(const std::string& key);
 
 // Shortest text that reads back to the same double.
 std::string shortest(double x);
