@@ -243,5 +243,63 @@ if [ ! -e "$(dirname "$hb")/../lib/hummingbird/hummingbird_render.so" ]; then
   [ -s "$tmp/nomodule/state.csv" ] && ok || fail "no rendering module: no state.csv"
 fi
 
+
+# --- One spelling, one meaning: what the command line and the folder say --------------------------
+expect_status 2 "empty --out" -- "$hb" run "$src/scenes/hover.yaml" --out "" --no-frames --no-movie --no-plots
+expect_message "empty --out" "--out: expected a folder name, got an empty text"
+expect_status 2 "empty compare --out" -- "$hb" compare "$src/scenes/hover.yaml" --out ""
+expect_message "empty compare --out" "--out: expected a folder name"
+for d in 1e309 -1e309 1e-400; do
+  expect_status 2 "--duration $d" -- "$hb" run "$src/scenes/hover.yaml" --duration "$d" --out "$tmp/dur_big"
+  grep -qE "outside what a double can hold|positive finite" "$tmp/err" && ok || fail "--duration $d: $(cat "$tmp/err")"
+done
+for n in 231 232 250 254 300; do
+  long=$(printf 'a%.0s' $(seq $n))
+  code=2; [ "$n" -le 231 ] && code=0
+  expect_status $code "folder name of $n" -- "$hb" run "$src/scenes/hover.yaml" --duration 0.1 --out "$tmp/$long" --no-frames --no-movie --no-plots
+  if [ $code -eq 2 ]; then
+    expect_message "folder name of $n" "the folder name is $n bytes, too long: the file system allows 255 per name"
+    grep -q "lock" "$tmp/err" && fail "folder name of $n: blames a lock file: $(cat "$tmp/err")" || ok
+  fi
+done
+printf 'name: frames\nsimulation: {duration: 1000}\noutput:\n  fps: 30\n' >"$tmp/frames.yaml"
+expect_status 2 "frames cap" -- "$hb" run "$tmp/frames.yaml" --out "$tmp/frames"
+expect_message "frames cap" "frames.yaml:4: output.fps: duration x fps asks for 30001 frames"
+printf 'name: frames2\nsimulation:\n  dt: 0.01\n  duration: 700\n' >"$tmp/frames2.yaml"
+expect_status 2 "frames cap, default fps" -- "$hb" run "$tmp/frames2.yaml" --out "$tmp/frames2"
+expect_message "frames cap, default fps" "frames2.yaml:4: simulation.duration: duration x fps asks for 21001 frames"
+printf 'name: samples\nsimulation:\n  dt: 0.01\n  duration: 100000\n' >"$tmp/samples.yaml"
+expect_status 2 "sample cap" -- "$hb" run "$tmp/samples.yaml" --out "$tmp/samples" --no-frames --no-movie
+expect_message "sample cap" "samples.yaml:3:7: simulation.dt: duration / dt = 10000000 asks for 10000001 samples"
+# A section without the one it needs: a warning naming both; the run still flies.
+printf 'name: calm\nsimulation: {duration: 0.1}\nwind: {velocity: [3, 0, 0]}\n' >"$tmp/calm.yaml"
+expect_status 0 "wind without aero" -- "$hb" run "$tmp/calm.yaml" --out "$tmp/calm" --no-frames --no-movie --no-plots
+expect_message "wind without aero" "hummingbird run: warning: $tmp/calm.yaml:3: wind: has no effect without aero:"
+# The name `plugins` lists selects that plugin, even when its file is named otherwise.
+HUMMINGBIRD_PLUGIN_PATH="$build/tests/faulty_plugins" "$hb" plugins >"$tmp/plugins.txt" 2>&1
+grep -qE "^lqri_hover +$build/tests/faulty_plugins/renamed.so" "$tmp/plugins.txt" && ok || fail "plugins: $(cat "$tmp/plugins.txt")"
+expect_status 0 "--controller by its listed name" -- env HUMMINGBIRD_PLUGIN_PATH="$build/tests/faulty_plugins" \
+  "$hb" run "$src/scenes/hover.yaml" --controller lqri_hover --duration 0.2 --out "$tmp/renamed" --no-frames --no-movie --no-plots
+grep -q '"controller": "lqri_hover"' "$tmp/renamed/summary.json" && ok || fail "listed name: summary"
+expect_status 2 "an unknown name" -- "$hb" run "$src/scenes/hover.yaml" --controller lqri_hover_nope --out "$tmp/nope"
+expect_message "an unknown name" "and for a plugin that reports this name"
+# A plugin name with a newline and quotes: run's plots are all drawn, gnuplot says nothing.
+expect_status 0 "odd plugin name" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/odd_name.so" \
+  --duration 0.5 --out "$tmp/odd" --no-frames --no-movie --quiet
+if command -v gnuplot >/dev/null; then
+  [ -s "$tmp/odd/plots/position.png" ] && [ -s "$tmp/odd/plots/overview.png" ] && ok || fail "odd plugin name: plots missing: $(cat "$tmp/err")"
+  grep -qi "warning" "$tmp/err" && fail "odd plugin name: $(cat "$tmp/err")" || ok
+fi
+# compare's two modes each get their own default folder; the outputs line lists plots/.
+(cd "$tmp" && "$hb" compare "$src/scenes/hover.yaml" --mode replay >"$tmp/cmp1" 2>&1; \
+ "$hb" compare "$src/scenes/hover.yaml" --mode closed-loop --no-plots >"$tmp/cmp2" 2>&1)
+[ -s "$tmp/output/hover-compare-replay/compare.json" ] && [ -s "$tmp/output/hover-compare-closed-loop/compare.json" ] \
+  && ok || fail "compare modes share a folder: $(ls "$tmp/output")"
+grep -q '"mode": "replay"' "$tmp/output/hover-compare-replay/compare.json" && ok || fail "replay folder holds another mode"
+if command -v gnuplot >/dev/null; then
+  grep -q "^outputs: .*compare.json, .*hover-compare-replay/plots/$" "$tmp/cmp1" && ok || fail "compare outputs: $(cat "$tmp/cmp1")"
+fi
+grep -q "plots/" "$tmp/cmp2" && fail "compare --no-plots lists plots/: $(cat "$tmp/cmp2")" || ok
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -2,6 +2,8 @@
 // whole PNG and a whole one-page PDF; the plot areas (the black border boxes, found by pixel
 // analysis) are the same in all six so they tile; the input figure has two panels (torques, thrust)
 // and the overview six cells (seven boxes: the input's cell holds two).
+#include "app/plots.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,7 +15,6 @@
 
 #include "app/commands.h"
 #include "app/media.h"
-#include "app/plots.h"
 #include "scene/scene.h"
 
 #define STB_IMAGE_IMPLEMENTATION
@@ -227,7 +228,7 @@ TEST(PlotsScript, TitlesAndLegendsBothEnhanced) {
 TEST(PlotsScript, ControlCharactersInNamesStayInsideTheTitle) {
   Scene scene = load_scene(kHover);
   for (const std::string& name : {std::string("evil\nset output '/tmp/x'"), std::string("tab\there"),
-                                 std::string("cr\rlf\n"), std::string("bell\x07\x7f")}) {
+                                  std::string("cr\rlf\n"), std::string("bell\x07\x7f")}) {
     EXPECT_EQ(enhanced_literal(name).find_first_of(std::string("\n\r\t\x07\x7f")), std::string::npos) << name;
     const std::string gp = plots_script(scene, name);
     // Every line of the script that holds the subtitle still closes its quote: an even count of '.

@@ -405,11 +405,12 @@ TEST(SceneNumberCaps, AccuraciesTimeLimitAndSampleCount) {
   EXPECT_TRUE(has(refusal("simulation:\n  duration: 1e308\n"),
                   "bad.yaml:2:13: simulation.duration: duration / dt = inf asks for infinitely many samples"))
       << refusal("simulation:\n  duration: 1e308\n");
+  EXPECT_TRUE(has(refusal("simulation:\n  dt: 5e-324\n"),
+                  "simulation.dt: duration / dt = inf asks for infinitely many"));
   EXPECT_TRUE(
-      has(refusal("simulation:\n  dt: 5e-324\n"), "simulation.dt: duration / dt = inf asks for infinitely many"));
-  EXPECT_TRUE(has(refusal("simulation: {duration: 100000, dt: 0.01}"),
-                  "duration / dt = 10000000 asks for 10000001 samples (t = 0, dt, ..., duration), more than the "
-                  "10000000 one flight may have"));
+      has(refusal("simulation: {duration: 100000, dt: 0.01}"),
+          "duration / dt = 10000000 asks for 10000001 samples (t = 0, dt, ..., duration), more than the "
+          "10000000 one flight may have"));
   EXPECT_EQ(parse_scene("simulation: {duration: 99999.99, dt: 0.01}", "ok.yaml").simulation.samples(),
             kMaxSamples);
 }
@@ -585,8 +586,9 @@ TEST(SceneVehicleMagnitudes, EveryVehicleNumberLoadsFiniteOrNamesItsKey) {
 TEST(SceneNumericBattery, EveryNumericKeyEveryExtremeValue) {
   int loaded = 0, refused = 0;
   for (const NumericKey& k : numeric_keys()) {
-    for (const char* value : {"1e308", "-1e308", "1e-308", "5e-324", "0", "-0.0", "9.3e18", "-9.3e18", "1e19",
-                              "4294967296", ".inf", ".nan", "1e-15", "1e309", "-1e-400", "9007199254740993"}) {
+    for (const char* value :
+         {"1e308", "-1e308", "1e-308", "5e-324", "0", "-0.0", "9.3e18", "-9.3e18", "1e19", "4294967296",
+          ".inf", ".nan", "1e-15", "1e309", "-1e-400", "9007199254740993"}) {
       const std::string yaml = substitute(k.yaml, value);
       try {
         const Scene s = parse_scene(yaml, "n.yaml");

@@ -270,5 +270,59 @@ expect_status 2 "sweep create() time limit" -- timeout 30 "$hb" sweep "$tmp/slow
 expect_message "sweep create() time limit" "create() did not return within controller.time_limit = 0.5 s"
 [ $(( $(date +%s) - t0 )) -lt 10 ] && ok || fail "sweep create() time limit: not enforced in time"
 
+
+# --- One spelling, one meaning --------------------------------------------------------------------
+bad dup_theta "5:10: vary[1].key: 'initial_state.theta[0]' sets the same scene value as 'initial_state.theta_deg[0]' (vary[0], line 3)" "$(printf 'scene: base.yaml\nvary:\n  - key: initial_state.theta_deg[0]\n    grid: {from: 0, to: 1, count: 2}\n  - key: initial_state.theta[0]\n    grid: {from: 0, to: 1, count: 2}\n')"
+bad dup_index "'initial_state.o[00]' sets the same scene value as 'initial_state.o[0]' (vary[0], line 3)" "$(printf 'scene: base.yaml\nvary:\n  - {key: "initial_state.o[0]", grid: {from: 0, to: 1, count: 2}}\n  - {key: "initial_state.o[00]", grid: {from: 0, to: 1, count: 2}}\n')"
+bad dup_scale "'plant.vehicle.mass_scale' sets the same scene value as 'plant.vehicle.mass'" "$(printf 'scene: base.yaml\nvary:\n  - {key: plant.vehicle.mass, grid: {from: 0.4, to: 0.6, count: 2}}\n  - {key: plant.vehicle.mass_scale, grid: {from: 1, to: 2, count: 2}}\n')"
+bad count1 "4:27: vary[0].grid.to: count 1 flies from alone, yet to (0.6) differs from from (0.4)" "$(printf 'scene: base.yaml\nvary:\n  - key: vehicle.mass\n    grid: {from: 0.4, to: 0.6, count: 1}\n')"
+bad seed53 "seed: expected a whole number from 0 to 9007199254740992, got '9007199254740993'" "$(printf 'scene: base.yaml\nseed: 9007199254740993\nsamples: 2\nvary:\n  - {key: vehicle.mass, uniform: [0.4, 0.6]}\n')"
+bad huge "vary[0].grid.from: '1e309' is outside what a double can hold" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 1e309, to: 0.6, count: 2}}\n')"
+bad tiny "vary[0].uniform[1]: '1e-999' is too small for a double" "$(printf 'scene: base.yaml\nseed: 1\nsamples: 2\nvary:\n  - {key: vehicle.mass, uniform: [0, 1e-999]}\n')"
+expect_status 2 "sweep --out empty" -- "$hb" sweep "$tmp/grid.yaml" --out "" --quiet
+expect_message "sweep --out empty" "--out: expected a folder name, got an empty text"
+for j in abc "" 2x nan 0x; do
+  expect_status 2 "--jobs '$j'" -- "$hb" sweep "$tmp/grid.yaml" --jobs "$j" --out "$tmp/out_jobs" --quiet
+  expect_message "--jobs '$j'" "--jobs: '$j' is not a number; expected a whole number of threads from 1 to 1024"
+done
+expect_status 2 "--jobs 1.5" -- "$hb" sweep "$tmp/grid.yaml" --jobs 1.5 --out "$tmp/out_jobs" --quiet
+expect_message "--jobs 1.5" "'1.5' is not a whole number"
+for j in 0 -1 5000 1e9; do
+  expect_status 2 "--jobs $j" -- "$hb" sweep "$tmp/grid.yaml" --jobs "$j" --out "$tmp/out_jobs" --quiet
+  expect_message "--jobs $j" "'$j' is out of range"
+done
+# Grid values are the decimals the grid means; a plant block value an axis overrides is not recorded
+# as flown in sweep.json.
+printf 'scene: base.yaml\nvary:\n  - {key: plant.vehicle.mass, grid: {from: 0.5, to: 0.62, count: 7}}\nplant:\n  vehicle: {mass_scale: 2, kF_scale: 1.1}\nsuccess: {position: 1, angle: 1, by: 1}\n' >"$tmp/decimals.yaml"
+expect_status 0 "decimal grid" -- "$hb" sweep "$tmp/decimals.yaml" --out "$tmp/out_decimals" --quiet --jobs 2
+[ "$(cut -d, -f3 "$tmp/out_decimals/results.csv" | tr '\n' ' ')" = "plant.vehicle.mass 0.5 0.52 0.54 0.56 0.58 0.6 0.62 " ] \
+  && ok || fail "grid decimals: $(cut -d, -f3 "$tmp/out_decimals/results.csv" | tr '\n' ' ')"
+python3 - "$tmp/out_decimals/sweep.json" <<'PY' && ok || fail "sweep.json plant: $(cat "$tmp/out_decimals/sweep.json")"
+import json, sys
+p = json.load(open(sys.argv[1]))["sweep"]["plant"]
+assert "mass_scale" not in p["vehicle"], p
+assert p["vehicle"]["kF_scale"] == "1.1", p
+assert p["overridden"]["mass_scale"] == {"given": "2", "varied_by": ["plant.vehicle.mass"]}, p
+PY
+# A wind axis on a base without aero: a warning naming the axis and aero.
+printf 'scene: base.yaml\nvary:\n  - {key: "wind.velocity[0]", grid: {from: 0, to: 2, count: 2}}\n' >"$tmp/calm.yaml"
+printf 'wind: {velocity: [0, 0, 0]}\n' | cat "$tmp/base.yaml" - >"$tmp/calm_base.yaml"; sed -i 's/^scene: base.yaml/scene: calm_base.yaml/' "$tmp/calm.yaml"
+expect_status 0 "wind axis without aero" -- "$hb" sweep "$tmp/calm.yaml" --out "$tmp/out_calm" --quiet
+expect_message "wind axis without aero" "calm.yaml:3: vary[0].key: wind.velocity[0] has no effect without aero:"
+# Installed: the shipped sweeps and scenes are found from any folder, and a sweep's scenes/... too.
+if cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1; then
+  [ -s "$tmp/prefix/share/hummingbird/sweeps/tiny.yaml" ] && ok || fail "sweeps/ not installed"
+  mkdir -p "$tmp/away"
+  (cd "$tmp/away" && "$tmp/prefix/bin/hummingbird" sweep sweeps/tiny.yaml --out "$tmp/out_inst" --quiet >"$tmp/out" 2>"$tmp/err") \
+    && ok || fail "installed sweeps/tiny.yaml: $(cat "$tmp/err")"
+  [ "$(($(wc -l <"$tmp/out_inst/results.csv") - 1))" -eq 9 ] && ok || fail "installed tiny: rows"
+  printf 'scene: scenes/hover.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.5, to: 0.5, count: 1}}\n' >"$tmp/away/mine.yaml"
+  (cd "$tmp/away" && "$tmp/prefix/bin/hummingbird" sweep mine.yaml --out "$tmp/out_mine" --quiet >"$tmp/out" 2>"$tmp/err") \
+    && ok || fail "a sweep's scenes/hover.yaml outside the checkout: $(cat "$tmp/err")"
+  expect_message "installed scene" "using the installed scene $tmp/prefix/share/hummingbird/scenes/hover.yaml"
+else
+  fail "cmake --install: $(cat "$tmp/install.log")"
+fi
+
 echo "sweep_cli: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -2,9 +2,6 @@
 // radian base), the plant error leaving the nominal vehicle alone, and the success criterion.
 #include "sweep/sweep.h"
 
-#include "flight/flight.h"
-#include "host/plugin_host.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+
+#include "flight/flight.h"
+#include "host/plugin_host.h"
 
 namespace hummingbird {
 namespace {
@@ -185,7 +185,6 @@ TEST(Sweep, RefusesAKeyTheSceneSchemaRejectsAtTheSweepLine) {
   }
 }
 
-
 // ---------------------------------------------------------------------------------------------------
 // One spelling, one meaning.
 
@@ -244,14 +243,16 @@ TEST(SweepKeys, TwoSpellingsOfOneValueAreOneAxis) {
 // flies a value an ulp away from the one results.csv shows.
 TEST(SweepKeys, MixedThetaUnitsFlyExactlyTheValuesShown) {
   write_file("theta_base.yaml", "name: base\ninitial_state: {theta_deg: [1, 2, 3]}\n");
-  const Sweep s = load_sweep(write_file("theta_mix.yaml",
-                                        "scene: theta_base.yaml\nvary:\n"
-                                        "  - {key: \"initial_state.theta[0]\", grid: {from: 0.1, to: 0.3, count: 3}}\n"
-                                        "  - {key: \"initial_state.theta_deg[2]\", grid: {from: 7, to: 9, count: 3}}\n"));
+  const Sweep s =
+      load_sweep(write_file("theta_mix.yaml",
+                            "scene: theta_base.yaml\nvary:\n"
+                            "  - {key: \"initial_state.theta[0]\", grid: {from: 0.1, to: 0.3, count: 3}}\n"
+                            "  - {key: \"initial_state.theta_deg[2]\", grid: {from: 7, to: 9, count: 3}}\n"));
   for (long i = 0; i < s.flights(); ++i) {
     const FlightScenes f = make_flight(s, i);
     EXPECT_EQ(f.nominal.x0(kTheta), f.values[0]) << i;
-    EXPECT_EQ(f.nominal.x0(kTheta + 1), 2 * (M_PI / 180)) << i;  // The base's degrees, as the scene reads them.
+    EXPECT_EQ(f.nominal.x0(kTheta + 1), 2 * (M_PI / 180))
+        << i;  // The base's degrees, as the scene reads them.
     EXPECT_EQ(f.nominal.x0(kTheta + 2), f.values[1] * (M_PI / 180)) << i;
   }
 }
@@ -264,21 +265,23 @@ TEST(SweepGrid, ValuesAreTheShortestDecimalsTheGridMeans) {
     long count, k;
     const char* want;
   };
-  for (const Case& c : {Case{0, 0.12, 7, 1, "0.02"}, Case{0, 0.12, 7, 3, "0.06"}, Case{0.3, 0.8, 11, 1, "0.35"},
-                        Case{0.3, 0.8, 11, 7, "0.65"}, Case{0.7, 1.3, 13, 1, "0.75"}, Case{0.7, 1.3, 13, 11, "1.25"},
-                        Case{0, 1, 11, 3, "0.3"}, Case{0, 1, 11, 7, "0.7"}, Case{-0.3, 0.3, 7, 1, "-0.2"},
-                        Case{1e-5, 2e-5, 11, 3, "1.3e-05"}, Case{-80, 80, 33, 1, "-75"},
-                        Case{-1e308, 1e308, 3, 1, "0"}, Case{-1e308, 1e308, 5, 1, "-5e307"},
-                        Case{-1.7976931348623157e308, 1.7976931348623157e308, 3, 1, "0"},
-                        Case{0, 1, 3, 1, "0.5"}, Case{0.1, 0.1, 4, 2, "0.1"}})
+  for (const Case& c :
+       {Case{0, 0.12, 7, 1, "0.02"}, Case{0, 0.12, 7, 3, "0.06"}, Case{0.3, 0.8, 11, 1, "0.35"},
+        Case{0.3, 0.8, 11, 7, "0.65"}, Case{0.7, 1.3, 13, 1, "0.75"}, Case{0.7, 1.3, 13, 11, "1.25"},
+        Case{0, 1, 11, 3, "0.3"}, Case{0, 1, 11, 7, "0.7"}, Case{-0.3, 0.3, 7, 1, "-0.2"},
+        Case{1e-5, 2e-5, 11, 3, "1.3e-05"}, Case{-80, 80, 33, 1, "-75"}, Case{-1e308, 1e308, 3, 1, "0"},
+        Case{-1e308, 1e308, 5, 1, "-5e307"}, Case{-1.7976931348623157e308, 1.7976931348623157e308, 3, 1, "0"},
+        Case{0, 1, 3, 1, "0.5"}, Case{0.1, 0.1, 4, 2, "0.1"}})
     EXPECT_EQ(grid_value(c.from, c.to, c.count, c.k), std::strtod(c.want, nullptr))
-        << c.from << " " << c.to << " " << c.count << " " << c.k << ": " << shortest(grid_value(c.from, c.to, c.count, c.k));
+        << c.from << " " << c.to << " " << c.count << " " << c.k << ": "
+        << shortest(grid_value(c.from, c.to, c.count, c.k));
   const double big = 1.7976931348623157e308, v = grid_value(-big, big, 5, 3);
   EXPECT_LE(std::abs(v - big / 2), 2 * (big / 2 - std::nextafter(big / 2, 0.0))) << shortest(v);
-    // The ends are the file's numbers exactly, and every value of a full-range grid is finite.
+  // The ends are the file's numbers exactly, and every value of a full-range grid is finite.
   EXPECT_EQ(grid_value(0.1, 0.7, 3, 0), 0.1);
   EXPECT_EQ(grid_value(0.1, 0.7, 3, 2), 0.7);
-  for (long k = 0; k < 1001; ++k) EXPECT_TRUE(std::isfinite(grid_value(-1.7976931348623157e308, 1.7976931348623157e308, 1001, k)));
+  for (long k = 0; k < 1001; ++k)
+    EXPECT_TRUE(std::isfinite(grid_value(-1.7976931348623157e308, 1.7976931348623157e308, 1001, k)));
   // Within an ulp of the exact value, never further.
   for (long k = 0; k < 97; ++k) {
     const double exact = 0.001 + k * (0.5 - 0.001) / 96, v = grid_value(0.001, 0.5, 97, k);
@@ -300,18 +303,29 @@ TEST(SweepNumbers, RefusedNamingTheKey) {
     std::string text, key, why;
   };
   for (const Case& c : {
-           Case{axis + "    grid: {from: 1, to: 2, count: 1}\n", "vary[0].grid.to", "count 1 flies from alone"},
-           Case{axis + "    grid: {from: 0.5, to: 0.50001, count: 1}\n", "vary[0].grid.to", "differs from from"},
-           Case{axis + "    grid: {from: 1e309, to: 2, count: 2}\n", "vary[0].grid.from", "outside what a double can hold"},
-           Case{axis + "    grid: {from: 1, to: -2e400, count: 2}\n", "vary[0].grid.to", "outside what a double can hold"},
-           Case{axis + "    grid: {from: 1e-400, to: 2, count: 2}\n", "vary[0].grid.from", "too small for a double"},
-           Case{axis + "    grid: {from: 0, to: 1, count: 2.5}\n", "vary[0].grid.count", "whole number from 1 to 100000"},
-           Case{axis + "    grid: {from: 0, to: 1, count: 100001}\n", "vary[0].grid.count", "whole number from 1 to 100000"},
-           Case{axis + "    uniform: [-1e309, 1]\nseed: 1\nsamples: 2\n", "vary[0].uniform[0]", "outside what a double"},
-           Case{axis + "    normal: {mean: 0, std: 1e308}\nseed: 1\nsamples: 2\n", "vary[0].normal.std", "beyond what a double"},
-           Case{axis + "    uniform: [0, 1]\nseed: 9007199254740993\nsamples: 2\n", "seed", "from 0 to 9007199254740992"},
+           Case{axis + "    grid: {from: 1, to: 2, count: 1}\n", "vary[0].grid.to",
+                "count 1 flies from alone"},
+           Case{axis + "    grid: {from: 0.5, to: 0.50001, count: 1}\n", "vary[0].grid.to",
+                "differs from from"},
+           Case{axis + "    grid: {from: 1e309, to: 2, count: 2}\n", "vary[0].grid.from",
+                "outside what a double can hold"},
+           Case{axis + "    grid: {from: 1, to: -2e400, count: 2}\n", "vary[0].grid.to",
+                "outside what a double can hold"},
+           Case{axis + "    grid: {from: 1e-400, to: 2, count: 2}\n", "vary[0].grid.from",
+                "too small for a double"},
+           Case{axis + "    grid: {from: 0, to: 1, count: 2.5}\n", "vary[0].grid.count",
+                "whole number from 1 to 100000"},
+           Case{axis + "    grid: {from: 0, to: 1, count: 100001}\n", "vary[0].grid.count",
+                "whole number from 1 to 100000"},
+           Case{axis + "    uniform: [-1e309, 1]\nseed: 1\nsamples: 2\n", "vary[0].uniform[0]",
+                "outside what a double"},
+           Case{axis + "    normal: {mean: 0, std: 1e308}\nseed: 1\nsamples: 2\n", "vary[0].normal.std",
+                "beyond what a double"},
+           Case{axis + "    uniform: [0, 1]\nseed: 9007199254740993\nsamples: 2\n", "seed",
+                "from 0 to 9007199254740992"},
            Case{axis + "    uniform: [0, 1]\nseed: 9007199254740992.5\nsamples: 2\n", "seed", "whole number"},
-           Case{axis + "    uniform: [0, 1]\nseed: 18446744073709551617\nsamples: 2\n", "seed", "whole number"},
+           Case{axis + "    uniform: [0, 1]\nseed: 18446744073709551617\nsamples: 2\n", "seed",
+                "whole number"},
            Case{axis + "    uniform: [0, 1]\nseed: -1\nsamples: 2\n", "seed", "whole number"},
            Case{axis + "    uniform: [0, 1]\nseed: 0x10\nsamples: 2\n", "seed", "whole number"},
            Case{axis + "    uniform: [0, 1]\nseed: 1\nsamples: 1000001\n", "samples", "from 1 to 1000000"},
@@ -325,8 +339,8 @@ TEST(SweepNumbers, RefusedNamingTheKey) {
   // The largest seed and whole numbers written as decimals are read exactly.
   write_file("sweep_base.yaml", "name: base\n");
   const auto seed_of = [&](const std::string& text) {
-    return load_sweep(write_file("seed.yaml", "scene: sweep_base.yaml\n" + axis + "    uniform: [0, 1]\nseed: " +
-                                                  text + "\nsamples: 2\n"))
+    return load_sweep(write_file("seed.yaml", "scene: sweep_base.yaml\n" + axis +
+                                                  "    uniform: [0, 1]\nseed: " + text + "\nsamples: 2\n"))
         .seed;
   };
   EXPECT_EQ(seed_of("9007199254740992"), 9007199254740992ULL);
@@ -361,15 +375,16 @@ TEST(SceneWarnings, SectionsWithoutEffectNameBoth) {
     const char* yaml;
     const char* want;  // "" = no warning.
   };
-  for (const Case& c : {Case{"wind: {velocity: [2, 0, 0]}\n", "t.yaml:2: wind: has no effect without aero:"},
-                        Case{"wind: {gusts: {std: [1, 0, 0]}}\n", "wind: has no effect without aero:"},
-                        Case{"aero: {rotor_drag: 0}\nwind: {velocity: [0, 1, 0]}\n",
-                             "t.yaml:3: wind: has no effect: aero: gives no drag"},
-                        Case{"aero: {body_drag: [0.01, 0, 0]}\nwind: {velocity: [2, 0, 0]}\n", ""},
-                        Case{"aero: {rotor_drag: 0.001}\nwind: {gusts: {seed: 4}}\n",
-                             "wind.gusts.seed: has no effect without wind.gusts.std"},
-                        Case{"sensors: {seed: 3}\n", "sensors.seed: has no effect without sensors.noise_std"},
-                        Case{"sensors: {seed: 3, noise_std: {o: 0.01}}\n", ""}, Case{"wind: {velocity: [0, 0, 0]}\n", ""}}) {
+  for (const Case& c :
+       {Case{"wind: {velocity: [2, 0, 0]}\n", "t.yaml:2: wind: has no effect without aero:"},
+        Case{"wind: {gusts: {std: [1, 0, 0]}}\n", "wind: has no effect without aero:"},
+        Case{"aero: {rotor_drag: 0}\nwind: {velocity: [0, 1, 0]}\n",
+             "t.yaml:3: wind: has no effect: aero: gives no drag"},
+        Case{"aero: {body_drag: [0.01, 0, 0]}\nwind: {velocity: [2, 0, 0]}\n", ""},
+        Case{"aero: {rotor_drag: 0.001}\nwind: {gusts: {seed: 4}}\n",
+             "wind.gusts.seed: has no effect without wind.gusts.std"},
+        Case{"sensors: {seed: 3}\n", "sensors.seed: has no effect without sensors.noise_std"},
+        Case{"sensors: {seed: 3, noise_std: {o: 0.01}}\n", ""}, Case{"wind: {velocity: [0, 0, 0]}\n", ""}}) {
     const Scene s = parse_scene(std::string("name: x\n") + c.yaml, "t.yaml");
     if (std::string(c.want).empty()) {
       EXPECT_TRUE(s.warnings.empty()) << c.yaml << s.warnings[0];
@@ -381,7 +396,8 @@ TEST(SceneWarnings, SectionsWithoutEffectNameBoth) {
   // A sweep axis of wind on a base without aero: one warning naming the axis and aero.
   write_file("calm_base.yaml", "name: base\nwind: {velocity: [0, 0, 0]}\n");
   const Sweep s = load_sweep(write_file(
-      "calm.yaml", "scene: calm_base.yaml\nvary:\n  - {key: \"wind.velocity[0]\", grid: {from: 0, to: 4, count: 3}}\n"));
+      "calm.yaml",
+      "scene: calm_base.yaml\nvary:\n  - {key: \"wind.velocity[0]\", grid: {from: 0, to: 4, count: 3}}\n"));
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_TRUE(has(s.warnings[0], "calm.yaml:3: vary[0].key: wind.velocity[0] has no effect without aero:"))
       << s.warnings[0];
@@ -394,7 +410,8 @@ TEST(SweepKeys, SceneFallsBackToTheInstalledCopy) {
   std::filesystem::create_directories(root + "/scenes");
   std::ofstream(root + "/scenes/fallback.yaml") << "name: fallback\n";
   const std::string sweep = write_file(
-      "elsewhere.yaml", "scene: scenes/fallback.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 2}}\n");
+      "elsewhere.yaml",
+      "scene: scenes/fallback.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 2}}\n");
   EXPECT_THROW(load_sweep(sweep), InputError);  // Without the fallback: not found.
   const Sweep s = load_sweep(sweep, root);
   EXPECT_EQ(s.scene_path, root + "/scenes/fallback.yaml");

@@ -69,7 +69,8 @@ void check_frame_count(const Scene& scene, bool duration_overridden) {
   const double frames = std::floor(scene.simulation.duration * scene.output.fps + 1e-9) + 1;
   if (frames > kMaxFrames)
     throw InputError(
-        scene.path, scene.output.fps_line || !scene.simulation.duration_line ? "output.fps" : "simulation.duration",
+        scene.path,
+        scene.output.fps_line || !scene.simulation.duration_line ? "output.fps" : "simulation.duration",
         scene.output.fps_line ? scene.output.fps_line : scene.simulation.duration_line, 0,
         std::string("duration x fps asks for ") + format_double(frames) + " frames" +
             (duration_overridden ? " (with --duration)" : "") + "; at most " + format_double(kMaxFrames) +

@@ -47,7 +47,8 @@ const CLI::Validator positive_finite(
 // An output folder: not empty (an empty --out would silently mean the default folder).
 const CLI::Validator folder_name(
     [](std::string& text) -> std::string {
-      return text.empty() ? "expected a folder name, got an empty text (leave --out out for the default)" : "";
+      return text.empty() ? "expected a folder name, got an empty text (leave --out out for the default)"
+                          : "";
     },
     "FOLDER");
 
@@ -56,12 +57,11 @@ constexpr int kMaxJobs = 1024;
 const CLI::Validator job_count(
     [](std::string& text) -> std::string {
       const std::string want = "expected a whole number of threads from 1 to " + std::to_string(kMaxJobs);
-      const size_t i = !text.empty() && text[0] == '+' ? 1 : 0;
-      if (text.size() == i || text.find_first_not_of("0123456789", i) != std::string::npos)
-        return "'" + text + "' is not a number; " + want;
-      const std::string digits = text.substr(i);
-      if (digits.size() > 5 || std::stoi(digits) < 1 || std::stoi(digits) > kMaxJobs)
-        return "'" + text + "' is out of range; " + want;
+      char* end = nullptr;
+      const double x = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !std::isfinite(x)) return "'" + text + "' is not a number; " + want;
+      if (x != std::floor(x)) return "'" + text + "' is not a whole number; " + want;
+      if (x < 1 || x > kMaxJobs) return "'" + text + "' is out of range; " + want;
       return "";
     },
     "JOBS");
@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
   r->add_option("scene", run.scene, "scene file (YAML)")->required();
   r->add_option("--out", run.out, "output folder (default output/<scene name>)")->check(folder_name);
   r->add_option("--controller", run.controller, "controller plugin name or path (overrides the scene)");
-  auto* dur = r->add_option("--duration", duration, "flight time in s (overrides the scene)");
+  auto* dur =
+      r->add_option("--duration", duration, "flight time in s (overrides the scene)")->check(positive_finite);
   r->add_flag("--no-frames", no_frames, "do not write frames/ (the movie is still made unless --no-movie)");
   r->add_flag("--no-movie", no_movie, "do not encode movie.mp4");
   r->add_flag("--no-plots", no_plots, "do not draw the six plots");

@@ -41,7 +41,7 @@ void check_name_length(const std::string& shown, const std::string& parent, cons
   if (base.size() > most)
     throw OutputError(shown + ": the folder name is " + std::to_string(base.size()) +
                       " bytes, too long: the file system allows " + std::to_string(name_max) +
-                      " per name, and the staging folder beside it (." + "<name>.partial-<pid>-XXXXXX) adds " +
+                      " per name, and the staging folder beside it (.<name>.partial-<pid>-XXXXXX) adds " +
                       std::to_string(kStagingExtra) + ", so at most " + std::to_string(most));
 }
 

@@ -555,8 +555,8 @@ std::vector<std::string> no_effect_warnings(const Scene& s, const YAML::Node& ro
         out.push_back(at(wind["gusts"][key], std::string("wind.gusts.") + key) +
                       "has no effect without wind.gusts.std (the gusts are off while every std is 0)");
   const YAML::Node sensors = root["sensors"];
-  if (sensors && sensors.IsMap() && sensors["seed"] && !(s.sensors.std_o > 0 || s.sensors.std_theta > 0 ||
-                                                         s.sensors.std_v > 0 || s.sensors.std_w > 0))
+  if (sensors && sensors.IsMap() && sensors["seed"] &&
+      !(s.sensors.std_o > 0 || s.sensors.std_theta > 0 || s.sensors.std_v > 0 || s.sensors.std_w > 0))
     out.push_back(at(sensors["seed"], "sensors.seed") +
                   "has no effect without sensors.noise_std (the seed picks the noise; every std is 0)");
   return out;

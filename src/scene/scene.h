@@ -114,7 +114,7 @@ struct OutputSettings {
   int width = 1280;
   int height = 720;
   bool camera_follow = false;
-  bool antialias = true;  // Supersample the frames 2 x 2 (output.antialias).
+  bool antialias = true;                           // Supersample the frames 2 x 2 (output.antialias).
   std::optional<Eigen::Vector3d> camera_position;  // Frame 0 (m).
   std::optional<Eigen::Vector3d> camera_target;    // Frame 0 (m).
 };

@@ -126,8 +126,8 @@ double YamlReader::number(const YAML::Node& n, const std::string& key) const {
 long long YamlReader::whole(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
   const std::string expected =
       "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '";
-  if (!n.IsScalar()) fail(n, key, "expected a whole number from " + std::to_string(lo) + " to " +
-                                      std::to_string(hi));
+  if (!n.IsScalar())
+    fail(n, key, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
   const std::string& text = n.Scalar();
   const auto d = decimal_parts(text);
   if (!d) fail(n, key, expected + shown_text(text) + "'");

@@ -382,14 +382,15 @@ void check_distinct(const SweepReader& r, const YAML::Node& key_node, const std:
                     const SweepAxis& axis, const std::vector<SweepAxis>& others) {
   for (size_t j = 0; j < others.size(); ++j) {
     const SweepAxis& o = others[j];
-    const std::string first = "'" + o.key + "' (vary[" + std::to_string(j) + "], line " +
-                              std::to_string(o.line) + ")";
+    const std::string first =
+        "'" + o.key + "' (vary[" + std::to_string(j) + "], line " + std::to_string(o.line) + ")";
     if (o.canonical == axis.canonical)
       r.fail(key_node, k,
              "'" + axis.key + "' sets the same scene value as " + first +
                  (o.key == axis.key ? "" : " (both mean " + axis.canonical + ")") + "; vary each value once");
     const auto inside = [](const std::string& a, const std::string& b) {  // b is a part of a.
-      return b.size() > a.size() && b.compare(0, a.size(), a) == 0 && (b[a.size()] == '.' || b[a.size()] == '[');
+      return b.size() > a.size() && b.compare(0, a.size(), a) == 0 &&
+             (b[a.size()] == '.' || b[a.size()] == '[');
     };
     if (inside(o.canonical, axis.canonical) || inside(axis.canonical, o.canonical))
       r.fail(key_node, k, "'" + axis.key + "' and " + first + " set parts of one scene value; vary only one");

@@ -66,8 +66,8 @@ struct Sweep {
 
   std::vector<std::string> warnings;  // "file:line: key: ..." for an axis that has no effect (wind
                                       // without aero drag); the base scene's own are base.warnings.
-  std::string scene_installed;  // The scene as given when it was not beside the sweep file and the
-                                // installed copy (scene_path) is flown instead; "" otherwise.
+  std::string scene_installed;        // The scene as given when it was not beside the sweep file and the
+                                      // installed copy (scene_path) is flown instead; "" otherwise.
 
   // The axes (their keys as written) that set all or part of the plant block's vehicle key `name`
   // (mass_scale is overridden by plant.vehicle.mass as by plant.vehicle.mass_scale): what the plant
