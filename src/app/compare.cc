@@ -143,7 +143,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
                 kMeasureUnits[k], c.max_error[k] <= c.tolerance ? "ok" : "FAIL");
   if (c.status != "completed") std::printf("  status: %s: %s\n", c.status.c_str(), c.message.c_str());
   std::printf("verdict: %s\noutputs: %s/compare.csv, %s/compare.json%s%s%s\n",
-              c.passed() ? "PASSED" : "FAILED", shown.c_str(), shown.c_str(), plotted ? ", " : "", plotted ? shown.c_str() : "",
+              c.passed() ? "PASSED" : "FAILED", shown.c_str(), shown.c_str(), plotted ? ", " : "",
+              plotted ? shown.c_str() : "",
               plotted ? "/plots/" : "");
   if (c.status == "interrupted") return 128 + c.signal;
   return c.passed() ? kExitOk : kExitRunFailed;
