@@ -9,6 +9,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# RUNPATH: every binary gets the same one in the build tree and installed (the folders of the shared
+# libraries it links that are outside the system's, such as Open MPI's), so CMake never rewrites it at
+# install time and never pads the build's with an empty entry (":"), which glibc takes for the working
+# folder: a libslicot.so.0 there would run inside `hummingbird`. tests/elf_test.sh checks it.
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -79,6 +85,15 @@ endif()
 
 # Warnings as errors on our own targets only.
 set(HB_WARNINGS -Wall -Wextra -Werror -Wno-unused-parameter)
+# Debian's hardening (what dpkg-buildflags gives every package) on everything built here: stack
+# protector, fortified libc calls (they need optimization: not in a Debug build), control-flow
+# protection, full RELRO with immediate binding. Not with the sanitizers or the fuzzer, whose
+# interceptors _FORTIFY_SOURCE's checked calls would bypass. tests/elf_test.sh checks the result.
+if(NOT HB_SANITIZE)
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:-fstack-protector-strong;-fcf-protection>"
+    "$<$<AND:$<COMPILE_LANGUAGE:C,CXX>,$<NOT:$<CONFIG:Debug>>>:-D_FORTIFY_SOURCE=2>")
+  add_link_options(LINKER:-z,relro,-z,now)
+endif()
 
 include(GNUInstallDirs)
 enable_testing()

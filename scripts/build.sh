@@ -30,8 +30,10 @@ if ! cmake -S "$root" -B "$root/$dir" "${config[@]}" >"$log" 2>&1; then
 fi
 [ -x "$root/$dir/hummingbird" ] || echo "build: compiling; a first build takes about 4 minutes on 2 cores" >&2
 set +e
+# sed -u, not awk: Debian's awk is mawk, which reads its input in blocks and so showed the first
+# progress lines minutes late, in batches.
 cmake --build "$root/$dir" -j"$(nproc)" -- --no-print-directory 2>&1 | tee -a "$log" |
-  awk '/^\[ *[0-9]+%\] (Building|Linking)/ { print "build: " $0; fflush() }' >&2
+  sed -u -n -E 's/^(\[ *[0-9]+%\] (Building|Linking).*)/build: \1/p' >&2
 status=${PIPESTATUS[0]}
 set -e
 if [ "$status" -ne 0 ]; then

@@ -8,9 +8,18 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=$(nproc)
+# stage_start NAME / stage_end: one line when a stage starts and one with its time when it ends.
+stage_start() { stage_name=$1; stage_t0=$SECONDS; echo "== $1 =="; }
+stage_end() { local t=$((SECONDS - stage_t0)); echo "test: $stage_name done in $((t / 60))m $((t % 60))s"; }
+if [ "${1:-}" = "--quick" ]; then
+  echo "test: --quick: the Release build and its tests only (the sanitizer and fuzzer stages are skipped)"
+else
+  echo "test: stages: Release build and tests, the same under ASan+UBSan (build-asan/), the scene fuzzer"
+fi
+stage_start "Release: build and tests"
 "$root/scripts/build.sh"
-echo "== tests (Release) =="
 (cd "$root/build" && ctest -j"$jobs" --output-on-failure --timeout 600 | tee "$root/build/ctest.log")
+stage_end
 # "N tests passed" from a ctest log (ctest prints "100% tests passed, 0 tests failed out of N").
 count() { sed -n 's/.*tests passed, \([0-9]*\) tests failed out of \([0-9]*\).*/\2 \1/p' "$1" | tail -1; }
 if [ "${1:-}" = "--quick" ]; then
@@ -19,7 +28,7 @@ if [ "${1:-}" = "--quick" ]; then
   exit 0
 fi
 
-echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer =="
+stage_start "sanitizers: build and tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Release -DHB_SANITIZE=ON >/dev/null
 cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
 (cd "$root/build-asan" &&
@@ -27,9 +36,11 @@ cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
   LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest -j"$jobs" --output-on-failure --timeout 900 -E simbody_valgrind | tee "$root/build-asan/ctest.log")
+stage_end
 
-echo "== scene fuzzer, ${HB_FUZZ_SECONDS:-30} s =="
+stage_start "fuzzer: the scene fuzzer for ${HB_FUZZ_SECONDS:-30} s"
 "$root/tests/fuzz/run_fuzzer.sh" "${HB_FUZZ_SECONDS:-30}"
+stage_end
 
 # One closing line for the whole run: both suites' tests, and the fuzzer as one more (it passed, or
 # set -e would have stopped us above).

@@ -62,9 +62,14 @@ target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 # run --no-frames --no-movie, compare, analyze and sweep never load OSMesa and the LLVM under it.
 add_library(hb_render STATIC render/camera.cc)
 add_library(hummingbird::render ALIAS hb_render)
-target_link_libraries(hb_render PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(hb_render PUBLIC hb_core)
 target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
-target_compile_definitions(hb_render PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+# The module's loader, apart so that the module itself does not link the ELF reader.
+add_library(hb_render_loader STATIC render/module_loader.cc)
+target_link_libraries(hb_render_loader PUBLIC hb_render PRIVATE hb_host ${CMAKE_DL_LIBS})
+target_compile_options(hb_render_loader PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_render_loader PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+  HB_BUILD_RENDER_DIR="${PROJECT_BINARY_DIR}" HB_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
   HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
 add_library(hb_render_module MODULE render/renderer.cc render/overlay.cc)
 target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
@@ -115,7 +120,7 @@ add_library(hb_app STATIC
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_reference hb_render_loader nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})

@@ -37,11 +37,18 @@ add_dependencies(sweep_test lqr_hover pd_hover hover_feedforward slow)
 hb_test(host_test hb_host)
 add_dependencies(host_test lqr_hover pd_hover hover_feedforward abi_mismatch wrong_size no_entry
   create_fails update_error)
+add_dependencies(host_test wrong_render_version hb_render_module)
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME effects_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/effects_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME trust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trust_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+if(HB_SANITIZE)
+  set(HB_HARDENED 0)
+else()
+  set(HB_HARDENED 1)
+endif()
+add_test(NAME elf COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elf_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${HB_HARDENED})
 add_test(NAME sdk_out_of_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # Debian's Simbody 3.7 corrupts the heap when its headers see NDEBUG: run a real flight under
 # valgrind so any regression of the build flags shows as an invalid write.

@@ -243,5 +243,56 @@ if [ ! -e "$(dirname "$hb")/../lib/hummingbird/hummingbird_render.so" ]; then
   [ -s "$tmp/nomodule/state.csv" ] && ok || fail "no rendering module: no state.csv"
 fi
 
+# --- a re-run that writes less says what went with the previous results ------------------------------
+short_run=("$src/scenes/hover.yaml" --duration 0.2 --out "$tmp/rerun" --no-plots)
+expect_status 0 "rerun: first" -- "$hb" run "${short_run[@]}"
+expect_status 0 "rerun: the same outputs" -- "$hb" run "${short_run[@]}"
+grep -q "replaced the previous results" "$tmp/err" && fail "rerun: the same outputs reported as removed" || ok
+expect_status 0 "rerun: --no-frames --no-movie" -- "$hb" run "${short_run[@]}" --no-frames --no-movie
+if command -v ffmpeg >/dev/null; then gone="frames/, movie.mp4"; else gone="frames/"; fi
+expect_message "rerun: --no-frames --no-movie" "hummingbird run: replaced the previous results in $tmp/rerun; this run has no $gone"
+[ ! -e "$tmp/rerun/frames" ] && [ ! -e "$tmp/rerun/movie.mp4" ] && ok || fail "rerun: old frames or movie left"
+
+# --- the rendering module: looked for only in the build's or the install's own folder, and checked
+# before it is loaded ---------------------------------------------------------------------------
+# A copy of the program in $tmp/inst/bin is an installed one: it looks in $tmp/inst/lib/hummingbird
+# (then the configured prefix's). Real modules beside it, one and two folders up, are never used.
+inst="$tmp/inst"; mod="$inst/lib/hummingbird/hummingbird_render.so"
+mkdir -p "$inst/bin" "$inst/lib/hummingbird" && cp "$hb" "$inst/bin/hummingbird"
+for stray in "$inst/bin" "$inst" "$tmp"; do cp "$build/hummingbird_render.so" "$stray/"; done
+render_case() {  # NAME EXPECTED-TEXT: a drawing run with $mod as it is now.
+  rm -rf "$tmp/rc" "$tmp/marker"
+  expect_status 0 "module $1" -- env HB_TEST_MARKER="$tmp/marker" timeout 60 "$inst/bin/hummingbird" run \
+    "$src/scenes/hover.yaml" --duration 0.2 --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-movie --no-plots
+  expect_message "module $1" "$2"
+  expect_message "module $1 says where it looked" "; looked for:"
+  grep -q "^  $mod: " "$tmp/err" && ok || fail "module $1: $mod not named: $(cat "$tmp/err")"
+  [ -s "$tmp/rc/state.csv" ] && grep -q '"frames": 0' "$tmp/rc/summary.json" && ok || fail "module $1: no summary"
+  [ ! -e "$tmp/rc/frames" ] || [ -z "$(ls "$tmp/rc/frames")" ] && ok || fail "module $1: frames written"
+}
+render_case missing "the rendering module hummingbird_render.so was not found; looked for:"
+head -c 20000 "$build/hummingbird_render.so" >"$mod"
+render_case truncated "$mod: cannot be loaded: truncated"
+head -c 100 "$build/hummingbird_render.so" >"$mod"
+render_case "cut in its header" "$mod: cannot be loaded: truncated"
+rm -f "$mod" && mkfifo "$mod"
+render_case FIFO "$mod: is a FIFO, not a regular file"
+rm -f "$mod" && mkdir "$mod"
+render_case directory "$mod: is a directory"
+rmdir "$mod" && cp "$build/plugins/lqr_hover.so" "$mod"
+render_case "a controller plugin" "$mod: not a Hummingbird rendering module: it has no version string"
+cp "$build/tests/faulty_plugins/wrong_render_version.so" "$mod"
+render_case "of another version" "$mod: the rendering module of 'hummingbird 0.0.1-other', this program is 'hummingbird "
+[ ! -e "$tmp/marker" ] && ok || fail "the wrong-version module's constructor ran"
+# The marker can be written: a module of this version is loaded (and then refused for lacking create).
+cp "$build/tests/faulty_plugins/no_render_create.so" "$mod"
+render_case "without create" "$mod: not a Hummingbird rendering module: it has no function 'hb_render_module_create'"
+[ -e "$tmp/marker" ] && ok || fail "the marker of a loaded module was not written"
+# The real module there is used: frames.
+cp "$build/hummingbird_render.so" "$mod"
+expect_status 0 "installed module" -- "$inst/bin/hummingbird" run "$src/scenes/hover.yaml" --duration 0.2 \
+  --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-movie --no-plots
+[ "$(ls "$tmp/rc/frames" | wc -l)" -gt 0 ] && ok || fail "installed module: no frames: $(cat "$tmp/err")"
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -1,12 +1,14 @@
 // The plugin host's file checks: the ELF symbol reader on good, broken and foreign files, `plugins`
 // listing a directory full of traps without loading any of them, the message for each kind of bad
 // path, and a config rejection told apart from a load failure.
+#include <elf.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -151,6 +153,51 @@ TEST(ExportsSymbol, EveryTruncationIsHandled) {
     exports_symbol(path, kEntry);  // Any answer; it must only return.
     check_plugin_file(path, kEntry);
   }
+}
+
+// If this fails, a file whose loadable segment reaches past its end (its section headers intact, so
+// libelf reads it) passes the pre-load check, and dlopen() maps it: SIGBUS on first touch.
+TEST(CheckPluginFile, RefusesASegmentPastTheEnd) {
+  TempDir tmp;
+  std::string lqr = read_all(kPlugins + "lqr_hover.so");
+  ASSERT_GT(lqr.size(), sizeof(Elf64_Ehdr));
+  Elf64_Ehdr eh;
+  std::memcpy(&eh, lqr.data(), sizeof eh);
+  int loads = 0;
+  for (int i = 0; i < eh.e_phnum; ++i) {
+    Elf64_Phdr ph;
+    const size_t at = eh.e_phoff + static_cast<size_t>(i) * eh.e_phentsize;
+    std::memcpy(&ph, lqr.data() + at, sizeof ph);
+    if (ph.p_type != PT_LOAD) continue;
+    ++loads;
+    std::string bad = lqr;
+    Elf64_Phdr grown = ph;
+    grown.p_filesz = lqr.size() - ph.p_offset + 4096;  // One page past the end.
+    grown.p_memsz = std::max(grown.p_memsz, grown.p_filesz);
+    std::memcpy(bad.data() + at, &grown, sizeof grown);
+    write_all(tmp / "seg.so", bad);
+    const PluginFileCheck c = check_plugin_file(tmp / "seg.so", kEntry);
+    EXPECT_EQ(c.status, PluginFileStatus::kNotLoadable) << "segment " << i;
+    EXPECT_TRUE(contains(c.detail, "truncated: loadable segment " + std::to_string(i))) << c.detail;
+  }
+  EXPECT_GE(loads, 2);
+  EXPECT_TRUE(check_plugin_file(kPlugins + "lqr_hover.so", kEntry).ok());  // The check can pass.
+}
+
+// If this fails, the rendering module's version cannot be read from its file before it is loaded
+// (the loader would have to run its code to learn it), or a file without one is taken for one.
+TEST(ReadStringSymbol, ReadsTheModuleVersionFromTheFile) {
+  std::string v;
+  ASSERT_TRUE(read_string_symbol(kBuild + "/hummingbird_render.so", "hb_render_module_abi", &v).ok());
+  EXPECT_EQ(v.rfind("hummingbird 0.", 0), 0u) << v;
+  ASSERT_TRUE(read_string_symbol(kFaulty + "wrong_render_version.so", "hb_render_module_abi", &v).ok());
+  EXPECT_EQ(v, "hummingbird 0.0.1-other");
+  // A function is not a version string; a plugin has none.
+  EXPECT_EQ(read_string_symbol(kPlugins + "lqr_hover.so", kEntry, &v).status, PluginFileStatus::kNoEntry);
+  EXPECT_EQ(read_string_symbol(kPlugins + "lqr_hover.so", "hb_render_module_abi", &v).status,
+            PluginFileStatus::kNoEntry);
+  EXPECT_EQ(read_string_symbol("/dev/null", "hb_render_module_abi", &v).status,
+            PluginFileStatus::kNotRegular);
 }
 
 // If this fails, a file of another ELF class passes the pre-load check (and dlopen would say why

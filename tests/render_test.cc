@@ -198,3 +198,31 @@ TEST(Grid, SpacingKeepsLinesWithinTheCap) {
 
 }  // namespace
 }  // namespace hummingbird
+
+namespace hummingbird {
+namespace {
+
+// If this fails, the rendering module is looked for outside the build's and the install's own folders
+// (once exe_dir/../../, which for a build in /tmp/x/build is /tmp, writable by anyone).
+TEST(RenderModulePaths, OnlyTheBuildsOrTheInstallsOwnFolder) {
+  const std::string build = fs::canonical(HB_BUILD_DIR).string();
+  for (const std::string& dir : {build, build + "/tests", build + "/plugins"})
+    EXPECT_EQ(render_module_paths(dir), std::vector<std::string>{build + "/hummingbird_render.so"}) << dir;
+  const std::string tmp = fs::temp_directory_path().string() + "/hb_render_paths_test";
+  fs::create_directories(tmp + "/prefix/bin");
+  fs::create_directories(tmp + "/prefix/lib/hummingbird");
+  const std::vector<std::string> installed = render_module_paths(tmp + "/prefix/bin");
+  ASSERT_GE(installed.size(), 1u);
+  EXPECT_EQ(installed.front(), tmp + "/prefix/lib/hummingbird/hummingbird_render.so");
+  for (const std::string& p : installed) {
+    EXPECT_EQ(p.compare(0, 1, "/"), 0) << p;
+    EXPECT_NE(p, tmp + "/prefix/hummingbird_render.so");
+    EXPECT_NE(p, tmp + "/hummingbird_render.so");
+    EXPECT_NE(p, tmp + "/prefix/bin/hummingbird_render.so");
+    EXPECT_EQ(p.substr(p.size() - 34), "/hummingbird/hummingbird_render.so") << p;
+  }
+  fs::remove_all(tmp);
+}
+
+}  // namespace
+}  // namespace hummingbird

@@ -270,5 +270,47 @@ expect_status 2 "sweep create() time limit" -- timeout 30 "$hb" sweep "$tmp/slow
 expect_message "sweep create() time limit" "create() did not return within controller.time_limit = 0.5 s"
 [ $(( $(date +%s) - t0 )) -lt 10 ] && ok || fail "sweep create() time limit: not enforced in time"
 
+# --- --keep failures keeps the 100 failing flights of lowest index, for any --jobs; says the size first
+printf 'name: many\nsimulation: {duration: 0.05, dt: 0.01}\n' >"$tmp/base_many.yaml"
+printf 'scene: base_many.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 111}}\nsuccess: {position: 0.5, angle: 0.5, by: 1}\n' >"$tmp/many.yaml"
+for j in 1 2; do
+  expect_status 0 "keep cap, jobs $j" -- "$hb" sweep "$tmp/many.yaml" --jobs $j --out "$tmp/many$j"
+  expect_message "keep cap, jobs $j" "111 flights of about 6 samples; $tmp/many$j/flights/ keeps the failing flights of lowest index, at most 100 ("
+  expect_message "keep cap, jobs $j" "flights/ keeps the 100 failing flights of lowest index of 111 (--keep all keeps every one)"
+  [ "$(ls "$tmp/many$j/flights" | sort -n | tr '\n' ' ')" = "$(seq 0 99 | tr '\n' ' ')" ] && ok ||
+    fail "keep cap, jobs $j: flights/ holds $(ls "$tmp/many$j/flights" | sort -n | tr '\n' ' ')"
+done
+expect_status 0 "keep all" -- "$hb" sweep "$tmp/many.yaml" --keep all --out "$tmp/manyall" --quiet
+[ "$(ls "$tmp/manyall/flights" | wc -l)" -eq 111 ] && ok || fail "--keep all: not every flight kept"
+
+# --- Relative plugin paths resolve against the file that names them, never the working folder -----
+# The working folder holds a different ./mine.so (hover_feedforward) than the files' folder (pd_hover).
+mkdir -p "$tmp/wd" "$tmp/files/sub"
+cp "$build/plugins/hover_feedforward.so" "$tmp/wd/mine.so"
+cp "$build/plugins/pd_hover.so" "$tmp/files/mine.so"
+cp "$build/plugins/lqr_hover.so" "$tmp/files/sub/mine.so"
+printf 'simulation: {duration: 0.5}\ncontroller: {plugin: sub/mine.so}\n' >"$tmp/files/scene.yaml"
+vary='vary:\n  - {key: vehicle.mass, grid: {from: 0.45, to: 0.55, count: 2}}\n'
+for spelled in ./mine.so mine.so; do
+  printf "scene: scene.yaml\ncontrollers: [$spelled]\n$vary" >"$tmp/files/rel.yaml"
+  expect_status 0 "sweep controllers: $spelled" -- env -C "$tmp/wd" "$hb" sweep ../files/rel.yaml --out "$tmp/out_rel" --quiet
+  awk -F, 'NR>1 && $2 != "pd_hover" {exit 1}' "$tmp/out_rel/results.csv" && ok ||
+    fail "controllers: [$spelled] flew another plugin: $(cat "$tmp/out_rel/results.csv")"
+done
+# Without controllers:, the scene's controller.plugin resolves against the scene file (sub/ in files/).
+printf "scene: scene.yaml\n$vary" >"$tmp/files/rel.yaml"
+expect_status 0 "sweep scene's plugin" -- env -C "$tmp/wd" "$hb" sweep ../files/rel.yaml --out "$tmp/out_rel" --quiet
+awk -F, 'NR>1 && $2 != "lqr_hover" {exit 1}' "$tmp/out_rel/results.csv" && ok ||
+  fail "the scene's controller.plugin flew another plugin: $(cat "$tmp/out_rel/results.csv")"
+# run resolves the scene's plugin the same way; --controller (typed in the working folder) does not.
+expect_status 0 "run scene's plugin" -- env -C "$tmp/wd" "$hb" run ../files/scene.yaml --out "$tmp/out_run" --no-frames --no-movie --no-plots
+grep -q '"controller": "lqr_hover"' "$tmp/out_run/summary.json" && ok || fail "run: the scene's plugin path was not the scene file's"
+expect_status 0 "run --controller ./mine.so" -- env -C "$tmp/wd" "$hb" run ../files/scene.yaml --controller ./mine.so --out "$tmp/out_run" --no-frames --no-movie --no-plots
+grep -q '"controller": "hover_feedforward"' "$tmp/out_run/summary.json" && ok || fail "run --controller: not the working folder's"
+# A missing one says where it looked.
+printf "scene: scene.yaml\ncontrollers: [./gone.so]\n$vary" >"$tmp/files/rel.yaml"
+expect_status 2 "sweep missing relative plugin" -- env -C "$tmp/wd" "$hb" sweep ../files/rel.yaml --out "$tmp/out_rel2" --quiet
+expect_message "sweep missing relative plugin" "controllers[0]: controller plugin '../files/./gone.so': no such file"
+
 echo "sweep_cli: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -189,6 +189,12 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
     }
     try {
       for (const auto& w : folder.commit()) std::fprintf(stderr, "hummingbird run: warning: %s\n", w.c_str());
+      // A re-run that writes less (--no-movie, --no-frames, --no-plots) says what went with the old.
+      std::string gone;
+      for (const std::string& r : folder.removed()) gone += (gone.empty() ? "" : ", ") + r;
+      if (!gone.empty())
+        std::fprintf(stderr, "hummingbird run: replaced the previous results in %s; this run has no %s\n",
+                     shown.c_str(), gone.c_str());
     } catch (const OutputError& e) {
       std::fprintf(stderr, "hummingbird run: %s\n", e.what());
       return false;

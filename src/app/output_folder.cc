@@ -428,7 +428,7 @@ std::vector<std::string> OutputFolder::commit() {
   }
   if (beside_) return commit_beside();
 
-  write_manifest();
+  note_removed(write_manifest());
   const bool exists_now = fs::exists(fs::symlink_status(target_, ec));
   if (exists_now) {
     // The new folder takes the old one's mode and owner.
@@ -459,6 +459,16 @@ std::vector<std::string> OutputFolder::commit() {
   return warnings;
 }
 
+void OutputFolder::note_removed(const std::vector<std::string>& written) {
+  const auto top = [](const std::string& rel) {
+    const size_t slash = rel.find('/');
+    return slash == std::string::npos || slash == rel.size() - 1;
+  };
+  removed_.clear();
+  for (const std::string& rel : previous_)
+    if (top(rel) && std::find(written.begin(), written.end(), rel) == written.end()) removed_.push_back(rel);
+}
+
 std::vector<std::string> OutputFolder::write_manifest() {
   std::error_code ec;
   fs::remove(fs::path(staging_) / kPartialMarker, ec);
@@ -480,6 +490,7 @@ std::vector<std::string> OutputFolder::commit_beside() {
   const fs::path t(target_), s(staging_);
   // The manifest first, in the staging folder: if it cannot be written nothing has moved yet.
   const std::vector<std::string> written = write_manifest();
+  note_removed(written);
   std::vector<std::string> old = previous_;
   old.push_back(manifest_name(command_));
   const std::vector<std::string> kept = remove_listed(t, old, &previous_stamps_);

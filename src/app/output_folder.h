@@ -58,6 +58,9 @@ class OutputFolder {
   // and so was kept). Throws OutputError when the results cannot be put in place.
   std::vector<std::string> commit();
   bool committed() const { return committed_; }
+  // After commit(): the previous result's top-level files and folders ("movie.mp4", "frames/") that
+  // the new one does not have and so are gone, for the command to say so.
+  const std::vector<std::string>& removed() const { return removed_; }
   // The staging folders of killed runs (ours: they carry the marker), oldest name first.
   const std::vector<std::string>& stale() const { return stale_; }
   void drop_stale();
@@ -78,6 +81,8 @@ class OutputFolder {
   std::unique_ptr<ReservedFile> manifest_;
   int lock_fd_ = -1;
   bool committed_ = false;
+  std::vector<std::string> removed_;
+  void note_removed(const std::vector<std::string>& written);
   std::vector<std::string> stale_;
 };
 

@@ -26,6 +26,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -106,6 +107,54 @@ std::string read_whole(const fs::path& path) {
   ss << in.rdbuf();
   if (!in && !in.eof()) throw OutputError("cannot read '" + path.string() + "'");
   return ss.str();
+}
+
+// --keep failures keeps flights/<index>/ for this many failing flights at most: those of lowest
+// index, whatever order they finish in, so flights/ is the same for any --jobs, ranks and --resume.
+constexpr size_t kMaxKeptFailures = 100;
+
+// The failing flights that have a folder: admit() says whether flight `index` gets one (again true
+// for the same index, for its second file from another rank) and, when a kept one of higher index
+// must go to make room, sets *evict to it (else -1). A flight refused or evicted is never admitted.
+class KeptFailures {
+ public:
+  bool admit(long index, long* evict) {
+    *evict = -1;
+    if (kept_.count(index)) return true;
+    if (dropped_.count(index)) return false;
+    if (kept_.size() >= kMaxKeptFailures && index > *kept_.rbegin()) {
+      dropped_.insert(index);
+      return false;
+    }
+    kept_.insert(index);
+    if (kept_.size() > kMaxKeptFailures) {
+      *evict = *kept_.rbegin();
+      kept_.erase(*evict);
+      dropped_.insert(*evict);
+    }
+    return true;
+  }
+
+ private:
+  std::set<long> kept_, dropped_;
+};
+
+// Bytes of one state.csv row, about: 21 columns of shortest round-trip numbers (measured on
+// roa_tilt's flights: 0.42 MB for 1001 rows).
+constexpr double kStateRowBytes = 420;
+
+// Before the flights: how much flights/ may take (each kept flight's state.csv, from the base
+// scene's samples), for a sweep that would otherwise fill a disk unannounced.
+void announce_kept_size(const Sweep& sweep, const std::string& keep, const std::string& shown) {
+  if (keep == "none") return;
+  const long rows = sweep.base.simulation.samples();
+  const double flight_mb = rows * kStateRowBytes / 1e6;
+  const long n = keep == "all" ? sweep.flights() : std::min<long>(sweep.flights(), kMaxKeptFailures);
+  std::fprintf(stderr,
+               "%s%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%.3g MB each, up to %.3g MB)\n",
+               kWho, sweep.flights(), rows, shown.c_str(),
+               keep == "all" ? "every flight:" : "the failing flights of lowest index, at most", n, flight_mb,
+               n * flight_mb);
 }
 
 // What the ranks say to each other (MPI tags).
@@ -391,6 +440,28 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   const auto keep = [&](const Row& row) {
     return args.keep == "all" || (args.keep == "failures" && row.failure());
   };
+  KeptFailures kept;  // --keep failures: which of them have a folder (on rank 0: flights/).
+  // Mutex held: whether flight `index` (to keep) gets its folder; removes one it pushes out.
+  const auto make_room = [&](long index, const fs::path& flights) {
+    if (args.keep != "failures") return true;
+    long evict = -1;
+    const bool in = kept.admit(index, &evict);
+    std::error_code ec;
+    if (evict >= 0) fs::remove_all(flights / std::to_string(evict), ec);
+    return in;
+  };
+  if (root) {
+    // --resume: the folders kept from before count against the cap as new ones do.
+    const fs::path flights = fs::path(folder->staging()) / "flights";
+    std::vector<long> salvaged;
+    std::error_code ec;
+    for (fs::directory_iterator it(flights, ec), end; !ec && it != end; it.increment(ec))
+      salvaged.push_back(std::atol(it->path().filename().c_str()));
+    std::sort(salvaged.begin(), salvaged.end());
+    for (long i : salvaged)
+      if (!make_room(i, flights)) fs::remove_all(flights / std::to_string(i), ec);
+    if (args.progress) announce_kept_size(sweep, args.keep, shown);
+  }
   const auto make_row = [&](const FlightRecord& rec) {
     Row row;
     row.controller = rec.controller;
@@ -453,7 +524,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   // Mutex held: a finished flight of this rank.
   const auto record = [&](const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
     Row row = make_row(rec);
-    if (f && r && keep(row)) {
+    if (f && r && keep(row) &&
+        make_room(rec.index, root ? fs::path(folder->staging()) / "flights" : fs::path(scratch))) {
       const std::string name = std::to_string(rec.index);
       const fs::path dir = root ? fs::path(folder->staging()) / "flights" / name : fs::path(scratch) / name;
       try {
@@ -571,6 +643,11 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       return false;
     }
     for (const auto& w : warnings) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
+    if (args.keep == "failures" && failures > static_cast<long>(kMaxKeptFailures))
+      std::fprintf(
+          stderr,
+          "%sflights/ keeps the %zu failing flights of lowest index of %ld (--keep all keeps every one)\n",
+          kWho, kMaxKeptFailures, failures);
     std::printf(
         "%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs%s)\n",
         sweep.name.c_str(), status.c_str(), rows.size(), sweep.flights(), failures, finished, wall,
@@ -672,6 +749,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
           const size_t a = bytes.find('\n'), b = bytes.find('\n', a + 1);
           const std::string index = bytes.substr(0, a), file = bytes.substr(a + 1, b - a - 1);
           const fs::path dir = fs::path(folder->staging()) / "flights" / index;
+          if (!make_room(std::atol(index.c_str()), dir.parent_path())) continue;
           try {
             std::error_code ec;
             fs::create_directories(dir, ec);

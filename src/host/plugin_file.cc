@@ -142,6 +142,18 @@ PluginFileCheck check_extent(const OpenElf& f) {
   };
   if (!fits(eh.e_phoff, eh.e_phnum, eh.e_phentsize))
     return problem(PluginFileStatus::kNotLoadable, truncated(f.size, "its program header table"));
+  // dlopen() maps each loadable segment from the file: one that reaches past the end of a cut-short
+  // file is a SIGBUS when touched, so it is refused here.
+  for (size_t i = 0; i < eh.e_phnum; ++i) {
+    GElf_Phdr ph;
+    if (!gelf_getphdr(f.elf, static_cast<int>(i), &ph))
+      return problem(PluginFileStatus::kNotLoadable, truncated(f.size, "its program header table"));
+    if (ph.p_type == PT_LOAD && !fits(ph.p_offset, ph.p_filesz, 1))
+      return problem(PluginFileStatus::kNotLoadable,
+                     truncated(f.size, "loadable segment " + std::to_string(i) + " (bytes " +
+                                           std::to_string(ph.p_offset) + " to " +
+                                           std::to_string(ph.p_offset + ph.p_filesz) + ")"));
+  }
   if (eh.e_shoff != 0 && eh.e_shoff >= size)
     return problem(PluginFileStatus::kNotLoadable, truncated(f.size, "its section header table"));
   size_t shnum = 0;
@@ -158,8 +170,13 @@ PluginFileCheck check_extent(const OpenElf& f) {
   return {};
 }
 
-// Looks `symbol` up in every SHT_DYNSYM section. kOk when defined; kNoEntry or kNotLoadable otherwise.
-PluginFileCheck find_defined_symbol(const OpenElf& f, const char* symbol) {
+// What a symbol must be: code (a plugin's entry point) or data (a module's version string).
+enum class SymbolKind { kCode, kData };
+
+// Looks `symbol` up in every SHT_DYNSYM section. kOk when defined as `kind` (the entry in *found when
+// given); kNoEntry or kNotLoadable otherwise.
+PluginFileCheck find_defined_symbol(const OpenElf& f, const char* symbol, SymbolKind kind = SymbolKind::kCode,
+                                    GElf_Sym* found = nullptr) {
   PluginFileCheck extent = check_extent(f);
   if (!extent.ok()) return extent;
   Elf* elf = f.elf;
@@ -197,9 +214,13 @@ PluginFileCheck find_defined_symbol(const OpenElf& f, const char* symbol) {
         found_but = "its '" + std::string(symbol) + "' is an absolute symbol, not code";
       } else if (bind == STB_LOCAL) {
         found_but = "its '" + std::string(symbol) + "' is local, not exported";
-      } else if (type != STT_FUNC && type != STT_GNU_IFUNC && type != STT_NOTYPE) {
+      } else if (kind == SymbolKind::kCode && type != STT_FUNC && type != STT_GNU_IFUNC &&
+                 type != STT_NOTYPE) {
         found_but = "its '" + std::string(symbol) + "' is a data symbol, not a function";
+      } else if (kind == SymbolKind::kData && type != STT_OBJECT) {
+        found_but = "its '" + std::string(symbol) + "' is not a data symbol";
       } else {
+        if (found) *found = sym;
         return {};
       }
     }
@@ -232,10 +253,12 @@ bool exports_symbol(const std::string& path, const char* symbol, std::string* wh
   return c.ok();
 }
 
-PluginFileCheck check_plugin_file(const std::string& path, const char* symbol) {
+namespace {
+
+// The kind of file, then the ELF class, byte order, CPU and type of an opened candidate.
+PluginFileCheck check_loadable(const std::string& path, OpenElf& f) {
   PluginFileCheck c = check_plugin_path(path);
   if (!c.ok()) return c;
-  OpenElf f;
   c = open_elf(path, &f);
   if (!c.ok()) return c;
   GElf_Ehdr eh;
@@ -262,7 +285,47 @@ PluginFileCheck check_plugin_file(const std::string& path, const char* symbol) {
                        ? "an ELF object file (.o), not a shared object; link it with -shared"
                    : eh.e_type == ET_CORE ? "an ELF core dump, not a shared object"
                                           : "an ELF file that is not a shared object");
-  return find_defined_symbol(f, symbol);
+  return check_extent(f);
+}
+
+// The bytes of the data symbol `sym` as the file holds them (its section's file offset plus the
+// symbol's offset in that section), up to the first NUL. kNotLoadable when they are not in the file.
+PluginFileCheck read_symbol_text(const OpenElf& f, const GElf_Sym& sym, std::string* value) {
+  Elf_Scn* scn = elf_getscn(f.elf, sym.st_shndx);
+  GElf_Shdr sh;
+  if (!scn || !gelf_getshdr(scn, &sh))
+    return problem(PluginFileStatus::kNotLoadable,
+                   "corrupt ELF section header (libelf: " + libelf_error() + ")");
+  const auto size = static_cast<uint64_t>(f.size);
+  if (sh.sh_type == SHT_NOBITS || sym.st_value < sh.sh_addr || sym.st_value - sh.sh_addr > sh.sh_size ||
+      sym.st_size > sh.sh_size - (sym.st_value - sh.sh_addr))
+    return problem(PluginFileStatus::kNotLoadable, "its version symbol lies outside its section");
+  const uint64_t off = sh.sh_offset + (sym.st_value - sh.sh_addr);
+  if (off > size || sym.st_size > size - off)
+    return problem(PluginFileStatus::kNotLoadable, truncated(f.size, "its version symbol"));
+  std::string bytes(sym.st_size, '\0');
+  if (::pread(f.fd, bytes.data(), bytes.size(), static_cast<off_t>(off)) !=
+      static_cast<ssize_t>(bytes.size()))
+    return problem(PluginFileStatus::kUnreadable, errno_text(errno));
+  *value = bytes.substr(0, bytes.find('\0'));
+  return {};
+}
+
+}  // namespace
+
+PluginFileCheck check_plugin_file(const std::string& path, const char* symbol) {
+  OpenElf f;
+  const PluginFileCheck c = check_loadable(path, f);
+  return c.ok() ? find_defined_symbol(f, symbol) : c;
+}
+
+PluginFileCheck read_string_symbol(const std::string& path, const char* symbol, std::string* value) {
+  OpenElf f;
+  PluginFileCheck c = check_loadable(path, f);
+  GElf_Sym sym;
+  if (c.ok()) c = find_defined_symbol(f, symbol, SymbolKind::kData, &sym);
+  if (c.ok()) c = read_symbol_text(f, sym, value);
+  return c;
 }
 
 std::string describe_problem(const PluginFileCheck& c, const char* symbol) {

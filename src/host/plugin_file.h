@@ -41,6 +41,10 @@ struct PluginFileCheck {
 // Runs the checks above on `path` for entry symbol `symbol` (HB_CONTROLLER_ENTRY_SYMBOL), stopping at
 // the first problem. Opens a FIFO without blocking and never reads a device.
 PluginFileCheck check_plugin_file(const std::string& path, const char* symbol);
+// The same checks for a module whose version is a NUL-terminated char array exported as the data
+// symbol `symbol`, then the array's text read from the file (not loaded) into *value. kNoEntry when
+// the symbol is missing or not data; kNotLoadable when its bytes are not in the file.
+PluginFileCheck read_string_symbol(const std::string& path, const char* symbol, std::string* value);
 // Only the stat() part of check_plugin_file (kMissing, kInaccessible, kDirectory, kNotRegular):
 // what a lookup by name uses to decide whether a path is a candidate at all.
 PluginFileCheck check_plugin_path(const std::string& path);

@@ -1,17 +1,12 @@
 // The GL-free half of rendering: the camera maths of render/camera.h (look_at and a symmetric
 // perspective, as gluLookAt and gluPerspective define them, computed with Eigen; project() applies
-// both and the viewport), the Renderer base, and the loader of the OSMesa module. A process links
-// this without OSMesa (and so without LLVM).
-#include <dlfcn.h>
-#include <unistd.h>
+// both and the viewport) and the Renderer base. The module links this too; the loader of the module
+// is render/module_loader.cc.
+#include "render/camera.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <mutex>
-#include <stdexcept>
 
-#include "render/camera.h"
 #include "render/renderer.h"
 
 namespace hummingbird {
@@ -81,66 +76,5 @@ void Renderer::set_camera(const Camera& camera) { camera_ = camera; }
 Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
   return hummingbird::project(camera_, width_, height_, p);
 }
-
-namespace {
-
-using VersionFn = const char* (*)();
-using CreateFn = Renderer* (*)(int, int, char*, unsigned long);
-CreateFn g_create = nullptr;
-std::atomic<bool> g_loaded{false};
-
-std::string exe_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  std::string path(buf, static_cast<size_t>(n));
-  return path.substr(0, path.find_last_of('/'));
-}
-
-// dlopen()s the first module found; its version must be this program's.
-CreateFn open_module() {
-  const std::string dir = exe_dir();
-  const std::string name = "hummingbird_render.so";
-  std::string tried;
-  for (const std::string& path : {dir + "/" + name, dir + "/../" + name, dir + "/../../" + name,
-                                  dir + "/../lib/hummingbird/" + name,
-                                  std::string(HB_INSTALL_RENDER_DIR) + "/" + name}) {
-    if (::access(path.c_str(), F_OK) != 0) {
-      tried += "\n  " + path + ": not there";
-      continue;
-    }
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      tried += "\n  " + path + ": " + ::dlerror();
-      continue;
-    }
-    const auto version = reinterpret_cast<VersionFn>(::dlsym(handle, "hb_render_module_version"));
-    const auto create = reinterpret_cast<CreateFn>(::dlsym(handle, "hb_render_module_create"));
-    if (!version || !create || std::string(version()) != HB_VERSION) {
-      tried += "\n  " + path + ": not the rendering module of hummingbird " HB_VERSION;
-      ::dlclose(handle);
-      continue;
-    }
-    return create;  // Kept loaded for the life of the process.
-  }
-  throw std::runtime_error("the rendering module " + name + " was not found:" + tried);
-}
-
-}  // namespace
-
-std::unique_ptr<Renderer> load_renderer(int width, int height) {
-  static std::mutex mutex;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!g_create) g_create = open_module();
-    g_loaded = true;
-  }
-  char error[512] = "";
-  std::unique_ptr<Renderer> r(g_create(width, height, error, sizeof error));
-  if (!r) throw std::runtime_error(error);
-  return r;
-}
-
-bool renderer_loaded() { return g_loaded; }
 
 }  // namespace hummingbird

@@ -458,11 +458,11 @@ void OsmesaRenderer::read_rgb(std::vector<uint8_t>& out) const { out = impl_->rg
 }  // namespace
 }  // namespace hummingbird
 
-// The module's entry points, found by load_renderer() with dlsym. C++ types cross here: the module
-// is built with the program, from the same sources, and its version is checked before use.
-extern "C" __attribute__((visibility("default"))) const char* hb_render_module_version() {
-  return HB_VERSION;
-}
+// The module's entry points. C++ types cross here: the module is built with the program, from the
+// same sources. Its version is a data symbol that load_renderer() reads from the file before loading
+// it; hb_render_module_create is found with dlsym once the file is loaded.
+extern "C" __attribute__((visibility("default"))) const char hb_render_module_abi[] =
+    "hummingbird " HB_VERSION;
 extern "C" __attribute__((visibility("default"))) hummingbird::Renderer* hb_render_module_create(
     int width, int height, char* error, unsigned long error_size) {
   try {

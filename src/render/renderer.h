@@ -77,10 +77,15 @@ class Renderer {
 };
 
 // Loads the rendering module (once per process) and makes a width x height renderer. The module is
-// looked for beside the executable, one or two folders up (tests, benchmarks), and in the install prefix's
-// lib/hummingbird. Throws std::runtime_error naming every place tried and why, or when OSMesa
-// cannot make a context.
+// looked for at render_module_paths() only, and each file is checked before dlopen() (a regular
+// file, an ELF shared object for this CPU that is not cut short, its version string read from the
+// file equal to this program's), so a foreign file never runs code here. Throws std::runtime_error
+// naming every place tried and why, or when OSMesa cannot make a context.
 std::unique_ptr<Renderer> load_renderer(int width, int height);
+// Where a program in `program_dir` looks for hummingbird_render.so: a program of the build tree
+// (build/, build/tests, ...) in the build folder only; any other (an installed one, wherever its
+// prefix now is) in <program_dir>/../lib/hummingbird, then the configured prefix's lib/hummingbird.
+std::vector<std::string> render_module_paths(const std::string& program_dir);
 // Whether a process has loaded the rendering module (tests: commands that draw nothing must not).
 bool renderer_loaded();
 

@@ -802,6 +802,20 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
   return text;
 }
 
-Scene load_scene(const std::string& path) { return parse_scene(read_yaml_file(path, "scene file"), path); }
+std::string plugin_relative_to(const std::string& plugin, const std::string& file) {
+  const bool is_path = plugin.find('/') != std::string::npos ||
+                       (plugin.size() >= 3 && plugin.compare(plugin.size() - 3, 3, ".so") == 0);
+  struct stat st;
+  // A pipe (bash's <(...)) has no folder of its own: its paths stay relative to the working folder.
+  if (!is_path || plugin[0] == '/' || ::stat(file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return plugin;
+  const std::string::size_type slash = file.find_last_of('/');
+  return slash == std::string::npos ? plugin : file.substr(0, slash + 1) + plugin;
+}
+
+Scene load_scene(const std::string& path) {
+  Scene s = parse_scene(read_yaml_file(path, "scene file"), path);
+  s.controller.plugin = plugin_relative_to(s.controller.plugin, path);
+  return s;
+}
 
 }  // namespace hummingbird

@@ -146,6 +146,11 @@ struct Scene {
 // expected. Regular files and FIFOs (for example bash's <(...)) are read, up to kMaxSceneBytes;
 // directories and devices are refused without being read.
 Scene load_scene(const std::string& path);
+// A plugin path named in `file` (controller.plugin of a scene, controllers: of a sweep), as a path
+// to open: a relative path (one with a '/' or ending in .so, as resolve_plugin takes it) is joined to
+// the folder of `file`, like a sweep's scene:. A plugin name, an absolute path, or any path named in
+// a file that is not a regular file (a pipe) is returned as it is. load_scene() applies it.
+std::string plugin_relative_to(const std::string& plugin, const std::string& file);
 // The same from YAML text (path is used in messages only). For tests and the fuzzer. The text must hold
 // one YAML document within the caps above; duplicate keys anywhere in it are refused.
 Scene parse_scene(const std::string& yaml_text, const std::string& path);

@@ -267,6 +267,7 @@ void build_scenes(const Sweep& sweep, int controller, const std::vector<double>&
     }
   }
   *nominal = parse_scene(emit(doc), sweep.scene_path);
+  if (plugin.empty()) nominal->controller.plugin = sweep.base.controller.plugin;
   // The plant: explicit vehicle keys, then scales of the nominal mass, kF and kM.
   std::vector<std::pair<std::string, std::string>> keys = sweep.plant_vehicle;
   std::vector<int> from_axis(keys.size(), -1);
@@ -367,6 +368,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   try {
     s.scene_text = read_yaml_file(s.scene_path, "scene file");
     s.base = parse_scene(s.scene_text, s.scene_path);
+    s.base.controller.plugin = plugin_relative_to(s.base.controller.plugin, s.scene_path);
   } catch (const InputError& e) {
     r.fail(root["scene"], "scene", "the base scene is refused: " + std::string(e.what()));
   }
@@ -378,7 +380,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
       r.fail(c, "controllers", "at most " + std::to_string(kMaxSweepControllers) + " controllers");
     for (size_t i = 0; i < c.size(); ++i) {
       const std::string key = "controllers[" + std::to_string(i) + "]";
-      SweepController sc{r.string(c[i], key), c[i].Mark().line + 1, c[i].Mark().column + 1};
+      // A relative plugin path is relative to the sweep file, as scene: is.
+      SweepController sc{plugin_relative_to(r.string(c[i], key), path), c[i].Mark().line + 1,
+                         c[i].Mark().column + 1};
       for (const auto& other : s.controllers)
         if (other.plugin == sc.plugin) r.fail(c[i], key, "'" + sc.plugin + "' is listed twice");
       s.controllers.push_back(sc);

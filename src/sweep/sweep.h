@@ -42,7 +42,8 @@ struct SuccessCriterion {
 };
 
 struct SweepController {
-  std::string plugin;  // Name or path, as given ("" = the base scene's controller.plugin).
+  std::string plugin;  // Name, or path with a relative one joined to the sweep file's folder ("" = the
+                       // base scene's controller.plugin, resolved against the scene file).
   int line = 0, column = 0;
 };
 

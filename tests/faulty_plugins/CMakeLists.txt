@@ -10,3 +10,14 @@ add_library(throws MODULE throws.cc)
 target_link_libraries(throws PRIVATE hummingbird::sdk)
 set_target_properties(throws PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/faulty_plugins)
+# Would-be rendering modules that the loader must refuse: one of another version, one of this version
+# without the create function. Each has a constructor that writes the file $HB_TEST_MARKER, so a test
+# can tell whether any of its code ran.
+foreach(name wrong_render_version no_render_create)
+  add_library(${name} MODULE render_impostor.c)
+  target_compile_options(${name} PRIVATE -w)
+  set_target_properties(${name} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/faulty_plugins)
+endforeach()
+target_compile_definitions(wrong_render_version PRIVATE IMPOSTOR_VERSION="hummingbird 0.0.1-other")
+target_compile_definitions(no_render_create PRIVATE IMPOSTOR_VERSION="hummingbird ${HB_VERSION_STRING}")

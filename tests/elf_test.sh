@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Every ELF file the build makes and `cmake --install` puts in a prefix (the program, the rendering
+# module, plugins, test programs): no RUNPATH/RPATH entry that is empty or relative (glibc reads
+# both as the working folder; $ORIGIN-relative ones are fine), and, unless the build is a sanitizer
+# one (HARDENED=0), Debian's hardening: full RELRO (GNU_RELRO and BIND_NOW), the stack protector and
+# fortified libc calls in the program. Usage: elf_test.sh BUILD_DIR SOURCE_DIR HARDENED
+set -u
+build=$1; src=$2; hardened=$3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+. "$src/tests/cli_lib.sh"
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null || fail "cmake --install failed"
+
+# Every ELF file under the build (less CMake's own probes in CMakeFiles/) and the prefix.
+is_elf() { [ "$(head -c4 "$1" | od -An -c | tr -d ' ')" = '177ELF' ]; }
+files=()
+while IFS= read -r f; do is_elf "$f" && files+=("$f"); done < <(
+  find "$build" "$tmp/prefix" -type f -not -path '*/CMakeFiles/*' -not -name '*.a' -not -name '*.o')
+[ "${#files[@]}" -ge 10 ] && ok || fail "only ${#files[@]} ELF files found"
+for want in "$build/hummingbird" "$build/hummingbird_render.so" "$tmp/prefix/bin/hummingbird" \
+  "$tmp/prefix/lib/hummingbird/hummingbird_render.so" "$tmp/prefix/lib/hummingbird/plugins/lqr_hover.so"; do
+  [ -f "$want" ] && ok || fail "$want is missing (the checks below would not see it)"
+done
+
+# runpath_problem FILE: the bad RUNPATH/RPATH entries of FILE, one per line ("" when none).
+runpath_problem() {
+  readelf -d "$1" 2>/dev/null | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]$/\2/p' |
+    awk -F: '{ for (i = 1; i <= NF; i++) if ($i == "" || ($i !~ /^\// && $i !~ /^\$ORIGIN(\/|$)/))
+                 print "entry " i " of [" $0 "] is " ($i == "" ? "empty" : "relative") }'
+}
+# The check can fail: an empty entry and a relative one are caught.
+printf 'int f(void) { return 1; }\n' >"$tmp/f.c"
+cc -shared -fPIC -o "$tmp/padded.so" "$tmp/f.c" -Wl,-rpath,/usr/lib: &&
+  [ -n "$(runpath_problem "$tmp/padded.so")" ] && ok || fail "an empty RUNPATH entry is not caught"
+cc -shared -fPIC -o "$tmp/rel.so" "$tmp/f.c" -Wl,-rpath,lib &&
+  [ -n "$(runpath_problem "$tmp/rel.so")" ] && ok || fail "a relative RUNPATH entry is not caught"
+cc -shared -fPIC -o "$tmp/origin.so" "$tmp/f.c" '-Wl,-rpath,$ORIGIN/../lib:/usr/lib' &&
+  [ -z "$(runpath_problem "$tmp/origin.so")" ] && ok || fail "an \$ORIGIN RUNPATH entry is refused"
+for f in "${files[@]}"; do
+  p=$(runpath_problem "$f")
+  [ -z "$p" ] && ok || fail "$f: $p"
+done
+
+# Full RELRO: a GNU_RELRO segment and immediate binding (BIND_NOW, or NOW in FLAGS/FLAGS_1).
+full_relro() {
+  readelf -lW "$1" 2>/dev/null | grep -q GNU_RELRO &&
+    readelf -d "$1" 2>/dev/null | grep -qE '\(BIND_NOW\)|\(FLAGS(_1)?\).* NOW'
+}
+cc -shared -fPIC -o "$tmp/lazy.so" "$tmp/f.c" -Wl,-z,lazy -Wl,-z,norelro &&
+  ! full_relro "$tmp/lazy.so" && ok || fail "a lazily bound library passes for full RELRO"
+# A symbol the dynamic symbol table imports.
+imports() { readelf --dyn-syms -W "$1" 2>/dev/null | awk '$7 == "UND" { print $8 }' | grep -qE "$2"; }
+if [ "$hardened" = 1 ]; then
+  for f in "${files[@]}"; do full_relro "$f" && ok || fail "$f: not full RELRO (no GNU_RELRO or BIND_NOW)"; done
+  for f in "$build/hummingbird" "$build/hummingbird_render.so" "$build/plugins/lqr_hover.so"; do
+    imports "$f" '^__stack_chk_fail(@|$)' && ok || fail "$f: no stack protector (__stack_chk_fail)"
+  done
+  for f in "$build/hummingbird" "$build/hummingbird_render.so"; do
+    imports "$f" '^__[a-z_]+_chk(@|$)' && ok || fail "$f: no fortified libc call (__*_chk)"
+  done
+  cc -shared -fPIC -fno-stack-protector -O2 -o "$tmp/plain.so" "$tmp/f.c" &&
+    ! imports "$tmp/plain.so" '^__stack_chk_fail(@|$)' && ok || fail "the stack protector check cannot fail"
+fi
+
+echo "elf: $passes passed, $fails failed"
+[ "$fails" -eq 0 ]
