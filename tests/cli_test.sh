@@ -263,12 +263,12 @@ for stray in "$inst/bin" "$inst" "$tmp"; do cp "$build/hummingbird_render.so" "$
 render_case() {  # NAME EXPECTED-TEXT: a drawing run with $mod as it is now.
   rm -rf "$tmp/rc" "$tmp/marker"
   expect_status 0 "module $1" -- env HB_TEST_MARKER="$tmp/marker" timeout 60 "$inst/bin/hummingbird" run \
-    "$src/scenes/hover.yaml" --duration 0.2 --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-movie --no-plots
+    "$src/scenes/hover.yaml" --duration 0.2 --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-plots
   expect_message "module $1" "$2"
   expect_message "module $1 says where it looked" "; looked for:"
   grep -q "^  $mod: " "$tmp/err" && ok || fail "module $1: $mod not named: $(cat "$tmp/err")"
   [ -s "$tmp/rc/state.csv" ] && grep -q '"frames": 0' "$tmp/rc/summary.json" && ok || fail "module $1: no summary"
-  [ ! -e "$tmp/rc/frames" ] || [ -z "$(ls "$tmp/rc/frames")" ] && ok || fail "module $1: frames written"
+  [ ! -e "$tmp/rc/frames" ] && [ ! -e "$tmp/rc/movie.partial.mp4" ] && [ ! -e "$tmp/rc/movie.mp4" ] && ok || fail "module $1: frames/ or a movie made"
 }
 render_case missing "the rendering module hummingbird_render.so was not found; looked for:"
 head -c 20000 "$build/hummingbird_render.so" >"$mod"
@@ -291,7 +291,7 @@ render_case "without create" "$mod: not a Hummingbird rendering module: it has n
 # The real module there is used: frames.
 cp "$build/hummingbird_render.so" "$mod"
 expect_status 0 "installed module" -- "$inst/bin/hummingbird" run "$src/scenes/hover.yaml" --duration 0.2 \
-  --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-movie --no-plots
+  --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-plots
 [ "$(ls "$tmp/rc/frames" | wc -l)" -gt 0 ] && ok || fail "installed module: no frames: $(cat "$tmp/err")"
 
 echo "$passes passed, $fails failed"

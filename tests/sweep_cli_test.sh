@@ -271,8 +271,8 @@ expect_message "sweep create() time limit" "create() did not return within contr
 [ $(( $(date +%s) - t0 )) -lt 10 ] && ok || fail "sweep create() time limit: not enforced in time"
 
 # --- --keep failures keeps the 100 failing flights of lowest index, for any --jobs; says the size first
-printf 'name: many\nsimulation: {duration: 0.05, dt: 0.01}\n' >"$tmp/base_many.yaml"
-printf 'scene: base_many.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 111}}\nsuccess: {position: 0.5, angle: 0.5, by: 1}\n' >"$tmp/many.yaml"
+printf 'name: many\ninitial_state: {o: [0.5, 0, 0]}\nsimulation: {duration: 0.05, dt: 0.01}\n' >"$tmp/base_many.yaml"
+printf 'scene: base_many.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 111}}\nsuccess: {position: 0.01, angle: 0.01, by: 0.04}\n' >"$tmp/many.yaml"
 for j in 1 2; do
   expect_status 0 "keep cap, jobs $j" -- "$hb" sweep "$tmp/many.yaml" --jobs $j --out "$tmp/many$j"
   expect_message "keep cap, jobs $j" "111 flights of about 6 samples; $tmp/many$j/flights/ keeps the failing flights of lowest index, at most 100 ("

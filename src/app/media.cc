@@ -282,6 +282,8 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   const auto start = std::chrono::steady_clock::now();
   MediaResult result;
   const int W = scene.output.width, H = scene.output.height;
+  // The module first: a run whose module is refused makes no frames/ and starts no ffmpeg.
+  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
   const std::string frames_dir = dir + "/frames";
   std::error_code ec;
   if (options.frames && (!fs::create_directories(frames_dir, ec) && ec)) {
@@ -338,7 +340,6 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     }
   }
 
-  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
   Renderer& renderer = *renderer_ptr;
   const Eigen::Vector3d target = scene_target(scene);
   const MovieView view = plan_movie(scene, frames, target);

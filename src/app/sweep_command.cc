@@ -139,9 +139,19 @@ class KeptFailures {
   std::set<long> kept_, dropped_;
 };
 
-// Bytes of one state.csv row, about: 21 columns of shortest round-trip numbers (measured on
-// roa_tilt's flights: 0.42 MB for 1001 rows).
-constexpr double kStateRowBytes = 420;
+// Bytes of one state.csv row, about: 21 columns of shortest round-trip numbers (measured on the
+// hover flight: 515 085 bytes for its header and 1001 rows).
+constexpr double kStateRowBytes = 515;
+
+// A size in megabytes as "0.516 MB", "51.6 MB" or "1.1 GB".
+std::string size_text(double mb) {
+  char buf[32];
+  if (mb >= 1000)
+    std::snprintf(buf, sizeof buf, "%.1f GB", mb / 1000);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g MB", mb);
+  return buf;
+}
 
 // Before the flights: how much flights/ may take (each kept flight's state.csv, from the base
 // scene's samples), for a sweep that would otherwise fill a disk unannounced.
@@ -150,11 +160,10 @@ void announce_kept_size(const Sweep& sweep, const std::string& keep, const std::
   const long rows = sweep.base.simulation.samples();
   const double flight_mb = rows * kStateRowBytes / 1e6;
   const long n = keep == "all" ? sweep.flights() : std::min<long>(sweep.flights(), kMaxKeptFailures);
-  std::fprintf(stderr,
-               "%s%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%.3g MB each, up to %.3g MB)\n",
-               kWho, sweep.flights(), rows, shown.c_str(),
-               keep == "all" ? "every flight:" : "the failing flights of lowest index, at most", n, flight_mb,
-               n * flight_mb);
+  std::fprintf(stderr, "%s%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%s each, up to %s)\n", kWho,
+               sweep.flights(), rows, shown.c_str(),
+               keep == "all" ? "every flight:" : "the failing flights of lowest index, at most", n,
+               size_text(flight_mb).c_str(), size_text(n * flight_mb).c_str());
 }
 
 // What the ranks say to each other (MPI tags).
