@@ -40,6 +40,23 @@ for f in "${files[@]}"; do
   [ -z "$p" ] && ok || fail "$f: $p"
 done
 
+# What an empty entry would do: libraries of the program's names in the working folder, each with a
+# constructor that leaves a mark, are never loaded by `hummingbird --version` (built or installed).
+mkdir -p "$tmp/wd"
+printf '#include <stdio.h>\n__attribute__((constructor)) static void m(void) { FILE* f = fopen("%s", "w"); if (f) fclose(f); }\n' \
+  "$tmp/marker" >"$tmp/mark.c"
+for lib in $(readelf -d "$build/hummingbird" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
+  cc -shared -fPIC -o "$tmp/wd/$lib" "$tmp/mark.c"
+done
+for prog in "$build/hummingbird" "$tmp/prefix/bin/hummingbird"; do
+  rm -f "$tmp/marker"
+  env -C "$tmp/wd" "$prog" --version >/dev/null 2>&1
+  [ ! -e "$tmp/marker" ] && ok || fail "$prog --version loaded a library from the working folder"
+done
+cc -shared -fPIC -o "$tmp/mark.so" "$tmp/mark.c"
+env -C "$tmp/wd" LD_PRELOAD="$tmp/mark.so" "$build/hummingbird" --version >/dev/null 2>&1
+[ -e "$tmp/marker" ] && ok || fail "the working folder's marker library cannot leave its mark"
+
 # Full RELRO: a GNU_RELRO segment and immediate binding (BIND_NOW, or NOW in FLAGS/FLAGS_1).
 full_relro() {
   readelf -lW "$1" 2>/dev/null | grep -q GNU_RELRO &&
