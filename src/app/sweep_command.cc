@@ -160,8 +160,8 @@ void announce_kept_size(const Sweep& sweep, const std::string& keep, const std::
   const long rows = sweep.base.simulation.samples();
   const double flight_mb = rows * kStateRowBytes / 1e6;
   const long n = keep == "all" ? sweep.flights() : std::min<long>(sweep.flights(), kMaxKeptFailures);
-  std::fprintf(stderr, "%s%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%s each, up to %s)\n", kWho,
-               sweep.flights(), rows, shown.c_str(),
+  std::fprintf(stderr, "%s%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%s each, up to %s)\n",
+               kWho, sweep.flights(), rows, shown.c_str(),
                keep == "all" ? "every flight:" : "the failing flights of lowest index, at most", n,
                size_text(flight_mb).c_str(), size_text(n * flight_mb).c_str());
 }
