@@ -33,6 +33,15 @@ TEST(Scene, HoverSceneIsHomeworkProblem4) {
 }
 
 // If this fails, output.antialias is not read (on unless the scene says false).
+// If this fails, the ground is on without being asked for, or its height is not the one given.
+TEST(Scene, GroundOffByDefault) {
+  EXPECT_FALSE(parse_scene("name: a", "t.yaml").ground.on);
+  const Scene s = parse_scene("initial_state: {theta_deg: [0, -30, 0]}\nground: {height: 0.3}", "t.yaml");
+  EXPECT_TRUE(s.ground.on);
+  EXPECT_EQ(s.ground.height, 0.3);  // Rotor 1 is 0.05 m above it.
+  EXPECT_TRUE(load_scene(std::string(HB_SOURCE_DIR) + "/scenes/hover.yaml").ground.on == false);
+}
+
 TEST(Scene, AntialiasKey) {
   EXPECT_TRUE(parse_scene("name: a", "t.yaml").output.antialias);
   EXPECT_FALSE(parse_scene("output: {antialias: false}", "t.yaml").output.antialias);
@@ -162,6 +171,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"output:\n  width: 641\n", "output", 2, "even width"},
         BadCase{"output:\n  fps: 30\n  antialias: 2x\n", "output.antialias", 3, "true or false"},
         BadCase{"bogus: 1\n", "bogus", 1, "unknown key"},
+        BadCase{"ground: {heigth: 1}\n", "ground.heigth", 1, "did you mean 'height'"},
+        BadCase{"ground: 3\n", "ground", 1, "mapping"},
+        BadCase{"ground: {}\n", "ground.height", 1, "missing"},
+        BadCase{"ground:\n  height: .inf\n", "ground.height", 2, "finite number"},
+        BadCase{"ground:\n  height: low\n", "ground.height", 2, "finite number"},
+        BadCase{"ground:\n  height: [1]\n", "ground.height", 2, "expected a number"},
+        BadCase{"initial_state: {o: [0, 0, 2]}\nground:\n  height: 1\n", "ground.height", 3,
+                "starts below the ground: its lowest point (hub or rotor centre) is at o3 = 2 m"},
+        // Tilted 30 degrees: the hub is above, rotor 1 (0.5 m out) is 0.25 m lower.
+        BadCase{"initial_state: {theta_deg: [0, -30, 0]}\nground:\n  height: 0.2\n", "ground.height", 3,
+                "starts below the ground"},
         BadCase{"controller:\n  config: {k: \"\xae\"}\n", "controller.config", 2, "UTF-8"},
         BadCase{"", "", 0, "empty"}));
 
@@ -512,6 +532,7 @@ std::vector<NumericKey> numeric_keys() {
         {std::string("sensors.noise_std.") + k, std::string("sensors: {noise_std: {") + k + ": @}}\n"});
   keys.push_back({"sensors.delay_samples", "sensors: {delay_samples: @}\n"});
   keys.push_back({"sensors.seed", "sensors: {seed: @}\n"});
+  keys.push_back({"ground.height", "ground: {height: @}\n"});
   return keys;
 }
 

@@ -37,7 +37,7 @@ whole_rows "jobs 1" "$tmp/j1/results.csv"
 awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$tmp/j1/results.csv" && ok || fail "rows not in index order"
 grep -q '"status": "completed"' "$tmp/j1/sweep.json" && ok || fail "sweep.json: status"
 # --keep failures (the default): flights/<i>/ for exactly the failed rows.
-want=$(awk -F, 'NR>1 && ($5 != "completed" || $6 != 1) {print $1}' "$tmp/j1/results.csv" | sort -n | tr '\n' ' ')
+want=$(awk -F, 'NR>1 && ($5 != "completed" || $7 != 1) {print $1}' "$tmp/j1/results.csv" | sort -n | tr '\n' ' ')
 got=$(ls "$tmp/j1/flights" 2>/dev/null | sort -n | tr '\n' ' ')
 [ "$want" = "$got" ] && ok || fail "--keep failures: flights/ holds '$got', failures are '$want'"
 for i in $got; do [ -s "$tmp/j1/flights/$i/state.csv" ] && [ -s "$tmp/j1/flights/$i/summary.json" ] && ok || fail "flights/$i incomplete"; done
@@ -155,10 +155,10 @@ success: {position: 0.3, angle: 0.05, by: 1.5}
 YAML
 expect_status 0 "diverge" -- "$hb" sweep "$tmp/diverge.yaml" --out "$tmp/div" --quiet
 [ "$(($(wc -l <"$tmp/div/results.csv") - 1))" -eq 8 ] && ok || fail "diverge: expected 8 rows"
-grep -q '^6,hover_feedforward,40,1,diverged,0,' "$tmp/div/results.csv" && ok || fail "diverge: flight 6 not diverged: $(cat "$tmp/div/results.csv")"
+grep -q '^6,hover_feedforward,40,1,diverged,diverged,0,' "$tmp/div/results.csv" && ok || fail "diverge: flight 6 not diverged: $(cat "$tmp/div/results.csv")"
 [ -d "$tmp/div/flights/6" ] && ok || fail "diverge: flights/6 not kept"
 grep -q '"diverged": ' "$tmp/div/sweep.json" && ok || fail "diverge: sweep.json counts lack diverged"
-grep -q '^4,hover_feedforward,0,1,completed,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
+grep -q '^4,hover_feedforward,0,1,completed,success,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
 
 # --- A hung controller: the flight is a controller_error, the sweep stops with what is done ---------
 printf 'name: b\nsimulation: {duration: 1, dt: 0.01}\ncontroller: {time_limit: 0.3}\n' >"$tmp/base_hang.yaml"
@@ -172,7 +172,7 @@ vary:
 YAML
 expect_status 1 "hung controller" -- "$hb" sweep "$tmp/hang.yaml" --out "$tmp/hang" --quiet --jobs 1
 expect_message "hung controller" "did not return within controller.time_limit = 0.3 s"
-grep -q '^3,slow,0,controller_error,0,' "$tmp/hang/results.csv" && ok || fail "hung: flight 3 not recorded: $(cat "$tmp/hang/results.csv")"
+grep -q '^3,slow,0,controller_error,error,0,' "$tmp/hang/results.csv" && ok || fail "hung: flight 3 not recorded: $(cat "$tmp/hang/results.csv")"
 grep -q '"status": "stopped"' "$tmp/hang/sweep.json" && ok || fail "hung: sweep.json status"
 
 # --- Plots: a map for a 2-axis grid, success and settle time for 1 axis, a scatter for random -------
@@ -260,7 +260,7 @@ expect_message "same controller name twice" "has the same name as controllers[0]
 # A flight that ends before success.by has no window to judge: not a success.
 printf 'scene: base.yaml\nvary:\n  - key: simulation.duration\n    grid: {from: 0.1, to: 1, count: 2}\nsuccess: {position: 0.5, angle: 0.5, by: 0.9}\n' >"$tmp/short.yaml"
 expect_status 0 "flight shorter than by" -- "$hb" sweep "$tmp/short.yaml" --out "$tmp/out_short" --quiet
-awk -F, 'NR==2 { exit !($4 == "completed" && $5 == "0") }' "$tmp/out_short/results.csv" && ok || fail "a flight shorter than by counted: $(sed -n 2p "$tmp/out_short/results.csv")"
+awk -F, 'NR==2 { exit !($4 == "completed" && $5 == "near_miss" && $6 == "0") }' "$tmp/out_short/results.csv" && ok || fail "a flight shorter than by counted: $(sed -n 2p "$tmp/out_short/results.csv")"
 # create() is held to controller.time_limit in a sweep too.
 printf 'scene: base.yaml\ncontrollers: [%s]\nvary:\n  - {key: vehicle.mass, grid: {from: 0.45, to: 0.55, count: 2}}\n' "$build/tests/faulty_plugins/slow_create.so" >"$tmp/slowcreate.yaml"
 sed 's/^controller:.*//' "$tmp/base.yaml" >"$tmp/base_tl.yaml"; printf 'controller: {time_limit: 0.5}\n' >>"$tmp/base_tl.yaml"

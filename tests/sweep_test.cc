@@ -1,9 +1,7 @@
 // The sweep module: grid order, counter-based random values, setting scene keys (theta_deg on a
-// radian base), the plant error leaving the nominal vehicle alone, and the success criterion.
+// radian base), the plant error leaving the nominal vehicle alone, and the success criterion; the
+// target (flight/target.h), the verdicts and the ground.
 #include "sweep/sweep.h"
-
-#include "flight/flight.h"
-#include "host/plugin_host.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +9,11 @@
 #include <cstdio>
 #include <fstream>
 #include <thread>
+
+#include "core/euler_ode.h"
+#include "flight/flight.h"
+#include "flight/target.h"
+#include "host/plugin_host.h"
 
 namespace hummingbird {
 namespace {
@@ -182,6 +185,209 @@ TEST(Sweep, RefusesAKeyTheSceneSchemaRejectsAtTheSweepLine) {
     EXPECT_EQ(e.key(), "vary[0].key");
     EXPECT_NE(std::string(e.what()).find("did you mean 'mass'"), std::string::npos) << e.what();
   }
+}
+
+// A trajectory of samples dt apart whose state at sample i is x(i).
+template <class F>
+RunResult synthetic(int samples, double dt, F x) {
+  RunResult r;
+  for (int i = 0; i < samples; ++i) {
+    Sample s{i * dt, x(i), Eigen::Matrix3d::Identity(), {}, Eigen::Vector4d::Zero(), State12::Zero()};
+    s.input.u_desired = s.input.s_desired = s.input.s = s.input.u = s.input.sigma = Eigen::Vector4d::Zero();
+    r.trajectory.push_back(s);
+  }
+  return r;
+}
+
+// If this fails, run, sweeps and frames could disagree about where a flight should end: the target
+// is o_des and yaw of controller.config, z_des for o3, else the origin with yaw 0.
+TEST(Target, FromTheControllersConfig) {
+  Scene scene = parse_scene("name: t\n", "t.yaml");
+  Target t = flight_target(scene);
+  EXPECT_EQ(t.o, Eigen::Vector3d::Zero());
+  EXPECT_EQ(t.yaw, 0);
+  scene.controller.config_json = R"({"o_des": [1, -2, -3], "yaw": 0.5})";
+  t = flight_target(scene);
+  EXPECT_EQ(t.o, Eigen::Vector3d(1, -2, -3));
+  EXPECT_EQ(t.yaw, 0.5);
+  scene.controller.config_json = R"({"z_des": -1.5, "kp_z": 4})";
+  t = flight_target(scene);
+  EXPECT_EQ(t.o, Eigen::Vector3d(0, 0, -1.5));
+  scene.controller.config_json = R"({"o_des": [1, "x", 3], "yaw": "north"})";  // A plugin refuses these.
+  t = flight_target(scene);
+  EXPECT_EQ(t.o, Eigen::Vector3d(1, 0, 3));
+  EXPECT_EQ(t.yaw, 0);
+}
+
+// If this fails, the attitude error is not the angle of the rotation between the two attitudes: it
+// would see yaw 2 pi - 0.001 as 6.28 rad from yaw 0, or miss a tilt hidden in the Euler angles.
+TEST(Target, AttitudeErrorIsTheRotationAngle) {
+  Target t;
+  State12 x = State12::Zero();
+  x(kTheta) = 2 * M_PI - 0.001;
+  EXPECT_NEAR(attitude_error(x, t), 0.001, 1e-12);
+  t.yaw = 0.3;
+  x(kTheta) = 0.3;
+  EXPECT_NEAR(attitude_error(x, t), 0, 1e-15);
+  x(kTheta + 2) = 0.2;  // Rolled 0.2 rad about x at the target's yaw.
+  EXPECT_NEAR(attitude_error(x, t), 0.2, 1e-14);
+  t.yaw = 0;
+  x << 0, 0, 0, M_PI, 0, M_PI, 0, 0, 0, 0, 0, 0;  // yaw pi and roll pi: a pitch of pi, upside down.
+  EXPECT_NEAR(attitude_error(x, t), M_PI, 1e-12);
+  // Against an independent formula: acos((trace(R_des^T R) - 1) / 2), away from 0 and pi.
+  for (const Eigen::Vector3d& th : {Eigen::Vector3d(0.4, -0.3, 1.1), Eigen::Vector3d(-2.5, 0.7, 0.2)}) {
+    x.segment<3>(kTheta) = th;
+    t.yaw = -0.8;
+    const Eigen::Matrix3d Rrel = R_ZYX(t.yaw, 0.0, 0.0).transpose() * R_ZYX(th(0), th(1), th(2));
+    EXPECT_NEAR(attitude_error(x, t), std::acos((Rrel.trace() - 1) / 2), 1e-12);
+  }
+  x(kTheta + 1) = std::nan("");
+  EXPECT_TRUE(std::isnan(attitude_error(x, t)));
+  EXPECT_FALSE(within(x, t, {1e9, 1e9}));
+}
+
+// If this fails, settling is measured against something else than the target: a flight that fell
+// 430 m and lies still at its last sample would "settle" there (the old settle_time_1cm).
+TEST(Target, ACrashNeverSettles) {
+  const RunResult fell = synthetic(1001, 0.01, [](int i) {
+    State12 x = State12::Zero();
+    x(kO + 2) = 0.5 * 9.81 * (i * 0.01) * (i * 0.01);
+    x(kW) = -180;
+    return x;
+  });
+  Scene scene = parse_scene("name: t\n", "t.yaml");
+  TargetReport r = target_report(scene, fell);
+  EXPECT_FALSE(r.reached);
+  EXPECT_FALSE(r.settle_time);
+  EXPECT_NEAR(*r.final_position_error, 490.5, 1e-9);
+  // Arriving at t = 4 and staying: settles at 4, reached.
+  const RunResult arrived = synthetic(1001, 0.01, [](int i) {
+    State12 x = State12::Zero();
+    x(kO) = i < 400 ? 1.0 : 0.009;
+    x(kTheta + 2) = i < 300 ? 0.5 : 0.0099;
+    return x;
+  });
+  r = target_report(scene, arrived);
+  EXPECT_TRUE(r.reached);
+  EXPECT_DOUBLE_EQ(*r.settle_time, 4.0);
+  EXPECT_NEAR(*r.final_attitude_error, 0.0099, 1e-15);
+  // The same samples from a flight that stopped early: it has no end to stay at.
+  RunResult stopped = arrived;
+  stopped.outcome = Outcome::kControllerError;
+  EXPECT_FALSE(target_report(scene, stopped).reached);
+  // Outside at the very last sample only: never settled.
+  RunResult left = arrived;
+  left.trajectory.back().x(kO + 1) = 0.02;
+  EXPECT_FALSE(target_report(scene, left).settle_time);
+  // The target moved by the config: the same flight is now far from it.
+  scene.controller.config_json = R"({"o_des": [0, 0, -1]})";
+  r = target_report(scene, arrived);
+  EXPECT_FALSE(r.reached);
+  EXPECT_NEAR(*r.final_position_error, std::hypot(0.009, 1.0), 1e-12);
+  EXPECT_FALSE(target_report(scene, RunResult{}).final_position_error);
+}
+
+// If this fails, a flight that ended a long way off is drawn and counted like a near miss, or a
+// crash, divergence or error is counted as something else.
+TEST(Verdict, EachStatusAndDistance) {
+  const SuccessCriterion c{0.01, 0.02, 5};
+  FlightMetrics m;
+  m.success = true;
+  EXPECT_STREQ(flight_verdict("completed", m, c), "success");
+  m.success = false;
+  m.final_position_error = 0.1;  // Exactly 10x: still near.
+  m.final_angle_error = 0.2;
+  EXPECT_STREQ(flight_verdict("completed", m, c), "near_miss");
+  m.final_position_error = 0.1000001;
+  EXPECT_STREQ(flight_verdict("completed", m, c), "far");
+  m.final_position_error = 0.05;
+  m.final_angle_error = 0.21;
+  EXPECT_STREQ(flight_verdict("completed", m, c), "far");
+  m.final_angle_error = std::nan("");
+  EXPECT_STREQ(flight_verdict("completed", m, c), "far");
+  m.final_position_error = 130;  // A tumble 130 m away.
+  m.final_angle_error = 0;
+  EXPECT_STREQ(flight_verdict("completed", m, c), "far");
+  m.success = true;  // The status decides first.
+  EXPECT_STREQ(flight_verdict("crashed", m, c), "crashed");
+  EXPECT_STREQ(flight_verdict("diverged", m, c), "diverged");
+  for (const char* s : {"controller_error", "rejected", "output_error"})
+    EXPECT_STREQ(flight_verdict(s, m, c), "error");
+  EXPECT_EQ(kVerdicts.size(), 6u);
+}
+
+// If this fails, results.csv's final_angle_error is not the rotation angle summary.json reports, or
+// the criterion judges the Euler angles (a yaw of 2 pi - 0.005 would never succeed).
+TEST(Verdict, CriterionOnTheRotationAngle) {
+  const RunResult r = synthetic(101, 0.1, [](int i) {
+    State12 x = State12::Zero();
+    x(kTheta) = 2 * M_PI - 0.005;
+    return x;
+  });
+  const FlightMetrics m = flight_metrics(r, Target{}, {0.01, 0.01, 5});
+  EXPECT_TRUE(m.success);
+  EXPECT_NEAR(m.final_angle_error, 0.005, 1e-12);
+  EXPECT_DOUBLE_EQ(m.settle_time, 0);
+}
+
+// If this fails, the ground check misses a rotor that touches it while the hub is above, names the
+// wrong point, reports the wrong speed, or fires with the ground off or exactly at the ground.
+TEST(Ground, HubOrRotorCentreBelowIt) {
+  Scene scene = parse_scene("name: g\nground: {height: 0.5}\n", "g.yaml");
+  ASSERT_TRUE(scene.ground.on);
+  State12 x = State12::Zero();
+  x(kO + 2) = 0.5;  // On the ground: not below it.
+  EXPECT_EQ(ground_crash(scene, 1, x, Eigen::Matrix3d::Identity()), "");
+  x(kO + 2) = 0.52;
+  x(kV + 2) = 3;
+  x(kV) = 4;
+  EXPECT_EQ(
+      ground_crash(scene, 1.25, x, Eigen::Matrix3d::Identity()),
+      "crashed at t = 1.25 s: the hub centre is 0.02 m below the ground (ground.height = 0.5 m, z down), "
+      "impact speed 5 m/s");
+  // Pitched nose down so that rotor 1 (on +x of frame 1) dips below while the hub stays above:
+  // Ry(theta2) takes +x of frame 1 to (cos theta2, 0, -sin theta2), so theta2 < 0 points it down (+z).
+  x = State12::Zero();
+  x(kO + 2) = 0.45;
+  const double pitch = -0.5;
+  x(kW + 1) = -2;  // Pitching on: rotor 1 moves at |w2| arm.
+  const Eigen::Matrix3d R = R_ZYX(0.0, pitch, 0.0);
+  const double arm = scene.vehicle.rotors[0].position.x();
+  ASSERT_GT(arm, 0);
+  const std::string m = ground_crash(scene, 2, x, R);
+  EXPECT_NE(m.find("the centre of rotor 1 is"), std::string::npos) << m;
+  char speed[64];
+  std::snprintf(speed, sizeof speed, "impact speed %g m/s", 2 * arm);
+  EXPECT_NE(m.find(speed), std::string::npos) << m;
+  std::snprintf(speed, sizeof speed, "is %g m below", 0.45 + arm * std::sin(-pitch) - 0.5);
+  EXPECT_NE(m.find(speed), std::string::npos) << m;
+  scene.ground.on = false;
+  EXPECT_EQ(ground_crash(scene, 2, x, R), "");
+}
+
+// If this fails, a flight through the ground goes on (or stops without saying when and how fast):
+// zero thrust from o3 = 0 onto the ground at 1 m must end at the first sample past t = sqrt(2 / g).
+TEST(Ground, AFallEndsAsCrashed) {
+  const Scene scene = parse_scene(
+      "name: fall\nground: {height: 1}\ncontroller: {plugin: hover_feedforward, config: {ubar: [0, 0, 0, "
+      "0]}}\n"
+      "simulation: {duration: 2, dt: 0.01}\n",
+      "fall.yaml");
+  const ControllerPlugin plugin(resolve_plugin("hover_feedforward", HB_BUILD_DIR));
+  auto c = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  const RunResult r = simulate(scene, *c);
+  ASSERT_EQ(r.outcome, Outcome::kCrashed) << r.message;
+  EXPECT_STREQ(to_string(r.outcome), "crashed");
+  const double g = scene.vehicle.g, t_hit = std::sqrt(2 / g);
+  const double t_end = std::ceil(t_hit / 0.01) * 0.01;
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_NEAR(r.trajectory.back().t, t_end - 0.01, 1e-9);  // The last sample above the ground.
+  char want[64];
+  std::snprintf(want, sizeof want, "crashed at t = %g s", t_end);
+  EXPECT_NE(r.message.find(want), std::string::npos) << r.message;
+  const size_t at = r.message.find("impact speed ");
+  ASSERT_NE(at, std::string::npos) << r.message;
+  EXPECT_NEAR(std::strtod(r.message.c_str() + at + 13, nullptr), g * t_end, 1e-4) << r.message;
 }
 
 }  // namespace

@@ -68,6 +68,19 @@ void check_frame_count(const Scene& scene, bool duration_overridden) {
             "--no-frames --no-movie");
 }
 
+// "reached the target at t = ... s", or "did not reach the target (final distance ... m)".
+std::string target_line(const TargetReport& t) {
+  char buf[128];
+  if (t.reached)
+    std::snprintf(buf, sizeof buf, "reached the target at t = %g s", *t.settle_time);
+  else if (t.final_position_error)
+    std::snprintf(buf, sizeof buf, "did not reach the target (final distance %.4g m)",
+                  *t.final_position_error);
+  else
+    std::snprintf(buf, sizeof buf, "did not reach the target (no sample was flown)");
+  return buf;
+}
+
 }  // namespace
 
 std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugin& plugin, const Scene& scene,
@@ -291,6 +304,9 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   for (std::string& w : warnings) w = folder.display(w);
   final_result.message = message;
   nlohmann::json summary = summary_json(scene, controller_name, final_result);
+  // The target as the flight left it: a failure to render or plot afterwards does not undo it.
+  const TargetReport target = target_report(scene, result);
+  summary["target"] = target_json(target);
   if (!stage.empty()) summary["stage"] = stage;
   summary["frames"] = media.frames_written;
   summary["movie"] = media.movie_written;
@@ -300,8 +316,9 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   if (!final_result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", message.c_str());
   if (!finish(summary)) return kExitRunFailed;
 
-  std::printf("%s: %s with %s, %zu samples in %.3f s wall\n", scene.name.c_str(), to_string(outcome),
-              controller_name.c_str(), result.trajectory.size(), result.wall_time_s);
+  std::printf("%s: %s with %s, %s; %zu samples in %.3f s wall\n", scene.name.c_str(), to_string(outcome),
+              controller_name.c_str(), target_line(target).c_str(), result.trajectory.size(),
+              result.wall_time_s);
   std::printf("outputs: %s/state.csv, %s/summary.json", shown.c_str(), shown.c_str());
   if (media.frames_written) std::printf(", %s/frames/ (%d frames)", shown.c_str(), media.frames_written);
   if (media.movie_written) std::printf(", %s/movie.mp4", shown.c_str());

@@ -28,6 +28,7 @@
 #include "app/movie_view.h"
 #include "app/outputs.h"
 #include "flight/stop.h"
+#include "flight/target.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -47,12 +48,7 @@ void FrameRecorder::on_observe(double t, const State12& x, const Eigen::Vector4d
   frames_.push_back({t, x, sigma, decorations});
 }
 
-Eigen::Vector3d scene_target(const Scene& scene) {
-  const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json);
-  if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3 && c["o_des"][0].is_number())
-    return {c["o_des"][0].get<double>(), c["o_des"][1].get<double>(), c["o_des"][2].get<double>()};
-  return Eigen::Vector3d::Zero();
-}
+Eigen::Vector3d scene_target(const Scene& scene) { return flight_target(scene).o; }
 
 bool on_path(const std::string& program) {
   const char* path = std::getenv("PATH");

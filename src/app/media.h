@@ -31,7 +31,7 @@ class FrameRecorder : public RunObserver {
   std::vector<Frame> frames_;
 };
 
-// The hover target drawn in frames: controller.config.o_des when given, else the origin.
+// The target drawn in frames: flight_target(scene).o (flight/target.h).
 Eigen::Vector3d scene_target(const Scene& scene);
 
 struct MediaOptions {

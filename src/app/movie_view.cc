@@ -132,8 +132,9 @@ MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>
   MovieView view;
   const int W = scene.output.width, H = scene.output.height;
   const double aspect = double(W) / H;
-  // The grid lies on the plane of the lowest point of the flight (largest z), a little below it,
-  // and spans the flight's extent in x and y with a metre to spare.
+  // The grid lies on the scene's ground when it has one, else on the plane of the lowest point of
+  // the flight (largest z), a little below it; it spans the flight's extent in x and y with a metre
+  // to spare.
   double z_floor = target.z();
   Eigen::Vector3d lo = target, hi = target;
   std::vector<Eigen::Vector3d> points{target};
@@ -145,7 +146,8 @@ MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>
     points.push_back(o);
   }
   Grid& grid = view.grid;
-  grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z_floor + 0.3);
+  grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2,
+                                scene.ground.on ? scene.ground.height : z_floor + 0.3);
   grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
   if (!std::isfinite(grid.half_extent) || !grid.center.allFinite()) grid = Grid{};  // Far beyond any view.
   grid.spacing = grid_spacing(grid.half_extent);

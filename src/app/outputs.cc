@@ -208,6 +208,7 @@ nlohmann::json scene_json(const Scene& s) {
                     {"w", s.sensors.std_w}}},
                   {"delay_samples", s.sensors.delay_samples},
                   {"seed", s.sensors.seed}};
+  j["ground"] = s.ground.on ? nlohmann::json{{"height", s.ground.height}} : nlohmann::json();
   return j;
 }
 
@@ -225,24 +226,27 @@ nlohmann::json summary_json(const Scene& scene, const std::string& controller, c
     const Sample& last = r.trajectory.back();
     double peak_sigma = 0;
     for (const Sample& s : r.trajectory) peak_sigma = std::max(peak_sigma, s.input.sigma.maxCoeff());
-    // Settling: the first sample after which the vehicle stays within 1 cm of, and every |theta_i|
-    // within 0.01 rad of, where it ends.
-    double settle = last.t;
-    for (auto it = r.trajectory.rbegin(); it != r.trajectory.rend(); ++it) {
-      const bool inside = (it->x.segment<3>(kO) - last.x.segment<3>(kO)).norm() < 0.01 &&
-                          (it->x.segment<3>(kTheta) - last.x.segment<3>(kTheta)).cwiseAbs().maxCoeff() < 0.01;
-      if (!inside) break;
-      settle = it->t;
-    }
     j["final_state"] = {{"t", last.t},
                         {"o", vec(last.x.segment<3>(kO))},
                         {"theta", vec(last.x.segment<3>(kTheta))},
                         {"v", vec(last.x.segment<3>(kV))},
                         {"w", vec(last.x.segment<3>(kW))}};
     j["peak_sigma"] = peak_sigma;
-    j["settle_time_1cm"] = settle;
   }
+  j["target"] = target_json(target_report(scene, r));
   return j;
+}
+
+nlohmann::json target_json(const TargetReport& t) {
+  const auto optional = [](const std::optional<double>& x) {
+    return x ? nlohmann::json(*x) : nlohmann::json();
+  };
+  return {{"o", vec(t.target.o)},
+          {"yaw", t.target.yaw},
+          {"reached", t.reached},
+          {"settle_time", optional(t.settle_time)},
+          {"final_position_error", optional(t.final_position_error)},
+          {"final_attitude_error", optional(t.final_attitude_error)}};
 }
 
 }  // namespace hummingbird

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "flight/flight.h"
+#include "flight/target.h"
 
 namespace hummingbird {
 
@@ -88,7 +89,12 @@ class ReservedFile {
 
 nlohmann::json vehicle_json(const Vehicle& v);
 nlohmann::json scene_json(const Scene& scene);  // Everything, defaults filled in.
+// Its "target" block is target_report(scene, r): `run` replaces it with the flight's own when a
+// later stage (rendering, plotting) changed r's outcome.
 nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r);
+// summary.json's target block: o, yaw, reached, settle_time, final_position_error,
+// final_attitude_error (null when unknown).
+nlohmann::json target_json(const TargetReport& t);
 
 // Shortest text that reads back to the same double.
 std::string format_double(double x);

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "flight/target.h"
+
 namespace hummingbird {
 namespace {
 
@@ -165,20 +167,16 @@ std::string enhanced_literal(const std::string& text) {
 }
 
 std::array<std::optional<double>, 3> plot_target(const Scene& scene, const std::string& controller) {
-  std::array<std::optional<double>, 3> t;
+  // The numbers are the flight's target (flight/target.h); which of them are drawn follows what the
+  // controller steers.
+  const Eigen::Vector3d o = flight_target(scene).o;
   const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json, nullptr, false);
-  auto number = [&](const nlohmann::json& j) -> std::optional<double> {
-    if (j.is_number()) return j.get<double>();
-    return std::nullopt;
-  };
-  if (c.is_object() && c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3) {
-    for (int i = 0; i < 3; ++i) t[i] = number(c["o_des"][i]);
-  } else if (c.is_object() && c.contains("z_des")) {
-    t[2] = number(c["z_des"]);
-  } else if (controller == "lqr_hover") {
-    t = {0.0, 0.0, 0.0};
-  } else if (controller == "pd_hover") {
-    t[2] = 0.0;
+  const auto given = [&](const char* key) { return c.is_object() && c.contains(key); };
+  std::array<std::optional<double>, 3> t;
+  if (given("o_des") || (!given("z_des") && controller == "lqr_hover")) {
+    t = {o(0), o(1), o(2)};
+  } else if (given("z_des") || controller == "pd_hover") {
+    t[2] = o(2);
   }
   return t;
 }

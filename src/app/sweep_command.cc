@@ -63,6 +63,7 @@ struct Row {
   std::string text;  // Ends in '\n'.
   int controller = 0;
   std::string status;
+  std::string verdict;
   bool success = false;
   double settle_time = -1;
   bool failure() const { return status != "completed" || !success; }
@@ -72,7 +73,7 @@ struct Row {
 std::optional<Row> parse_row(const std::string& line, const Sweep& sweep) {
   const size_t status_col = 2 + sweep.axes.size();
   const auto f = split_csv_row(line);
-  if (f.size() != status_col + 9) return std::nullopt;
+  if (f.size() != status_col + 10) return std::nullopt;
   char* end = nullptr;
   const long index = std::strtol(f[0].c_str(), &end, 10);
   if (*end || f[0].empty() || index < 0 || index >= sweep.flights()) return std::nullopt;
@@ -80,8 +81,9 @@ std::optional<Row> parse_row(const std::string& line, const Sweep& sweep) {
   r.text = line + "\n";
   r.controller = static_cast<int>(index / sweep.points());
   r.status = f[status_col];
-  r.success = f[status_col + 1] == "1";
-  r.settle_time = f[status_col + 2].empty() ? -1 : std::strtod(f[status_col + 2].c_str(), nullptr);
+  r.verdict = f[status_col + 1];
+  r.success = f[status_col + 2] == "1";
+  r.settle_time = f[status_col + 3].empty() ? -1 : std::strtod(f[status_col + 3].c_str(), nullptr);
   return r;
 }
 long row_index(const std::string& text) { return std::strtol(text.c_str(), nullptr, 10); }
@@ -253,7 +255,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::string header = "index,controller";
   for (const auto& a : sweep.axes) header += "," + a.key;
   header +=
-      ",status,success,settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,"
+      ",status,verdict,success,settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,"
       "saturation_fraction,integrator_steps\n";
   const std::string print_fp = fingerprint(sweep);
   std::map<long, Row> rows;
@@ -395,11 +397,12 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     Row row;
     row.controller = rec.controller;
     row.status = rec.status;
+    row.verdict = rec.verdict;
     row.success = rec.flown && rec.metrics.success;
     row.settle_time = rec.flown ? rec.metrics.settle_time : -1;
     std::string t = std::to_string(rec.index) + "," + csv_safe(plugins[rec.controller]->name());
     for (double v : rec.values) t += "," + format_double(v);
-    t += "," + rec.status + "," + (row.success ? "1" : "0");
+    t += "," + rec.status + "," + rec.verdict + "," + (row.success ? "1" : "0");
     if (rec.flown) {
       const FlightMetrics& m = rec.metrics;
       t += "," + (m.settle_time >= 0 ? format_double(m.settle_time) : std::string());
@@ -497,21 +500,32 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["resumed"] = resumed;
     j["flown"] = finished;
     nlohmann::json counts = nlohmann::json::object();
+    const auto no_verdicts = [] {
+      nlohmann::json v = nlohmann::json::object();
+      for (const std::string& name : kVerdicts) v[name] = 0;
+      return v;
+    };
+    nlohmann::json verdicts = no_verdicts();
+    std::vector<nlohmann::json> verdicts_of(plugins.size(), no_verdicts());
     std::vector<long> ok(plugins.size()), done(plugins.size());
     std::vector<std::vector<double>> settle(plugins.size());
     for (const auto& [i, r] : rows) {
       counts[r.status] = counts.value(r.status, 0) + 1;
+      verdicts[r.verdict] = verdicts.value(r.verdict, 0) + 1;
+      verdicts_of[r.controller][r.verdict] = verdicts_of[r.controller].value(r.verdict, 0) + 1;
       ++done[r.controller];
       ok[r.controller] += r.success;
       if (r.settle_time >= 0) settle[r.controller].push_back(r.settle_time);
     }
     j["counts"] = counts;
+    j["verdicts"] = verdicts;
     nlohmann::json per = nlohmann::json::object();
     for (size_t c = 0; c < plugins.size(); ++c) {
       nlohmann::json pc;
       pc["done"] = done[c];
       pc["successes"] = ok[c];
       pc["success_rate"] = done[c] ? static_cast<double>(ok[c]) / done[c] : 0.0;
+      pc["verdicts"] = verdicts_of[c];
       auto& st = settle[c];
       std::sort(st.begin(), st.end());
       if (!st.empty()) {

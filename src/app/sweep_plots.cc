@@ -25,7 +25,7 @@ namespace {
 struct Flight {
   std::vector<double> values;  // Of each axis.
   bool success = false;
-  bool completed = false;   // status completed (else diverged, controller_error, rejected).
+  std::string verdict;      // flight_verdict() (sweep.h).
   double settle_time = -1;  // < 0: not settled.
 };
 
@@ -79,6 +79,29 @@ std::string percent(long part, long whole) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f %%", whole ? 100.0 * part / whole : 0.0);
   return buf;
+}
+
+// How the pictures show each verdict (kVerdicts' order): its legend text and colour.
+struct VerdictStyle {
+  const char* verdict;
+  const char* title;
+  const char* colour;
+};
+const VerdictStyle kVerdictStyles[] = {
+    {"success", "success", "#1a9850"},
+    {"near_miss", "near miss: ended within 10x the criterion", "#c8c8c8"},
+    {"far", "far: ended beyond 10x the criterion", "#f4a582"},
+    {"crashed", "crashed into the ground", "#8c510a"},
+    {"diverged", "diverged", "#5a5a5a"},
+    {"error", "error: controller error or rejected", "#9e0142"},
+};
+
+// The legend entry of a verdict: its text and how many of fl have it.
+std::string verdict_title(const VerdictStyle& v, long count) {
+  return quoted(std::string(v.title) + " (" + std::to_string(count) + ")");
+}
+long verdict_count(const std::vector<Flight>& fl, const std::string& verdict) {
+  return std::count_if(fl.begin(), fl.end(), [&](const Flight& f) { return f.verdict == verdict; });
 }
 
 // The base scene's value of an axis key, when the key is one of the common ones.
@@ -222,6 +245,184 @@ std::vector<std::string> sweep_plot_files(const Sweep& sweep, const std::vector<
   return files;
 }
 
+namespace {
+
+// What the script of one controller's picture needs.
+struct Picture {
+  const Sweep& sweep;
+  const std::vector<Flight>& fl;
+  long lo, hi;        // Its rows: lo <= index < hi.
+  std::string title;  // Sweep, controller, how many succeed.
+  long ok;            // Successes.
+  double tmin, tmax;  // Their settle times' range.
+  // gnuplot's columns (1-based) as expressions ("($3)": gnuplot takes a bare "$3" in a using spec for
+  // an error): axis i, success, settle time; is(v): the row's verdict is v.
+  std::string col(size_t i) const { return "($" + std::to_string(3 + i) + ")"; }
+  std::string S() const { return "$" + std::to_string(sweep.axes.size() + 5); }
+  std::string T() const { return "$" + std::to_string(sweep.axes.size() + 6); }
+  std::string is(const std::string& v) const {
+    return "strcol(" + std::to_string(sweep.axes.size() + 4) + ") eq '" + v + "'";
+  }
+  // gnuplot's "using" of this controller's rows that pass `when`, else 1/0 (skipped).
+  std::string rows(const std::string& when, const std::string& x) const {
+    return "'results.csv' skip 1 using (" + sel(lo, hi, when) + " ? " + x + " : 1/0)";
+  }
+};
+
+std::string joined_plot(const std::vector<std::string>& parts) {
+  std::string out = "plot ";
+  for (size_t k = 0; k < parts.size(); ++k) out += (k ? ", \\\n     " : "") + parts[k];
+  return out + "\n";
+}
+
+// The region-of-attraction map: one cell per flight, a success coloured by its settle time, every
+// other verdict in its own colour and crossed.
+void roa_script(const Picture& p, std::ostream& gp) {
+  const SweepAxis &ax = p.sweep.axes[0], &ay = p.sweep.axes[1];
+  const double hx = half_cell(ax), hy = half_cell(ay);
+  // The failed cells' crosses: about half a cell (0.6 for 33 cells a side).
+  const std::string cross = rounded(std::clamp(20.0 / std::max(ax.count, ay.count), 0.6, 3.0));
+  const Range rx = range_of(p.fl, 0), ry = range_of(p.fl, 1);
+  double tmin = p.tmin, tmax = p.tmax;
+  if (tmin > tmax) tmin = 0, tmax = 1;
+  if (tmin == tmax) tmin -= 0.5, tmax += 0.5;
+  gp << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
+     << "set ylabel " << quoted(sweep_axis_label(ay.key)) << " noenhanced\n"
+     << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
+     << "set yrange [" << num(ry.lo - hy) << ":" << num(ry.hi + hy) << "]\n"
+     << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
+     << "set cblabel 'settle time (s) of a success'\n"
+     << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
+     << "set key outside below center horizontal maxcols 2\nset bmargin 8\nset tics out\n"
+     << "set grid front lc rgb 'gray30' lw 0.5\n";
+  if (unit_of(ax.key) == unit_of(ay.key) && !unit_of(ax.key).empty()) gp << "set size square\n";
+  const std::string cell = ":" + p.col(1) + ":(" + num(hx) + "):(" + num(hy) + ")";
+  std::vector<std::string> parts;
+  for (const VerdictStyle& v : kVerdictStyles) {
+    const long count = verdict_count(p.fl, v.verdict);
+    if (!count) continue;
+    const bool success = std::string(v.verdict) == "success";
+    parts.push_back(p.rows(p.is(v.verdict), p.col(0)) + cell + (success ? ":(" + p.T() + ")" : "") +
+                    " with boxxyerror fs solid 1.0 noborder lc " +
+                    (success ? std::string("palette") : "rgb '" + std::string(v.colour) + "'") + " title " +
+                    verdict_title(v, count));
+  }
+  if (p.ok < static_cast<long>(p.fl.size()))
+    parts.push_back(p.rows("!(" + p.is("success") + ")", p.col(0)) + ":" + p.col(1) +
+                    " with points pt 2 ps " + cross + " lc rgb 'black' notitle");
+  double bx, by;
+  if (base_value(p.sweep, ax.key, &bx) && base_value(p.sweep, ay.key, &by)) {
+    gp << "$base << EOD\n" << num(bx) << "," << num(by) << "\nEOD\n";  // The separator is ','.
+    parts.push_back("$base using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'red' title " +
+                    quoted("base scene (" + rounded(bx) + ", " + rounded(by) + ")") + " noenhanced");
+  }
+  gp << joined_plot(parts);
+}
+
+// One axis: each flight's verdict above (one row of points per verdict, in its colour), the settle
+// time of the successes below.
+void one_axis_script(const Picture& p, std::ostream& gp) {
+  const SweepAxis& ax = p.sweep.axes[0];
+  const Range rx = range_of(p.fl, 0);
+  const double hx = p.sweep.random ? (rx.hi - rx.lo) * 0.02 + 1e-12 : half_cell(ax);
+  const int levels = static_cast<int>(std::size(kVerdictStyles));
+  std::string tics;
+  for (int k = 0; k < levels; ++k)
+    tics +=
+        std::string(k ? ", " : "") + "'" + kVerdictStyles[k].verdict + "' " + std::to_string(levels - 1 - k);
+  gp << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
+     << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
+     << "set multiplot layout 2,1 title " << quoted(p.title) << " noenhanced\nunset title\n"
+     << "set ylabel 'verdict'\nset yrange [-0.5:" << levels - 0.5 << "]\nset ytics (" << tics << ")\n"
+     << "set key outside right center vertical noenhanced\nset grid ytics\n";
+  std::vector<std::string> parts;
+  for (int k = 0; k < levels; ++k) {
+    const VerdictStyle& v = kVerdictStyles[k];
+    const long count = verdict_count(p.fl, v.verdict);
+    if (count)
+      parts.push_back(p.rows(p.is(v.verdict), p.col(0)) + ":(" + std::to_string(levels - 1 - k) +
+                      ") with points " + (k ? "pt 2 ps 1 lw 1.5" : "pt 7 ps 0.8") + " lc rgb '" + v.colour +
+                      "' title " + verdict_title(v, count));
+  }
+  if (parts.empty()) parts.push_back("-10 notitle");
+  gp << joined_plot(parts) << "unset key\nset ylabel 'settle time (s)'\nset ytics autofreq\n";
+  if (p.ok) {
+    gp << "set yrange [0:*]\nplot " << p.rows(p.S() + " == 1", p.col(0)) << ":(" << p.T() << ") with "
+       << (p.sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.8 lw 2") << " lc rgb '#d62728'\n";
+  } else {
+    gp << "set yrange [0:1]\nset label 1 'no flight succeeded' at graph 0.5, 0.5 center\nplot -1\n"
+          "unset label 1\n";
+  }
+  gp << "unset multiplot\n";
+}
+
+// Random samples of two or more axes: the two keys most related to success, each flight a point in
+// its verdict's colour.
+void scatter_script(const Picture& p, std::ostream& gp) {
+  const size_t n = p.sweep.axes.size();
+  std::vector<bool> success;
+  for (const Flight& f : p.fl) success.push_back(f.success);
+  std::vector<std::pair<double, size_t>> influence;
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<double> x;
+    for (const Flight& f : p.fl) x.push_back(f.values[i]);
+    influence.emplace_back(sweep_influence(x, success), i);
+  }
+  std::stable_sort(influence.begin(), influence.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  size_t ix = influence[0].second, iy = influence[1].second;
+  double fx = influence[0].first, fy = influence[1].first;
+  if (ix > iy) std::swap(ix, iy), std::swap(fx, fy);  // The sweep file's order on the axes.
+  char sub[160];
+  std::snprintf(sub, sizeof sub,
+                "\nx, y: the 2 of %zu varied keys most related to success (influence %.2f, %.2f)", n, fx, fy);
+  const Range rx = range_of(p.fl, ix), ry = range_of(p.fl, iy);
+  const double mx = (rx.hi - rx.lo) * 0.02 + 1e-12, my = (ry.hi - ry.lo) * 0.02 + 1e-12;
+  const std::string &kx = p.sweep.axes[ix].key, &ky = p.sweep.axes[iy].key;
+  gp << "set title " << quoted(p.title + sub) << " noenhanced\n"
+     << "set xlabel " << quoted(sweep_axis_label(kx)) << " noenhanced\n"
+     << "set ylabel " << quoted(sweep_axis_label(ky)) << " noenhanced\n"
+     << "set xrange [" << num(rx.lo - mx) << ":" << num(rx.hi + mx) << "]\n"
+     << "set yrange [" << num(ry.lo - my) << ":" << num(ry.hi + my) << "]\n"
+     << "set key outside below center horizontal maxcols 2\nset grid\n";
+  if (unit_of(kx) == unit_of(ky) && !unit_of(kx).empty()) gp << "set size square\n";
+  std::vector<std::string> parts;
+  for (const VerdictStyle& v : kVerdictStyles) {
+    const long count = verdict_count(p.fl, v.verdict);
+    const bool success = std::string(v.verdict) == "success";
+    if (count)
+      parts.push_back(p.rows(p.is(v.verdict), p.col(ix)) + ":" + p.col(iy) + " with points " +
+                      (success ? "pt 7 ps 0.8" : "pt 2 ps 0.8 lw 1.5") + " lc rgb '" + v.colour + "' title " +
+                      verdict_title(v, count));
+  }
+  if (parts.empty()) parts.push_back("-1e300 notitle");
+  gp << joined_plot(parts);
+}
+
+// results.csv's rows (index, controller, the axes, status, verdict, success, settle_time, ...), per
+// controller; false when its header is not one of this sweep.
+bool read_flights(const std::string& dir, size_t n, long points, std::vector<std::vector<Flight>>* flights) {
+  std::ifstream in(dir + "/results.csv");
+  std::string line;
+  if (!in || !std::getline(in, line) || split_csv_row(line).size() != n + 12) return false;
+  while (std::getline(in, line)) {
+    const auto f = split_csv_row(line);
+    if (f.size() != n + 12) continue;
+    const long index = std::strtol(f[0].c_str(), nullptr, 10);
+    const long c = index / points;
+    if (index < 0 || c >= static_cast<long>(flights->size())) continue;
+    Flight fl;
+    for (size_t i = 0; i < n; ++i) fl.values.push_back(std::strtod(f[2 + i].c_str(), nullptr));
+    fl.verdict = f[n + 3];
+    fl.success = f[n + 4] == "1";
+    fl.settle_time = f[n + 5].empty() ? -1 : std::strtod(f[n + 5].c_str(), nullptr);
+    (*flights)[c].push_back(fl);
+  }
+  return true;
+}
+
+}  // namespace
+
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
                              const std::string& dir) {
   PlotResult result;
@@ -229,177 +430,35 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
   if (files.empty()) return result;
   const size_t n = sweep.axes.size();
   const long points = sweep.points();
-
-  // results.csv: index, controller, the axes, status, success, settle_time, ...
   std::vector<std::vector<Flight>> flights(controllers.size());
-  {
-    std::ifstream in(dir + "/results.csv");
-    std::string line;
-    if (!in || !std::getline(in, line) || split_csv_row(line).size() != n + 11) {
-      result.warnings.push_back("cannot read results.csv back; no plots");
-      return result;
-    }
-    while (std::getline(in, line)) {
-      const auto f = split_csv_row(line);
-      if (f.size() != n + 11) continue;
-      const long index = std::strtol(f[0].c_str(), nullptr, 10);
-      const long c = index / points;
-      if (index < 0 || c >= static_cast<long>(controllers.size())) continue;
-      Flight fl;
-      for (size_t i = 0; i < n; ++i) fl.values.push_back(std::strtod(f[2 + i].c_str(), nullptr));
-      fl.success = f[n + 3] == "1";
-      fl.completed = f[n + 2] == "completed";
-      fl.settle_time = f[n + 4].empty() ? -1 : std::strtod(f[n + 4].c_str(), nullptr);
-      flights[c].push_back(fl);
-    }
+  if (!read_flights(dir, n, points, &flights)) {
+    result.warnings.push_back("cannot read results.csv back; no plots");
+    return result;
   }
-  // gnuplot's columns (1-based): the axis i, success, settle time.
-  // Every column as an expression ("($3)"): gnuplot takes a bare "$3" in a using spec for an error.
-  const auto col = [](size_t i) { return "($" + std::to_string(3 + i) + ")"; };
-  const std::string S = "$" + std::to_string(n + 4), T = "$" + std::to_string(n + 5);
-
   std::ostringstream gp;
   gp << kTerminal;
   for (size_t c = 0; c < controllers.size(); ++c) {
     const std::vector<Flight>& fl = flights[c];
-    const long lo = static_cast<long>(c) * points, hi = lo + points;
-    long ok = 0;
-    double tmin = INFINITY, tmax = -INFINITY;
+    Picture p{sweep,    fl,       static_cast<long>(c) * points, static_cast<long>(c + 1) * points, "", 0,
+              INFINITY, -INFINITY};
     for (const Flight& f : fl) {
-      ok += f.success;
+      p.ok += f.success;
       if (f.success && f.settle_time >= 0) {
-        tmin = std::min(tmin, f.settle_time);
-        tmax = std::max(tmax, f.settle_time);
+        p.tmin = std::min(p.tmin, f.settle_time);
+        p.tmax = std::max(p.tmax, f.settle_time);
       }
     }
-    const long failed = static_cast<long>(fl.size()) - ok;
-    const std::string title = sweep.name + ": " + controllers[c] + "\n" + std::to_string(ok) + " of " +
-                              std::to_string(fl.size()) + " flights succeed (" +
-                              percent(ok, static_cast<long>(fl.size())) + ")";
+    p.title = sweep.name + ": " + controllers[c] + "\n" + std::to_string(p.ok) + " of " +
+              std::to_string(fl.size()) + " flights succeed (" + percent(p.ok, static_cast<long>(fl.size())) +
+              ")";
     gp << "reset\nset datafile separator ','\nset output '" << files[c] << "'\n"
-       << "set title " << quoted(title) << " noenhanced\n";
-
-    if (n == 2 && !sweep.random) {
-      // The region-of-attraction map: one cell per flight.
-      const SweepAxis &ax = sweep.axes[0], &ay = sweep.axes[1];
-      const double hx = half_cell(ax), hy = half_cell(ay);
-      // The failed cells' crosses: about half a cell (0.6 for 33 cells a side).
-      const std::string cross = rounded(std::clamp(20.0 / std::max(ax.count, ay.count), 0.6, 3.0));
-      const Range rx = range_of(fl, 0), ry = range_of(fl, 1);
-      if (tmin > tmax) tmin = 0, tmax = 1;
-      if (tmin == tmax) tmin -= 0.5, tmax += 0.5;
-      gp << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
-         << "set ylabel " << quoted(sweep_axis_label(ay.key)) << " noenhanced\n"
-         << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
-         << "set yrange [" << num(ry.lo - hy) << ":" << num(ry.hi + hy) << "]\n"
-         << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
-         << "set cblabel 'settle time (s)'\n"
-         << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-         << "set key outside below center horizontal maxcols 2\nset bmargin 7\nset tics out\nset grid front lc rgb 'gray30' lw 0.5\n";
-      if (unit_of(ax.key) == unit_of(ay.key) && !unit_of(ax.key).empty()) gp << "set size square\n";
-      std::vector<std::string> parts;
-      if (ok)
-        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " == 1") + " ? " + col(0) + " : 1/0):" +
-                        col(1) + ":(" + num(hx) + "):(" + num(hy) + "):(" + T + ")" +
-                        " with boxxyerror fs solid 1.0 noborder lc palette notitle");
-      // Failures in two greys, both crossed: a flight that ran its whole time without meeting the
-      // criterion (light), and one that diverged, erred or was rejected (dark).
-      const std::string flew = "strcol(" + std::to_string(n + 3) + ") eq 'completed'";
-      long unsettled = 0;
-      for (const Flight& f : fl) unsettled += !f.success && f.completed;
-      const struct {
-        long count;
-        std::string when, colour, title;
-      } kinds[] = {{unsettled, flew, "#cfcfcf", "failed: flew, not within the criterion"},
-                   {failed - unsettled, "!(" + flew + ")", "#6e6e6e", "failed: diverged or error"}};
-      for (const auto& k : kinds)
-        if (k.count)
-          parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1 && " + k.when) + " ? " + col(0) +
-                          " : 1/0):" + col(1) + ":(" + num(hx) + "):(" + num(hy) +
-                          ") with boxxyerror fs solid 1.0 noborder lc rgb '" + k.colour + "' title '" + k.title +
-                          "'");
-      if (failed)
-        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(0) + " : 1/0):" +
-                        col(1) + " with points pt 2 ps " + cross + " lc rgb 'black' notitle");
-      double bx, by;
-      if (base_value(sweep, ax.key, &bx) && base_value(sweep, ay.key, &by)) {
-        gp << "$base << EOD\n" << num(bx) << "," << num(by) << "\nEOD\n";  // The separator is ','.
-        parts.push_back("$base using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'red' title " +
-                        quoted("base scene (" + rounded(bx) + ", " + rounded(by) + ")") + " noenhanced");
-      }
-      gp << "plot ";
-      for (size_t k = 0; k < parts.size(); ++k) gp << (k ? ", \\\n     " : "") << parts[k];
-      gp << "\n";
-    } else if (n == 1) {
-      // Success and settle time against the one axis: two panels.
-      const SweepAxis& ax = sweep.axes[0];
-      const Range rx = range_of(fl, 0);
-      const double hx = sweep.random ? (rx.hi - rx.lo) * 0.02 + 1e-12 : half_cell(ax);
-      gp << "unset key\nset xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
-         << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
-         << "set multiplot layout 2,1 title " << quoted(title) << " noenhanced\nunset title\n"
-         << "set ylabel 'success'\nset yrange [-0.15:1.15]\nset ytics ('failed' 0, 'success' 1)\n"
-         << "set boxwidth " << num(2 * hx) << " absolute\nplot ";
-      // A grid: a bar over each successful value's cell (0/1 steps); every flight a point at 0 or 1.
-      if (!sweep.random)
-        gp << "'results.csv' skip 1 using (" << sel(lo, hi) << " ? " << col(0) << " : 1/0):(" << S
-           << ") with boxes fs solid 0.35 noborder lc rgb '#1a9850', ";
-      gp << "'results.csv' skip 1 using (" << sel(lo, hi, S + " == 1") << " ? " << col(0)
-         << " : 1/0):(1) with points pt 7 ps 0.8 lc rgb '#1a9850', "
-         << "'results.csv' skip 1 using (" << sel(lo, hi, S + " != 1") << " ? " << col(0)
-         << " : 1/0):(0) with points pt 2 ps 1 lw 1.5 lc rgb '#d73027'\n"
-         << "set ylabel 'settle time (s)'\nset ytics autofreq\n";
-      if (ok) {
-        gp << "set yrange [0:*]\nplot 'results.csv' skip 1 using (" << sel(lo, hi, S + " == 1") << " ? " << col(0)
-           << " : 1/0):(" << T << ") with " << (sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.8 lw 2")
-           << " lc rgb '#d62728'\n";
-      } else {
-        gp << "set yrange [0:1]\nset label 1 'no flight succeeded' at graph 0.5, 0.5 center\nplot -1\n"
-              "unset label 1\n";
-      }
-      gp << "unset multiplot\n";
-    } else {
-      // Random samples: the two keys most related to success.
-      std::vector<bool> success;
-      for (const Flight& f : fl) success.push_back(f.success);
-      std::vector<std::pair<double, size_t>> influence;
-      for (size_t i = 0; i < n; ++i) {
-        std::vector<double> x;
-        for (const Flight& f : fl) x.push_back(f.values[i]);
-        influence.emplace_back(sweep_influence(x, success), i);
-      }
-      std::stable_sort(influence.begin(), influence.end(),
-                       [](const auto& a, const auto& b) { return a.first > b.first; });
-      size_t ix = influence[0].second, iy = influence[1].second;
-      double fx = influence[0].first, fy = influence[1].first;
-      if (ix > iy) std::swap(ix, iy), std::swap(fx, fy);  // The sweep file's order on the axes.
-      char sub[160];
-      std::snprintf(sub, sizeof sub,
-                    "\nx, y: the 2 of %zu varied keys most related to success (influence %.2f, %.2f)", n, fx,
-                    fy);
-      const Range rx = range_of(fl, ix), ry = range_of(fl, iy);
-      const double mx = (rx.hi - rx.lo) * 0.02 + 1e-12, my = (ry.hi - ry.lo) * 0.02 + 1e-12;
-      gp << "set title " << quoted(title + sub) << " noenhanced\n"
-         << "set xlabel " << quoted(sweep_axis_label(sweep.axes[ix].key)) << " noenhanced\n"
-         << "set ylabel " << quoted(sweep_axis_label(sweep.axes[iy].key)) << " noenhanced\n"
-         << "set xrange [" << num(rx.lo - mx) << ":" << num(rx.hi + mx) << "]\n"
-         << "set yrange [" << num(ry.lo - my) << ":" << num(ry.hi + my) << "]\n"
-         << "set key outside below center horizontal\nset grid\n";
-      if (unit_of(sweep.axes[ix].key) == unit_of(sweep.axes[iy].key) && !unit_of(sweep.axes[ix].key).empty())
-        gp << "set size square\n";
-      std::vector<std::string> parts;
-      if (ok)
-        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " == 1") + " ? " + col(ix) + " : 1/0):" +
-                        col(iy) + " with points pt 7 ps 0.8 lc rgb '#1a9850' title " +
-                        quoted("success (" + std::to_string(ok) + ")"));
-      if (failed)
-        parts.push_back("'results.csv' skip 1 using (" + sel(lo, hi, S + " != 1") + " ? " + col(ix) + " : 1/0):" +
-                        col(iy) + " with points pt 2 ps 0.8 lw 1.5 lc rgb '#d73027' title " +
-                        quoted("failure (" + std::to_string(failed) + ")"));
-      gp << "plot ";
-      for (size_t k = 0; k < parts.size(); ++k) gp << (k ? ", \\\n     " : "") << parts[k];
-      gp << "\n";
-    }
+       << "set title " << quoted(p.title) << " noenhanced\n";
+    if (n == 2 && !sweep.random)
+      roa_script(p, gp);
+    else if (n == 1)
+      one_axis_script(p, gp);
+    else
+      scatter_script(p, gp);
     gp << "unset output\n";
   }
   result = run_gnuplot(dir, gp.str(), "sweep plots", files);

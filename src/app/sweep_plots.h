@@ -1,12 +1,13 @@
 // The pictures of a sweep (issue 10, section 3), drawn by gnuplot from DIR/results.csv into
 // DIR/plots/, one per controller, with the look of the six plots of `run` (media.h):
 // - a grid of two axes: plots/roa_<controller>.png, the region-of-attraction map: one cell per
-//   flight at (first axis, second axis), coloured by settle time where the flight succeeded, grey
-//   with a black cross where it failed; the base scene's own point is marked when it is known;
-// - one axis (grid or random): plots/sweep_<controller>.png, success (0/1) above and settle time
-//   below, against the axis;
+//   flight at (first axis, second axis), coloured by settle time where the flight succeeded, else in
+//   the colour of its verdict (near miss, far, crashed, diverged, error) and crossed; the legend
+//   counts each verdict; the base scene's own point is marked when it is known;
+// - one axis (grid or random): plots/sweep_<controller>.png, each flight's verdict above and the
+//   successes' settle time below, against the axis;
 // - random samples of two or more axes: plots/scatter_<controller>.png, the two keys most related to
-//   success (see sweep_influence) as x and y, each flight a point coloured by outcome.
+//   success (see sweep_influence) as x and y, each flight a point in its verdict's colour.
 // A grid of three or more axes gets no picture (results.csv has it all). gnuplot missing or failing
 // is a warning, a picture cut short by a full disk an error (PlotResult).
 #pragma once

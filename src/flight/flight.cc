@@ -31,6 +31,8 @@ const char* to_string(Outcome outcome) {
       return "interrupted";
     case Outcome::kOutputError:
       return "output_error";
+    case Outcome::kCrashed:
+      return "crashed";
   }
   return "unknown";
 }
@@ -55,6 +57,33 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
   } else {
     return "";
   }
+  return msg.str();
+}
+
+std::string ground_crash(const Scene& scene, double t, const State12& x, const Eigen::Matrix3d& R_1in0) {
+  if (!scene.ground.on) return "";
+  // The deepest of the hub centre (point 0) and the rotor centres (points 1..4), frame 0.
+  const Eigen::Vector3d o = x.segment<3>(kO), v = x.segment<3>(kV), w_in1 = x.segment<3>(kW);
+  size_t deepest = 0;
+  double depth = o(2) - scene.ground.height;
+  Eigen::Vector3d v_point = v;
+  const auto& rotors = scene.vehicle.rotors;
+  for (size_t k = 0; k < rotors.size(); ++k) {
+    const double d = o(2) + (R_1in0 * rotors[k].position)(2) - scene.ground.height;
+    if (d > depth) {
+      depth = d;
+      deepest = k + 1;
+      // The velocity of a point fixed in the body: v + R (w x p), w in frame 1.
+      v_point = v + R_1in0 * w_in1.cross(rotors[k].position);
+    }
+  }
+  if (!(depth > 0)) return "";
+  std::ostringstream msg;
+  msg.precision(6);
+  msg << "crashed at t = " << t << " s: the "
+      << (deepest ? "centre of rotor " + std::to_string(deepest) : "hub centre") << " is " << depth
+      << " m below the ground (ground.height = " << scene.ground.height << " m, z down), impact speed "
+      << v_point.norm() << " m/s";
   return msg.str();
 }
 
@@ -197,6 +226,11 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
     if (const std::string d = divergence(s.x, t, scene.limits); !d.empty()) {
       r.outcome = Outcome::kDiverged;
       r.message = d;
+      break;
+    }
+    if (const std::string c = ground_crash(scene, t, s.x, s.R_1in0); !c.empty()) {
+      r.outcome = Outcome::kCrashed;
+      r.message = c;
       break;
     }
     if (stop_signal()) {

@@ -25,8 +25,10 @@ enum class Outcome {
   kControllerError,  // The plugin reported an error, returned non-finite ubar, threw, or hung.
   kInterrupted,      // SIGINT or SIGTERM.
   kOutputError,      // An observer could not record a sample (a file could not be written).
+  kCrashed,          // The hub centre or a rotor centre went below the scene's ground.
 };
-// "completed", "diverged", "controller_error", "interrupted", "output_error" (summary.json's status).
+// "completed", "diverged", "controller_error", "interrupted", "output_error", "crashed" (summary.json's
+// status).
 const char* to_string(Outcome outcome);
 
 struct Sample {
@@ -102,6 +104,11 @@ Eigen::Vector4d initial_sigma(const Scene& scene);
 
 // The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits);
+
+// With the scene's ground on: when the hub centre or a rotor centre of sample s is below it (o3 >
+// ground.height), a message naming the time, the point, its depth and its impact speed (the speed of
+// that point, m/s); else "". R_1in0 is the sample's attitude.
+std::string ground_crash(const Scene& scene, double t, const State12& x, const Eigen::Matrix3d& R_1in0);
 
 // The message and signal for a stop request seen at time t of the named stage, or "" when none.
 std::string stop_message(int signal, const std::string& where);

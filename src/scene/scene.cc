@@ -368,6 +368,26 @@ DivergenceLimits read_limits(const Reader& r, const YAML::Node& n) {
   return l;
 }
 
+Ground read_ground(const Reader& r, const YAML::Node& n) {
+  const std::string k = "ground";
+  r.map(n, k, {"height"});
+  if (!n["height"]) r.fail(n, k + ".height", "missing; expected the ground's o3 (m, frame 0, z down)");
+  return {true, r.number(n["height"], k + ".height")};
+}
+
+// The vehicle may not start below the ground: neither its hub centre nor a rotor centre.
+void check_start_above_ground(const Reader& r, const YAML::Node& n, const Scene& s) {
+  const Eigen::Matrix3d R = R_ZYX(s.x0(kTheta), s.x0(kTheta + 1), s.x0(kTheta + 2));
+  double lowest = s.x0(kO + 2);
+  for (const Rotor& rotor : s.vehicle.rotors)
+    lowest = std::max(lowest, s.x0(kO + 2) + (R * rotor.position)(2));
+  if (lowest > s.ground.height)
+    r.fail(n, "ground.height",
+           "the vehicle starts below the ground: its lowest point (hub or rotor centre) is at o3 = " +
+               format_number(lowest) + " m, below ground.height = " + format_number(s.ground.height) +
+               " m (z down: below means larger o3)");
+}
+
 OutputSettings read_output(const Reader& r, const YAML::Node& n) {
   const std::string k = "output";
   r.map(n, k, {"fps", "width", "height", "camera", "antialias"});
@@ -721,7 +741,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   try {
     r.map(root, "",
           {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
-           "compare", "motors", "aero", "wind", "sensors"});
+           "compare", "motors", "aero", "wind", "sensors", "ground"});
     Scene s;
     s.path = path;
     if (root["name"]) {
@@ -751,6 +771,10 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (root["aero"]) s.effects.aero = read_aero(r, root["aero"]);
     if (root["wind"]) s.effects.wind = read_wind(r, root["wind"]);
     if (root["sensors"]) s.sensors = read_sensors(r, root["sensors"]);
+    if (root["ground"]) {
+      s.ground = read_ground(r, root["ground"]);
+      check_start_above_ground(r, root["ground"]["height"], s);
+    }
     return s;
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", e.mark.line + 1, e.mark.column + 1, e.msg);

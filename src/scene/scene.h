@@ -106,6 +106,13 @@ struct DivergenceLimits {
   double angular_speed = 1e3;  // |w| (rad/s).
 };
 
+// ground: an optional plane o3 = height in frame 0 (z down, so "below" it means o3 > height). A flight
+// whose hub centre or any rotor centre passes below it ends as crashed. Off by default.
+struct Ground {
+  bool on = false;
+  double height = 0;  // m, o3 of the plane.
+};
+
 struct OutputSettings {
   double fps = 30;
   int width = 1280;
@@ -140,6 +147,7 @@ struct Scene {
   CompareSettings compare;
   Effects effects;      // motors, aero, wind: what the plant flies beyond the homework's model.
   SensorModel sensors;  // sensors: what the controller is handed.
+  Ground ground;
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was

@@ -19,7 +19,8 @@ FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunR
   rec.status = to_string(r.outcome);
   rec.message = r.message;
   rec.flown = true;
-  rec.metrics = flight_metrics(r, criterion_target(f.nominal), sweep.success);
+  rec.metrics = flight_metrics(r, flight_target(f.nominal), sweep.success);
+  rec.verdict = flight_verdict(rec.status, rec.metrics, sweep.success);
   return rec;
 }
 
@@ -46,6 +47,7 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
       rejected.controller = static_cast<int>(index / points);
       rejected.values = sweep.values(index % points);
       rejected.status = "rejected";
+      rejected.verdict = flight_verdict(rejected.status, rejected.metrics, sweep.success);
       FlightScenes f;
       try {
         f = make_flight(sweep, index);

@@ -24,7 +24,8 @@ struct FlightRecord {
   // refused this flight's values (e.g. a random mass below 0).
   std::string status;
   std::string message;
-  bool flown = false;  // metrics hold what was flown.
+  std::string verdict;  // flight_verdict() of status and metrics (sweep.h).
+  bool flown = false;   // metrics hold what was flown.
   FlightMetrics metrics;
 };
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "flight/flight.h"
+#include "flight/target.h"
 #include "scene/scene.h"
 
 namespace hummingbird {
@@ -36,10 +37,12 @@ struct SweepAxis {
 };
 
 struct SuccessCriterion {
-  double position = 0.01;  // m from the target o_des.
-  double angle = 0.01;     // rad: every |theta_i - theta_des_i|.
+  double position = 0.01;  // m from the target (flight/target.h).
+  double angle = 0.01;     // rad: the attitude error, the angle of rotation from the target's attitude.
   double by = 0;           // s: from this time on, every sample within both.
 };
+// A flight whose final error is more than this many times the criterion is `far`, not a near miss.
+constexpr double kFarFactor = 10;
 
 struct SweepController {
   std::string plugin;  // Name or path, as given ("" = the base scene's controller.plugin).
@@ -106,19 +109,22 @@ std::string shortest(double x);
 struct FlightMetrics {
   bool success = false;
   double settle_time = -1;  // < 0: never settled.
+  // final_angle_error: attitude_error of the last sample (rad), as summary.json's final_attitude_error.
   double final_position_error = 0, final_angle_error = 0, max_tilt = 0, peak_sigma = 0;
   double saturation_fraction = 0;  // Max over rotors.
   long integrator_steps = 0;
 };
-// The target the criterion measures against: o_des and yaw of controller.config (lqr_hover's keys),
-// else 0.
-struct Target {
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  Eigen::Vector3d theta = Eigen::Vector3d::Zero();
-};
-Target criterion_target(const Scene& scene);
 // settle_time: the first sample time from which every later sample is within the criterion (only for
 // a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
+// Distances to the target as flight/target.h defines them.
 FlightMetrics flight_metrics(const RunResult& r, const Target& target, const SuccessCriterion& criterion);
+
+// results.csv's verdict of a flight with this status (to_string(Outcome), or "rejected"):
+// "success"; "near_miss" (completed, not a success, final errors within kFarFactor x the criterion);
+// "far" (completed, a final error beyond that); "crashed"; "diverged"; "error" (controller_error,
+// rejected, output_error).
+const char* flight_verdict(const std::string& status, const FlightMetrics& m, const SuccessCriterion& c);
+// Every verdict, in the order results and maps list them.
+extern const std::vector<std::string> kVerdicts;
 
 }  // namespace hummingbird
