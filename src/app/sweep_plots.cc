@@ -84,16 +84,17 @@ std::string percent(long part, long whole) {
 // How the pictures show each verdict (kVerdicts' order): its legend text and colour.
 struct VerdictStyle {
   const char* verdict;
-  const char* title;
+  const char* label;  // On an axis.
+  const char* title;  // In the legend.
   const char* colour;
 };
 const VerdictStyle kVerdictStyles[] = {
-    {"success", "success", "#1a9850"},
-    {"near_miss", "near miss: ended within 10x the criterion", "#c8c8c8"},
-    {"far", "far: ended beyond 10x the criterion", "#f4a582"},
-    {"crashed", "crashed into the ground", "#8c510a"},
-    {"diverged", "diverged", "#5a5a5a"},
-    {"error", "error: controller error or rejected", "#9e0142"},
+    {"success", "success", "success", "#1a9850"},
+    {"near_miss", "near miss", "near miss: ended within 10x the criterion", "#c8c8c8"},
+    {"far", "far", "far: ended beyond 10x the criterion", "#f4a582"},
+    {"crashed", "crashed", "crashed into the ground", "#8c510a"},
+    {"diverged", "diverged", "diverged", "#5a5a5a"},
+    {"error", "error", "error: controller error or rejected", "#9e0142"},
 };
 
 // The legend entry of a verdict: its text and how many of fl have it.
@@ -329,12 +330,12 @@ void one_axis_script(const Picture& p, std::ostream& gp) {
   std::string tics;
   for (int k = 0; k < levels; ++k)
     tics +=
-        std::string(k ? ", " : "") + "'" + kVerdictStyles[k].verdict + "' " + std::to_string(levels - 1 - k);
+        std::string(k ? ", " : "") + "'" + kVerdictStyles[k].label + "' " + std::to_string(levels - 1 - k);
   gp << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
      << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
      << "set multiplot layout 2,1 title " << quoted(p.title) << " noenhanced\nunset title\n"
      << "set ylabel 'verdict'\nset yrange [-0.5:" << levels - 0.5 << "]\nset ytics (" << tics << ")\n"
-     << "set key outside right center vertical noenhanced\nset grid ytics\n";
+     << "set key outside top center horizontal maxcols 2 noenhanced\nset grid ytics\n";
   std::vector<std::string> parts;
   for (int k = 0; k < levels; ++k) {
     const VerdictStyle& v = kVerdictStyles[k];
@@ -451,8 +452,11 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
     p.title = sweep.name + ": " + controllers[c] + "\n" + std::to_string(p.ok) + " of " +
               std::to_string(fl.size()) + " flights succeed (" + percent(p.ok, static_cast<long>(fl.size())) +
               ")";
+    // Through a const reference: on a non-const std::string, ADL would pick std::quoted's reading
+    // overload, which keeps the newline raw.
+    const std::string& title = p.title;
     gp << "reset\nset datafile separator ','\nset output '" << files[c] << "'\n"
-       << "set title " << quoted(p.title) << " noenhanced\n";
+       << "set title " << quoted(title) << " noenhanced\n";
     if (n == 2 && !sweep.random)
       roa_script(p, gp);
     else if (n == 1)
