@@ -37,6 +37,48 @@ expect_status 0 "run without frames" -- "$hb" run "$src/scenes/hover.yaml" --dur
 cmp -s "$tmp/withframes/state.csv" "$tmp/noframes/state.csv" && ok || fail "state.csv differs when frames are rendered"
 [ "$(ls "$tmp/withframes/frames" | wc -l)" -eq 61 ] && ok || fail "61 frames for 2 s at 30 fps"
 
+# --- The target: reached or not, and a ground to crash into -----------------------------------------
+# json_number FILE KEY: the number (or null) after "KEY": in FILE.
+json_number() { grep -o "\"$2\": [^,]*" "$1" | head -1 | sed 's/.*: //'; }
+# The homework flight reaches the target: run says when, as summary.json's target.settle_time does.
+expect_status 0 "hover reaches" -- "$hb" run "$src/scenes/hover.yaml" --out "$tmp/reach" --no-frames --no-movie --no-plots
+grep -qE '^hover: completed with lqr_hover, reached the target at t = [0-9.]+ s; 1001 samples' "$tmp/out" \
+  && ok || fail "hover: terminal line: $(cat "$tmp/out")"
+line_t=$(sed -n 's/.*reached the target at t = \([0-9.]*\) s.*/\1/p' "$tmp/out")
+[ "$(json_number "$tmp/reach/summary.json" reached)" = true ] && ok || fail "hover: target.reached"
+[ "$(json_number "$tmp/reach/summary.json" settle_time)" = "$line_t" ] && ok \
+  || fail "hover: settle_time $(json_number "$tmp/reach/summary.json" settle_time) vs the line's $line_t"
+grep -q settle_time_1cm "$tmp/reach/summary.json" && fail "summary.json still has settle_time_1cm" || ok
+# The issue's Q, R: the vehicle falls about 430 m spinning; it completes but never reaches the target
+# (the old settle_time_1cm said it settled at its last sample). Not reaching it is exit 0.
+sed 's/^  config: {}/  config: {Q: [100,100,100,10,10,10,1,1,1,.1,.1,.1], R: [10,10,10,1]}/' "$src/scenes/hover.yaml" >"$tmp/fall.yaml"
+expect_status 0 "a fall is not an error" -- "$hb" run "$tmp/fall.yaml" --out "$tmp/fall" --no-frames --no-movie --no-plots
+grep -qE '^hover: completed with lqr_hover, did not reach the target \(final distance 4[0-9][0-9](\.[0-9])? m\)' "$tmp/out" \
+  && ok || fail "fall: terminal line: $(cat "$tmp/out")"
+[ "$(json_number "$tmp/fall/summary.json" reached)" = false ] && ok || fail "fall: target.reached"
+[ "$(json_number "$tmp/fall/summary.json" settle_time)" = null ] && ok || fail "fall: target.settle_time not null"
+awk -v d="$(json_number "$tmp/fall/summary.json" final_position_error)" 'BEGIN { exit !(d > 400 && d < 500) }' \
+  && ok || fail "fall: final_position_error"
+# With a ground 2 m below the start the same flight crashes: status crashed, time and impact speed, exit 1.
+{ cat "$tmp/fall.yaml"; echo "ground: {height: 1.5}"; } >"$tmp/ground.yaml"
+expect_status 1 "ground crash" -- "$hb" run "$tmp/ground.yaml" --out "$tmp/crash" --no-frames --no-movie --no-plots
+grep -qE 'hummingbird run: crashed at t = [0-9.]+ s: the (hub centre|centre of rotor [1-4]) is [0-9.e-]+ m below the ground \(ground.height = 1.5 m, z down\), impact speed [0-9.]+ m/s' "$tmp/err" \
+  && ok || fail "ground crash: message: $(cat "$tmp/err")"
+grep -q '"status": "crashed"' "$tmp/crash/summary.json" && ok || fail "ground crash: summary status"
+grep -qE '^hover: crashed with lqr_hover, did not reach the target' "$tmp/out" && ok || fail "ground crash: line: $(cat "$tmp/out")"
+# state.csv stops at the last sample above the ground: the crash time is one period after it.
+crash_t=$(sed -n 's/.*crashed at t = \([0-9.]*\) s.*/\1/p' "$tmp/err")
+awk -F, -v t="$crash_t" 'END { exit !(($1 - (t - 0.01))^2 < 1e-12 && $4 <= 1.5) }' "$tmp/crash/state.csv" \
+  && ok || fail "ground crash: last row $(tail -1 "$tmp/crash/state.csv" | cut -d, -f1-4), crash at $crash_t"
+# The ground off (the default) is the homework's flight, bit for bit; a bad ground is bad input.
+printf 'ground: {height: 1.5, hieght: 2}\n' >"$tmp/badground.yaml"
+expect_status 2 "ground: unknown key" -- "$hb" run "$tmp/badground.yaml" --out "$tmp/bad_ground"
+expect_message "ground: unknown key" "badground.yaml:1:23: ground.hieght: unknown key 'hieght' (did you mean 'height'?)"
+expect_no_result "ground: unknown key" "$tmp/bad_ground"
+printf 'ground:\n  height: .nan\n' >"$tmp/nanground.yaml"
+expect_status 2 "ground: nan" -- "$hb" run "$tmp/nanground.yaml" --out "$tmp/nan_ground"
+expect_message "ground: nan" "nanground.yaml:2:11: ground.height: expected a finite number, got '.nan'"
+
 # $HUMMINGBIRD_PLUGIN_PATH is searched for plugins given by name.
 mkdir -p "$tmp/myplugins" && cp "$build/plugins/pd_hover.so" "$tmp/myplugins/my_pd.so"
 HUMMINGBIRD_PLUGIN_PATH="$tmp/nothing:$tmp/myplugins" expect_status 0 "plugin path env" -- \

@@ -248,5 +248,20 @@ TEST(Frames, OverlayStaysInsideItsPanel) {
   EXPECT_GT(inside, panel(2) * panel(3) / 2);  // The translucent panel itself changes what it covers.
 }
 
+// If this fails, the frames do not show the ground the flight can crash into: with ground.height the
+// grid lies on o3 = height (and the shadow with it); without, a little below the lowest point flown.
+TEST(Frames, GridOnTheSceneGround) {
+  Scene scene = parse_scene("name: g\n", "g.yaml");
+  std::vector<FrameRecorder::Frame> frames;
+  for (int k = 0; k < 3; ++k) {
+    State12 x = State12::Zero();
+    x(kO + 2) = 0.4 * k;  // Down to o3 = 0.8.
+    frames.push_back({k / 30.0, x, Eigen::Vector4d::Zero(), {}});
+  }
+  EXPECT_NEAR(plan_movie(scene, frames, Eigen::Vector3d::Zero()).grid.center.z(), 0.8 + 0.3, 1e-12);
+  scene.ground = {true, 2.5};
+  EXPECT_EQ(plan_movie(scene, frames, Eigen::Vector3d::Zero()).grid.center.z(), 2.5);
+}
+
 }  // namespace
 }  // namespace hummingbird

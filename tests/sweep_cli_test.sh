@@ -160,6 +160,47 @@ grep -q '^6,hover_feedforward,40,1,diverged,diverged,0,' "$tmp/div/results.csv" 
 grep -q '"diverged": ' "$tmp/div/sweep.json" && ok || fail "diverge: sweep.json counts lack diverged"
 grep -q '^4,hover_feedforward,0,1,completed,success,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
 
+# --- Every verdict: success, near miss, far, crashed, diverged, error -------------------------------
+# hover_feedforward from 40 degrees sinks into a ground 0.6 m below (crashed), trips limits.speed = 5
+# without one (diverged), or drifts 13 m away (far: over 10 x 0.15 m); level, it stays 0.2 m off
+# (near miss); update_error stops at t = 0.5 s (error) unless it crashes first.
+cat >"$tmp/vbase.yaml" <<'YAML'
+name: vbase
+initial_state: {o: [0.2, 0, 0], theta: [0, 0, 0]}
+simulation: {duration: 2, dt: 0.01}
+ground: {height: 0.6}
+YAML
+cat >"$tmp/verdicts.yaml" <<YAML
+name: verdicts
+scene: vbase.yaml
+controllers: [lqr_hover, hover_feedforward, $build/tests/faulty_plugins/update_error.so]
+vary:
+  - key: initial_state.theta_deg[1]
+    grid: {from: 0, to: 40, count: 2}
+  - key: ground.height
+    grid: {from: 0.6, to: 1000, count: 2}
+  - key: limits.speed
+    grid: {from: 5, to: 100, count: 2}
+success: {position: 0.15, angle: 0.05, by: 1.5}
+YAML
+expect_status 0 "verdicts" -- "$hb" sweep "$tmp/verdicts.yaml" --out "$tmp/verdicts" --quiet
+head -1 "$tmp/verdicts/results.csv" | grep -q ',limits.speed,status,verdict,success,settle_time,' && ok \
+  || fail "verdicts: header $(head -1 "$tmp/verdicts/results.csv")"
+for want in '^0,lqr_hover,0,0.6,5,completed,success,1,' '^8,hover_feedforward,0,0.6,5,completed,near_miss,0,' \
+  '^12,hover_feedforward,40,0.6,5,crashed,crashed,0,' '^14,hover_feedforward,40,1000,5,diverged,diverged,0,' \
+  '^15,hover_feedforward,40,1000,100,completed,far,0,' '^16,update_error,0,0.6,5,controller_error,error,0,'; do
+  grep -q "$want" "$tmp/verdicts/results.csv" && ok || fail "verdicts: no row $want: $(cat "$tmp/verdicts/results.csv")"
+done
+# The far flight's final_position_error is over 10 x 0.15 m; the near miss's within.
+awk -F, '$1 == 15 { exit !($10 > 1.5) }' "$tmp/verdicts/results.csv" && ok || fail "verdicts: far is not far"
+awk -F, '$1 == 8 { exit !($10 <= 1.5) }' "$tmp/verdicts/results.csv" && ok || fail "verdicts: near miss is not near"
+# sweep.json counts every verdict, zeros included, in all and per controller; they add up to the rows.
+verdicts=$(sed -n '/^  "verdicts": {/,/^  }/p' "$tmp/verdicts/sweep.json" | tr -d ' \n')
+[ "$verdicts" = '"verdicts":{"crashed":4,"diverged":1,"error":6,"far":1,"near_miss":4,"success":8},' ] && ok \
+  || fail "verdicts: sweep.json counts $verdicts"
+grep -A14 '"hover_feedforward": {' "$tmp/verdicts/sweep.json" | tr -d ' \n' | grep -q '"verdicts":{"crashed":2,"diverged":1,"error":0,"far":1,"near_miss":4,"success":0}' \
+  && ok || fail "verdicts: per controller: $(grep -A12 '"hover_feedforward": {' "$tmp/verdicts/sweep.json")"
+
 # --- A hung controller: the flight is a controller_error, the sweep stops with what is done ---------
 printf 'name: b\nsimulation: {duration: 1, dt: 0.01}\ncontroller: {time_limit: 0.3}\n' >"$tmp/base_hang.yaml"
 cat >"$tmp/hang.yaml" <<YAML
