@@ -108,6 +108,13 @@ struct DivergenceLimits {
   double angular_speed = 1e3;  // |w| (rad/s).
 };
 
+// ground: an optional plane o3 = height in frame 0 (z down, so "below" it means o3 > height). A flight
+// whose hub centre or any rotor centre passes below it ends as crashed. Off by default.
+struct Ground {
+  bool on = false;
+  double height = 0;  // m, o3 of the plane.
+};
+
 struct OutputSettings {
   double fps = 30;
   int fps_line = 0;  // Where output.fps is (0: not given), for messages about the frame count.
@@ -146,6 +153,7 @@ struct Scene {
   // "file:line: key: ..." for a section or key that has no effect without another one (wind: without
   // aero: drag, a gust seed without gusts). The commands print them as warnings.
   std::vector<std::string> warnings;
+  Ground ground;
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was
