@@ -43,7 +43,7 @@ target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
 # Controller host: finds, loads and checks plugins; drives them.
 # libelf (elfutils) reads a candidate's dynamic symbol table without loading it.
 pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET GLOBAL libelf)
-add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc)
+add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc host/plugin_fault.cc)
 add_library(hummingbird::host ALIAS hb_host)
 target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LIBELF)
 target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
@@ -112,6 +112,7 @@ add_library(hb_app STATIC
   app/media.cc
   app/movie_view.cc
   app/plots.cc
+  app/supervise.cc
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)

@@ -17,8 +17,10 @@
 #include "app/outputs.h"
 #include "app/plots.h"
 #include "app/prepare.h"
+#include "app/supervise.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -66,6 +68,22 @@ void check_frame_count(const Scene& scene, bool duration_overridden) {
             (duration_overridden ? " (with --duration)" : "") + "; at most " + format_double(kMaxFrames) +
             " are rendered (10 minutes at 30 frames/s): lower output.fps or the duration, or pass "
             "--no-frames --no-movie");
+}
+
+// The run's child died where no handler could see it (SIGKILL, a plugin's _exit()): the summary
+// says so with what is known (the samples are in state.csv as far as they were written).
+template <typename Finish>
+int died_unseen(const Scene& scene, const std::string& controller, const ChildEnd& end, Finish& finish) {
+  RunResult died;
+  died.outcome = Outcome::kControllerError;
+  died.message = "controller '" + controller + "' ended the process during the flight (" + end.how() +
+                 "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known; state.csv holds the "
+                 "samples written before)";
+  nlohmann::json summary = summary_json(scene, controller, died);
+  summary["stage"] = "flight";
+  std::fprintf(stderr, "hummingbird run: %s\n", died.message.c_str());
+  finish(summary);
+  return kExitRunFailed;
 }
 
 }  // namespace
@@ -217,16 +235,35 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   both.csv = csv.get();
   both.measured = measured.get();
   both.frames = render ? &recorder : nullptr;
-  // A controller stuck in update() (past its time limit, or after a stop request): the summary is
-  // written from the watchdog's thread, the folder put in place, then the process ends.
+  // Watched (app/supervise.h): the flight and all after it happen in a child process, so a plugin
+  // that ends it where no handler sees (SIGKILL, _exit) still leaves a summary and exit status 1.
+  DoneNote note;
+  {
+    ChildEnd end;
+    if (!fork_watched(&note, &end)) {
+      if (end.done) {
+        folder.keep_staging();  // The child put its result in place.
+        std::_Exit(end.code);
+      }
+      csv.reset();
+      measured.reset();
+      return died_unseen(scene, controller_name, end, finish);
+    }
+  }
+  // A controller stuck in update() (past its time limit, or after a stop request), or a plugin that
+  // ends the process (host/plugin_fault.h): the summary is written from the watchdog's (or the
+  // flight's) thread, the folder put in place, then the process ends.
   const StuckHandler on_stuck = [&](const RunResult& so_far) {
     nlohmann::json summary = summary_json(scene, controller_name, so_far);
     summary["stage"] = "flight";
-    summary["message"] =
-        so_far.signal ? so_far.message : "controller '" + controller_name + "': " + so_far.message;
+    summary["message"] = so_far.signal ? so_far.message
+                         : ended_the_process(so_far.message)
+                             ? "controller '" + controller_name + "' " + so_far.message
+                             : "controller '" + controller_name + "': " + so_far.message;
     std::fprintf(stderr, "hummingbird run: %s\n", summary["message"].get<std::string>().c_str());
     const bool ok = finish(summary);
     (void)ok;
+    note.send();
     std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
   };
   result = simulate(scene, *controller, &both,

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "flight/stop.h"
 
@@ -217,7 +218,71 @@ bool holds_cwd(const std::string& dir) {
   return false;
 }
 
+std::string read_marker(const fs::path& marker) {
+  std::ifstream in(marker);
+  std::string line;
+  std::getline(in, line);
+  return line.size() < 200 ? line : "";
+}
+
+// Field 22 of /proc/PID/stat (the start time), or "" when there is no such process.
+std::string start_time(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  std::getline(in, stat);
+  const size_t close = stat.rfind(')');  // The command name (field 2) may hold spaces.
+  if (close == std::string::npos) return "";
+  std::istringstream rest(stat.substr(close + 1));
+  std::string field;
+  for (int k = 3; k <= 22 && rest >> field; ++k)
+    if (k == 22) return field;
+  return "";
+}
+
+std::string boot_id() {
+  std::ifstream in("/proc/sys/kernel/random/boot_id");
+  std::string id;
+  std::getline(in, id);
+  return id.empty() ? "-" : id;
+}
+
 }  // namespace
+
+std::string process_identity() {
+  const long pid = ::getpid();
+  const std::string start = start_time(pid);
+  return std::to_string(pid) + " " + (start.empty() ? "-" : start) + " " + boot_id();
+}
+
+bool identity_alive(const std::string& identity, long fallback_pid) {
+  std::istringstream in(identity);
+  long pid = 0;
+  std::string start, boot;
+  if (!(in >> pid >> start >> boot) || pid <= 0) {
+    if (fallback_pid <= 0) return false;
+    return !(::kill(static_cast<pid_t>(fallback_pid), 0) != 0 && errno == ESRCH);
+  }
+  if (boot != boot_id()) return false;  // Written before the machine restarted.
+  const std::string now = start_time(pid);
+  if (now.empty()) return false;        // No such process.
+  return start == "-" || now == start;  // The same PID, started at another time: another process.
+}
+
+void mark_scratch(const std::string& dir) {
+  std::ofstream out(dir + "/" + kPartialMarker);
+  out << process_identity() << "\n";
+}
+
+void remove_dead_scratch(const std::string& dir, const std::string& prefix) {
+  std::error_code e;
+  for (const auto& entry : fs::directory_iterator(dir, e)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || !fs::is_directory(entry.symlink_status(e))) continue;
+    const fs::path marker = entry.path() / kPartialMarker;
+    if (fs::is_regular_file(fs::symlink_status(marker, e)) && !identity_alive(read_marker(marker)))
+      fs::remove_all(entry.path(), e);
+  }
+}
 
 std::string OutputFolder::manifest_name(const std::string& command) {
   return ".hummingbird-" + command + ".json";
@@ -302,9 +367,9 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
           dash > 9)
         continue;
       const long pid = std::stol(rest.substr(0, dash));
-      if (pid <= 0 || !(::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) continue;
-      if (fs::is_directory(entry.symlink_status(e)) &&
-          fs::is_regular_file(fs::symlink_status(entry.path() / kPartialMarker, e))) {
+      if (pid <= 0 || !fs::is_directory(entry.symlink_status(e))) continue;
+      const fs::path marker = entry.path() / kPartialMarker;
+      if (fs::is_regular_file(fs::symlink_status(marker, e)) && !identity_alive(read_marker(marker), pid)) {
         if (keep_stale)
           stale_.push_back(entry.path().string());
         else
@@ -379,6 +444,10 @@ OutputFolder::OutputFolder(const std::string& target, const std::string& command
   ::chmod(staging_.c_str(), 0777 & ~mask);
   const int fd =
       ::open((staging_ + "/" + kPartialMarker).c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  const std::string me_id = process_identity() + "\n";
+  if (fd >= 0 && ::write(fd, me_id.data(), me_id.size()) < 0) {
+    // An empty marker still marks the folder as ours; its owner is then judged by the PID alone.
+  }
   if (fd < 0) {
     const int err = errno;
     fs::remove_all(staging_, ec);
@@ -404,7 +473,7 @@ void OutputFolder::drop_stale() {
 
 OutputFolder::~OutputFolder() {
   manifest_.reset();
-  if (!committed_ && !staging_.empty()) {
+  if (!committed_ && !staging_.empty() && !keep_staging_) {
     std::error_code ec;
     fs::remove_all(staging_, ec);
   }

@@ -12,7 +12,8 @@
 //   an empty folder, the working folder or a mount point keeps its inode: results are moved into it;
 // - one process at a time: a lock file beside the folder (.NAME.lock, flock) refuses a second.
 // A process killed before commit() leaves its staging folder (.NAME.partial-PID-XXXXXX beside the
-// target, marked as ours by a .hummingbird-partial file); the next command into the folder removes it.
+// target, marked as ours by a .hummingbird-partial file holding the process's identity: PID, start
+// time, boot id); the next command into the folder removes it once that process is gone.
 #pragma once
 
 #include <array>
@@ -62,6 +63,10 @@ class OutputFolder {
   const std::vector<std::string>& stale() const { return stale_; }
   void drop_stale();
 
+  // Leaves the staging folder (and the stale ones) where they are when this object goes without
+  // commit(): a failure at the end of a sweep keeps its journal there for --resume.
+  void keep_staging() { keep_staging_ = true; }
+
   // The manifest's file name for a command.
   static std::string manifest_name(const std::string& command);
 
@@ -78,7 +83,19 @@ class OutputFolder {
   std::unique_ptr<ReservedFile> manifest_;
   int lock_fd_ = -1;
   bool committed_ = false;
+  bool keep_staging_ = false;
   std::vector<std::string> stale_;
 };
+
+// Who owns a scratch or staging folder, more than a PID (which the system reuses): "PID START BOOT",
+// the process's start time (clock ticks since boot, /proc/PID/stat field 22) and the boot id.
+std::string process_identity();
+// Whether the process an identity names still runs (an unreadable or empty identity: judged by the
+// PID in `fallback_pid` alone, when > 0).
+bool identity_alive(const std::string& identity, long fallback_pid = 0);
+// A scratch folder marked as ours (it holds .hummingbird-partial with our identity).
+void mark_scratch(const std::string& dir);
+// Removes every PREFIX* folder in dir that carries the marker of a process that is gone.
+void remove_dead_scratch(const std::string& dir, const std::string& prefix);
 
 }  // namespace hummingbird

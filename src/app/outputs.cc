@@ -38,6 +38,10 @@ RowFile::~RowFile() {
 
 void RowFile::write_row(const char* data, size_t size) {
   if (fd_ < 0) throw OutputError("cannot write '" + path_ + "': the file was closed after an error");
+  // Where the rows end now: another process (a sweep's flights) or a fault handler may have
+  // appended through a shared descriptor since our last row.
+  const off_t at = ::lseek(fd_, 0, SEEK_CUR);
+  if (at >= 0) size_ = at;
   size_t done = 0;
   while (done < size) {
     const ssize_t n = ::write(fd_, data + done, size - done);

@@ -34,6 +34,7 @@ class RowFile {
   RowFile& operator=(const RowFile&) = delete;
   void write_row(const char* data, size_t size);  // data ends with '\n'.
   const std::string& path() const { return path_; }
+  int fd() const { return fd_; }  // -1 after an error closed it.
 
  private:
   int fd_ = -1;

@@ -10,19 +10,22 @@
 // (each rank with its own thread pool), and the other ranks stream their finished rows
 // and kept flights to it. The flights run on a thread of their own; the main thread of each rank
 // does all the messaging (MPI_THREAD_FUNNELED), the progress line and, on rank 0, the writing.
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <condition_variable>
-#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -33,9 +36,11 @@
 #include "app/output_folder.h"
 #include "app/outputs.h"
 #include "app/prepare.h"
+#include "app/supervise.h"
 #include "app/sweep_plots.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
 
@@ -68,14 +73,59 @@ struct Row {
   bool failure() const { return status != "completed" || !success; }
 };
 
-// A whole results.csv row (without its '\n') read back: for --resume, and from another rank.
-std::optional<Row> parse_row(const std::string& line, const Sweep& sweep) {
-  const size_t status_col = 2 + sweep.axes.size();
-  const auto f = split_csv_row(line);
-  if (f.size() != status_col + 9) return std::nullopt;
+// The statuses a finished flight's row may carry (an interrupted flight is not finished).
+constexpr const char* kRowStatuses[] = {"completed",    "diverged", "controller_error",
+                                        "output_error", "rejected", "crashed"};
+
+bool whole_number(const std::string& s) {
+  return !s.empty() && s.size() < 19 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+bool number_text(const std::string& s) {
+  if (s.empty() || s.size() > 40) return false;
   char* end = nullptr;
-  const long index = std::strtol(f[0].c_str(), &end, 10);
-  if (*end || f[0].empty() || index < 0 || index >= sweep.flights()) return std::nullopt;
+  std::strtod(s.c_str(), &end);
+  return *end == 0 && !std::isspace(static_cast<unsigned char>(s[0]));
+}
+
+// Whether the fields of a row are one this sweep could have written for its index: the controller's
+// name and the axis values exactly as the sweep gives them, a known status, success 0 or 1 (1 only
+// for a completed flight), the metrics all numbers or all empty (a flight not flown).
+bool row_valid(const std::vector<std::string>& f, long index, const Sweep& sweep,
+               const std::vector<std::string>& names) {
+  const size_t status_col = 2 + sweep.axes.size();
+  const int controller = static_cast<int>(index / sweep.points());
+  if (controller >= static_cast<int>(names.size()) || f[1] != names[controller]) return false;
+  const std::vector<double> values = sweep.values(index % sweep.points());
+  for (size_t k = 0; k < values.size(); ++k)
+    if (f[2 + k] != format_double(values[k])) return false;
+  const std::string& status = f[status_col];
+  if (std::find(std::begin(kRowStatuses), std::end(kRowStatuses), status) == std::end(kRowStatuses))
+    return false;
+  const std::string& success = f[status_col + 1];
+  if (success != "0" && !(success == "1" && status == "completed")) return false;
+  bool all_empty = true;
+  for (size_t k = status_col + 2; k < f.size(); ++k) all_empty = all_empty && f[k].empty();
+  if (all_empty) return status != "completed";
+  if (!f[status_col + 2].empty() && !number_text(f[status_col + 2])) return false;
+  for (size_t k = status_col + 3; k + 1 < f.size(); ++k)
+    if (!number_text(f[k])) return false;
+  return whole_number(f.back());
+}
+
+// A whole results.csv row (without its '\n') read back: for --resume, and from another rank. A row
+// that is not one this sweep could have written (row_valid), or holds a control character, is none.
+std::optional<Row> parse_row(const std::string& line, const Sweep& sweep,
+                             const std::vector<std::string>& names) {
+  const size_t status_col = 2 + sweep.axes.size();
+  if (std::any_of(line.begin(), line.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    return std::nullopt;
+  const auto f = split_csv_row(line);
+  if (f.size() != status_col + 9 || !whole_number(f[0]) || (f[0].size() > 1 && f[0][0] == '0'))
+    return std::nullopt;
+  const long index = std::strtol(f[0].c_str(), nullptr, 10);
+  if (index < 0 || index >= sweep.flights() || !row_valid(f, index, sweep, names)) return std::nullopt;
   Row r;
   r.text = line + "\n";
   r.controller = static_cast<int>(index / sweep.points());
@@ -120,7 +170,7 @@ enum Tag : int {
 
 std::string csv_safe(std::string s) {
   for (char& c : s)
-    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = '_';
+    if (c == ',' || c == '"' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
   return s;
 }
 
@@ -260,8 +310,28 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   long resumed = 0;
   std::vector<long> todo;
   // Rank 0 appends every finished row here as it comes (one write each), so a sweep killed outright
-  // leaves them for --resume; removed before results.csv is written.
+  // leaves them for --resume; removed only once the results are in place.
   std::unique_ptr<RowFile> journal;
+  long journaled = 0;                  // Rows written to it.
+  std::vector<std::string> row_names;  // Each controller's name as results.csv gives it.
+  for (const auto& p : plugins) row_names.push_back(csv_safe(p->name()));
+  const auto keeps = [&](const Row& row) {
+    return args.keep == "all" || (args.keep == "failures" && row.failure());
+  };
+  long invalid_rows = 0;
+  // Copies <from>/flights/<index>/ into the staging folder; whether a whole record is there now.
+  const auto take_kept = [&](const std::string& from, long index) {
+    std::error_code ec;
+    const fs::path src = fs::path(from) / "flights" / std::to_string(index);
+    if (!fs::is_regular_file(src / "state.csv", ec) || !fs::is_regular_file(src / "summary.json", ec))
+      return false;
+    const fs::path dst = fs::path(folder->staging()) / "flights" / std::to_string(index);
+    fs::create_directories(dst.parent_path(), ec);
+    fs::copy(src, dst, fs::copy_options::recursive, ec);
+    if (!ec) return true;
+    fs::remove_all(dst, ec);
+    return false;
+  };
   const auto open_output = [&](std::string& problem) -> int {
     try {
       folder = std::make_unique<OutputFolder>(
@@ -298,21 +368,20 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         }
         while (std::getline(in, line)) {
           if (in.eof()) break;  // A last line without '\n' is not a whole row.
-          const std::optional<Row> r = parse_row(line, sweep);
-          if (!r) continue;
-          const long index = row_index(line);
-          rows[index] = *r;
-          std::error_code ec;
-          const fs::path kept = fs::path(folder->target()) / "flights" / std::to_string(index);
-          if (fs::is_directory(kept, ec)) {
-            fs::create_directories(fs::path(folder->staging()) / "flights", ec);
-            fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
-                     fs::copy_options::recursive, ec);
+          const std::optional<Row> r = parse_row(line, sweep, row_names);
+          if (!r) {
+            ++invalid_rows;
+            continue;
           }
+          const long index = row_index(line);
+          // A flights/<index>/ the user removed is made again by flying it again, except for a
+          // controller_error (flying a plugin that ended the process again would end it again).
+          if (!take_kept(folder->target(), index) && keeps(*r) && r->status != "controller_error") continue;
+          rows[index] = *r;
         }
       }
-      // The journals of killed runs of this sweep into this folder (SIGKILL, a dead machine): their
-      // rows are finished flights too, with their kept flights/<index>/ when those are whole.
+      // The journals of killed runs of this sweep into this folder (SIGKILL, a dead machine, a full
+      // disk at the end): their rows are finished flights too, with their kept flights/<index>/.
       for (const std::string& stale : folder->stale()) {
         std::ifstream jin(stale + "/" + kJournal);
         std::string first, second, line;
@@ -321,27 +390,33 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
           continue;
         while (std::getline(jin, line)) {
           if (jin.eof()) break;  // Cut by the kill.
-          std::optional<Row> r = parse_row(line, sweep);
+          std::optional<Row> r = parse_row(line, sweep, row_names);
+          if (!r) {
+            ++invalid_rows;
+            continue;
+          }
           const long index = row_index(line);
-          if (!r || rows.count(index)) continue;
+          if (rows.count(index)) continue;
           std::error_code ec;
           const fs::path kept = fs::path(stale) / "flights" / std::to_string(index);
-          if (fs::exists(kept, ec)) {
-            if (!fs::is_regular_file(kept / "state.csv", ec) || !fs::is_regular_file(kept / "summary.json", ec))
-              continue;  // Killed while writing it: fly it again.
-            fs::create_directories(fs::path(folder->staging()) / "flights", ec);
-            fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
-                     fs::copy_options::recursive, ec);
-          }
+          // Killed while writing it (or it cannot be copied): fly it again.
+          if (fs::exists(kept, ec) && !take_kept(stale, index)) continue;
           rows[index] = std::move(*r);
         }
       }
+      if (invalid_rows)
+        std::fprintf(
+            stderr,
+            "%swarning: --resume: %ld rows of the previous results or journals are not rows "
+            "this sweep writes (a wrong index, value, status or number); their flights are flown again\n",
+            kWho, invalid_rows);
       resumed = static_cast<long>(rows.size());
     }
     for (const auto& [i, r] : rows)
       if (journal) {
         try {
           journal->write_row(r.text.data(), r.text.size());
+          ++journaled;
         } catch (const OutputError&) {
           journal.reset();
         }
@@ -385,12 +460,11 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   bool flights_dir = false;
   std::string output_error;  // The first flights/ record that could not be written (a full disk).
   std::vector<std::string> warnings;
+  std::vector<std::string> plugin_faults;  // The flights whose plugin ended the (child) process.
   int plot_signal = 0;  // A stop request ended gnuplot (the flights are all written).
   std::vector<std::string> plots_written;
 
-  const auto keep = [&](const Row& row) {
-    return args.keep == "all" || (args.keep == "failures" && row.failure());
-  };
+  const auto& keep = keeps;
   const auto make_row = [&](const FlightRecord& rec) {
     Row row;
     row.controller = rec.controller;
@@ -432,6 +506,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     if (journal) {
       try {
         journal->write_row(row.text.data(), row.text.size());
+        ++journaled;
       } catch (const OutputError& e) {  // results.csv is still written at the end, if it can be.
         warnings.push_back(folder->display(e.what()) + "; finished flights are no longer journaled");
         journal.reset();
@@ -444,9 +519,16 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   };
   // Another rank keeps its flights/<index>/ in a scratch folder of its own until they are sent.
   std::string scratch;
-  if (!root) {
-    std::string tmpl = (fs::temp_directory_path() / "hummingbird-rank-XXXXXX").string();
-    if (::mkdtemp(tmpl.data())) scratch = tmpl;
+  {
+    // Scratch folders of ranks that died (SIGKILL): whoever finds one removes it.
+    std::error_code ec;
+    const fs::path tmp = fs::temp_directory_path(ec);
+    if (!ec) remove_dead_scratch(tmp.string(), "hummingbird-rank-");
+    std::string tmpl = (tmp / "hummingbird-rank-XXXXXX").string();
+    if (!root && !ec && ::mkdtemp(tmpl.data())) {
+      scratch = tmpl;
+      mark_scratch(scratch);
+    }
   }
   std::string outbox_rows;                 // Another rank: rows not sent yet. Mutex held.
   std::vector<std::string> outbox_files;   // Another rank: kFileTag messages not sent yet.
@@ -531,27 +613,28 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["jobs"] = jobs;
     j["ranks"] = ranks;
     if (cluster.distributed()) j["mpi"] = Cluster::library();
-    journal.reset();
-    std::error_code journal_ec;
-    fs::remove(folder->staging() + "/" + kJournal, journal_ec);
+    // Until the results are in place the journal stays, and a failure keeps the staging folder with
+    // it: --resume then takes every journaled flight from there.
+    const auto keep_journal = [&](const std::string& why) {
+      folder->keep_staging();
+      std::fprintf(stderr,
+                   "%s%s; nothing was put in place, '%s' is as before. The %ld finished flights journaled so "
+                   "far are kept in '%s/%s': make room, then run the same command with --resume to finish\n",
+                   kWho, why.c_str(), shown.c_str(), journaled, folder->staging().c_str(), kJournal);
+      return false;
+    };
     try {
       RowFile csv((folder->staging() + "/results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho, e.what(),
-                   shown.c_str());
-      return false;
+      return keep_journal(folder->display(e.what()));
     }
     // The maps, from the results.csv just written; only for a whole sweep.
     if (status == "completed") {
       std::vector<std::string> names;
       for (const auto& p : plugins) names.push_back(p->name());
       const PlotResult p = write_sweep_plots(sweep, names, folder->staging());
-      if (!p.error.empty()) {
-        std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho,
-                     folder->display(p.error).c_str(), shown.c_str());
-        return false;
-      }
+      if (!p.error.empty()) return keep_journal(folder->display(p.error));
       for (const auto& w : p.warnings) warnings.push_back(folder->display(w));
       if (p.stop_signal) {
         plot_signal = p.stop_signal;
@@ -561,15 +644,20 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (fs::exists(fs::path(folder->staging()) / f)) plots_written.push_back(f);
     }
     j["plots"] = plots_written;
+    for (const std::string& w : plugin_faults) warnings.push_back(w);
     j["warnings"] = warnings;
     try {
       sweep_json->write(j);
       for (const auto& w : folder->commit()) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
-      folder->drop_stale();  // Their rows are in the results now (with --resume), or replaced.
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "%s%s\n", kWho, e.what());
-      return false;
+      return keep_journal(e.what());
     }
+    // The results are in place: the journal (moved in with them, and listed in their manifest, so a
+    // later run removes it if this one dies now) and the stale staging folders can go.
+    journal.reset();
+    std::error_code journal_ec;
+    fs::remove(folder->target() + "/" + kJournal, journal_ec);
+    folder->drop_stale();  // Their rows are in the results now (with --resume), or replaced.
     for (const auto& w : warnings) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
     std::printf(
         "%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs%s)\n",
@@ -591,6 +679,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::condition_variable wake;  // The main thread: a flight ended, the pool ended, or one is stuck.
   bool flying = true;
   std::atomic<bool> halt{false};  // Take no new flights (another rank's controller is stuck).
+  DoneNote note;                  // A supervised child's word to its parent (see supervise below).
   RunnerOptions opts;
   opts.jobs = jobs;
   opts.halt = &halt;
@@ -616,11 +705,28 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     wake.notify_one();
   };
   opts.on_hung = [&](const FlightRecord& rec, const FlightScenes& f, const RunResult& so_far, int signal) {
+    if (!signal && note.fd >= 0 && ended_the_process(so_far.message)) {
+      // A supervised child (see supervise below), in the fault handler's last words: the row is
+      // journaled already; say so, to the user and to the parent, which flies the flights left.
+      const std::string message = "flight " + std::to_string(rec.index) + ": controller '" +
+                                  plugins[rec.controller]->name() + "' " + so_far.message +
+                                  "; recorded as controller_error";
+      const std::string line = kWho + message + ", the flights left are flown on\n";
+      if (::write(STDERR_FILENO, line.data(), line.size()) < 0) {
+      }
+      note.fault(message);
+      ::_exit(kPluginFaultExit);
+    }
     {
       std::lock_guard<std::mutex> lock(mutex);
       std::string message = "flight " + std::to_string(rec.index) + ": ";
       if (signal) {
         message += so_far.message;
+      } else if (ended_the_process(so_far.message)) {
+        record(rec, &f, &so_far);
+        message += "controller '" + plugins[rec.controller]->name() + "' " + so_far.message +
+                   "; recorded as controller_error and the sweep stops here: --resume flies the remaining "
+                   "flights";
       } else {
         record(rec, &f, &so_far);
         message += "controller '" + plugins[rec.controller]->name() + "': " + so_far.message +
@@ -635,6 +741,84 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     }
     for (;;) ::pause();  // The main thread writes what is done and ends the process.
   };
+  // A plugin that ends the process: its flight's row goes into the journal first (a dup of the
+  // journal's descriptor, so it stays valid even if the journal is closed after an error).
+  const int fault_fd = root && journal ? ::dup(journal->fd()) : -1;
+  opts.fault_fd = fault_fd;
+  opts.fault_row = [&](const FlightRecord& rec) { return make_row(rec).text; };
+  // Supervised: the flights fly in a child process that this one watches (forked here, where no
+  // other thread runs; not under MPI). A plugin that ends the child (exit, abort, a fatal signal) has
+  // its flight journaled as controller_error by the fault handler; the child is then started again
+  // for the flights left, so one command finishes the sweep whatever a plugin does. A child that
+  // died without saying why (SIGKILL, _exit) is started again flying one flight at a time; then the
+  // first flight it had not finished is the one that ended it, and it is recorded as such. Worker
+  // processes per flight would cost a fork per flight; this costs one per plugin crash.
+  const auto supervise = [&] {
+    bool one_at_a_time = false;
+    for (;;) {
+      ChildEnd end;
+      if (fork_watched(&note, &end)) return;  // The child (or no child could be made): fly here.
+      if (end.done) {
+        folder->keep_staging();  // The child put the results in place, or kept its journal.
+        std::_Exit(end.code);
+      }
+      // The child died: take every row it journaled.
+      const size_t before = rows.size();
+      std::ifstream jin(journal ? journal->path() : std::string());
+      std::string line;
+      for (int k = 0; k < 2 && std::getline(jin, line);) ++k;
+      while (std::getline(jin, line) && !jin.eof())
+        if (std::optional<Row> r = parse_row(line, sweep, row_names); r && !rows.count(row_index(line))) {
+          failures += r->failure();
+          ++finished;
+          ++journaled;
+          rows[row_index(line)] = std::move(*r);
+        }
+      if (!end.said.empty()) plugin_faults.push_back(end.said);
+      const bool explained = !end.said.empty() && rows.size() > before;
+      if (!explained && (one_at_a_time || opts.jobs == 1)) {
+        // One flight at a time, in todo's order: the first one not finished ended the process.
+        for (long i : todo)
+          if (!rows.count(i)) {
+            FlightRecord rec;
+            rec.index = i;
+            rec.controller = static_cast<int>(i / sweep.points());
+            rec.values = sweep.values(i % sweep.points());
+            rec.status = to_string(Outcome::kControllerError);
+            Row row = make_row(rec);
+            const std::string why =
+                "flight " + std::to_string(i) + ": controller '" + plugins[rec.controller]->name() +
+                "' ended the process while flying it (" + end.how() +
+                "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known); recorded as "
+                "controller_error, the flights left are flown on";
+            std::fprintf(stderr, "%s%s\n", kWho, why.c_str());
+            plugin_faults.push_back(why);
+            if (journal) {
+              try {
+                journal->write_row(row.text.data(), row.text.size());
+                ++journaled;
+              } catch (const OutputError&) {
+              }
+            }
+            failures += row.failure();
+            ++finished;
+            rows[i] = std::move(row);
+            break;
+          }
+      } else if (!explained) {
+        one_at_a_time = true;
+        opts.jobs = 1;
+        std::fprintf(stderr,
+                     "%sthe flights' process ended (%s) without saying why; flying the rest one at a time "
+                     "to find the flight that ended it\n",
+                     kWho, end.how().c_str());
+      }
+      todo.clear();
+      for (long i = 0; i < sweep.flights(); ++i)
+        if (!rows.count(i)) todo.push_back(i);
+    }
+  };
+  if (root && !cluster.distributed()) supervise();
   std::vector<const ControllerPlugin*> raw;
   for (const auto& p : plugins) raw.push_back(p.get());
   RunnerSummary summary;
@@ -667,7 +851,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (tag == kRowsTag) {
           std::istringstream in(bytes);
           for (std::string line; std::getline(in, line);)
-            if (std::optional<Row> r = parse_row(line, sweep)) add_row(row_index(line), std::move(*r));
+            if (std::optional<Row> r = parse_row(line, sweep, row_names))
+              add_row(row_index(line), std::move(*r));
         } else if (tag == kFileTag) {
           const size_t a = bytes.find('\n'), b = bytes.find('\n', a + 1);
           const std::string index = bytes.substr(0, a), file = bytes.substr(a + 1, b - a - 1);
@@ -797,6 +982,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     finish(signal ? "interrupted" : "stopped", message);
     std::fflush(stdout);
     cluster.finalize();
+    note.send();
     std::_Exit(signal ? 128 + signal : kExitRunFailed);  // A stuck thread cannot be joined.
   }
   lock.unlock();
@@ -819,6 +1005,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     return kExitRunFailed;
   }
   if (!finish("completed", "")) return kExitRunFailed;
+  if (!plugin_faults.empty()) return kExitRunFailed;  // Every row is there; a plugin ended the process.
   return plot_signal ? 128 + plot_signal : kExitOk;
 }
 

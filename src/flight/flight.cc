@@ -15,6 +15,7 @@
 #include "core/linearize.h"
 #include "flight/sensors.h"
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
 #include "model/simbody_model.h"
 
 namespace hummingbird {
@@ -157,7 +158,6 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
   SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects);
   model.initialize(scene.x0, initial_sigma(scene));
   Sensors sensors(scene.sensors);
-  controller.reset();
 
   RunResult r;
   const double dt = scene.simulation.dt;
@@ -181,6 +181,19 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
           on_stuck(so_far);
         });
   }
+  // A plugin that ends the process (exit, abort, a fatal signal) is reported as a stuck one is:
+  // on_stuck gets the run so far, as a controller error naming the call and t.
+  std::optional<PluginFaultScope> fault_scope;
+  if (on_stuck)
+    fault_scope.emplace(-1, "", [&](const PluginFault& fault) {
+      if (watchdog) watchdog->disarm();
+      RunResult so_far = r;
+      so_far.outcome = Outcome::kControllerError;
+      so_far.message = fault.what();
+      so_far.wall_time_s = wall();
+      on_stuck(so_far);
+    });
+  controller.reset();
   const std::function<bool()> should_stop = [] { return stop_signal() != 0; };
   auto stopped = [&](double t, const char* where) {
     r.outcome = Outcome::kInterrupted;

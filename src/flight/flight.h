@@ -64,6 +64,9 @@ struct RunResult {
 // it outlived controller.time_limit (so_far.outcome == kControllerError) or a stop was requested
 // and the call has not returned within kStopGrace (kInterrupted). It gets the run so far with its
 // message and must end the process: the stuck thread cannot be given back to the run.
+// It is also called on the flight's own thread when the plugin ends the process from inside a call
+// (exit, abort, a fatal signal: host/plugin_fault.h); then outcome is kControllerError, the message
+// is PluginFault::what() and the handler runs in signal or exit context (best effort).
 using StuckHandler = std::function<void(const RunResult& so_far)>;
 // How long a controller call may go on after a stop request before the watchdog ends the run.
 constexpr double kStopGrace = 0.5;

@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "host/plugin_fault.h"
 #include "host/plugin_file.h"
 
 namespace hummingbird {
@@ -146,7 +147,11 @@ ControllerPlugin::ControllerPlugin(const std::string& path) : path_(path) {
   if (!c.ok()) throw PluginLoadError(plugin_message(path, c));
   // dlopen() searches the library path for a name without '/': load exactly the file just checked.
   const std::string load_as = path.find('/') == std::string::npos ? "./" + path : path;
-  handle_ = ::dlopen(load_as.c_str(), RTLD_NOW | RTLD_LOCAL);
+  install_plugin_fault_handlers();  // Its constructors and every call below are watched from here on.
+  {
+    const PluginCall mark(path_.c_str(), "loading (its constructors)");
+    handle_ = ::dlopen(load_as.c_str(), RTLD_NOW | RTLD_LOCAL);
+  }
   if (!handle_) {
     const char* err = ::dlerror();
     throw PluginLoadError("controller plugin '" + path +
@@ -161,7 +166,10 @@ ControllerPlugin::ControllerPlugin(const std::string& path) : path_(path) {
                           "' (is it a Hummingbird controller? see README, \"Writing a controller\")");
   }
   const auto entry = reinterpret_cast<hb_controller_entry_fn>(sym);
-  api_ = entry();
+  {
+    const PluginCall mark(path_.c_str(), "its entry point");
+    api_ = entry();
+  }
   std::string problem;
   if (!api_) {
     problem = "its entry point returned NULL";
@@ -192,16 +200,24 @@ std::unique_ptr<ControllerPlugin::Instance> ControllerPlugin::create(const Vehic
                                                                      double dt) const {
   const hb_vehicle abi = to_abi(vehicle);
   char err[kMessageSize] = {0};
-  void* self = api_->create(&abi, config_json.c_str(), dt, err, sizeof err);
+  void* self = nullptr;
+  {
+    const PluginCall mark(name_.c_str(), "create()");
+    self = api_->create(&abi, config_json.c_str(), dt, err, sizeof err);
+  }
   if (!self) throw ConfigRejected(name_, path_, message_or(err, "create() returned NULL without a message"));
   return std::unique_ptr<Instance>(new Instance(*this, self));
 }
 
-ControllerPlugin::Instance::~Instance() { plugin_.api_->destroy(self_); }
+ControllerPlugin::Instance::~Instance() {
+  const PluginCall mark(plugin_.name_.c_str(), "destroy()");
+  plugin_.api_->destroy(self_);
+}
 
 void ControllerPlugin::Instance::reset() {
   if (!plugin_.api_->reset) return;
   char err[kMessageSize] = {0};
+  const PluginCall mark(plugin_.name_.c_str(), "reset()");
   if (plugin_.api_->reset(self_, err, sizeof err) != HB_OK)
     throw ControllerError("controller '" + plugin_.name_ +
                           "' reset() failed: " + message_or(err, "no message"));
@@ -210,8 +226,13 @@ void ControllerPlugin::Instance::reset() {
 Eigen::Vector4d ControllerPlugin::Instance::update(double t, const State12& x) {
   char err[kMessageSize] = {0};
   double ubar[HB_INPUT_SIZE] = {0, 0, 0, 0};
+  int status;
+  {
+    const PluginCall mark(plugin_.name_.c_str(), "update()", t);
+    status = plugin_.api_->update(self_, t, x.data(), ubar, err, sizeof err);
+  }
   std::ostringstream at;
-  if (plugin_.api_->update(self_, t, x.data(), ubar, err, sizeof err) != HB_OK) {
+  if (status != HB_OK) {
     at.precision(6);
     at << "controller '" << plugin_.name_ << "' update() failed at t = " << t
        << " s: " << message_or(err, "no message");

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
 
 namespace hummingbird {
 
@@ -55,6 +56,19 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
         ++done;
         continue;
       }
+      // Declared before the controller, so its destroy() is watched too.
+      FlightRecord crashed = rejected;
+      crashed.status = to_string(Outcome::kControllerError);
+      const auto ended = [&](const PluginFault& fault) {
+        RunResult so_far;
+        so_far.outcome = Outcome::kControllerError;
+        so_far.message = fault.what();
+        crashed.message = so_far.message;
+        options.on_hung(crashed, f, so_far, 0);
+      };
+      const PluginFaultScope fault_scope(options.fault_fd,
+                                         options.fault_row ? options.fault_row(crashed) : "", ended,
+                                         "flight " + std::to_string(index));
       std::unique_ptr<ControllerPlugin::Instance> controller;
       try {
         std::lock_guard<std::mutex> lock(create_mutex);
@@ -80,6 +94,10 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
         continue;
       }
       const StuckHandler on_stuck = [&](const RunResult& so_far) {
+        if (ended_the_process(so_far.message)) {  // The same row as the journal's: not flown.
+          crashed.message = so_far.message;
+          options.on_hung(crashed, f, so_far, 0);
+        }
         options.on_hung(flight_record(sweep, f, so_far), f, so_far, so_far.signal);
       };
       // The mixer onboard is the nominal vehicle's, as the controller is: the error is all the plant's.

@@ -43,6 +43,12 @@ struct RunnerOptions {
   // stuck thread cannot be given back, so this must end the process (after writing what is done).
   std::function<void(const FlightRecord&, const FlightScenes& scenes, const RunResult& so_far, int signal)>
       on_hung;
+  // A plugin that ends the process during a flight (host/plugin_fault.h): before anything else,
+  // fault_row(the flight's record as controller_error, not flown) is written to fault_fd with one
+  // write(2) (both set at the flight's start, so nothing is allocated then; a journal of the
+  // sweep). Then on_hung gets the same record (signal 0) on the flight's thread, best effort.
+  std::function<std::string(const FlightRecord&)> fault_row;
+  int fault_fd = -1;
 };
 
 struct RunnerSummary {
