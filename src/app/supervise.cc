@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,6 +71,7 @@ bool fork_watched(DoneNote* note, ChildEnd* end) {
   std::fflush(stdout);
   std::fflush(stderr);
   if (::pipe2(p, O_CLOEXEC) != 0) return true;
+  const pid_t parent = ::getpid();
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(p[0]);
@@ -78,6 +80,9 @@ bool fork_watched(DoneNote* note, ChildEnd* end) {
   }
   if (child == 0) {
     ::close(p[0]);
+    // Killed with its parent (a SIGKILL to the command kills the work too, so the folder's lock goes).
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(128 + SIGKILL);  // The parent died before the line above.
     note->fd = p[1];
     return true;
   }
