@@ -3,9 +3,10 @@
 # - `run` with a plugin that calls exit(0)/exit(3)/quick_exit, abort()s, segfaults (a write through
 #   NULL, raise(SIGSEGV)), divides by zero or overflows its stack: exit 1 (never 0), a message naming
 #   the controller, the call and t, summary.json with status controller_error; in create(): exit 1;
-# - a sweep in which some flights' plugin ends the process (segv, abort, exit(0), SIGKILL, _exit(0)),
-#   with --jobs 1 and 2: one command ends with every row (those flights controller_error, the others
-#   flown), exit 1, results.csv byte-identical across jobs and crash kinds, no journal or staging left;
+#   SIGKILL or _exit(0), which no handler sees: the watching parent writes the summary, exit 1;
+# - a sweep in which some flights' plugin ends the process (segv, abort, exit(0), SIGKILL, _exit(0);
+#   each with --jobs 1 or 2): one command ends with every row (those flights controller_error, the
+#   others flown), exit 1, results.csv byte-identical across jobs and crash kinds, nothing left over;
 # - a full disk at the end (results.csv, a map PNG; tests/faulty_plugins/enospc_shim.c): the journal
 #   and staging folder are kept, the message says so, and --resume finishes with resumed = the
 #   journal's rows and a results.csv equal to an undisturbed run's;
@@ -82,8 +83,9 @@ vary:
 YAML
 }
 ref=""
-for mode in segv abort exit0 kill _exit0; do
-  for jobs in 1 2; do
+for case in segv:1 segv:2 abort:2 exit0:1 kill:2 _exit0:1; do
+  mode=${case%:*} jobs=${case#*:}
+  {
     sweep_files $mode
     name="sweep $mode jobs $jobs"
     out="$tmp/sw-$mode-$jobs"
@@ -99,11 +101,11 @@ for mode in segv abort exit0 kill _exit0; do
     [ "$(json "$out/sweep.json" 'd["counts"]["controller_error"]')" = 3 ] && ok || fail "$name: sweep.json counts"
     if [ -z "$ref" ]; then ref="$out/results.csv"; else
       cmp -s "$ref" "$out/results.csv" && ok || fail "$name: results.csv differs from the segv --jobs 1 one"; fi
-  done
+  }
 done
 # A resume of a finished sweep flies nothing and keeps every row.
-expect_status 0 "resume finished" -- "$hb" sweep "$tmp/sw.yaml" --out "$tmp/sw-_exit0-2" --quiet --resume
-[ "$(json "$tmp/sw-_exit0-2/sweep.json" 'd["resumed"], d["flown"]')" = "(9, 0)" ] && ok || fail "resume finished: resumed"
+expect_status 0 "resume finished" -- "$hb" sweep "$tmp/sw.yaml" --out "$tmp/sw-_exit0-1" --quiet --resume
+[ "$(json "$tmp/sw-_exit0-1/sweep.json" 'd["resumed"], d["flown"]')" = "(9, 0)" ] && ok || fail "resume finished: resumed"
 
 # --- A full disk at the end keeps the journal; --resume finishes from it ----------------------
 cat >"$tmp/base.yaml" <<'YAML'

@@ -2,6 +2,7 @@
 #include "app/supervise.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -42,16 +43,18 @@ ChildEnd watch(pid_t child, int fd) {
   std::string said;
   int forwarded = 0;
   for (;;) {
+    // A stop request to this process goes on to the child (which may not have had it: kill PID).
+    if (stop_signal() && !forwarded) ::kill(child, forwarded = stop_signal());
+    struct pollfd p {fd, POLLIN, 0};
+    const int ready = ::poll(&p, 1, 100);
+    if (ready == 0 || (ready < 0 && errno == EINTR)) continue;
     char buf[4096];
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n > 0) {
       said.append(buf, static_cast<size_t>(n));
       continue;
     }
-    if (n < 0 && errno == EINTR) {
-      if (stop_signal() && !forwarded) ::kill(child, forwarded = stop_signal());
-      continue;
-    }
+    if (n < 0 && errno == EINTR) continue;
     break;
   }
   int status = 0;

@@ -753,8 +753,50 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   // died without saying why (SIGKILL, _exit) is started again flying one flight at a time; then the
   // first flight it had not finished is the one that ended it, and it is recorded as such. Worker
   // processes per flight would cost a fork per flight; this costs one per plugin crash.
+  // The supervisor's side: every row a dead child journaled; how many were new.
+  const auto take_journaled = [&] {
+    const size_t before = rows.size();
+    std::ifstream jin(journal ? journal->path() : std::string());
+    std::string line;
+    for (int k = 0; k < 2 && std::getline(jin, line);) ++k;  // The fingerprint and the header.
+    while (std::getline(jin, line) && !jin.eof())
+      if (std::optional<Row> r = parse_row(line, sweep, row_names); r && !rows.count(row_index(line))) {
+        failures += r->failure();
+        ++finished;
+        ++journaled;
+        rows[row_index(line)] = std::move(*r);
+      }
+    return rows.size() - before;
+  };
+  // A child flying one flight at a time, in todo's order, died without a word: the first flight it
+  // did not finish ended it. Records that flight as controller_error; false when there is none.
+  const auto blame_first_unfinished = [&](const ChildEnd& end) {
+    const auto it = std::find_if(todo.begin(), todo.end(), [&](long i) { return !rows.count(i); });
+    if (it == todo.end()) return false;
+    FlightRecord rec;
+    rec.index = *it;
+    rec.controller = static_cast<int>(*it / sweep.points());
+    rec.values = sweep.values(*it % sweep.points());
+    rec.status = to_string(Outcome::kControllerError);
+    Row row = make_row(rec);
+    const std::string why = "flight " + std::to_string(*it) + ": controller '" +
+                            plugins[rec.controller]->name() + "' ended the process while flying it (" +
+                            end.how() +
+                            "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known); recorded "
+                            "as controller_error, the flights left are flown on";
+    std::fprintf(stderr, "%s%s\n", kWho, why.c_str());
+    plugin_faults.push_back(why);
+    try {
+      if (journal) journal->write_row(row.text.data(), row.text.size());
+      ++journaled;
+    } catch (const OutputError&) {
+    }
+    failures += row.failure();
+    ++finished;
+    rows[*it] = std::move(row);
+    return true;
+  };
   const auto supervise = [&] {
-    bool one_at_a_time = false;
     for (;;) {
       ChildEnd end;
       if (fork_watched(&note, &end)) return;  // The child (or no child could be made): fly here.
@@ -762,56 +804,22 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         folder->keep_staging();  // The child put the results in place, or kept its journal.
         std::_Exit(end.code);
       }
-      // The child died: take every row it journaled.
-      const size_t before = rows.size();
-      std::ifstream jin(journal ? journal->path() : std::string());
-      std::string line;
-      for (int k = 0; k < 2 && std::getline(jin, line);) ++k;
-      while (std::getline(jin, line) && !jin.eof())
-        if (std::optional<Row> r = parse_row(line, sweep, row_names); r && !rows.count(row_index(line))) {
-          failures += r->failure();
-          ++finished;
-          ++journaled;
-          rows[row_index(line)] = std::move(*r);
-        }
+      const bool explained = take_journaled() > 0 && !end.said.empty();
       if (!end.said.empty()) plugin_faults.push_back(end.said);
-      const bool explained = !end.said.empty() && rows.size() > before;
-      if (!explained && (one_at_a_time || opts.jobs == 1)) {
-        // One flight at a time, in todo's order: the first one not finished ended the process.
-        for (long i : todo)
-          if (!rows.count(i)) {
-            FlightRecord rec;
-            rec.index = i;
-            rec.controller = static_cast<int>(i / sweep.points());
-            rec.values = sweep.values(i % sweep.points());
-            rec.status = to_string(Outcome::kControllerError);
-            Row row = make_row(rec);
-            const std::string why =
-                "flight " + std::to_string(i) + ": controller '" + plugins[rec.controller]->name() +
-                "' ended the process while flying it (" + end.how() +
-                "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known); recorded as "
-                "controller_error, the flights left are flown on";
-            std::fprintf(stderr, "%s%s\n", kWho, why.c_str());
-            plugin_faults.push_back(why);
-            if (journal) {
-              try {
-                journal->write_row(row.text.data(), row.text.size());
-                ++journaled;
-              } catch (const OutputError&) {
-              }
-            }
-            failures += row.failure();
-            ++finished;
-            rows[i] = std::move(row);
-            break;
-          }
-      } else if (!explained) {
-        one_at_a_time = true;
+      if (!explained && opts.jobs > 1) {
         opts.jobs = 1;
         std::fprintf(stderr,
                      "%sthe flights' process ended (%s) without saying why; flying the rest one at a time "
                      "to find the flight that ended it\n",
                      kWho, end.how().c_str());
+      } else if (!explained && !blame_first_unfinished(end)) {
+        // It died outside any flight: say so and keep the journal rather than try for ever.
+        std::fprintf(stderr,
+                     "%sthe flights' process ended (%s) after its last flight; the %ld finished flights are "
+                     "kept in '%s/%s': run the same command with --resume to finish\n",
+                     kWho, end.how().c_str(), journaled, folder->staging().c_str(), kJournal);
+        folder->keep_staging();
+        std::_Exit(kExitRunFailed);
       }
       todo.clear();
       for (long i = 0; i < sweep.flights(); ++i)
