@@ -826,7 +826,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (!rows.count(i)) todo.push_back(i);
     }
   };
-  if (root && !cluster.distributed()) supervise();
+  if (!cluster.mpi()) supervise();  // Not once MPI is initialized: forking an MPI process is not safe.
   std::vector<const ControllerPlugin*> raw;
   for (const auto& p : plugins) raw.push_back(p.get());
   RunnerSummary summary;

@@ -22,6 +22,7 @@ class Cluster {
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool distributed() const { return size_ > 1; }
+  bool mpi() const { return initialized_; }  // Launched as a rank (MPI initialized), even of one.
   // "Open MPI 4.1.4" style name of the library, or "" when built without MPI.
   static std::string library();
 
