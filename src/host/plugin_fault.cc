@@ -206,10 +206,14 @@ PluginFault fault_here(int sig, int status) {
   return f;
 }
 
-extern "C" void on_fatal_signal(int sig) {
-  if (!g_mark.call) {  // Not inside a plugin: the process ends as it would have.
-    ::signal(sig, SIG_DFL);
-    ::raise(sig);
+struct sigaction g_previous[NSIG];  // The handlers before ours (a sanitizer's, or the default).
+
+extern "C" void on_fatal_signal(int sig, siginfo_t* info, void*) {
+  if (!g_mark.call) {
+    // Not inside a plugin: the process ends as it would have. A fault the kernel raised happens
+    // again on return, now with the previous handler (a sanitizer's report keeps its address).
+    ::sigaction(sig, &g_previous[sig], nullptr);
+    if (!info || info->si_code <= 0) ::raise(sig);
     return;
   }
   FaultAccess::end(fault_here(sig, 0));
@@ -248,10 +252,11 @@ void install_plugin_fault_handlers() {
   if (g_installed.exchange(true)) return;
   g_alt_stack.ensure();
   struct sigaction sa {};
-  sa.sa_handler = on_fatal_signal;
+  sa.sa_sigaction = on_fatal_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_ONSTACK | SA_NODEFER;  // NODEFER: a fault in the last words reaches end() again.
-  for (int sig : kFatalSignals) ::sigaction(sig, &sa, nullptr);
+  // NODEFER: a fault in the last words reaches end() again.
+  sa.sa_flags = SA_SIGINFO | SA_ONSTACK | SA_NODEFER;
+  for (int sig : kFatalSignals) ::sigaction(sig, &sa, &g_previous[sig]);
   hook_exit();
 }
 
