@@ -47,6 +47,9 @@ add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh ${
 add_test(NAME blas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blas_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME provenance_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/provenance_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME crash_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crash_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME shipped_sweeps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shipped_sweeps_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# The longest test (4600 flights): started first so that it overlaps the others.
+set_tests_properties(shipped_sweeps PROPERTIES COST 10000)
 add_test(NAME trust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trust_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 if(HB_SANITIZE)
   set(HB_HARDENED 0)

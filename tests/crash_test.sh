@@ -20,7 +20,7 @@ hb="$build/hummingbird"
 crash="$build/tests/faulty_plugins/crash.so"
 shim="$(cd "$build" && pwd)/tests/faulty_plugins/enospc_shim.so"  # Absolute: gnuplot runs elsewhere.
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+trap '[ -n "${HB_KEEP_TMP:-}" ] || rm -rf "$tmp"' EXIT
 . "$src/tests/cli_lib.sh"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 
@@ -146,13 +146,13 @@ done
 # --- Journal rows are validated; a dead run is recognised by more than its PID ------------------
 # A dead run's staging folder beside output "val": named with the PID of this (live) shell, as after
 # PID reuse, its marker naming another start time. Its journal: the reference rows, then forged ones.
-fp=$(json "$tmp/ref/sweep.json" 'd["fingerprint"]')
 boot=$(cat /proc/sys/kernel/random/boot_id)
 stale="$tmp/.val.partial-$$-abcdef"
 mkdir -p "$stale"
 echo "$$ 1 $boot" >"$stale/.hummingbird-partial"
 {
-  echo "# $fp"; head -1 "$tmp/ref/results.csv"
+  # Line 1: the provenance the reference run recorded (what --resume compares), line 2: the header.
+  echo "# $(json "$tmp/ref/sweep.json" '__import__("json").dumps(d["provenance"])')"; head -1 "$tmp/ref/results.csv"
   sed -n '2,5p' "$tmp/ref/results.csv"                               # flights 0..3: valid
   sed -n '7p' "$tmp/ref/results.csv" | sed 's/^5,/19,/'              # index out of range
   sed -n '7p' "$tmp/ref/results.csv" | sed 's/,completed,/,bogus\x01,/'   # status not ours, control char
@@ -161,10 +161,11 @@ echo "$$ 1 $boot" >"$stale/.hummingbird-partial"
   sed -n '9p' "$tmp/ref/results.csv" | awk -F, -v OFS=, '{$3 = "-59"; print}'  # not this flight's value
   sed -n '10p' "$tmp/ref/results.csv" | awk -F, -v OFS=, '{$8 = "12x"; print}'  # not a number
   sed -n '10p' "$tmp/ref/results.csv" | sed 's/$/,1/'                # a column too many
-  sed -n '9p' "$tmp/ref/results.csv" | awk -F, -v OFS=, '{$6 = "2"; print}'  # success neither 0 nor 1
+  sed -n '9p' "$tmp/ref/results.csv" | awk -F, -v OFS=, '{$7 = "2"; print}'  # success neither 0 nor 1
+  sed -n '9p' "$tmp/ref/results.csv" | awk -F, -v OFS=, '{$6 = "far"; $7 = "1"; print}'  # success, verdict far
 } >"$stale/journal.csv"
 expect_status 0 "validated journal" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/val" --quiet --resume --keep none
-expect_message "validated journal" "8 rows of the previous results or journals are not rows this sweep writes"
+expect_message "validated journal" "9 rows of the previous results or journals are not rows this sweep writes"
 [ "$(json "$tmp/val/sweep.json" 'd["resumed"], d["flown"]')" = "(4, 5)" ] && ok ||
   fail "validated journal: resumed, flown = $(json "$tmp/val/sweep.json" 'd["resumed"], d["flown"]'), expected 4, 5"
 cmp -s "$tmp/ref/results.csv" "$tmp/val/results.csv" && ok || fail "validated journal: results.csv differs"

@@ -986,6 +986,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     rec.controller = static_cast<int>(*it / sweep.points());
     rec.values = sweep.values(*it % sweep.points());
     rec.status = to_string(Outcome::kControllerError);
+    rec.verdict = flight_verdict(rec.status, rec.metrics, sweep.success);
     Row row = make_row(rec);
     const std::string why = "flight " + std::to_string(*it) + ": controller '" +
                             plugins[rec.controller]->name() + "' ended the process while flying it (" +

@@ -61,6 +61,7 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
       // Declared before the controller, so its destroy() is watched too.
       FlightRecord crashed = rejected;
       crashed.status = to_string(Outcome::kControllerError);
+      crashed.verdict = flight_verdict(crashed.status, crashed.metrics, sweep.success);
       const auto ended = [&](const PluginFault& fault) {
         RunResult so_far;
         so_far.outcome = Outcome::kControllerError;
