@@ -112,6 +112,7 @@ add_library(hb_app STATIC
   app/media.cc
   app/movie_view.cc
   app/plots.cc
+  app/std_streams.cc
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)

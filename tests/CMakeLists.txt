@@ -42,6 +42,7 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINA
 add_test(NAME effects_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/effects_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME trust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trust_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME sdk_out_of_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # Debian's Simbody 3.7 corrupts the heap when its headers see NDEBUG: run a real flight under
 # valgrind so any regression of the build flags shows as an invalid write.

@@ -151,7 +151,8 @@ wait_rows() {
   done
 }
 for sig in INT TERM; do
-  "$hb" run "$tmp/long.yaml" --out "$tmp/sig$sig" --no-frames --no-movie --no-plots >/dev/null 2>"$tmp/err" &
+  # env --default-signal: a background job inherits SIGINT ignored, and hummingbird keeps it so.
+  env --default-signal=INT "$hb" run "$tmp/long.yaml" --out "$tmp/sig$sig" --no-frames --no-movie --no-plots >/dev/null 2>"$tmp/err" &
   pid=$!
   wait_rows "$tmp/sig$sig"; kill -$sig $pid; wait $pid; got=$?
   want=$([ $sig = INT ] && echo 130 || echo 143)

@@ -45,7 +45,8 @@ expect_status 0 "keep none" -- "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp
 [ ! -e "$tmp/j2/flights" ] && ok || fail "--keep none wrote flights/"
 
 # --- Interrupted, then resumed, equals uninterrupted ------------------------------------------------
-"$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/int" --quiet --keep all >"$tmp/out" 2>"$tmp/err" &
+# (env --default-signal: a script's background job inherits SIGINT ignored, and hummingbird keeps it so.)
+env --default-signal=INT "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/int" --quiet --keep all >"$tmp/out" 2>"$tmp/err" &
 pid=$!
 for _ in $(seq 300); do
   [ "$(ls "$tmp"/.int.partial-*/flights 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.05

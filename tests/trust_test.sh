@@ -179,7 +179,8 @@ fake() { # NAME BODY: a stand-in program on PATH, named so pkill/pgrep can find 
 stop_case() { # NAME SIGNAL STAGE WAIT-FOR-GLOB PATH-PREFIX SCENE ARGS...
   local name=$1 sig=$2 stage=$3 glob=$4 pathp=$5 scene=$6; shift 6
   local d="$tmp/stop_$name"
-  PATH="$pathp:$PATH" "$hb" run "$scene" --out "$d" --quiet "$@" >/dev/null 2>"$tmp/stop_err" &
+  # env --default-signal: a background job inherits SIGINT ignored, and hummingbird keeps it so.
+  PATH="$pathp:$PATH" env --default-signal=INT "$hb" run "$scene" --out "$d" --quiet "$@" >/dev/null 2>"$tmp/stop_err" &
   local pid=$!
   for _ in $(seq 300); do compgen -G "$tmp/.stop_$name.partial-*/$glob" >/dev/null && break; sleep 0.1; done
   sleep 0.3

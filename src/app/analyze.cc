@@ -11,6 +11,8 @@
 #include "app/outputs.h"
 #include "app/prepare.h"
 #include "core/lqr_design.h"
+#include "flight/flight.h"
+#include "flight/stop.h"
 #include "scene/scene.h"
 
 namespace hummingbird {
@@ -60,6 +62,14 @@ bool is_plus_layout(const Vehicle& v, double* l) {
   return true;
 }
 
+// A stop request before anything was printed: say so, print nothing.
+int stopped(const char* stage) {
+  const int sig = stop_signal();
+  std::cerr << "hummingbird analyze: " << stop_message(sig, std::string(stage) + "; nothing was printed")
+            << "\n";
+  return 128 + sig;
+}
+
 }  // namespace
 
 int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
@@ -83,9 +93,11 @@ int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
                        std::string("the hover LQR cannot be designed: ") + e.what());
     }
   } catch (const InputError& e) {
+    if (stop_signal()) return stopped("while reading the scene");  // A read cut short is no bad input.
     std::cerr << "hummingbird analyze: " << e.what() << "\n";
     return kExitBadInput;
   }
+  if (stop_signal()) return stopped("while designing the hover LQR");
   const Vehicle& v = scene.vehicle;
   const Mixer mixer(v);
   const DlqrResult& lqr = design.lqr;

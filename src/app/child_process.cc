@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,19 +40,22 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   posix_spawn_file_actions_adddup2(&fa, out[1], 1);
   posix_spawn_file_actions_adddup2(&fa, out[1], 2);
   posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+  // Orphans of the child's own children become ours (not init's), so end() can wait for them.
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  // We ignore SIGPIPE and catch SIGINT/SIGTERM; the child starts with the defaults.
+  // We ignore SIGPIPE; SIGTERM is how end() stops the child. A stop signal we catch is reset by exec,
+  // and one we inherited as ignored (nohup) stays ignored in the child too.
   sigset_t def;
   sigemptyset(&def);
   sigaddset(&def, SIGPIPE);
-  sigaddset(&def, SIGINT);
   sigaddset(&def, SIGTERM);
   posix_spawnattr_setsigdefault(&attr, &def);
   sigset_t none;
   sigemptyset(&none);
   posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  posix_spawnattr_setpgroup(&attr, 0);  // A group of its own, led by the child.
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -148,29 +152,49 @@ ChildProcess::Result ChildProcess::finish() {
       status_ = -1;
     }
   }
-  while (drain(0)) {
+  drain(0);  // What it printed before it exited (a process it left running may hold the pipe open).
+  const Result result = WIFEXITED(status_) && WEXITSTATUS(status_) == 0 ? Result::kOk : Result::kFailed;
+  end();  // Whatever the child left running in its group.
+  return result;
+}
+
+bool ChildProcess::reap_group() {
+  int status = 0;
+  while (!exited_) {
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == 0) return true;
+    if (r < 0 && errno == EINTR) continue;
+    exited_ = true;
+    status_ = r == pid_ ? status : -1;
   }
-  return WIFEXITED(status_) && WEXITSTATUS(status_) == 0 ? Result::kOk : Result::kFailed;
+  // Any unreaped member (running or a zombie) keeps the group's id from being reused, so signalling
+  // -pid_ while this returns true never reaches an unrelated group.
+  for (;;) {
+    const pid_t r = ::waitpid(-pid_, &status, WNOHANG);
+    if (r > 0) continue;
+    if (r == 0) return true;
+    if (errno == EINTR) continue;
+    return false;  // ECHILD: nothing of the group is left.
+  }
 }
 
 void ChildProcess::end() {
-  if (pid_ < 0 || exited_) return;
-  ::kill(pid_, SIGTERM);
+  if (pid_ < 0 || !reap_group()) return;
+  const auto signal_all = [this](int sig) {
+    ::kill(-pid_, sig);
+    if (!exited_) ::kill(pid_, sig);  // Also if the child moved to a group of its own.
+  };
+  signal_all(SIGTERM);
+  signal_all(SIGCONT);  // A stopped process takes its SIGTERM too.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  int status = 0;
-  for (;;) {
-    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-    if (r == pid_ || (r < 0 && errno != EINTR)) break;
-    if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(pid_, SIGKILL);
-      while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-      }
-      break;
+  bool killed = false;
+  while (reap_group()) {
+    if (!killed && std::chrono::steady_clock::now() > deadline) {
+      signal_all(SIGKILL);
+      killed = true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  exited_ = true;
-  status_ = status;
 }
 
 std::string ChildProcess::output() const {

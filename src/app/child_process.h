@@ -3,6 +3,9 @@
 // stderr are captured (the last kMaxOutput bytes, for warnings). Every wait polls stop_signal(): a
 // stop request ends the child (SIGTERM, then SIGKILL) and returns kStopped within about 0.1 s.
 // A child that stops reading is a kFailed result, never a SIGPIPE (flight/stop.h ignores it).
+// The child leads a process group of its own, and this process is a child subreaper (Linux), so
+// whatever the child starts stays in reach: ending the child ends its whole group, and every process
+// of it is waited for, also when the child itself exited first.
 #pragma once
 
 #include <sys/types.h>
@@ -19,7 +22,8 @@ class ChildProcess {
 
   // Starts argv[0], looked up on PATH, in the folder cwd. Throws std::runtime_error when it cannot.
   ChildProcess(const std::vector<std::string>& argv, const std::string& cwd);
-  // Ends the child if it still runs, and waits for it: no child outlives its ChildProcess.
+  // Ends the child's process group if any of it still runs, and waits for all of it: no process
+  // the child started outlives its ChildProcess.
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -35,6 +39,7 @@ class ChildProcess {
 
  private:
   bool drain(int timeout_ms);  // Reads what the child printed; false once it closed its output.
+  bool reap_group();           // Waits for what of the group has ended; true while some of it is left.
   void end();
   pid_t pid_ = -1;
   int in_ = -1, out_ = -1;

@@ -88,10 +88,15 @@ std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugi
 
 int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   const std::string who = std::string("hummingbird ") + args.command + ": ";
-  // A stop request during preparation ends it quietly: nothing was started, nothing is written.
+  // A stop request during preparation ends it: nothing was started, nothing is written. The message
+  // names the stage it stopped.
+  const char* stage = "while reading the scene";
   auto stopped = [&]() -> int {
     const int sig = stop_signal();
-    if (sig) std::cerr << who << stop_message(sig, "before the flight started; nothing was written") << "\n";
+    if (sig)
+      std::cerr << who
+                << stop_message(sig, std::string(stage) + ", before the flight started; nothing was written")
+                << "\n";
     return sig ? 128 + sig : 0;
   };
   // Where a plugin problem is blamed: the option that named it, or the scene's key.
@@ -104,7 +109,9 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
     if (!args.controller.empty()) scene.controller.plugin = args.controller;
     if (args.duration) apply_duration(&scene, *args.duration);
     if (args.frames) check_frame_count(scene, args.duration.has_value());
+    stage = "while loading the controller plugin";
     p->plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
+    stage = "inside the controller's create()";
     try {
       p->controller = guarded_create(*p->plugin, scene, args.command);
     } catch (const PluginLoadError& e) {
@@ -116,6 +123,7 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
       return kExitBadInput;
     }
     if (const int code = stopped()) return code;
+    stage = "while examining the output folder";
     std::string out = args.out;
     if (out.empty()) {
       out = "output/" + scene.name;
@@ -136,8 +144,10 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
     if (const int code = stopped()) return code;  // A read cut short by the signal is not bad input.
     std::cerr << who << e.what() << "\n";
   } catch (const PluginLoadError& e) {
+    if (const int code = stopped()) return code;
     std::cerr << who << plugin_key << e.what() << "\n";
   } catch (const OutputError& e) {
+    if (const int code = stopped()) return code;
     std::cerr << who << e.what() << "\n";
   }
   return kExitBadInput;
@@ -314,6 +324,11 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
 int cmd_plugins(const std::string& exe_dir, bool show_skipped) {
   std::vector<SkippedPlugin> skipped;
   const auto found = list_plugins(exe_dir, &skipped);
+  if (const int sig = stop_signal()) {
+    std::fprintf(stderr, "hummingbird plugins: %s\n",
+                 stop_message(sig, "while looking for plugins; nothing was listed").c_str());
+    return 128 + sig;
+  }
   if (found.empty()) {
     std::printf("no controller plugins found; searched:\n");
     for (const auto& d : plugin_search_path(exe_dir)) std::printf("  %s\n", d.c_str());

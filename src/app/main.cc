@@ -11,6 +11,7 @@
 
 #include "app/commands.h"
 #include "app/outputs.h"
+#include "app/std_streams.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
 
@@ -44,7 +45,10 @@ const CLI::Validator positive_finite(
 
 int main(int argc, char** argv) {
   using namespace hummingbird;
-  // Stop requests are recorded from the first moment; SIGPIPE never kills the program.
+  // Before anything is opened: a closed stdout or stderr must not become our next file.
+  open_closed_std_descriptors();
+  // Stop requests are recorded from the first moment (unless inherited ignored); SIGPIPE never
+  // kills the program.
   install_stop_handlers();
   // BLAS inside the program stays single-threaded: an OpenBLAS worker spinning on another core halves
   // a sweep's scaling (a user's explicit setting wins).
@@ -110,39 +114,44 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return checked_stdout(app.exit(e), "hummingbird");
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return checked_stdout(app.exit(e), "hummingbird");
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return checked_stdout(app.exit(e), "hummingbird");
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return kExitBadInput;
+    return checked_stdout(kExitBadInput, "hummingbird");
   }
 
   const std::string dir = exe_dir();
+  std::string who = "hummingbird";
   try {
     if (r->parsed()) {
+      who += " run";
       if (*dur) run.duration = duration;
       run.frames = !no_frames;
       run.movie = !no_movie;
       run.plots = !no_plots;
       run.progress = !quiet;
-      return cmd_run(run, dir);
+      return checked_stdout(cmd_run(run, dir), who.c_str());
     }
-    if (a->parsed()) return cmd_analyze(analyze, dir);
+    if (a->parsed()) return checked_stdout(cmd_analyze(analyze, dir), "hummingbird analyze");
     if (c->parsed()) {
+      who += " compare";
       compare.plots = !compare_no_plots;
-      return cmd_compare(compare, dir);
+      return checked_stdout(cmd_compare(compare, dir), who.c_str());
     }
     if (sw->parsed()) {
+      who += " sweep";
       sweep.progress = !sweep_quiet;
-      return cmd_sweep(sweep, dir);
+      return checked_stdout(cmd_sweep(sweep, dir), who.c_str());
     }
-    return cmd_plugins(dir, show_skipped);
+    who += " plugins";
+    return checked_stdout(cmd_plugins(dir, show_skipped), who.c_str());
   } catch (const std::exception& e) {
     // Nothing should reach here; if something does, say what rather than abort.
-    std::fprintf(stderr, "hummingbird: internal error: %s\n", e.what());
-    return kExitRunFailed;
+    std::fprintf(stderr, "%s: internal error: %s\n", who.c_str(), e.what());
+    return checked_stdout(kExitRunFailed, who.c_str());
   }
 }

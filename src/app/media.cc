@@ -183,8 +183,8 @@ bool mp4_complete(const std::string& path) {
 
 namespace {
 
-// One worker that writes queued frames as PNG files, in order. Its thread does not take SIGINT or
-// SIGTERM (they go to the thread that polls for them). The first write error is kept; frames after
+// One worker that writes queued frames as PNG files, in order. Its thread does not take SIGINT,
+// SIGTERM or SIGHUP (they go to the thread that polls for them). The first write error is kept; frames after
 // it are dropped.
 class PngWriter {
  public:
@@ -193,6 +193,7 @@ class PngWriter {
     sigemptyset(&block);
     sigaddset(&block, SIGINT);
     sigaddset(&block, SIGTERM);
+    sigaddset(&block, SIGHUP);
     pthread_sigmask(SIG_BLOCK, &block, &old);
     thread_ = std::thread([this] { run(); });
     pthread_sigmask(SIG_SETMASK, &old, nullptr);

@@ -33,6 +33,7 @@
 #include "app/output_folder.h"
 #include "app/outputs.h"
 #include "app/prepare.h"
+#include "app/std_streams.h"
 #include "app/sweep_plots.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
@@ -163,9 +164,11 @@ namespace {
 
 // Everything that can be bad input, before any flight: the sweep file, the base scene, each
 // controller plugin (opened once) and its create() on the first flight. The message, or "".
+// *stage: what it was doing, for the message of a stop request.
 std::string check_input(const SweepArgs& args, const std::string& exe_dir, Sweep& sweep,
-                        std::vector<std::unique_ptr<ControllerPlugin>>& plugins) {
+                        std::vector<std::unique_ptr<ControllerPlugin>>& plugins, std::string* stage) {
   try {
+    *stage = "while reading the sweep file and its scene";
     sweep = load_sweep(args.sweep);
   } catch (const InputError& e) {
     return e.what();
@@ -179,7 +182,9 @@ std::string check_input(const SweepArgs& args, const std::string& exe_dir, Sweep
                                                       std::to_string(sc.column) + ": controllers[" +
                                                       std::to_string(c) + "]: ";
     try {
+      *stage = "while loading controller '" + name + "'";
       plugins.push_back(std::make_unique<ControllerPlugin>(resolve_plugin(name, exe_dir)));
+      *stage = "inside the create() of controller '" + name + "'";
       const FlightScenes f = make_flight(sweep, static_cast<long>(c) * points);
       guarded_create(*plugins.back(), f.nominal, "sweep");  // Held to the time limit; a stop ends it.
     } catch (const ConfigRejected& e) {
@@ -240,9 +245,13 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   Sweep sweep;
   std::vector<std::unique_ptr<ControllerPlugin>> plugins;
   {
-    const std::string problem = check_input(args, exe_dir, sweep, plugins);
+    std::string stage;
+    std::string problem = check_input(args, exe_dir, sweep, plugins, &stage);
     int code = problem.empty() ? 0 : kExitBadInput;
-    if (!code && stop_signal()) code = 128 + stop_signal();
+    if (const int sig = stop_signal()) {  // Also when it cut a read short: that is no bad input.
+      code = 128 + sig;
+      problem = stop_message(sig, stage + ", before the first flight; nothing was written");
+    }
     if (const int verdict = agree(code, problem)) return verdict;
   }
   // 2. Rank 0: the output folder and, with --resume, the finished rows already in it. Then every
@@ -273,6 +282,10 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     } catch (const OutputError& e) {
       problem = e.what();
       return kExitBadInput;
+    } catch (const StopRequested& e) {
+      problem = stop_message(
+          e.signal, "while examining the output folder, before the first flight; nothing was written");
+      return 128 + e.signal;
     }
     shown = folder->shown();
 
@@ -795,9 +808,9 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     std::fprintf(stderr, "%s%s%s\n", progress ? "\n" : "", kWho, message.c_str());
     const int signal = !stuck.empty() ? stuck_signal : 0;
     finish(signal ? "interrupted" : "stopped", message);
-    std::fflush(stdout);
+    const int code = checked_stdout(signal ? 128 + signal : kExitRunFailed, "hummingbird sweep");
     cluster.finalize();
-    std::_Exit(signal ? 128 + signal : kExitRunFailed);  // A stuck thread cannot be joined.
+    std::_Exit(code);  // A stuck thread cannot be joined.
   }
   lock.unlock();
   pool.join();

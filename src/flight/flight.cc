@@ -60,11 +60,7 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
 
 std::string stop_message(int signal, const std::string& where) {
   if (!signal) return "";
-  const char* name = signal == SIGINT    ? "SIGINT"
-                     : signal == SIGTERM ? "SIGTERM"
-                     : signal == SIGHUP  ? "SIGHUP"
-                                         : "signal";
-  return "interrupted by signal " + std::to_string(signal) + " (" + name + ") " + where;
+  return "interrupted by " + signal_description(signal) + " " + where;
 }
 
 struct ControllerWatchdog::Impl {

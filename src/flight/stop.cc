@@ -1,30 +1,67 @@
-// The handler writes one lock-free atomic; nothing else happens in signal context.
+// The handler writes two lock-free atomics; nothing else happens in signal context.
 #include "flight/stop.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <atomic>
-#include <csignal>
+#include <cstdlib>
 
 namespace hummingbird {
 namespace {
 std::atomic<int> g_signal{0};
+std::atomic<pid_t> g_sender{0};  // The pid that sent g_signal (0 for request_stop()).
 static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
-extern "C" void on_signal(int sig) { g_signal.store(sig, std::memory_order_relaxed); }
+static_assert(std::atomic<pid_t>::is_always_lock_free, "the sender must be lock-free");
+extern "C" void on_signal(int sig, siginfo_t* info, void*) {
+  g_sender.store(info ? info->si_pid : 0, std::memory_order_relaxed);
+  g_signal.store(sig, std::memory_order_relaxed);
+}
+
+// Catches sig unless it was inherited ignored (our own handler from an earlier call is replaced).
+void catch_unless_ignored(int sig) {
+  struct sigaction old {};
+  if (sigaction(sig, nullptr, &old) == 0 && !(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) return;
+  struct sigaction sa {};
+  sa.sa_sigaction = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_SIGINFO;  // No SA_RESTART: a blocking call in the main thread returns EINTR.
+  sigaction(sig, &sa, nullptr);
+}
+
+// A rank of an Open MPI launch whose parent (mpirun or its orted) sent the signal.
+bool sent_by_mpirun() {
+  const pid_t sender = g_sender.load(std::memory_order_relaxed);
+  return std::getenv("OMPI_COMM_WORLD_SIZE") && sender > 1 && sender == ::getppid();
+}
 }  // namespace
 
 void install_stop_handlers() {
   g_signal = 0;
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // No SA_RESTART: a blocking call in the main thread returns EINTR.
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGHUP, &sa, nullptr);  // The terminal closed: stop as for SIGTERM, keeping the results.
-  std::signal(SIGPIPE, SIG_IGN);
+  g_sender = 0;
+  catch_unless_ignored(SIGINT);
+  catch_unless_ignored(SIGTERM);
+  catch_unless_ignored(SIGHUP);  // The terminal closed: stop as for SIGTERM, keeping the results.
+  ::signal(SIGPIPE, SIG_IGN);
 }
 
 int stop_signal() { return g_signal.load(std::memory_order_relaxed); }
 
-void request_stop(int signal) { g_signal.store(signal, std::memory_order_relaxed); }
+void request_stop(int signal) {
+  g_sender.store(0, std::memory_order_relaxed);
+  g_signal.store(signal, std::memory_order_relaxed);
+}
+
+std::string signal_description(int signal) {
+  const char* name = signal == SIGINT    ? "SIGINT"
+                     : signal == SIGTERM ? "SIGTERM"
+                     : signal == SIGHUP  ? "SIGHUP"
+                                         : nullptr;
+  std::string s = "signal " + std::to_string(signal);
+  if (name) s += std::string(" (") + name + ")";
+  if (signal == SIGTERM && signal == stop_signal() && sent_by_mpirun())
+    s += " from mpirun, which sends SIGTERM to every rank for a SIGINT (Ctrl-C), SIGTERM or SIGHUP";
+  return s;
+}
 
 }  // namespace hummingbird

@@ -2,7 +2,11 @@
 // a run (the flight loop, an integrator period, rendering, plotting, encoding, the comparator's
 // reference) polls stop_signal() and ends within a fraction of a second. SIGPIPE is ignored, so a
 // child process that stops reading (ffmpeg, gnuplot) shows up as a write error, never as a kill.
+// A stop signal the process inherited as ignored (`nohup`, a shell script's `cmd &` for SIGINT) stays
+// ignored, as the one who started us asked.
 #pragma once
+
+#include <string>
 
 namespace hummingbird {
 
@@ -10,7 +14,10 @@ namespace hummingbird {
 void install_stop_handlers();
 // 0, or the signal (SIGINT, SIGTERM, SIGHUP) received since install_stop_handlers().
 int stop_signal();
-// For tests: as if the signal had arrived.
+// For tests, and for a rank told by rank 0: as if the signal had arrived.
 void request_stop(int signal);
+// The signal as messages name it: "signal 15 (SIGTERM)". A SIGTERM that mpirun sent to this rank
+// says so, since mpirun sends SIGTERM to every rank whether it got SIGINT, SIGTERM or SIGHUP.
+std::string signal_description(int signal);
 
 }  // namespace hummingbird

@@ -788,7 +788,8 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
   int err = 0;
   while (text.size() <= static_cast<size_t>(kMaxSceneBytes)) {
     const ssize_t got = ::read(fd, buf, sizeof buf);
-    if (got < 0 && errno == EINTR) continue;
+    // EINTR: a stop request's handler ran (installed without SA_RESTART for this): a FIFO that never
+    // ends must not hold the stop; the caller, seeing the stop request, reports it instead.
     if (got < 0) err = errno;
     if (got <= 0) break;
     text.append(buf, static_cast<size_t>(got));

@@ -1,10 +1,21 @@
 /* create() hangs (sleeps 30 s): the host holds create() to controller.time_limit, and a stop request
-   ends it. */
+   ends it. With HB_TEST_MARKER set, create() first creates that file (with the pid), so a test knows
+   the call has begun. */
+#include <stdio.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include "hummingbird/controller.h"
 static double mg;
 static void* create(const hb_vehicle* v, const char* c, double dt, char* e, size_t n) {
+  const char* marker = getenv("HB_TEST_MARKER");
+  if (marker) {
+    FILE* f = fopen(marker, "a");
+    if (f) {
+      fprintf(f, "%d\n", (int)getpid());
+      fclose(f);
+    }
+  }
   sleep(30);
   mg = v->mass * v->gravity;
   return (void*)&mg;
