@@ -9,6 +9,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# RUNPATH: every binary gets the same one in the build tree and installed (the folders of the shared
+# libraries it links that are outside the system's, such as Open MPI's), so CMake never rewrites it at
+# install time and never pads the build's with an empty entry (":"), which glibc takes for the working
+# folder: a libslicot.so.0 there would run inside `hummingbird`. tests/elf_test.sh checks it.
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -46,8 +52,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
-find_package(LAPACK REQUIRED)
-find_library(SLICOT_LIBRARY slicot REQUIRED)
+# The controller designs (dlqr: SLICOT's SB02OD over LAPACK and BLAS) link Debian's reference
+# SLICOT, LAPACK and BLAS statically, from the reference folders themselves (not the
+# update-alternatives links), and keep those symbols to themselves (--exclude-libs, see hb_core).
+# So Kd and every flight are the same bits whichever libblas.so.3 / liblapack.so.3 the machine
+# selects: installing octave switches both to OpenBLAS, which changed Kd in the 14th digit.
+set(HB_LIBDIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE})
+find_library(HB_SLICOT_STATIC NAMES libslicot.a HINTS ${HB_LIBDIR} REQUIRED)
+find_library(HB_LAPACK_STATIC NAMES liblapack.a HINTS ${HB_LIBDIR}/lapack NO_DEFAULT_PATH REQUIRED)
+find_library(HB_BLAS_STATIC NAMES libblas.a HINTS ${HB_LIBDIR}/blas NO_DEFAULT_PATH REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
@@ -79,6 +92,15 @@ endif()
 
 # Warnings as errors on our own targets only.
 set(HB_WARNINGS -Wall -Wextra -Werror -Wno-unused-parameter)
+# Debian's hardening (what dpkg-buildflags gives every package) on everything built here: stack
+# protector, fortified libc calls (they need optimization: not in a Debug build), control-flow
+# protection, full RELRO with immediate binding. Not with the sanitizers or the fuzzer, whose
+# interceptors _FORTIFY_SOURCE's checked calls would bypass. tests/elf_test.sh checks the result.
+if(NOT HB_SANITIZE)
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:-fstack-protector-strong;-fcf-protection>"
+    "$<$<AND:$<COMPILE_LANGUAGE:C,CXX>,$<NOT:$<CONFIG:Debug>>>:-D_FORTIFY_SOURCE=2>")
+  add_link_options(LINKER:-z,relro,-z,now)
+endif()
 
 include(GNUInstallDirs)
 enable_testing()

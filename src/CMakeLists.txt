@@ -23,9 +23,34 @@ add_library(hummingbird::core ALIAS hb_core)
 target_include_directories(hb_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hummingbird>)
-target_link_libraries(hb_core PUBLIC hb_sdk Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
+target_link_libraries(hb_core PUBLIC hb_sdk Eigen3::Eigen
+  PRIVATE ${HB_SLICOT_STATIC} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC} gfortran)
+# A controller plugin (a MODULE, ours or a user's built with find_package(Hummingbird)) keeps its
+# copies to itself: --exclude-libs binds its SLICOT, LAPACK and BLAS calls inside the module, so a
+# libblas.so.3 already in the process (Simbody's SimTKmath loads the system one) cannot replace them.
+target_link_options(hb_core INTERFACE
+  "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>:LINKER:--exclude-libs,libslicot.a:liblapack.a:libblas.a>")
 target_compile_options(hb_core PRIVATE ${HB_WARNINGS})
 set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbird_core)
+
+# Provenance: the program's version, the BLAS, LAPACK and Simbody this process loaded, and the sha256
+# of input and plugin files, as every result file records it. Beside model (it asks the loaded Simbody
+# for its version); no other module of ours. HB_DESIGNS_LINKAGE says whether hb_core's dlqr carries
+# SLICOT, LAPACK and BLAS statically (then the shipped designs do not depend on the system BLAS).
+get_target_property(HB_CORE_LINKS hb_core LINK_LIBRARIES)
+if(HB_CORE_LINKS MATCHES "slicot[^;]*\\.a(;|$)")
+  set(HB_DESIGNS_LINKAGE "linked statically")
+else()
+  set(HB_DESIGNS_LINKAGE "system LAPACK")
+endif()
+add_library(hb_provenance STATIC provenance/provenance.cc provenance/sha256.cc)
+add_library(hummingbird::provenance ALIAS hb_provenance)
+target_include_directories(hb_provenance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES}
+  ${CMAKE_DL_LIBS})
+target_compile_options(hb_provenance PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+  HB_DESIGNS_LINKAGE="${HB_DESIGNS_LINKAGE}")
 
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
 add_library(hb_scene STATIC scene/scene.cc scene/scene_error.cc scene/yaml_reader.cc)
@@ -36,14 +61,20 @@ target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
 # The Simbody model: free body, one Force::Custom per rotor, held input.
 add_library(hb_model STATIC model/simbody_model.cc model/decorations.cc)
 add_library(hummingbird::model ALIAS hb_model)
-target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES})
+# Simbody calls LAPACK inside every flight (dgetrf_/dgetri_ invert the free body's 6x6 articulated
+# inertia, 14 times a sample with Merson). The static reference LAPACK and BLAS follow Simbody's
+# libraries on the link line, so the linker takes from them every routine SimTKmath needs and exports
+# it from the executable, where the dynamic loader finds it before the system libblas.so.3 /
+# liblapack.so.3: the flight is the same bits whichever of those Debian selects (tests/blas_test.sh).
+target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC}
+  gfortran)
 target_include_directories(hb_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
 
 # Controller host: finds, loads and checks plugins; drives them.
 # libelf (elfutils) reads a candidate's dynamic symbol table without loading it.
 pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET GLOBAL libelf)
-add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc)
+add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc host/plugin_fault.cc)
 add_library(hummingbird::host ALIAS hb_host)
 target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LIBELF)
 target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
@@ -62,9 +93,14 @@ target_compile_options(hb_reference PRIVATE ${HB_WARNINGS})
 # run --no-frames --no-movie, compare, analyze and sweep never load OSMesa and the LLVM under it.
 add_library(hb_render STATIC render/camera.cc)
 add_library(hummingbird::render ALIAS hb_render)
-target_link_libraries(hb_render PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(hb_render PUBLIC hb_core)
 target_compile_options(hb_render PRIVATE ${HB_WARNINGS})
-target_compile_definitions(hb_render PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+# The module's loader, apart so that the module itself does not link the ELF reader.
+add_library(hb_render_loader STATIC render/module_loader.cc)
+target_link_libraries(hb_render_loader PUBLIC hb_render PRIVATE hb_host ${CMAKE_DL_LIBS})
+target_compile_options(hb_render_loader PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_render_loader PRIVATE HB_VERSION="${HB_VERSION_STRING}"
+  HB_BUILD_RENDER_DIR="${PROJECT_BINARY_DIR}" HB_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
   HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
 add_library(hb_render_module MODULE render/renderer.cc render/overlay.cc)
 target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
@@ -77,9 +113,9 @@ install(TARGETS hb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hum
 
 # One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
 # Writes no files; `run`, `compare` and sweeps all stand on it.
-add_library(hb_flight STATIC flight/flight.cc flight/sensors.cc flight/stop.cc)
+add_library(hb_flight STATIC flight/flight.cc flight/sensors.cc flight/stop.cc flight/target.cc)
 add_library(hummingbird::flight ALIAS hb_flight)
-target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads)
+target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
 # Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
@@ -113,10 +149,12 @@ add_library(hb_app STATIC
   app/movie_view.cc
   app/plots.cc
   app/std_streams.cc
+  app/supervise.cc
   app/sweep_command.cc
   app/sweep_plots.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_reference hb_render nlohmann_json::nlohmann_json
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_provenance hb_reference hb_render_loader
+  nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
@@ -131,6 +169,8 @@ set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The shipped scenes: `hummingbird run scenes/hover.yaml` finds them from any folder (see find_scene).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/hummingbird)
+# The shipped sweeps: their scene: ../scenes/... finds the installed scenes beside them.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sweeps DESTINATION ${CMAKE_INSTALL_DATADIR}/hummingbird)
 install(TARGETS hb_sdk hb_core EXPORT HummingbirdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY sdk/include/hummingbird DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -37,6 +37,48 @@ expect_status 0 "run without frames" -- "$hb" run "$src/scenes/hover.yaml" --dur
 cmp -s "$tmp/withframes/state.csv" "$tmp/noframes/state.csv" && ok || fail "state.csv differs when frames are rendered"
 [ "$(ls "$tmp/withframes/frames" | wc -l)" -eq 61 ] && ok || fail "61 frames for 2 s at 30 fps"
 
+# --- The target: reached or not, and a ground to crash into -----------------------------------------
+# json_number FILE KEY: the number (or null) after "KEY": in FILE.
+json_number() { grep -o "\"$2\": [^,]*" "$1" | head -1 | sed 's/.*: //'; }
+# The homework flight reaches the target: run says when, as summary.json's target.settle_time does.
+expect_status 0 "hover reaches" -- "$hb" run "$src/scenes/hover.yaml" --out "$tmp/reach" --no-frames --no-movie --no-plots
+grep -qE '^hover: completed with lqr_hover, reached the target at t = [0-9.]+ s; 1001 samples' "$tmp/out" \
+  && ok || fail "hover: terminal line: $(cat "$tmp/out")"
+line_t=$(sed -n 's/.*reached the target at t = \([0-9.]*\) s.*/\1/p' "$tmp/out")
+[ "$(json_number "$tmp/reach/summary.json" reached)" = true ] && ok || fail "hover: target.reached"
+[ "$(json_number "$tmp/reach/summary.json" settle_time)" = "$line_t" ] && ok \
+  || fail "hover: settle_time $(json_number "$tmp/reach/summary.json" settle_time) vs the line's $line_t"
+grep -q settle_time_1cm "$tmp/reach/summary.json" && fail "summary.json still has settle_time_1cm" || ok
+# The issue's Q, R: the vehicle falls about 430 m spinning; it completes but never reaches the target
+# (the old settle_time_1cm said it settled at its last sample). Not reaching it is exit 0.
+sed 's/^  config: {}/  config: {Q: [100,100,100,10,10,10,1,1,1,.1,.1,.1], R: [10,10,10,1]}/' "$src/scenes/hover.yaml" >"$tmp/fall.yaml"
+expect_status 0 "a fall is not an error" -- "$hb" run "$tmp/fall.yaml" --out "$tmp/fall" --no-frames --no-movie --no-plots
+grep -qE '^hover: completed with lqr_hover, did not reach the target \(final distance 4[0-9][0-9](\.[0-9])? m\)' "$tmp/out" \
+  && ok || fail "fall: terminal line: $(cat "$tmp/out")"
+[ "$(json_number "$tmp/fall/summary.json" reached)" = false ] && ok || fail "fall: target.reached"
+[ "$(json_number "$tmp/fall/summary.json" settle_time)" = null ] && ok || fail "fall: target.settle_time not null"
+awk -v d="$(json_number "$tmp/fall/summary.json" final_position_error)" 'BEGIN { exit !(d > 400 && d < 500) }' \
+  && ok || fail "fall: final_position_error"
+# With a ground 2 m below the start the same flight crashes: status crashed, time and impact speed, exit 1.
+{ cat "$tmp/fall.yaml"; echo "ground: {height: 1.5}"; } >"$tmp/ground.yaml"
+expect_status 1 "ground crash" -- "$hb" run "$tmp/ground.yaml" --out "$tmp/crash" --no-frames --no-movie --no-plots
+grep -qE 'hummingbird run: crashed at t = [0-9.]+ s: the (hub centre|centre of rotor [1-4]) is [0-9.e-]+ m below the ground \(ground.height = 1.5 m, z down\), impact speed [0-9.]+ m/s' "$tmp/err" \
+  && ok || fail "ground crash: message: $(cat "$tmp/err")"
+grep -q '"status": "crashed"' "$tmp/crash/summary.json" && ok || fail "ground crash: summary status"
+grep -qE '^hover: crashed with lqr_hover, did not reach the target' "$tmp/out" && ok || fail "ground crash: line: $(cat "$tmp/out")"
+# state.csv stops at the last sample above the ground: the crash time is one period after it.
+crash_t=$(sed -n 's/.*crashed at t = \([0-9.]*\) s.*/\1/p' "$tmp/err")
+awk -F, -v t="$crash_t" 'END { exit !(($1 - (t - 0.01))^2 < 1e-12 && $4 <= 1.5) }' "$tmp/crash/state.csv" \
+  && ok || fail "ground crash: last row $(tail -1 "$tmp/crash/state.csv" | cut -d, -f1-4), crash at $crash_t"
+# The ground off (the default) is the homework's flight, bit for bit; a bad ground is bad input.
+printf 'ground: {height: 1.5, hieght: 2}\n' >"$tmp/badground.yaml"
+expect_status 2 "ground: unknown key" -- "$hb" run "$tmp/badground.yaml" --out "$tmp/bad_ground"
+expect_message "ground: unknown key" "badground.yaml:1:23: ground.hieght: unknown key 'hieght' (did you mean 'height'?)"
+expect_no_result "ground: unknown key" "$tmp/bad_ground"
+printf 'ground:\n  height: .nan\n' >"$tmp/nanground.yaml"
+expect_status 2 "ground: nan" -- "$hb" run "$tmp/nanground.yaml" --out "$tmp/nan_ground"
+expect_message "ground: nan" "nanground.yaml:2:11: ground.height: expected a finite number, got '.nan'"
+
 # $HUMMINGBIRD_PLUGIN_PATH is searched for plugins given by name.
 mkdir -p "$tmp/myplugins" && cp "$build/plugins/pd_hover.so" "$tmp/myplugins/my_pd.so"
 HUMMINGBIRD_PLUGIN_PATH="$tmp/nothing:$tmp/myplugins" expect_status 0 "plugin path env" -- \
@@ -243,6 +285,114 @@ if [ ! -e "$(dirname "$hb")/../lib/hummingbird/hummingbird_render.so" ]; then
     "$tmp/out" "$tmp/err" && ok || fail "no rendering module: no warning: $(cat "$tmp/err")"
   [ -s "$tmp/nomodule/state.csv" ] && ok || fail "no rendering module: no state.csv"
 fi
+
+
+# --- One spelling, one meaning: what the command line and the folder say --------------------------
+expect_status 2 "empty --out" -- "$hb" run "$src/scenes/hover.yaml" --out "" --no-frames --no-movie --no-plots
+expect_message "empty --out" "--out: expected a folder name, got an empty text"
+expect_status 2 "empty compare --out" -- "$hb" compare "$src/scenes/hover.yaml" --out ""
+expect_message "empty compare --out" "--out: expected a folder name"
+for d in 1e309 -1e309 1e-400; do
+  expect_status 2 "--duration $d" -- "$hb" run "$src/scenes/hover.yaml" --duration "$d" --out "$tmp/dur_big"
+  grep -qE "outside what a double can hold|positive finite" "$tmp/err" && ok || fail "--duration $d: $(cat "$tmp/err")"
+done
+for n in 231 232 250 254 300; do
+  long=$(printf 'a%.0s' $(seq $n))
+  code=2; [ "$n" -le 231 ] && code=0
+  expect_status $code "folder name of $n" -- "$hb" run "$src/scenes/hover.yaml" --duration 0.1 --out "$tmp/$long" --no-frames --no-movie --no-plots
+  if [ $code -eq 2 ]; then
+    expect_message "folder name of $n" "the folder name is $n bytes, too long: the file system allows 255 per name"
+    grep -q "lock" "$tmp/err" && fail "folder name of $n: blames a lock file: $(cat "$tmp/err")" || ok
+  fi
+done
+printf 'name: frames\nsimulation: {duration: 1000}\noutput:\n  fps: 30\n' >"$tmp/frames.yaml"
+expect_status 2 "frames cap" -- "$hb" run "$tmp/frames.yaml" --out "$tmp/frames"
+expect_message "frames cap" "frames.yaml:4: output.fps: duration x fps asks for 30001 frames"
+printf 'name: frames2\nsimulation:\n  dt: 0.01\n  duration: 700\n' >"$tmp/frames2.yaml"
+expect_status 2 "frames cap, default fps" -- "$hb" run "$tmp/frames2.yaml" --out "$tmp/frames2"
+expect_message "frames cap, default fps" "frames2.yaml:4: simulation.duration: duration x fps asks for 21001 frames"
+printf 'name: samples\nsimulation:\n  dt: 0.01\n  duration: 100000\n' >"$tmp/samples.yaml"
+expect_status 2 "sample cap" -- "$hb" run "$tmp/samples.yaml" --out "$tmp/samples" --no-frames --no-movie
+expect_message "sample cap" "samples.yaml:3:7: simulation.dt: duration / dt = 10000000 asks for 10000001 samples"
+# A section without the one it needs: a warning naming both; the run still flies.
+printf 'name: calm\nsimulation: {duration: 0.1}\nwind: {velocity: [3, 0, 0]}\n' >"$tmp/calm.yaml"
+expect_status 0 "wind without aero" -- "$hb" run "$tmp/calm.yaml" --out "$tmp/calm" --no-frames --no-movie --no-plots
+expect_message "wind without aero" "hummingbird run: warning: $tmp/calm.yaml:3: wind: has no effect without aero:"
+# The name `plugins` lists selects that plugin, even when its file is named otherwise.
+HUMMINGBIRD_PLUGIN_PATH="$build/tests/faulty_plugins" "$hb" plugins >"$tmp/plugins.txt" 2>&1
+grep -qE "^lqri_hover +$build/tests/faulty_plugins/renamed.so" "$tmp/plugins.txt" && ok || fail "plugins: $(cat "$tmp/plugins.txt")"
+expect_status 0 "--controller by its listed name" -- env HUMMINGBIRD_PLUGIN_PATH="$build/tests/faulty_plugins" \
+  "$hb" run "$src/scenes/hover.yaml" --controller lqri_hover --duration 0.2 --out "$tmp/renamed" --no-frames --no-movie --no-plots
+grep -q '"controller": "lqri_hover"' "$tmp/renamed/summary.json" && ok || fail "listed name: summary"
+expect_status 2 "an unknown name" -- "$hb" run "$src/scenes/hover.yaml" --controller lqri_hover_nope --out "$tmp/nope"
+expect_message "an unknown name" "and for a plugin that reports this name"
+# A plugin name with a newline and quotes: run's plots are all drawn, gnuplot says nothing.
+expect_status 0 "odd plugin name" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/odd_name.so" \
+  --duration 0.5 --out "$tmp/odd" --no-frames --no-movie --quiet
+if command -v gnuplot >/dev/null; then
+  [ -s "$tmp/odd/plots/position.png" ] && [ -s "$tmp/odd/plots/overview.png" ] && ok || fail "odd plugin name: plots missing: $(cat "$tmp/err")"
+  grep -qi "warning" "$tmp/err" && fail "odd plugin name: $(cat "$tmp/err")" || ok
+fi
+# compare's two modes each get their own default folder; the outputs line lists plots/.
+(cd "$tmp" && "$hb" compare "$src/scenes/hover.yaml" --mode replay >"$tmp/cmp1" 2>&1; \
+ "$hb" compare "$src/scenes/hover.yaml" --mode closed-loop --no-plots >"$tmp/cmp2" 2>&1)
+[ -s "$tmp/output/hover-compare-replay/compare.json" ] && [ -s "$tmp/output/hover-compare-closed-loop/compare.json" ] \
+  && ok || fail "compare modes share a folder: $(ls "$tmp/output")"
+grep -q '"mode": "replay"' "$tmp/output/hover-compare-replay/compare.json" && ok || fail "replay folder holds another mode"
+if command -v gnuplot >/dev/null; then
+  grep -q "^outputs: .*compare.json, .*hover-compare-replay/plots/$" "$tmp/cmp1" && ok || fail "compare outputs: $(cat "$tmp/cmp1")"
+fi
+grep -q "plots/" "$tmp/cmp2" && fail "compare --no-plots lists plots/: $(cat "$tmp/cmp2")" || ok
+# --- a re-run that writes less says what went with the previous results ------------------------------
+short_run=("$src/scenes/hover.yaml" --duration 0.2 --out "$tmp/rerun" --no-plots)
+expect_status 0 "rerun: first" -- "$hb" run "${short_run[@]}"
+expect_status 0 "rerun: the same outputs" -- "$hb" run "${short_run[@]}"
+grep -q "replaced the previous results" "$tmp/err" && fail "rerun: the same outputs reported as removed" || ok
+expect_status 0 "rerun: --no-frames --no-movie" -- "$hb" run "${short_run[@]}" --no-frames --no-movie
+if command -v ffmpeg >/dev/null; then gone="frames/, movie.mp4"; else gone="frames/"; fi
+expect_message "rerun: --no-frames --no-movie" "hummingbird run: replaced the previous results in $tmp/rerun; this run has no $gone"
+[ ! -e "$tmp/rerun/frames" ] && [ ! -e "$tmp/rerun/movie.mp4" ] && ok || fail "rerun: old frames or movie left"
+
+# --- the rendering module: looked for only in the build's or the install's own folder, and checked
+# before it is loaded ---------------------------------------------------------------------------
+# A copy of the program in $tmp/inst/bin is an installed one: it looks in $tmp/inst/lib/hummingbird
+# (then the configured prefix's). Real modules beside it, one and two folders up, are never used.
+inst="$tmp/inst"; mod="$inst/lib/hummingbird/hummingbird_render.so"
+mkdir -p "$inst/bin" "$inst/lib/hummingbird" && cp "$hb" "$inst/bin/hummingbird"
+for stray in "$inst/bin" "$inst" "$tmp"; do cp "$build/hummingbird_render.so" "$stray/"; done
+render_case() {  # NAME EXPECTED-TEXT: a drawing run with $mod as it is now.
+  rm -rf "$tmp/rc" "$tmp/marker"
+  expect_status 0 "module $1" -- env HB_TEST_MARKER="$tmp/marker" timeout 60 "$inst/bin/hummingbird" run \
+    "$src/scenes/hover.yaml" --duration 0.2 --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-plots
+  expect_message "module $1" "$2"
+  expect_message "module $1 says where it looked" "; looked for:"
+  grep -q "^  $mod: " "$tmp/err" && ok || fail "module $1: $mod not named: $(cat "$tmp/err")"
+  [ -s "$tmp/rc/state.csv" ] && grep -q '"frames": 0' "$tmp/rc/summary.json" && ok || fail "module $1: no summary"
+  [ ! -e "$tmp/rc/frames" ] && [ ! -e "$tmp/rc/movie.partial.mp4" ] && [ ! -e "$tmp/rc/movie.mp4" ] && ok || fail "module $1: frames/ or a movie made"
+}
+render_case missing "the rendering module hummingbird_render.so was not found; looked for:"
+head -c 20000 "$build/hummingbird_render.so" >"$mod"
+render_case truncated "$mod: cannot be loaded: truncated"
+head -c 100 "$build/hummingbird_render.so" >"$mod"
+render_case "cut in its header" "$mod: cannot be loaded: truncated"
+rm -f "$mod" && mkfifo "$mod"
+render_case FIFO "$mod: is a FIFO, not a regular file"
+rm -f "$mod" && mkdir "$mod"
+render_case directory "$mod: is a directory"
+rmdir "$mod" && cp "$build/plugins/lqr_hover.so" "$mod"
+render_case "a controller plugin" "$mod: not a Hummingbird rendering module: it has no version string"
+cp "$build/tests/faulty_plugins/wrong_render_version.so" "$mod"
+render_case "of another version" "$mod: the rendering module of 'hummingbird 0.0.1-other', this program is 'hummingbird "
+[ ! -e "$tmp/marker" ] && ok || fail "the wrong-version module's constructor ran"
+# The marker can be written: a module of this version is loaded (and then refused for lacking create).
+cp "$build/tests/faulty_plugins/no_render_create.so" "$mod"
+render_case "without create" "$mod: not a Hummingbird rendering module: it has no function 'hb_render_module_create'"
+[ -e "$tmp/marker" ] && ok || fail "the marker of a loaded module was not written"
+# The real module there is used: frames.
+cp "$build/hummingbird_render.so" "$mod"
+expect_status 0 "installed module" -- "$inst/bin/hummingbird" run "$src/scenes/hover.yaml" --duration 0.2 \
+  --controller "$build/plugins/lqr_hover.so" --out "$tmp/rc" --no-plots
+[ "$(ls "$tmp/rc/frames" | wc -l)" -gt 0 ] && ok || fail "installed module: no frames: $(cat "$tmp/err")"
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -37,7 +37,7 @@ whole_rows "jobs 1" "$tmp/j1/results.csv"
 awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$tmp/j1/results.csv" && ok || fail "rows not in index order"
 grep -q '"status": "completed"' "$tmp/j1/sweep.json" && ok || fail "sweep.json: status"
 # --keep failures (the default): flights/<i>/ for exactly the failed rows.
-want=$(awk -F, 'NR>1 && ($5 != "completed" || $6 != 1) {print $1}' "$tmp/j1/results.csv" | sort -n | tr '\n' ' ')
+want=$(awk -F, 'NR>1 && ($5 != "completed" || $7 != 1) {print $1}' "$tmp/j1/results.csv" | sort -n | tr '\n' ' ')
 got=$(ls "$tmp/j1/flights" 2>/dev/null | sort -n | tr '\n' ' ')
 [ "$want" = "$got" ] && ok || fail "--keep failures: flights/ holds '$got', failures are '$want'"
 for i in $got; do [ -s "$tmp/j1/flights/$i/state.csv" ] && [ -s "$tmp/j1/flights/$i/summary.json" ] && ok || fail "flights/$i incomplete"; done
@@ -156,10 +156,51 @@ success: {position: 0.3, angle: 0.05, by: 1.5}
 YAML
 expect_status 0 "diverge" -- "$hb" sweep "$tmp/diverge.yaml" --out "$tmp/div" --quiet
 [ "$(($(wc -l <"$tmp/div/results.csv") - 1))" -eq 8 ] && ok || fail "diverge: expected 8 rows"
-grep -q '^6,hover_feedforward,40,1,diverged,0,' "$tmp/div/results.csv" && ok || fail "diverge: flight 6 not diverged: $(cat "$tmp/div/results.csv")"
+grep -q '^6,hover_feedforward,40,1,diverged,diverged,0,' "$tmp/div/results.csv" && ok || fail "diverge: flight 6 not diverged: $(cat "$tmp/div/results.csv")"
 [ -d "$tmp/div/flights/6" ] && ok || fail "diverge: flights/6 not kept"
 grep -q '"diverged": ' "$tmp/div/sweep.json" && ok || fail "diverge: sweep.json counts lack diverged"
-grep -q '^4,hover_feedforward,0,1,completed,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
+grep -q '^4,hover_feedforward,0,1,completed,success,1,' "$tmp/div/results.csv" && ok || fail "diverge: hover from rest should succeed"
+
+# --- Every verdict: success, near miss, far, crashed, diverged, error -------------------------------
+# hover_feedforward from 40 degrees sinks into a ground 0.6 m below (crashed), trips limits.speed = 5
+# without one (diverged), or drifts 13 m away (far: over 10 x 0.15 m); level, it stays 0.2 m off
+# (near miss); update_error stops at t = 0.5 s (error) unless it crashes first.
+cat >"$tmp/vbase.yaml" <<'YAML'
+name: vbase
+initial_state: {o: [0.2, 0, 0], theta: [0, 0, 0]}
+simulation: {duration: 2, dt: 0.01}
+ground: {height: 0.6}
+YAML
+cat >"$tmp/verdicts.yaml" <<YAML
+name: verdicts
+scene: vbase.yaml
+controllers: [lqr_hover, hover_feedforward, $build/tests/faulty_plugins/update_error.so]
+vary:
+  - key: initial_state.theta_deg[1]
+    grid: {from: 0, to: 40, count: 2}
+  - key: ground.height
+    grid: {from: 0.6, to: 1000, count: 2}
+  - key: limits.speed
+    grid: {from: 5, to: 100, count: 2}
+success: {position: 0.15, angle: 0.05, by: 1.5}
+YAML
+expect_status 0 "verdicts" -- "$hb" sweep "$tmp/verdicts.yaml" --out "$tmp/verdicts" --quiet
+head -1 "$tmp/verdicts/results.csv" | grep -q ',limits.speed,status,verdict,success,settle_time,' && ok \
+  || fail "verdicts: header $(head -1 "$tmp/verdicts/results.csv")"
+for want in '^0,lqr_hover,0,0.6,5,completed,success,1,' '^8,hover_feedforward,0,0.6,5,completed,near_miss,0,' \
+  '^12,hover_feedforward,40,0.6,5,crashed,crashed,0,' '^14,hover_feedforward,40,1000,5,diverged,diverged,0,' \
+  '^15,hover_feedforward,40,1000,100,completed,far,0,' '^16,update_error,0,0.6,5,controller_error,error,0,'; do
+  grep -q "$want" "$tmp/verdicts/results.csv" && ok || fail "verdicts: no row $want: $(cat "$tmp/verdicts/results.csv")"
+done
+# The far flight's final_position_error is over 10 x 0.15 m; the near miss's within.
+awk -F, '$1 == 15 { exit !($10 > 1.5) }' "$tmp/verdicts/results.csv" && ok || fail "verdicts: far is not far"
+awk -F, '$1 == 8 { exit !($10 <= 1.5) }' "$tmp/verdicts/results.csv" && ok || fail "verdicts: near miss is not near"
+# sweep.json counts every verdict, zeros included, in all and per controller; they add up to the rows.
+verdicts=$(sed -n '/^  "verdicts": {/,/^  }/p' "$tmp/verdicts/sweep.json" | tr -d ' \n')
+[ "$verdicts" = '"verdicts":{"crashed":4,"diverged":1,"error":6,"far":1,"near_miss":4,"success":8},' ] && ok \
+  || fail "verdicts: sweep.json counts $verdicts"
+grep -A14 '"hover_feedforward": {' "$tmp/verdicts/sweep.json" | tr -d ' \n' | grep -q '"verdicts":{"crashed":2,"diverged":1,"error":0,"far":1,"near_miss":4,"success":0}' \
+  && ok || fail "verdicts: per controller: $(grep -A12 '"hover_feedforward": {' "$tmp/verdicts/sweep.json")"
 
 # --- A hung controller: the flight is a controller_error, the sweep stops with what is done ---------
 printf 'name: b\nsimulation: {duration: 1, dt: 0.01}\ncontroller: {time_limit: 0.3}\n' >"$tmp/base_hang.yaml"
@@ -173,7 +214,7 @@ vary:
 YAML
 expect_status 1 "hung controller" -- "$hb" sweep "$tmp/hang.yaml" --out "$tmp/hang" --quiet --jobs 1
 expect_message "hung controller" "did not return within controller.time_limit = 0.3 s"
-grep -q '^3,slow,0,controller_error,0,' "$tmp/hang/results.csv" && ok || fail "hung: flight 3 not recorded: $(cat "$tmp/hang/results.csv")"
+grep -q '^3,slow,0,controller_error,error,0,' "$tmp/hang/results.csv" && ok || fail "hung: flight 3 not recorded: $(cat "$tmp/hang/results.csv")"
 grep -q '"status": "stopped"' "$tmp/hang/sweep.json" && ok || fail "hung: sweep.json status"
 
 # --- Plots: a map for a 2-axis grid, success and settle time for 1 axis, a scatter for random -------
@@ -261,7 +302,7 @@ expect_message "same controller name twice" "has the same name as controllers[0]
 # A flight that ends before success.by has no window to judge: not a success.
 printf 'scene: base.yaml\nvary:\n  - key: simulation.duration\n    grid: {from: 0.1, to: 1, count: 2}\nsuccess: {position: 0.5, angle: 0.5, by: 0.9}\n' >"$tmp/short.yaml"
 expect_status 0 "flight shorter than by" -- "$hb" sweep "$tmp/short.yaml" --out "$tmp/out_short" --quiet
-awk -F, 'NR==2 { exit !($4 == "completed" && $5 == "0") }' "$tmp/out_short/results.csv" && ok || fail "a flight shorter than by counted: $(sed -n 2p "$tmp/out_short/results.csv")"
+awk -F, 'NR==2 { exit !($4 == "completed" && $5 == "near_miss" && $6 == "0") }' "$tmp/out_short/results.csv" && ok || fail "a flight shorter than by counted: $(sed -n 2p "$tmp/out_short/results.csv")"
 # create() is held to controller.time_limit in a sweep too.
 printf 'scene: base.yaml\ncontrollers: [%s]\nvary:\n  - {key: vehicle.mass, grid: {from: 0.45, to: 0.55, count: 2}}\n' "$build/tests/faulty_plugins/slow_create.so" >"$tmp/slowcreate.yaml"
 sed 's/^controller:.*//' "$tmp/base.yaml" >"$tmp/base_tl.yaml"; printf 'controller: {time_limit: 0.5}\n' >>"$tmp/base_tl.yaml"
@@ -270,6 +311,101 @@ t0=$(date +%s)
 expect_status 2 "sweep create() time limit" -- timeout 30 "$hb" sweep "$tmp/slowcreate.yaml" --out "$tmp/out_slowcreate" --quiet
 expect_message "sweep create() time limit" "create() did not return within controller.time_limit = 0.5 s"
 [ $(( $(date +%s) - t0 )) -lt 10 ] && ok || fail "sweep create() time limit: not enforced in time"
+
+
+# --- One spelling, one meaning --------------------------------------------------------------------
+bad dup_theta "5:10: vary[1].key: 'initial_state.theta[0]' sets the same scene value as 'initial_state.theta_deg[0]' (vary[0], line 3)" "$(printf 'scene: base.yaml\nvary:\n  - key: initial_state.theta_deg[0]\n    grid: {from: 0, to: 1, count: 2}\n  - key: initial_state.theta[0]\n    grid: {from: 0, to: 1, count: 2}\n')"
+bad dup_index "'initial_state.o[00]' sets the same scene value as 'initial_state.o[0]' (vary[0], line 3)" "$(printf 'scene: base.yaml\nvary:\n  - {key: "initial_state.o[0]", grid: {from: 0, to: 1, count: 2}}\n  - {key: "initial_state.o[00]", grid: {from: 0, to: 1, count: 2}}\n')"
+bad dup_scale "'plant.vehicle.mass_scale' sets the same scene value as 'plant.vehicle.mass'" "$(printf 'scene: base.yaml\nvary:\n  - {key: plant.vehicle.mass, grid: {from: 0.4, to: 0.6, count: 2}}\n  - {key: plant.vehicle.mass_scale, grid: {from: 1, to: 2, count: 2}}\n')"
+bad count1 "4:27: vary[0].grid.to: count 1 flies from alone, yet to (0.6) differs from from (0.4)" "$(printf 'scene: base.yaml\nvary:\n  - key: vehicle.mass\n    grid: {from: 0.4, to: 0.6, count: 1}\n')"
+bad seed53 "seed: expected a whole number from 0 to 9007199254740992, got '9007199254740993'" "$(printf 'scene: base.yaml\nseed: 9007199254740993\nsamples: 2\nvary:\n  - {key: vehicle.mass, uniform: [0.4, 0.6]}\n')"
+bad huge "vary[0].grid.from: '1e309' is outside what a double can hold" "$(printf 'scene: base.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 1e309, to: 0.6, count: 2}}\n')"
+bad tiny "vary[0].uniform[1]: '1e-999' is too small for a double" "$(printf 'scene: base.yaml\nseed: 1\nsamples: 2\nvary:\n  - {key: vehicle.mass, uniform: [0, 1e-999]}\n')"
+expect_status 2 "sweep --out empty" -- "$hb" sweep "$tmp/grid.yaml" --out "" --quiet
+expect_message "sweep --out empty" "--out: expected a folder name, got an empty text"
+for j in abc "" 2x nan 0x; do
+  expect_status 2 "--jobs '$j'" -- "$hb" sweep "$tmp/grid.yaml" --jobs "$j" --out "$tmp/out_jobs" --quiet
+  expect_message "--jobs '$j'" "--jobs: '$j' is not a number; expected a whole number of threads from 1 to 1024"
+done
+expect_status 2 "--jobs 1.5" -- "$hb" sweep "$tmp/grid.yaml" --jobs 1.5 --out "$tmp/out_jobs" --quiet
+expect_message "--jobs 1.5" "'1.5' is not a whole number"
+for j in 0 -1 5000 1e9; do
+  expect_status 2 "--jobs $j" -- "$hb" sweep "$tmp/grid.yaml" --jobs "$j" --out "$tmp/out_jobs" --quiet
+  expect_message "--jobs $j" "'$j' is out of range"
+done
+# Grid values are the decimals the grid means; a plant block value an axis overrides is not recorded
+# as flown in sweep.json.
+printf 'scene: base.yaml\nvary:\n  - {key: plant.vehicle.mass, grid: {from: 0.5, to: 0.62, count: 7}}\nplant:\n  vehicle: {mass_scale: 2, kF_scale: 1.1}\nsuccess: {position: 1, angle: 1, by: 1}\n' >"$tmp/decimals.yaml"
+expect_status 0 "decimal grid" -- "$hb" sweep "$tmp/decimals.yaml" --out "$tmp/out_decimals" --quiet --jobs 2
+[ "$(cut -d, -f3 "$tmp/out_decimals/results.csv" | tr '\n' ' ')" = "plant.vehicle.mass 0.5 0.52 0.54 0.56 0.58 0.6 0.62 " ] \
+  && ok || fail "grid decimals: $(cut -d, -f3 "$tmp/out_decimals/results.csv" | tr '\n' ' ')"
+python3 - "$tmp/out_decimals/sweep.json" <<'PY' && ok || fail "sweep.json plant: $(cat "$tmp/out_decimals/sweep.json")"
+import json, sys
+p = json.load(open(sys.argv[1]))["sweep"]["plant"]
+assert "mass_scale" not in p["vehicle"], p
+assert p["vehicle"]["kF_scale"] == "1.1", p
+assert p["overridden"]["mass_scale"] == {"given": "2", "varied_by": ["plant.vehicle.mass"]}, p
+PY
+# A wind axis on a base without aero: a warning naming the axis and aero.
+printf 'scene: base.yaml\nvary:\n  - {key: "wind.velocity[0]", grid: {from: 0, to: 2, count: 2}}\n' >"$tmp/calm.yaml"
+printf 'wind: {velocity: [0, 0, 0]}\n' | cat "$tmp/base.yaml" - >"$tmp/calm_base.yaml"; sed -i 's/^scene: base.yaml/scene: calm_base.yaml/' "$tmp/calm.yaml"
+expect_status 0 "wind axis without aero" -- "$hb" sweep "$tmp/calm.yaml" --out "$tmp/out_calm" --quiet
+expect_message "wind axis without aero" "calm.yaml:3: vary[0].key: wind.velocity[0] has no effect without aero:"
+# Installed: the shipped sweeps and scenes are found from any folder, and a sweep's scenes/... too.
+if cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1; then
+  [ -s "$tmp/prefix/share/hummingbird/sweeps/tiny.yaml" ] && ok || fail "sweeps/ not installed"
+  mkdir -p "$tmp/away"
+  (cd "$tmp/away" && "$tmp/prefix/bin/hummingbird" sweep sweeps/tiny.yaml --out "$tmp/out_inst" --quiet >"$tmp/out" 2>"$tmp/err") \
+    && ok || fail "installed sweeps/tiny.yaml: $(cat "$tmp/err")"
+  [ "$(($(wc -l <"$tmp/out_inst/results.csv") - 1))" -eq 9 ] && ok || fail "installed tiny: rows"
+  printf 'scene: scenes/hover.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.5, to: 0.5, count: 1}}\n' >"$tmp/away/mine.yaml"
+  (cd "$tmp/away" && "$tmp/prefix/bin/hummingbird" sweep mine.yaml --out "$tmp/out_mine" --quiet >"$tmp/out" 2>"$tmp/err") \
+    && ok || fail "a sweep's scenes/hover.yaml outside the checkout: $(cat "$tmp/err")"
+  expect_message "installed scene" "using the installed scene $tmp/prefix/share/hummingbird/scenes/hover.yaml"
+else
+  fail "cmake --install: $(cat "$tmp/install.log")"
+fi
+# --- --keep failures keeps the 100 failing flights of lowest index, for any --jobs; says the size first
+printf 'name: many\ninitial_state: {o: [0.5, 0, 0]}\nsimulation: {duration: 0.05, dt: 0.01}\n' >"$tmp/base_many.yaml"
+printf 'scene: base_many.yaml\nvary:\n  - {key: vehicle.mass, grid: {from: 0.4, to: 0.6, count: 111}}\nsuccess: {position: 0.01, angle: 0.01, by: 0.04}\n' >"$tmp/many.yaml"
+for j in 1 2; do
+  expect_status 0 "keep cap, jobs $j" -- "$hb" sweep "$tmp/many.yaml" --jobs $j --out "$tmp/many$j"
+  expect_message "keep cap, jobs $j" "111 flights of about 6 samples; $tmp/many$j/flights/ keeps the failing flights of lowest index, at most 100 ("
+  expect_message "keep cap, jobs $j" "flights/ keeps the 100 failing flights of lowest index of 111 (--keep all keeps every one)"
+  [ "$(ls "$tmp/many$j/flights" | sort -n | tr '\n' ' ')" = "$(seq 0 99 | tr '\n' ' ')" ] && ok ||
+    fail "keep cap, jobs $j: flights/ holds $(ls "$tmp/many$j/flights" | sort -n | tr '\n' ' ')"
+done
+expect_status 0 "keep all" -- "$hb" sweep "$tmp/many.yaml" --keep all --out "$tmp/manyall" --quiet
+[ "$(ls "$tmp/manyall/flights" | wc -l)" -eq 111 ] && ok || fail "--keep all: not every flight kept"
+
+# --- Relative plugin paths resolve against the file that names them, never the working folder -----
+# The working folder holds a different ./mine.so (hover_feedforward) than the files' folder (pd_hover).
+mkdir -p "$tmp/wd" "$tmp/files/sub"
+cp "$build/plugins/hover_feedforward.so" "$tmp/wd/mine.so"
+cp "$build/plugins/pd_hover.so" "$tmp/files/mine.so"
+cp "$build/plugins/lqr_hover.so" "$tmp/files/sub/mine.so"
+printf 'simulation: {duration: 0.5}\ncontroller: {plugin: sub/mine.so}\n' >"$tmp/files/scene.yaml"
+vary='vary:\n  - {key: vehicle.mass, grid: {from: 0.45, to: 0.55, count: 2}}\n'
+for spelled in ./mine.so mine.so; do
+  printf "scene: scene.yaml\ncontrollers: [$spelled]\n$vary" >"$tmp/files/rel.yaml"
+  expect_status 0 "sweep controllers: $spelled" -- env -C "$tmp/wd" "$hb" sweep ../files/rel.yaml --out "$tmp/out_rel" --quiet
+  awk -F, 'NR>1 && $2 != "pd_hover" {exit 1}' "$tmp/out_rel/results.csv" && ok ||
+    fail "controllers: [$spelled] flew another plugin: $(cat "$tmp/out_rel/results.csv")"
+done
+# Without controllers:, the scene's controller.plugin resolves against the scene file (sub/ in files/).
+printf "scene: scene.yaml\n$vary" >"$tmp/files/rel.yaml"
+expect_status 0 "sweep scene's plugin" -- env -C "$tmp/wd" "$hb" sweep ../files/rel.yaml --out "$tmp/out_rel" --quiet
+awk -F, 'NR>1 && $2 != "lqr_hover" {exit 1}' "$tmp/out_rel/results.csv" && ok ||
+  fail "the scene's controller.plugin flew another plugin: $(cat "$tmp/out_rel/results.csv")"
+# run resolves the scene's plugin the same way; --controller (typed in the working folder) does not.
+expect_status 0 "run scene's plugin" -- env -C "$tmp/wd" "$hb" run ../files/scene.yaml --out "$tmp/out_run" --no-frames --no-movie --no-plots
+grep -q '"controller": "lqr_hover"' "$tmp/out_run/summary.json" && ok || fail "run: the scene's plugin path was not the scene file's"
+expect_status 0 "run --controller ./mine.so" -- env -C "$tmp/wd" "$hb" run ../files/scene.yaml --controller ./mine.so --out "$tmp/out_run" --no-frames --no-movie --no-plots
+grep -q '"controller": "hover_feedforward"' "$tmp/out_run/summary.json" && ok || fail "run --controller: not the working folder's"
+# A missing one says where it looked.
+printf "scene: scene.yaml\ncontrollers: [./gone.so]\n$vary" >"$tmp/files/rel.yaml"
+expect_status 2 "sweep missing relative plugin" -- env -C "$tmp/wd" "$hb" sweep ../files/rel.yaml --out "$tmp/out_rel2" --quiet
+expect_message "sweep missing relative plugin" "controllers[0]: controller plugin '../files/./gone.so': no such file"
 
 echo "sweep_cli: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]

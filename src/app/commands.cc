@@ -17,23 +17,34 @@
 #include "app/outputs.h"
 #include "app/plots.h"
 #include "app/prepare.h"
+#include "app/supervise.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
+#include "provenance/provenance.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
 
-std::string find_scene(const std::string& path, const std::string& exe_dir) {
+std::string installed_data_dir(const std::string& exe_dir) {
+  return (fs::path(exe_dir) / ".." / "share" / "hummingbird").lexically_normal().string();
+}
+
+std::string find_installed(const std::string& path, const std::string& exe_dir, const std::string& noun) {
   std::error_code ec;
   if (path.empty() || path[0] == '/' || fs::exists(path, ec)) return path;
-  const fs::path installed = fs::path(exe_dir) / ".." / "share" / "hummingbird" / path;
+  const fs::path installed = fs::path(installed_data_dir(exe_dir)) / path;
   if (fs::is_regular_file(installed, ec)) {
     const std::string p = installed.lexically_normal().string();
-    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed scene %s\n", path.c_str(),
-                 p.c_str());
+    std::fprintf(stderr, "hummingbird: '%s' is not here; using the installed %s %s\n", path.c_str(),
+                 noun.c_str(), p.c_str());
     return p;
   }
   return path;
+}
+
+std::string find_scene(const std::string& path, const std::string& exe_dir) {
+  return find_installed(path, exe_dir, "scene");
 }
 
 std::string folder_safe(const std::string& name) {
@@ -61,11 +72,42 @@ void check_frame_count(const Scene& scene, bool duration_overridden) {
   const double frames = std::floor(scene.simulation.duration * scene.output.fps + 1e-9) + 1;
   if (frames > kMaxFrames)
     throw InputError(
-        scene.path, "output.fps", 0, 0,
+        scene.path,
+        scene.output.fps_line || !scene.simulation.duration_line ? "output.fps" : "simulation.duration",
+        scene.output.fps_line ? scene.output.fps_line : scene.simulation.duration_line, 0,
         std::string("duration x fps asks for ") + format_double(frames) + " frames" +
             (duration_overridden ? " (with --duration)" : "") + "; at most " + format_double(kMaxFrames) +
             " are rendered (10 minutes at 30 frames/s): lower output.fps or the duration, or pass "
             "--no-frames --no-movie");
+}
+
+// "reached the target at t = ... s", or "did not reach the target (final distance ... m)".
+std::string target_line(const TargetReport& t) {
+  char buf[128];
+  if (t.reached)
+    std::snprintf(buf, sizeof buf, "reached the target at t = %g s", *t.settle_time);
+  else if (t.final_position_error)
+    std::snprintf(buf, sizeof buf, "did not reach the target (final distance %.4g m)",
+                  *t.final_position_error);
+  else
+    std::snprintf(buf, sizeof buf, "did not reach the target (no sample was flown)");
+  return buf;
+}
+
+// The run's child died where no handler could see it (SIGKILL, a plugin's _exit()): the summary
+// says so with what is known (the samples are in state.csv as far as they were written).
+template <typename Finish>
+int died_unseen(const Scene& scene, const std::string& controller, const ChildEnd& end, Finish& finish) {
+  RunResult died;
+  died.outcome = Outcome::kControllerError;
+  died.message = "controller '" + controller + "' ended the process during the flight (" + end.how() +
+                 "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known; state.csv holds the "
+                 "samples written before)";
+  nlohmann::json summary = summary_json(scene, controller, died);
+  summary["stage"] = "flight";
+  std::fprintf(stderr, "hummingbird run: %s\n", died.message.c_str());
+  finish(summary);
+  return kExitRunFailed;
 }
 
 }  // namespace
@@ -104,6 +146,7 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   try {
     p->scene = load_scene(args.scene);
     Scene& scene = p->scene;
+    for (const auto& w : scene.warnings) std::cerr << who << "warning: " << w << "\n";
     const std::string scene_plugin = scene.controller.plugin;
     plugin_key = args.controller.empty() ? scene.path + ": controller.plugin: " : "--controller: ";
     if (!args.controller.empty()) scene.controller.plugin = args.controller;
@@ -171,6 +214,8 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   const std::string out = folder.staging();
   ControllerPlugin::Instance* controller = prep.controller.get();
   const std::string controller_name = prep.plugin->name();
+  // What the result was computed with (numeric environment, the plugin's sha256): in summary.json.
+  const nlohmann::json provenance = to_json(collect_provenance({{controller_name, prep.plugin->path()}}));
 
   std::unique_ptr<ReservedFile> summary_file;
   std::unique_ptr<CsvWriter> csv;
@@ -190,6 +235,7 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   // Writes summary.json and puts the folder in place; false (with the message printed) when the
   // summary cannot be written, in which case nothing is put in place.
   auto finish = [&](nlohmann::json summary) {
+    summary["provenance"] = provenance;
     try {
       summary_file->write(summary);
     } catch (const OutputError& e) {
@@ -199,6 +245,12 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
     }
     try {
       for (const auto& w : folder.commit()) std::fprintf(stderr, "hummingbird run: warning: %s\n", w.c_str());
+      // A re-run that writes less (--no-movie, --no-frames, --no-plots) says what went with the old.
+      std::string gone;
+      for (const std::string& r : folder.removed()) gone += (gone.empty() ? "" : ", ") + r;
+      if (!gone.empty())
+        std::fprintf(stderr, "hummingbird run: replaced the previous results in %s; this run has no %s\n",
+                     shown.c_str(), gone.c_str());
     } catch (const OutputError& e) {
       std::fprintf(stderr, "hummingbird run: %s\n", e.what());
       return false;
@@ -227,16 +279,35 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   both.csv = csv.get();
   both.measured = measured.get();
   both.frames = render ? &recorder : nullptr;
-  // A controller stuck in update() (past its time limit, or after a stop request): the summary is
-  // written from the watchdog's thread, the folder put in place, then the process ends.
+  // Watched (app/supervise.h): the flight and all after it happen in a child process, so a plugin
+  // that ends it where no handler sees (SIGKILL, _exit) still leaves a summary and exit status 1.
+  DoneNote note;
+  {
+    ChildEnd end;
+    if (!fork_watched(&note, &end)) {
+      if (end.done) {
+        folder.keep_staging();  // The child put its result in place.
+        std::_Exit(end.code);
+      }
+      csv.reset();
+      measured.reset();
+      return died_unseen(scene, controller_name, end, finish);
+    }
+  }
+  // A controller stuck in update() (past its time limit, or after a stop request), or a plugin that
+  // ends the process (host/plugin_fault.h): the summary is written from the watchdog's (or the
+  // flight's) thread, the folder put in place, then the process ends.
   const StuckHandler on_stuck = [&](const RunResult& so_far) {
     nlohmann::json summary = summary_json(scene, controller_name, so_far);
     summary["stage"] = "flight";
-    summary["message"] =
-        so_far.signal ? so_far.message : "controller '" + controller_name + "': " + so_far.message;
+    summary["message"] = so_far.signal ? so_far.message
+                         : ended_the_process(so_far.message)
+                             ? "controller '" + controller_name + "' " + so_far.message
+                             : "controller '" + controller_name + "': " + so_far.message;
     std::fprintf(stderr, "hummingbird run: %s\n", summary["message"].get<std::string>().c_str());
     const bool ok = finish(summary);
     (void)ok;
+    note.send();
     std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
   };
   result = simulate(scene, *controller, &both,
@@ -301,6 +372,9 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   for (std::string& w : warnings) w = folder.display(w);
   final_result.message = message;
   nlohmann::json summary = summary_json(scene, controller_name, final_result);
+  // The target as the flight left it: a failure to render or plot afterwards does not undo it.
+  const TargetReport target = target_report(scene, result);
+  summary["target"] = target_json(target);
   if (!stage.empty()) summary["stage"] = stage;
   summary["frames"] = media.frames_written;
   summary["movie"] = media.movie_written;
@@ -310,8 +384,9 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
   if (!final_result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", message.c_str());
   if (!finish(summary)) return kExitRunFailed;
 
-  std::printf("%s: %s with %s, %zu samples in %.3f s wall\n", scene.name.c_str(), to_string(outcome),
-              controller_name.c_str(), result.trajectory.size(), result.wall_time_s);
+  std::printf("%s: %s with %s, %s; %zu samples in %.3f s wall\n", scene.name.c_str(), to_string(outcome),
+              controller_name.c_str(), target_line(target).c_str(), result.trajectory.size(),
+              result.wall_time_s);
   std::printf("outputs: %s/state.csv, %s/summary.json", shown.c_str(), shown.c_str());
   if (media.frames_written) std::printf(", %s/frames/ (%d frames)", shown.c_str(), media.frames_written);
   if (media.movie_written) std::printf(", %s/movie.mp4", shown.c_str());

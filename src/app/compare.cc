@@ -3,6 +3,7 @@
 // at the end like `run`'s results.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "app/commands.h"
@@ -10,6 +11,7 @@
 #include "app/media.h"
 #include "app/outputs.h"
 #include "app/prepare.h"
+#include "provenance/provenance.h"
 
 namespace hummingbird {
 namespace {
@@ -55,7 +57,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
                  args.controller,
                  std::nullopt,
                  args.out,
-                 "-compare",
+                 "-compare-" + args.mode,  // Each mode its own folder: neither replaces the other.
                  args.force,
                  false,
                  {"compare.csv", "compare.json", "plots/"}};
@@ -65,6 +67,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   const std::string& shown = folder.shown();
   const std::string out = folder.staging();
   const ControllerPlugin* plugin = prep.plugin.get();
+  // What the result was computed with (numeric environment, the plugin's sha256): in compare.json.
+  const nlohmann::json provenance = to_json(collect_provenance({{plugin->name(), plugin->path()}}));
   std::unique_ptr<ReservedFile> json_file;
   try {
     json_file =
@@ -74,7 +78,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     return kExitBadInput;
   }
   // Writes compare.json and puts the folder in place; false (message printed) when it cannot.
-  auto finish = [&](const nlohmann::json& j) {
+  auto finish = [&](nlohmann::json j) {
+    j["provenance"] = provenance;
     try {
       json_file->write(j);
       for (const auto& w : folder.commit())
@@ -109,8 +114,12 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     c.message = e.what();
     output_failed = true;
   }
+  bool plotted = false;
   if (args.plots && !output_failed && c.status != "interrupted") {
     const PlotResult p = write_compare_plot(out, c.tolerance);
+    std::error_code ec;
+    plotted = p.error.empty() && !p.stop_signal && std::filesystem::is_directory(out + "/plots", ec) &&
+              !std::filesystem::is_empty(out + "/plots", ec);
     for (const auto& w : p.warnings) std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
     if (p.stop_signal) {
       c.status = "interrupted";
@@ -137,8 +146,10 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     std::printf("  %-18s %12.3e %10.2f %s %s\n", kMeasureNames[k], c.max_error[k], c.t_max_error[k],
                 kMeasureUnits[k], c.max_error[k] <= c.tolerance ? "ok" : "FAIL");
   if (c.status != "completed") std::printf("  status: %s: %s\n", c.status.c_str(), c.message.c_str());
-  std::printf("verdict: %s\noutputs: %s/compare.csv, %s/compare.json\n", c.passed() ? "PASSED" : "FAILED",
-              shown.c_str(), shown.c_str());
+  std::printf("verdict: %s\noutputs: %s/compare.csv, %s/compare.json%s%s%s\n",
+              c.passed() ? "PASSED" : "FAILED", shown.c_str(), shown.c_str(), plotted ? ", " : "",
+              plotted ? shown.c_str() : "",
+              plotted ? "/plots/" : "");
   if (c.status == "interrupted") return 128 + c.signal;
   return c.passed() ? kExitOk : kExitRunFailed;
 }

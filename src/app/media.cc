@@ -28,6 +28,7 @@
 #include "app/movie_view.h"
 #include "app/outputs.h"
 #include "flight/stop.h"
+#include "flight/target.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -47,12 +48,7 @@ void FrameRecorder::on_observe(double t, const State12& x, const Eigen::Vector4d
   frames_.push_back({t, x, sigma, decorations});
 }
 
-Eigen::Vector3d scene_target(const Scene& scene) {
-  const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json);
-  if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3 && c["o_des"][0].is_number())
-    return {c["o_des"][0].get<double>(), c["o_des"][1].get<double>(), c["o_des"][2].get<double>()};
-  return Eigen::Vector3d::Zero();
-}
+Eigen::Vector3d scene_target(const Scene& scene) { return flight_target(scene).o; }
 
 bool on_path(const std::string& program) {
   const char* path = std::getenv("PATH");
@@ -283,6 +279,8 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   const auto start = std::chrono::steady_clock::now();
   MediaResult result;
   const int W = scene.output.width, H = scene.output.height;
+  // The module first: a run whose module is refused makes no frames/ and starts no ffmpeg.
+  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
   const std::string frames_dir = dir + "/frames";
   std::error_code ec;
   if (options.frames && (!fs::create_directories(frames_dir, ec) && ec)) {
@@ -339,7 +337,6 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
     }
   }
 
-  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
   Renderer& renderer = *renderer_ptr;
   const Eigen::Vector3d target = scene_target(scene);
   const MovieView view = plan_movie(scene, frames, target);

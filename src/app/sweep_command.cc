@@ -10,22 +10,26 @@
 // (each rank with its own thread pool), and the other ranks stream their finished rows
 // and kept flights to it. The flights run on a thread of their own; the main thread of each rank
 // does all the messaging (MPI_THREAD_FUNNELED), the progress line and, on rank 0, the writing.
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <condition_variable>
-#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -34,9 +38,12 @@
 #include "app/outputs.h"
 #include "app/prepare.h"
 #include "app/std_streams.h"
+#include "app/supervise.h"
 #include "app/sweep_plots.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
+#include "provenance/provenance.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
 
@@ -64,32 +71,83 @@ struct Row {
   std::string text;  // Ends in '\n'.
   int controller = 0;
   std::string status;
+  std::string verdict;
   bool success = false;
   double settle_time = -1;
   bool failure() const { return status != "completed" || !success; }
 };
 
-// A whole results.csv row (without its '\n') read back: for --resume, and from another rank.
-std::optional<Row> parse_row(const std::string& line, const Sweep& sweep) {
-  const size_t status_col = 2 + sweep.axes.size();
-  const auto f = split_csv_row(line);
-  if (f.size() != status_col + 9) return std::nullopt;
+// The statuses a finished flight's row may carry (an interrupted flight is not finished).
+constexpr const char* kRowStatuses[] = {"completed",    "diverged", "controller_error",
+                                        "output_error", "rejected", "crashed"};
+
+bool whole_number(const std::string& s) {
+  return !s.empty() && s.size() < 19 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+bool number_text(const std::string& s) {
+  if (s.empty() || s.size() > 40) return false;
   char* end = nullptr;
-  const long index = std::strtol(f[0].c_str(), &end, 10);
-  if (*end || f[0].empty() || index < 0 || index >= sweep.flights()) return std::nullopt;
+  std::strtod(s.c_str(), &end);
+  return *end == 0 && !std::isspace(static_cast<unsigned char>(s[0]));
+}
+
+// Whether the fields of a row are one this sweep could have written for its index: the controller's
+// name and the axis values exactly as the sweep gives them, a known status and verdict, success 0 or 1
+// (1 only for a completed flight, and exactly when the verdict is success), the metrics all numbers
+// or all empty (a flight not flown).
+bool row_valid(const std::vector<std::string>& f, long index, const Sweep& sweep,
+               const std::vector<std::string>& names) {
+  const size_t status_col = 2 + sweep.axes.size();
+  const int controller = static_cast<int>(index / sweep.points());
+  if (controller >= static_cast<int>(names.size()) || f[1] != names[controller]) return false;
+  const std::vector<double> values = sweep.values(index % sweep.points());
+  for (size_t k = 0; k < values.size(); ++k)
+    if (f[2 + k] != format_double(values[k])) return false;
+  const std::string& status = f[status_col];
+  if (std::find(std::begin(kRowStatuses), std::end(kRowStatuses), status) == std::end(kRowStatuses))
+    return false;
+  const std::string& verdict = f[status_col + 1];
+  if (std::find(kVerdicts.begin(), kVerdicts.end(), verdict) == kVerdicts.end()) return false;
+  const std::string& success = f[status_col + 2];
+  if (success != "0" && !(success == "1" && status == "completed")) return false;
+  if ((success == "1") != (verdict == "success")) return false;
+  bool all_empty = true;
+  for (size_t k = status_col + 3; k < f.size(); ++k) all_empty = all_empty && f[k].empty();
+  if (all_empty) return status != "completed";
+  if (!f[status_col + 3].empty() && !number_text(f[status_col + 3])) return false;
+  for (size_t k = status_col + 4; k + 1 < f.size(); ++k)
+    if (!number_text(f[k])) return false;
+  return whole_number(f.back());
+}
+
+// A whole results.csv row (without its '\n') read back: for --resume, and from another rank. A row
+// that is not one this sweep could have written (row_valid), or holds a control character, is none.
+std::optional<Row> parse_row(const std::string& line, const Sweep& sweep,
+                             const std::vector<std::string>& names) {
+  const size_t status_col = 2 + sweep.axes.size();
+  if (std::any_of(line.begin(), line.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    return std::nullopt;
+  const auto f = split_csv_row(line);
+  if (f.size() != status_col + 10 || !whole_number(f[0]) || (f[0].size() > 1 && f[0][0] == '0'))
+    return std::nullopt;
+  const long index = std::strtol(f[0].c_str(), nullptr, 10);
+  if (index < 0 || index >= sweep.flights() || !row_valid(f, index, sweep, names)) return std::nullopt;
   Row r;
   r.text = line + "\n";
   r.controller = static_cast<int>(index / sweep.points());
   r.status = f[status_col];
-  r.success = f[status_col + 1] == "1";
-  r.settle_time = f[status_col + 2].empty() ? -1 : std::strtod(f[status_col + 2].c_str(), nullptr);
+  r.verdict = f[status_col + 1];
+  r.success = f[status_col + 2] == "1";
+  r.settle_time = f[status_col + 3].empty() ? -1 : std::strtod(f[status_col + 3].c_str(), nullptr);
   return r;
 }
 long row_index(const std::string& text) { return std::strtol(text.c_str(), nullptr, 10); }
 
 // flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all.
 void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::string& controller,
-                         const RunResult& r) {
+                         const RunResult& r, const nlohmann::json& provenance) {
   std::error_code ec;
   fs::create_directory(dir, ec);
   if (ec) throw OutputError("cannot create '" + dir.string() + "': " + ec.message());
@@ -98,7 +156,9 @@ void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::
     for (const Sample& s : r.trajectory) csv.on_sample(s);
   }
   ReservedFile summary(dir.string(), "summary.json");
-  summary.write(summary_json(f.plant, controller, r));
+  nlohmann::json j = summary_json(f.plant, controller, r);
+  j["provenance"] = provenance;
+  summary.write(j);
 }
 
 std::string read_whole(const fs::path& path) {
@@ -107,6 +167,63 @@ std::string read_whole(const fs::path& path) {
   ss << in.rdbuf();
   if (!in && !in.eof()) throw OutputError("cannot read '" + path.string() + "'");
   return ss.str();
+}
+
+// --keep failures keeps flights/<index>/ for this many failing flights at most: those of lowest
+// index, whatever order they finish in, so flights/ is the same for any --jobs, ranks and --resume.
+constexpr size_t kMaxKeptFailures = 100;
+
+// The failing flights that have a folder: admit() says whether flight `index` gets one (again true
+// for the same index, for its second file from another rank) and, when a kept one of higher index
+// must go to make room, sets *evict to it (else -1). A flight refused or evicted is never admitted.
+class KeptFailures {
+ public:
+  bool admit(long index, long* evict) {
+    *evict = -1;
+    if (kept_.count(index)) return true;
+    if (dropped_.count(index)) return false;
+    if (kept_.size() >= kMaxKeptFailures && index > *kept_.rbegin()) {
+      dropped_.insert(index);
+      return false;
+    }
+    kept_.insert(index);
+    if (kept_.size() > kMaxKeptFailures) {
+      *evict = *kept_.rbegin();
+      kept_.erase(*evict);
+      dropped_.insert(*evict);
+    }
+    return true;
+  }
+
+ private:
+  std::set<long> kept_, dropped_;
+};
+
+// Bytes of one state.csv row, about: 21 columns of shortest round-trip numbers (measured on the
+// hover flight: 515 085 bytes for its header and 1001 rows).
+constexpr double kStateRowBytes = 515;
+
+// A size in megabytes as "0.516 MB", "51.6 MB" or "1.1 GB".
+std::string size_text(double mb) {
+  char buf[32];
+  if (mb >= 1000)
+    std::snprintf(buf, sizeof buf, "%.1f GB", mb / 1000);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g MB", mb);
+  return buf;
+}
+
+// Before the flights: how much flights/ may take (each kept flight's state.csv, from the base
+// scene's samples), for a sweep that would otherwise fill a disk unannounced.
+void announce_kept_size(const Sweep& sweep, const std::string& keep, const std::string& shown) {
+  if (keep == "none") return;
+  const long rows = sweep.base.simulation.samples();
+  const double flight_mb = rows * kStateRowBytes / 1e6;
+  const long n = keep == "all" ? sweep.flights() : std::min<long>(sweep.flights(), kMaxKeptFailures);
+  std::fprintf(stderr, "%s%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%s each, up to %s)\n",
+               kWho, sweep.flights(), rows, shown.c_str(),
+               keep == "all" ? "every flight:" : "the failing flights of lowest index, at most", n,
+               size_text(flight_mb).c_str(), size_text(n * flight_mb).c_str());
 }
 
 // What the ranks say to each other (MPI tags).
@@ -121,7 +238,7 @@ enum Tag : int {
 
 std::string csv_safe(std::string s) {
   for (char& c : s)
-    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = '_';
+    if (c == ',' || c == '"' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
   return s;
 }
 
@@ -149,13 +266,61 @@ nlohmann::json resolved_sweep(const Sweep& s, const std::vector<std::unique_ptr<
   }
   j["order"] = s.random ? "index = controller * samples + sample"
                         : "index = controller * points + point; the last axis varies fastest";
-  nlohmann::json plant = nlohmann::json::object();
-  for (const auto& [k, v] : s.plant_vehicle) plant[k] = v;
+  // What the plant flies: a block value an axis overrides is not flown; results.csv has the axis's.
+  nlohmann::json plant = nlohmann::json::object(), overridden = nlohmann::json::object();
+  for (const auto& [k, v] : s.plant_vehicle) {
+    const std::vector<std::string> by = s.axes_overriding(k);
+    if (by.empty())
+      plant[k] = v;
+    else
+      overridden[k] = {{"given", v}, {"varied_by", by}};
+  }
   j["plant"] = {{"vehicle", plant}};
+  if (!overridden.empty()) j["plant"]["overridden"] = overridden;
   j["success"] = {{"position", s.success.position}, {"angle", s.success.angle}, {"by", s.success.by}};
   j["points"] = s.points();
   j["flights"] = s.flights();
   return j;
+}
+
+// What this rank flies with: the sweep file and base scene as read, and every plugin file.
+Provenance sweep_provenance(const Sweep& s, const std::vector<std::unique_ptr<ControllerPlugin>>& plugins) {
+  std::vector<NamedFile> files;
+  for (const auto& p : plugins) files.push_back({p->name(), p->path()});
+  return collect_provenance(files,
+                            {{"sweep file", s.path, &s.text}, {"base scene", s.scene_path, &s.scene_text}});
+}
+
+std::string joined(const std::vector<std::string>& phrases) {
+  std::string s;
+  for (const std::string& p : phrases) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+
+// One line of JSON (a journal's first line, a message between ranks).
+std::string json_line(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// Every rank (collective): each rank's provenance against rank 0's. On rank 0, the refusal naming
+// the first rank that would fly other input ("" when none) and a warning per numeric difference.
+std::string check_ranks(Cluster& cluster, const Provenance& own, std::vector<std::string>* warnings) {
+  const std::vector<std::string> all = cluster.gather(json_line(to_json(own)));
+  std::string refusal;
+  for (size_t r = 1; r < all.size(); ++r) {
+    Provenance other;
+    try {
+      other = provenance_from_json(nlohmann::json::parse(all[r]));
+    } catch (const std::exception&) {
+    }
+    const std::string rank = "rank " + std::to_string(r);
+    const ProvenanceDiff d = compare_provenance(own, other, "on rank 0", "on " + rank);
+    if (!d.refused.empty() && refusal.empty())
+      refusal = rank + " would fly other input than rank 0: " + joined(d.refused);
+    for (const std::string& w : d.warnings)
+      warnings->push_back(rank + " flies with another numeric environment than rank 0: " + w);
+  }
+  return refusal;
 }
 
 }  // namespace
@@ -169,10 +334,16 @@ std::string check_input(const SweepArgs& args, const std::string& exe_dir, Sweep
                         std::vector<std::unique_ptr<ControllerPlugin>>& plugins, std::string* stage) {
   try {
     *stage = "while reading the sweep file and its scene";
-    sweep = load_sweep(args.sweep);
+    sweep = load_sweep(find_installed(args.sweep, exe_dir, "sweep file"), installed_data_dir(exe_dir));
   } catch (const InputError& e) {
     return e.what();
   }
+  if (Cluster::init().rank() == 0)
+    for (const auto* list : {&sweep.base.warnings, &sweep.warnings})
+      for (const auto& w : *list) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
+  if (!sweep.scene_installed.empty() && Cluster::init().rank() == 0)
+    std::fprintf(stderr, "%s'%s' is not there; using the installed scene %s\n", kWho,
+                 sweep.scene_installed.c_str(), sweep.scene_path.c_str());
   const long points = sweep.points();
   for (size_t c = 0; c < sweep.controllers.size(); ++c) {
     const SweepController& sc = sweep.controllers[c];
@@ -254,6 +425,20 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     }
     if (const int verdict = agree(code, problem)) return verdict;
   }
+  // Every rank flies the same bytes as rank 0 (sweep file, base scene, plugins, program), or none flies.
+  const Provenance provenance = sweep_provenance(sweep, plugins);
+  std::vector<std::string> provenance_warnings;  // Numeric environments that differ: sweep.json's warnings.
+  if (cluster.distributed()) {
+    const std::string problem = check_ranks(cluster, provenance, &provenance_warnings);
+    if (const int verdict = agree(problem.empty() ? 0 : kExitBadInput, problem)) return verdict;
+  }
+  // flights/<i>/summary.json: the provenance with that flight's plugin only.
+  std::vector<nlohmann::json> flight_provenance;
+  for (size_t c = 0; c < plugins.size(); ++c) {
+    Provenance one = provenance;
+    one.plugins = {provenance.plugins[c]};
+    flight_provenance.push_back(to_json(one));
+  }
   // 2. Rank 0: the output folder and, with --resume, the finished rows already in it. Then every
   // rank learns which flights are left.
   std::unique_ptr<OutputFolder> folder;
@@ -262,15 +447,35 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::string header = "index,controller";
   for (const auto& a : sweep.axes) header += "," + a.key;
   header +=
-      ",status,success,settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,"
+      ",status,verdict,success,settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,"
       "saturation_fraction,integrator_steps\n";
   const std::string print_fp = fingerprint(sweep);
   std::map<long, Row> rows;
   long resumed = 0;
   std::vector<long> todo;
   // Rank 0 appends every finished row here as it comes (one write each), so a sweep killed outright
-  // leaves them for --resume; removed before results.csv is written.
+  // leaves them for --resume; removed only once the results are in place.
   std::unique_ptr<RowFile> journal;
+  long journaled = 0;                  // Rows written to it.
+  std::vector<std::string> row_names;  // Each controller's name as results.csv gives it.
+  for (const auto& p : plugins) row_names.push_back(csv_safe(p->name()));
+  const auto keeps = [&](const Row& row) {
+    return args.keep == "all" || (args.keep == "failures" && row.failure());
+  };
+  long invalid_rows = 0;
+  // Copies <from>/flights/<index>/ into the staging folder; whether a whole record is there now.
+  const auto take_kept = [&](const std::string& from, long index) {
+    std::error_code ec;
+    const fs::path src = fs::path(from) / "flights" / std::to_string(index);
+    if (!fs::is_regular_file(src / "state.csv", ec) || !fs::is_regular_file(src / "summary.json", ec))
+      return false;
+    const fs::path dst = fs::path(folder->staging()) / "flights" / std::to_string(index);
+    fs::create_directories(dst.parent_path(), ec);
+    fs::copy(src, dst, fs::copy_options::recursive, ec);
+    if (!ec) return true;
+    fs::remove_all(dst, ec);
+    return false;
+  };
   const auto open_output = [&](std::string& problem) -> int {
     try {
       folder = std::make_unique<OutputFolder>(
@@ -278,7 +483,8 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
           std::vector<std::string>{"results.csv", "sweep.json", "flights/", "plots/"}, 64,
           /*keep_stale=*/true);
       sweep_json = std::make_unique<ReservedFile>(folder->staging(), "sweep.json");
-      journal = std::make_unique<RowFile>(folder->staging() + "/" + kJournal, "# " + print_fp + "\n" + header);
+      journal = std::make_unique<RowFile>(folder->staging() + "/" + kJournal,
+                                          "# " + json_line(to_json(provenance)) + "\n" + header);
     } catch (const OutputError& e) {
       problem = e.what();
       return kExitBadInput;
@@ -289,21 +495,44 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     }
     shown = folder->shown();
 
+    // --resume continues only a run of the same input bytes and program (what its sweep.json or
+    // journal recorded at its start): the refusal, or "". Numeric differences are warnings.
+    const auto continue_refusal = [&](const nlohmann::json& recorded,
+                                      const std::string& source) -> std::string {
+      const std::string start = "--resume: '" + shown +
+                                "' was started with other input (another sweep, scene, "
+                                "plugin or program version): ";
+      const std::string end = "; run without --resume to replace its results";
+      if (!recorded.is_object() || !recorded.contains("version"))
+        return start + source + " records no provenance (written by an older hummingbird)" + end;
+      const ProvenanceDiff d =
+          compare_provenance(provenance_from_json(recorded), provenance, "when the run started", "now");
+      for (const std::string& w : d.warnings) {
+        const std::string warning = "--resume: the flights already done (" + source +
+                                    ") were flown with another numeric environment: " + w;
+        if (std::find(provenance_warnings.begin(), provenance_warnings.end(), warning) ==
+            provenance_warnings.end())
+          provenance_warnings.push_back(warning);
+      }
+      return d.refused.empty() ? "" : start + joined(d.refused) + " (as " + source + " records)" + end;
+    };
     // --resume: the finished rows of the previous results in this (our) folder.
     if (args.resume) {
       const std::string prev_csv = folder->target() + "/results.csv",
                         prev_json = folder->target() + "/sweep.json";
       std::ifstream in(prev_csv);
       if (in) {
-        std::string fp;
+        nlohmann::json recorded;
         try {
           std::ifstream js(prev_json);
-          fp = nlohmann::json::parse(js).value("fingerprint", "");
+          recorded = nlohmann::json::parse(js).value("provenance", nlohmann::json());
         } catch (const std::exception&) {
         }
+        problem = continue_refusal(recorded, shown + "/sweep.json");
+        if (!problem.empty()) return kExitBadInput;
         std::string line;
         std::getline(in, line);
-        if (fp != print_fp || line + "\n" != header) {
+        if (line + "\n" != header) {
           problem = "--resume: '" + shown +
                     "' holds the results of another sweep (or of this sweep file before it was edited, or "
                     "of another base scene); run without --resume to replace them";
@@ -311,50 +540,63 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         }
         while (std::getline(in, line)) {
           if (in.eof()) break;  // A last line without '\n' is not a whole row.
-          const std::optional<Row> r = parse_row(line, sweep);
-          if (!r) continue;
-          const long index = row_index(line);
-          rows[index] = *r;
-          std::error_code ec;
-          const fs::path kept = fs::path(folder->target()) / "flights" / std::to_string(index);
-          if (fs::is_directory(kept, ec)) {
-            fs::create_directories(fs::path(folder->staging()) / "flights", ec);
-            fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
-                     fs::copy_options::recursive, ec);
+          const std::optional<Row> r = parse_row(line, sweep, row_names);
+          if (!r) {
+            ++invalid_rows;
+            continue;
           }
+          const long index = row_index(line);
+          // With --keep all, a flights/<index>/ the user removed is made again by flying it again,
+          // except for a controller_error (flying a plugin that ended the process would end it
+          // again). --keep failures keeps at most 100 of them, so a missing folder is not a loss.
+          if (!take_kept(folder->target(), index) && args.keep == "all" && r->status != "controller_error")
+            continue;
+          rows[index] = *r;
         }
       }
-      // The journals of killed runs of this sweep into this folder (SIGKILL, a dead machine): their
-      // rows are finished flights too, with their kept flights/<index>/ when those are whole.
+      // The journals of killed runs of this sweep into this folder (SIGKILL, a dead machine, a full
+      // disk at the end): their rows are finished flights too, with their kept flights/<index>/.
       for (const std::string& stale : folder->stale()) {
         std::ifstream jin(stale + "/" + kJournal);
         std::string first, second, line;
-        if (!std::getline(jin, first) || first != "# " + print_fp || !std::getline(jin, second) ||
-            second + "\n" != header)
-          continue;
+        if (!std::getline(jin, first)) continue;  // Killed before its journal began: nothing to take.
+        nlohmann::json recorded;
+        try {
+          if (first.rfind("# ", 0) == 0) recorded = nlohmann::json::parse(first.substr(2));
+        } catch (const std::exception&) {
+        }
+        problem = continue_refusal(recorded, "the journal of a killed run, " + stale + "/" + kJournal);
+        if (!problem.empty()) return kExitBadInput;
+        if (!std::getline(jin, second) || second + "\n" != header) continue;
         while (std::getline(jin, line)) {
           if (jin.eof()) break;  // Cut by the kill.
-          std::optional<Row> r = parse_row(line, sweep);
+          std::optional<Row> r = parse_row(line, sweep, row_names);
+          if (!r) {
+            ++invalid_rows;
+            continue;
+          }
           const long index = row_index(line);
-          if (!r || rows.count(index)) continue;
+          if (rows.count(index)) continue;
           std::error_code ec;
           const fs::path kept = fs::path(stale) / "flights" / std::to_string(index);
-          if (fs::exists(kept, ec)) {
-            if (!fs::is_regular_file(kept / "state.csv", ec) || !fs::is_regular_file(kept / "summary.json", ec))
-              continue;  // Killed while writing it: fly it again.
-            fs::create_directories(fs::path(folder->staging()) / "flights", ec);
-            fs::copy(kept, fs::path(folder->staging()) / "flights" / std::to_string(index),
-                     fs::copy_options::recursive, ec);
-          }
+          // Killed while writing it (or it cannot be copied): fly it again.
+          if (fs::exists(kept, ec) && !take_kept(stale, index)) continue;
           rows[index] = std::move(*r);
         }
       }
+      if (invalid_rows)
+        std::fprintf(
+            stderr,
+            "%swarning: --resume: %ld rows of the previous results or journals are not rows "
+            "this sweep writes (a wrong index, value, status or number); their flights are flown again\n",
+            kWho, invalid_rows);
       resumed = static_cast<long>(rows.size());
     }
     for (const auto& [i, r] : rows)
       if (journal) {
         try {
           journal->write_row(r.text.data(), r.text.size());
+          ++journaled;
         } catch (const OutputError&) {
           journal.reset();
         }
@@ -397,22 +639,44 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
       args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool flights_dir = false;
   std::string output_error;  // The first flights/ record that could not be written (a full disk).
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings = provenance_warnings;
+  std::vector<std::string> plugin_faults;  // The flights whose plugin ended the (child) process.
   int plot_signal = 0;  // A stop request ended gnuplot (the flights are all written).
   std::vector<std::string> plots_written;
 
-  const auto keep = [&](const Row& row) {
-    return args.keep == "all" || (args.keep == "failures" && row.failure());
+  const auto& keep = keeps;
+  KeptFailures kept;  // --keep failures: which of them have a folder (on rank 0: flights/).
+  // Mutex held: whether flight `index` (to keep) gets its folder; removes one it pushes out.
+  const auto make_room = [&](long index, const fs::path& flights) {
+    if (args.keep != "failures") return true;
+    long evict = -1;
+    const bool in = kept.admit(index, &evict);
+    std::error_code ec;
+    if (evict >= 0) fs::remove_all(flights / std::to_string(evict), ec);
+    return in;
   };
+  if (root) {
+    // --resume: the folders kept from before count against the cap as new ones do.
+    const fs::path flights = fs::path(folder->staging()) / "flights";
+    std::vector<long> salvaged;
+    std::error_code ec;
+    for (fs::directory_iterator it(flights, ec), end; !ec && it != end; it.increment(ec))
+      salvaged.push_back(std::atol(it->path().filename().c_str()));
+    std::sort(salvaged.begin(), salvaged.end());
+    for (long i : salvaged)
+      if (!make_room(i, flights)) fs::remove_all(flights / std::to_string(i), ec);
+    if (args.progress) announce_kept_size(sweep, args.keep, shown);
+  }
   const auto make_row = [&](const FlightRecord& rec) {
     Row row;
     row.controller = rec.controller;
     row.status = rec.status;
+    row.verdict = rec.verdict;
     row.success = rec.flown && rec.metrics.success;
     row.settle_time = rec.flown ? rec.metrics.settle_time : -1;
     std::string t = std::to_string(rec.index) + "," + csv_safe(plugins[rec.controller]->name());
     for (double v : rec.values) t += "," + format_double(v);
-    t += "," + rec.status + "," + (row.success ? "1" : "0");
+    t += "," + rec.status + "," + rec.verdict + "," + (row.success ? "1" : "0");
     if (rec.flown) {
       const FlightMetrics& m = rec.metrics;
       t += "," + (m.settle_time >= 0 ? format_double(m.settle_time) : std::string());
@@ -445,6 +709,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     if (journal) {
       try {
         journal->write_row(row.text.data(), row.text.size());
+        ++journaled;
       } catch (const OutputError& e) {  // results.csv is still written at the end, if it can be.
         warnings.push_back(folder->display(e.what()) + "; finished flights are no longer journaled");
         journal.reset();
@@ -457,16 +722,24 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   };
   // Another rank keeps its flights/<index>/ in a scratch folder of its own until they are sent.
   std::string scratch;
-  if (!root) {
-    std::string tmpl = (fs::temp_directory_path() / "hummingbird-rank-XXXXXX").string();
-    if (::mkdtemp(tmpl.data())) scratch = tmpl;
+  {
+    // Scratch folders of ranks that died (SIGKILL): whoever finds one removes it.
+    std::error_code ec;
+    const fs::path tmp = fs::temp_directory_path(ec);
+    if (!ec) remove_dead_scratch(tmp.string(), "hummingbird-rank-");
+    std::string tmpl = (tmp / "hummingbird-rank-XXXXXX").string();
+    if (!root && !ec && ::mkdtemp(tmpl.data())) {
+      scratch = tmpl;
+      mark_scratch(scratch);
+    }
   }
   std::string outbox_rows;                 // Another rank: rows not sent yet. Mutex held.
   std::vector<std::string> outbox_files;   // Another rank: kFileTag messages not sent yet.
   // Mutex held: a finished flight of this rank.
   const auto record = [&](const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
     Row row = make_row(rec);
-    if (f && r && keep(row)) {
+    if (f && r && keep(row) &&
+        make_room(rec.index, root ? fs::path(folder->staging()) / "flights" : fs::path(scratch))) {
       const std::string name = std::to_string(rec.index);
       const fs::path dir = root ? fs::path(folder->staging()) / "flights" / name : fs::path(scratch) / name;
       try {
@@ -474,7 +747,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (root && !flights_dir) fs::create_directory(fs::path(folder->staging()) / "flights", ec);
         flights_dir = true;
         if (!root && scratch.empty()) throw OutputError("cannot make a scratch folder for kept flights");
-        write_flight_record(dir, *f, plugins[rec.controller]->name(), *r);
+        write_flight_record(dir, *f, plugins[rec.controller]->name(), *r, flight_provenance[rec.controller]);
         if (!root)
           for (const char* file : {"state.csv", "summary.json"})
             outbox_files.push_back(name + "\n" + file + "\n" + read_whole(dir / file));
@@ -503,6 +776,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["version"] = version();
     j["sweep"] = resolved_sweep(sweep, plugins);
     j["fingerprint"] = print_fp;
+    j["provenance"] = to_json(provenance);
     j["status"] = status;
     if (!message.empty()) j["message"] = message;
     j["flights"] = sweep.flights();
@@ -510,21 +784,32 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["resumed"] = resumed;
     j["flown"] = finished;
     nlohmann::json counts = nlohmann::json::object();
+    const auto no_verdicts = [] {
+      nlohmann::json v = nlohmann::json::object();
+      for (const std::string& name : kVerdicts) v[name] = 0;
+      return v;
+    };
+    nlohmann::json verdicts = no_verdicts();
+    std::vector<nlohmann::json> verdicts_of(plugins.size(), no_verdicts());
     std::vector<long> ok(plugins.size()), done(plugins.size());
     std::vector<std::vector<double>> settle(plugins.size());
     for (const auto& [i, r] : rows) {
       counts[r.status] = counts.value(r.status, 0) + 1;
+      verdicts[r.verdict] = verdicts.value(r.verdict, 0) + 1;
+      verdicts_of[r.controller][r.verdict] = verdicts_of[r.controller].value(r.verdict, 0) + 1;
       ++done[r.controller];
       ok[r.controller] += r.success;
       if (r.settle_time >= 0) settle[r.controller].push_back(r.settle_time);
     }
     j["counts"] = counts;
+    j["verdicts"] = verdicts;
     nlohmann::json per = nlohmann::json::object();
     for (size_t c = 0; c < plugins.size(); ++c) {
       nlohmann::json pc;
       pc["done"] = done[c];
       pc["successes"] = ok[c];
       pc["success_rate"] = done[c] ? static_cast<double>(ok[c]) / done[c] : 0.0;
+      pc["verdicts"] = verdicts_of[c];
       auto& st = settle[c];
       std::sort(st.begin(), st.end());
       if (!st.empty()) {
@@ -544,27 +829,28 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     j["jobs"] = jobs;
     j["ranks"] = ranks;
     if (cluster.distributed()) j["mpi"] = Cluster::library();
-    journal.reset();
-    std::error_code journal_ec;
-    fs::remove(folder->staging() + "/" + kJournal, journal_ec);
+    // Until the results are in place the journal stays, and a failure keeps the staging folder with
+    // it: --resume then takes every journaled flight from there.
+    const auto keep_journal = [&](const std::string& why) {
+      folder->keep_staging();
+      std::fprintf(stderr,
+                   "%s%s; nothing was put in place, '%s' is as before. The %ld finished flights journaled so "
+                   "far are kept in '%s/%s': make room, then run the same command with --resume to finish\n",
+                   kWho, why.c_str(), shown.c_str(), journaled, folder->staging().c_str(), kJournal);
+      return false;
+    };
     try {
       RowFile csv((folder->staging() + "/results.csv"), header);
       for (const auto& [i, r] : rows) csv.write_row(r.text.data(), r.text.size());
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho, e.what(),
-                   shown.c_str());
-      return false;
+      return keep_journal(folder->display(e.what()));
     }
     // The maps, from the results.csv just written; only for a whole sweep.
     if (status == "completed") {
       std::vector<std::string> names;
       for (const auto& p : plugins) names.push_back(p->name());
       const PlotResult p = write_sweep_plots(sweep, names, folder->staging());
-      if (!p.error.empty()) {
-        std::fprintf(stderr, "%s%s; nothing was put in place, '%s' is as before\n", kWho,
-                     folder->display(p.error).c_str(), shown.c_str());
-        return false;
-      }
+      if (!p.error.empty()) return keep_journal(folder->display(p.error));
       for (const auto& w : p.warnings) warnings.push_back(folder->display(w));
       if (p.stop_signal) {
         plot_signal = p.stop_signal;
@@ -574,16 +860,26 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (fs::exists(fs::path(folder->staging()) / f)) plots_written.push_back(f);
     }
     j["plots"] = plots_written;
+    for (const std::string& w : plugin_faults) warnings.push_back(w);
     j["warnings"] = warnings;
     try {
       sweep_json->write(j);
       for (const auto& w : folder->commit()) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
-      folder->drop_stale();  // Their rows are in the results now (with --resume), or replaced.
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "%s%s\n", kWho, e.what());
-      return false;
+      return keep_journal(e.what());
     }
+    // The results are in place: the journal (moved in with them, and listed in their manifest, so a
+    // later run removes it if this one dies now) and the stale staging folders can go.
+    journal.reset();
+    std::error_code journal_ec;
+    fs::remove(folder->target() + "/" + kJournal, journal_ec);
+    folder->drop_stale();  // Their rows are in the results now (with --resume), or replaced.
     for (const auto& w : warnings) std::fprintf(stderr, "%swarning: %s\n", kWho, w.c_str());
+    if (args.keep == "failures" && failures > static_cast<long>(kMaxKeptFailures))
+      std::fprintf(
+          stderr,
+          "%sflights/ keeps the %zu failing flights of lowest index of %ld (--keep all keeps every one)\n",
+          kWho, kMaxKeptFailures, failures);
     std::printf(
         "%s: %s, %zu of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs%s)\n",
         sweep.name.c_str(), status.c_str(), rows.size(), sweep.flights(), failures, finished, wall,
@@ -604,6 +900,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   std::condition_variable wake;  // The main thread: a flight ended, the pool ended, or one is stuck.
   bool flying = true;
   std::atomic<bool> halt{false};  // Take no new flights (another rank's controller is stuck).
+  DoneNote note;                  // A supervised child's word to its parent (see supervise below).
   RunnerOptions opts;
   opts.jobs = jobs;
   opts.halt = &halt;
@@ -629,11 +926,28 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     wake.notify_one();
   };
   opts.on_hung = [&](const FlightRecord& rec, const FlightScenes& f, const RunResult& so_far, int signal) {
+    if (!signal && note.fd >= 0 && ended_the_process(so_far.message)) {
+      // A supervised child (see supervise below), in the fault handler's last words: the row is
+      // journaled already; say so, to the user and to the parent, which flies the flights left.
+      const std::string message = "flight " + std::to_string(rec.index) + ": controller '" +
+                                  plugins[rec.controller]->name() + "' " + so_far.message +
+                                  "; recorded as controller_error";
+      const std::string line = kWho + message + ", the flights left are flown on\n";
+      if (::write(STDERR_FILENO, line.data(), line.size()) < 0) {
+      }
+      note.fault(message);
+      ::_exit(kPluginFaultExit);
+    }
     {
       std::lock_guard<std::mutex> lock(mutex);
       std::string message = "flight " + std::to_string(rec.index) + ": ";
       if (signal) {
         message += so_far.message;
+      } else if (ended_the_process(so_far.message)) {
+        record(rec, &f, &so_far);
+        message += "controller '" + plugins[rec.controller]->name() + "' " + so_far.message +
+                   "; recorded as controller_error and the sweep stops here: --resume flies the remaining "
+                   "flights";
       } else {
         record(rec, &f, &so_far);
         message += "controller '" + plugins[rec.controller]->name() + "': " + so_far.message +
@@ -648,6 +962,92 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     }
     for (;;) ::pause();  // The main thread writes what is done and ends the process.
   };
+  // A plugin that ends the process: its flight's row goes into the journal first (a dup of the
+  // journal's descriptor, so it stays valid even if the journal is closed after an error).
+  const int fault_fd = root && journal ? ::dup(journal->fd()) : -1;
+  opts.fault_fd = fault_fd;
+  opts.fault_row = [&](const FlightRecord& rec) { return make_row(rec).text; };
+  // Supervised: the flights fly in a child process that this one watches (forked here, where no
+  // other thread runs; not under MPI). A plugin that ends the child (exit, abort, a fatal signal) has
+  // its flight journaled as controller_error by the fault handler; the child is then started again
+  // for the flights left, so one command finishes the sweep whatever a plugin does. A child that
+  // died without saying why (SIGKILL, _exit) is started again flying one flight at a time; then the
+  // first flight it had not finished is the one that ended it, and it is recorded as such. Worker
+  // processes per flight would cost a fork per flight; this costs one per plugin crash.
+  // The supervisor's side: every row a dead child journaled; how many were new.
+  const auto take_journaled = [&] {
+    const size_t before = rows.size();
+    std::ifstream jin(journal ? journal->path() : std::string());
+    std::string line;
+    for (int k = 0; k < 2 && std::getline(jin, line);) ++k;  // The fingerprint and the header.
+    while (std::getline(jin, line) && !jin.eof())
+      if (std::optional<Row> r = parse_row(line, sweep, row_names); r && !rows.count(row_index(line))) {
+        failures += r->failure();
+        ++finished;
+        ++journaled;
+        rows[row_index(line)] = std::move(*r);
+      }
+    return rows.size() - before;
+  };
+  // A child flying one flight at a time, in todo's order, died without a word: the first flight it
+  // did not finish ended it. Records that flight as controller_error; false when there is none.
+  const auto blame_first_unfinished = [&](const ChildEnd& end) {
+    const auto it = std::find_if(todo.begin(), todo.end(), [&](long i) { return !rows.count(i); });
+    if (it == todo.end()) return false;
+    FlightRecord rec;
+    rec.index = *it;
+    rec.controller = static_cast<int>(*it / sweep.points());
+    rec.values = sweep.values(*it % sweep.points());
+    rec.status = to_string(Outcome::kControllerError);
+    Row row = make_row(rec);
+    const std::string why = "flight " + std::to_string(*it) + ": controller '" +
+                            plugins[rec.controller]->name() + "' ended the process while flying it (" +
+                            end.how() +
+                            "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known); recorded "
+                            "as controller_error, the flights left are flown on";
+    std::fprintf(stderr, "%s%s\n", kWho, why.c_str());
+    plugin_faults.push_back(why);
+    try {
+      if (journal) journal->write_row(row.text.data(), row.text.size());
+      ++journaled;
+    } catch (const OutputError&) {
+    }
+    failures += row.failure();
+    ++finished;
+    rows[*it] = std::move(row);
+    return true;
+  };
+  const auto supervise = [&] {
+    for (;;) {
+      ChildEnd end;
+      if (fork_watched(&note, &end)) return;  // The child (or no child could be made): fly here.
+      if (end.done) {
+        folder->keep_staging();  // The child put the results in place, or kept its journal.
+        std::_Exit(end.code);
+      }
+      const bool explained = take_journaled() > 0 && !end.said.empty();
+      if (!end.said.empty()) plugin_faults.push_back(end.said);
+      if (!explained && opts.jobs > 1) {
+        opts.jobs = 1;
+        std::fprintf(stderr,
+                     "%sthe flights' process ended (%s) without saying why; flying the rest one at a time "
+                     "to find the flight that ended it\n",
+                     kWho, end.how().c_str());
+      } else if (!explained && !blame_first_unfinished(end)) {
+        // It died outside any flight: say so and keep the journal rather than try for ever.
+        std::fprintf(stderr,
+                     "%sthe flights' process ended (%s) after its last flight; the %ld finished flights are "
+                     "kept in '%s/%s': run the same command with --resume to finish\n",
+                     kWho, end.how().c_str(), journaled, folder->staging().c_str(), kJournal);
+        folder->keep_staging();
+        std::_Exit(kExitRunFailed);
+      }
+      todo.clear();
+      for (long i = 0; i < sweep.flights(); ++i)
+        if (!rows.count(i)) todo.push_back(i);
+    }
+  };
+  if (!cluster.mpi()) supervise();  // Not once MPI is initialized: forking an MPI process is not safe.
   std::vector<const ControllerPlugin*> raw;
   for (const auto& p : plugins) raw.push_back(p.get());
   RunnerSummary summary;
@@ -680,11 +1080,13 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
         if (tag == kRowsTag) {
           std::istringstream in(bytes);
           for (std::string line; std::getline(in, line);)
-            if (std::optional<Row> r = parse_row(line, sweep)) add_row(row_index(line), std::move(*r));
+            if (std::optional<Row> r = parse_row(line, sweep, row_names))
+              add_row(row_index(line), std::move(*r));
         } else if (tag == kFileTag) {
           const size_t a = bytes.find('\n'), b = bytes.find('\n', a + 1);
           const std::string index = bytes.substr(0, a), file = bytes.substr(a + 1, b - a - 1);
           const fs::path dir = fs::path(folder->staging()) / "flights" / index;
+          if (!make_room(std::atol(index.c_str()), dir.parent_path())) continue;
           try {
             std::error_code ec;
             fs::create_directories(dir, ec);
@@ -810,6 +1212,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     finish(signal ? "interrupted" : "stopped", message);
     const int code = checked_stdout(signal ? 128 + signal : kExitRunFailed, "hummingbird sweep");
     cluster.finalize();
+    note.send();
     std::_Exit(code);  // A stuck thread cannot be joined.
   }
   lock.unlock();
@@ -832,6 +1235,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
     return kExitRunFailed;
   }
   if (!finish("completed", "")) return kExitRunFailed;
+  if (!plugin_faults.empty()) return kExitRunFailed;  // Every row is there; a plugin ended the process.
   return plot_signal ? 128 + plot_signal : kExitOk;
 }
 

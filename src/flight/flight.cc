@@ -15,6 +15,7 @@
 #include "core/linearize.h"
 #include "flight/sensors.h"
 #include "flight/stop.h"
+#include "host/plugin_fault.h"
 #include "model/simbody_model.h"
 
 namespace hummingbird {
@@ -31,6 +32,8 @@ const char* to_string(Outcome outcome) {
       return "interrupted";
     case Outcome::kOutputError:
       return "output_error";
+    case Outcome::kCrashed:
+      return "crashed";
   }
   return "unknown";
 }
@@ -55,6 +58,33 @@ std::string divergence(const State12& x, double t, const DivergenceLimits& limit
   } else {
     return "";
   }
+  return msg.str();
+}
+
+std::string ground_crash(const Scene& scene, double t, const State12& x, const Eigen::Matrix3d& R_1in0) {
+  if (!scene.ground.on) return "";
+  // The deepest of the hub centre (point 0) and the rotor centres (points 1..4), frame 0.
+  const Eigen::Vector3d o = x.segment<3>(kO), v = x.segment<3>(kV), w_in1 = x.segment<3>(kW);
+  size_t deepest = 0;
+  double depth = o(2) - scene.ground.height;
+  Eigen::Vector3d v_point = v;
+  const auto& rotors = scene.vehicle.rotors;
+  for (size_t k = 0; k < rotors.size(); ++k) {
+    const double d = o(2) + (R_1in0 * rotors[k].position)(2) - scene.ground.height;
+    if (d > depth) {
+      depth = d;
+      deepest = k + 1;
+      // The velocity of a point fixed in the body: v + R (w x p), w in frame 1.
+      v_point = v + R_1in0 * w_in1.cross(rotors[k].position);
+    }
+  }
+  if (!(depth > 0)) return "";
+  std::ostringstream msg;
+  msg.precision(6);
+  msg << "crashed at t = " << t << " s: the "
+      << (deepest ? "centre of rotor " + std::to_string(deepest) : "hub centre") << " is " << depth
+      << " m below the ground (ground.height = " << scene.ground.height << " m, z down), impact speed "
+      << v_point.norm() << " m/s";
   return msg.str();
 }
 
@@ -153,7 +183,6 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
   SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects);
   model.initialize(scene.x0, initial_sigma(scene));
   Sensors sensors(scene.sensors);
-  controller.reset();
 
   RunResult r;
   const double dt = scene.simulation.dt;
@@ -177,6 +206,19 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
           on_stuck(so_far);
         });
   }
+  // A plugin that ends the process (exit, abort, a fatal signal) is reported as a stuck one is:
+  // on_stuck gets the run so far, as a controller error naming the call and t.
+  std::optional<PluginFaultScope> fault_scope;
+  if (on_stuck)
+    fault_scope.emplace(-1, "", [&](const PluginFault& fault) {
+      if (watchdog) watchdog->disarm();
+      RunResult so_far = r;
+      so_far.outcome = Outcome::kControllerError;
+      so_far.message = fault.what();
+      so_far.wall_time_s = wall();
+      on_stuck(so_far);
+    });
+  controller.reset();
   const std::function<bool()> should_stop = [] { return stop_signal() != 0; };
   auto stopped = [&](double t, const char* where) {
     r.outcome = Outcome::kInterrupted;
@@ -193,6 +235,11 @@ RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, R
     if (const std::string d = divergence(s.x, t, scene.limits); !d.empty()) {
       r.outcome = Outcome::kDiverged;
       r.message = d;
+      break;
+    }
+    if (const std::string c = ground_crash(scene, t, s.x, s.R_1in0); !c.empty()) {
+      r.outcome = Outcome::kCrashed;
+      r.message = c;
       break;
     }
     if (stop_signal()) {

@@ -25,8 +25,10 @@ enum class Outcome {
   kControllerError,  // The plugin reported an error, returned non-finite ubar, threw, or hung.
   kInterrupted,      // SIGINT or SIGTERM.
   kOutputError,      // An observer could not record a sample (a file could not be written).
+  kCrashed,          // The hub centre or a rotor centre went below the scene's ground.
 };
-// "completed", "diverged", "controller_error", "interrupted", "output_error" (summary.json's status).
+// "completed", "diverged", "controller_error", "interrupted", "output_error", "crashed" (summary.json's
+// status).
 const char* to_string(Outcome outcome);
 
 struct Sample {
@@ -64,6 +66,9 @@ struct RunResult {
 // it outlived controller.time_limit (so_far.outcome == kControllerError) or a stop was requested
 // and the call has not returned within kStopGrace (kInterrupted). It gets the run so far with its
 // message and must end the process: the stuck thread cannot be given back to the run.
+// It is also called on the flight's own thread when the plugin ends the process from inside a call
+// (exit, abort, a fatal signal: host/plugin_fault.h); then outcome is kControllerError, the message
+// is PluginFault::what() and the handler runs in signal or exit context (best effort).
 using StuckHandler = std::function<void(const RunResult& so_far)>;
 // How long a controller call may go on after a stop request before the watchdog ends the run.
 constexpr double kStopGrace = 0.5;
@@ -102,6 +107,11 @@ Eigen::Vector4d initial_sigma(const Scene& scene);
 
 // The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits);
+
+// With the scene's ground on: when the hub centre or a rotor centre of sample s is below it (o3 >
+// ground.height), a message naming the time, the point, its depth and its impact speed (the speed of
+// that point, m/s); else "". R_1in0 is the sample's attitude.
+std::string ground_crash(const Scene& scene, double t, const State12& x, const Eigen::Matrix3d& R_1in0);
 
 // The message and signal for a stop request seen at time t of the named stage, or "" when none.
 std::string stop_message(int signal, const std::string& where);

@@ -6,15 +6,19 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
 
 namespace hummingbird {
 namespace {
 std::atomic<int> g_signal{0};
-std::atomic<pid_t> g_sender{0};  // The pid that sent g_signal (0 for request_stop()).
+std::atomic<pid_t> g_sender{0};     // The pid that sent g_signal (0 for request_stop()).
+std::atomic<pid_t> g_forwarder{0};  // A supervising parent: its signals keep the sender as it was.
 static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
 static_assert(std::atomic<pid_t>::is_always_lock_free, "the sender must be lock-free");
 extern "C" void on_signal(int sig, siginfo_t* info, void*) {
-  g_sender.store(info ? info->si_pid : 0, std::memory_order_relaxed);
+  const pid_t from = info ? info->si_pid : 0;
+  if (from == 0 || from != g_forwarder.load(std::memory_order_relaxed))
+    g_sender.store(from, std::memory_order_relaxed);
   g_signal.store(sig, std::memory_order_relaxed);
 }
 
@@ -29,10 +33,16 @@ void catch_unless_ignored(int sig) {
   sigaction(sig, &sa, nullptr);
 }
 
-// A rank of an Open MPI launch whose parent (mpirun or its orted) sent the signal.
+// A rank of an Open MPI launch, signalled by mpirun or its orted (they signal each rank's group).
 bool sent_by_mpirun() {
   const pid_t sender = g_sender.load(std::memory_order_relaxed);
-  return std::getenv("OMPI_COMM_WORLD_SIZE") && sender > 1 && sender == ::getppid();
+  if (!std::getenv("OMPI_COMM_WORLD_SIZE") || sender <= 1) return false;
+  std::ifstream comm("/proc/" + std::to_string(sender) + "/comm");
+  std::string name;
+  if (!std::getline(comm, name)) return sender == ::getppid() && !g_forwarder.load();
+  for (const char* launcher : {"mpirun", "mpiexec", "orterun", "orted", "prterun", "prted"})
+    if (name == launcher) return true;
+  return false;
 }
 }  // namespace
 
@@ -51,6 +61,8 @@ void request_stop(int signal) {
   g_sender.store(0, std::memory_order_relaxed);
   g_signal.store(signal, std::memory_order_relaxed);
 }
+
+void stops_forwarded_by(int parent_pid) { g_forwarder.store(parent_pid, std::memory_order_relaxed); }
 
 std::string signal_description(int signal) {
   const char* name = signal == SIGINT    ? "SIGINT"

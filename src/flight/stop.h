@@ -16,8 +16,12 @@ void install_stop_handlers();
 int stop_signal();
 // For tests, and for a rank told by rank 0: as if the signal had arrived.
 void request_stop(int signal);
-// The signal as messages name it: "signal 15 (SIGTERM)". A SIGTERM that mpirun sent to this rank
-// says so, since mpirun sends SIGTERM to every rank whether it got SIGINT, SIGTERM or SIGHUP.
+// The signal as messages name it: "signal 15 (SIGTERM)". A SIGTERM that mpirun (or its orted) sent
+// to this rank says so, since mpirun sends SIGTERM to every rank whether it got SIGINT, SIGTERM or
+// SIGHUP.
 std::string signal_description(int signal);
+// In a child that its parent supervises (app/supervise.h): a signal from that parent passes on a stop
+// request, so the sender recorded stays the original one (mpirun's, when it signalled both).
+void stops_forwarded_by(int parent_pid);
 
 }  // namespace hummingbird
