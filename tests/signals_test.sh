@@ -273,7 +273,7 @@ if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
       if ! wait_for "mpirun $name" "$marker"; then kill -KILL $pid; wait $pid; return; fi
       kill -$sig $pid; wait $pid; local got=$?
       [ $got -eq 1 ] && ok || fail "mpirun $name, SIG$sig: mpirun's exit $got, expected Open MPI's 1"
-      grep -qE "interrupted by signal 15 \(SIGTERM\) from mpirun, which sends SIGTERM to every rank.*($stage)" "$tmp/mpi_err" && ok \
+      grep -qE "interrupted by signal 15 \(SIGTERM from mpirun: it sends SIGTERM to every rank for SIGINT or Ctrl-C, SIGTERM and SIGHUP alike\).*($stage)" "$tmp/mpi_err" && ok \
         || fail "mpirun $name, SIG$sig: the message does not say mpirun's SIGTERM and /$stage/: $(cat "$tmp/mpi_err")"
       grep -q "SIGINT)\|SIGHUP)" "$tmp/mpi_err" && fail "mpirun $name, SIG$sig: names a signal the ranks never got" || ok
     }

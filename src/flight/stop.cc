@@ -70,9 +70,11 @@ std::string signal_description(int signal) {
                      : signal == SIGHUP  ? "SIGHUP"
                                          : nullptr;
   std::string s = "signal " + std::to_string(signal);
-  if (name) s += std::string(" (") + name + ")";
   if (signal == SIGTERM && signal == stop_signal() && sent_by_mpirun())
-    s += " from mpirun, which sends SIGTERM to every rank for a SIGINT (Ctrl-C), SIGTERM or SIGHUP";
+    return s +
+           " (SIGTERM from mpirun: it sends SIGTERM to every rank for SIGINT or Ctrl-C, SIGTERM and SIGHUP "
+           "alike)";
+  if (name) s += std::string(" (") + name + ")";
   return s;
 }
 
