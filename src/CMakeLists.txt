@@ -148,6 +148,7 @@ add_library(hb_app STATIC
   app/media.cc
   app/movie_view.cc
   app/plots.cc
+  app/std_streams.cc
   app/supervise.cc
   app/sweep_command.cc
   app/sweep_plots.cc)

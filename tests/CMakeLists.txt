@@ -51,6 +51,7 @@ add_test(NAME shipped_sweeps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shipped_sweeps_
 # The longest test (4600 flights): started first so that it overlaps the others.
 set_tests_properties(shipped_sweeps PROPERTIES COST 10000)
 add_test(NAME trust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trust_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 if(HB_SANITIZE)
   set(HB_HARDENED 0)
 else()

@@ -86,6 +86,7 @@ bool fork_watched(DoneNote* note, ChildEnd* end) {
     // Killed with its parent (a SIGKILL to the command kills the work too, so the folder's lock goes).
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(128 + SIGKILL);  // The parent died before the line above.
+    stops_forwarded_by(parent);  // Its kill() only passes a stop on: messages name the first sender.
     note->fd = p[1];
     return true;
   }
