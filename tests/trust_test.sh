@@ -324,7 +324,7 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/small" && mount -t tmpfs -o size=2m tm
     if grep -q "partial-" "$tmp/err"; then fail "full disk while $1: the message names the staging folder: $(cat "$tmp/err")"; else ok; fi
   done
   # A sweep whose kept flight records fill the disk: exit 1, no flight folder left half written.
-  printf 'scene: %s\nvary:\n  - key: initial_state.theta_deg[2]\n    grid: {from: 10, to: 30, count: 1}\n' "$hover" >"$tmp/one_sweep.yaml"
+  printf 'scene: %s\nvary:\n  - key: initial_state.theta_deg[2]\n    grid: {from: 10, to: 10, count: 1}\n' "$hover" >"$tmp/one_sweep.yaml"
   fill_leaving 800
   expect_status 1 "full disk, sweep flights" -- "$hb" sweep "$tmp/one_sweep.yaml" --out "$tmp/small/s" --keep all --jobs 1 --quiet
   expect_message "full disk, sweep flights" "No space left on device"
