@@ -33,6 +33,15 @@ target_link_options(hb_core INTERFACE
 target_compile_options(hb_core PRIVATE ${HB_WARNINGS})
 set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbird_core)
 
+# Simbody, for every module that links it. Simbody calls LAPACK inside every flight (dgetrf_/dgetri_
+# invert the free body's 6x6 articulated inertia, 14 times a sample with Merson). The static
+# reference LAPACK and BLAS follow Simbody's libraries on the link line, so the linker takes from them
+# every routine SimTKmath needs and exports it from the executable, where the dynamic loader finds it
+# before the system libblas.so.3 / liblapack.so.3: a flight is the same bits whichever of those
+# Debian selects (tests/blas_test.sh), in every program that links Simbody through this target.
+add_library(hb_simbody INTERFACE)
+target_link_libraries(hb_simbody INTERFACE ${Simbody_LIBRARIES} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC} gfortran)
+
 # Provenance: the program's version, the BLAS, LAPACK and Simbody this process loaded, and the sha256
 # of input and plugin files, as every result file records it. Beside model (it asks the loaded Simbody
 # for its version); no other module of ours. HB_DESIGNS_LINKAGE says whether hb_core's dlqr carries
@@ -46,8 +55,7 @@ endif()
 add_library(hb_provenance STATIC provenance/provenance.cc provenance/sha256.cc)
 add_library(hummingbird::provenance ALIAS hb_provenance)
 target_include_directories(hb_provenance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES}
-  ${CMAKE_DL_LIBS})
+target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE hb_simbody ${CMAKE_DL_LIBS})
 target_compile_options(hb_provenance PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING}"
   HB_DESIGNS_LINKAGE="${HB_DESIGNS_LINKAGE}")
@@ -61,13 +69,7 @@ target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
 # The Simbody model: free body, one Force::Custom per rotor, held input.
 add_library(hb_model STATIC model/simbody_model.cc model/decorations.cc)
 add_library(hummingbird::model ALIAS hb_model)
-# Simbody calls LAPACK inside every flight (dgetrf_/dgetri_ invert the free body's 6x6 articulated
-# inertia, 14 times a sample with Merson). The static reference LAPACK and BLAS follow Simbody's
-# libraries on the link line, so the linker takes from them every routine SimTKmath needs and exports
-# it from the executable, where the dynamic loader finds it before the system libblas.so.3 /
-# liblapack.so.3: the flight is the same bits whichever of those Debian selects (tests/blas_test.sh).
-target_link_libraries(hb_model PUBLIC hb_core PRIVATE ${Simbody_LIBRARIES} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC}
-  gfortran)
+target_link_libraries(hb_model PUBLIC hb_core PRIVATE hb_simbody)
 target_include_directories(hb_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
 

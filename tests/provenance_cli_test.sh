@@ -22,6 +22,13 @@ json() { /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); p
 expect_eq() { [ "$2" = "$3" ] && ok || fail "$1: got '$2', expected '$3'"; }
 # loaded PATTERN [VAR=VALUE...]: the real file ldd resolves for the first library matching PATTERN.
 loaded() { env "${@:2}" ldd "$hb" | awk -v p="$1" '$1 ~ p {print $3; exit}' | xargs -r readlink -f; }
+# loaded_all PATTERN [VAR=VALUE...]: every library matching PATTERN, as real files in load order,
+# joined by ", " (as summary.json names them: OpenBLAS's libblas.so.3 brings its libopenblas too).
+loaded_all() {
+  env "${@:2}" ldd "$hb" | awk -v p="$1" '$1 ~ p {print $3}' | xargs -r readlink -f | awk '!seen[$0]++' |
+    paste -sd, | sed 's/,/, /g'
+}
+blas_now=$(loaded_all '^libblas|^libopenblas')
 sha() { sha256sum "$1" | cut -c1-64; }
 version=$("$hb" --version | awk '{print $2}')
 
@@ -51,8 +58,8 @@ expect_status 0 "run" -- "$hb" run "$tmp/short.yaml" --no-frames --no-movie --no
 s="$tmp/run/summary.json"
 expect_eq "run: plugin sha256" "$(json "$s" 'd["provenance"]["plugins"][0]["sha256"]')" "$(sha "$build/plugins/lqr_hover.so")"
 expect_eq "run: plugin path" "$(json "$s" 'd["provenance"]["plugins"][0]["path"]')" "$build/plugins/lqr_hover.so"
-expect_eq "run: BLAS" "$(json "$s" 'd["provenance"]["numeric_environment"]["blas"]')" "$(loaded '^libblas')"
-expect_eq "run: LAPACK" "$(json "$s" 'd["provenance"]["numeric_environment"]["lapack"]')" "$(loaded '^liblapack')"
+expect_eq "run: BLAS" "$(json "$s" 'd["provenance"]["numeric_environment"]["blas"]')" "$blas_now"
+expect_eq "run: LAPACK" "$(json "$s" 'd["provenance"]["numeric_environment"]["lapack"]')" "$(loaded_all '^liblapack|^libopenblas')"
 expect_eq "run: Simbody" "$(json "$s" 'd["provenance"]["numeric_environment"]["simbody"]["library"]')" \
   "$(loaded '^libSimTKsimbody')"
 expect_eq "run: version" "$(json "$s" 'd["provenance"]["version"]')" "$version"
@@ -62,7 +69,7 @@ expect_eq "run: designs" "$(json "$s" 'd["provenance"]["numeric_environment"]["d
 expect_status 0 "run, BLAS forced" -- env LD_LIBRARY_PATH="$tmp/blas" "$hb" run "$tmp/short.yaml" --no-frames \
   --no-movie --no-plots --quiet --out "$tmp/run_blas"
 expect_eq "run, BLAS forced" "$(json "$tmp/run_blas/summary.json" 'd["provenance"]["numeric_environment"]["blas"]')" \
-  "$tmp/blas/libblas.so.3"
+  "$(loaded_all '^libblas|^libopenblas' LD_LIBRARY_PATH="$tmp/blas")"
 cmp -s "$tmp/run/state.csv" "$tmp/run_blas/state.csv" && ok || fail "the same BLAS bytes gave another state.csv"
 for alt in openblas-pthread blas; do  # Debian's alternatives, where installed.
   d=/usr/lib/x86_64-linux-gnu/$alt
@@ -76,7 +83,7 @@ done
 expect_status 0 "compare" -- "$hb" compare "$tmp/short.yaml" --no-plots --out "$tmp/cmp"
 c="$tmp/cmp/compare.json"
 expect_eq "compare: plugin sha256" "$(json "$c" 'd["provenance"]["plugins"][0]["sha256"]')" "$(sha "$build/plugins/lqr_hover.so")"
-expect_eq "compare: BLAS" "$(json "$c" 'd["provenance"]["numeric_environment"]["blas"]')" "$(loaded '^libblas')"
+expect_eq "compare: BLAS" "$(json "$c" 'd["provenance"]["numeric_environment"]["blas"]')" "$blas_now"
 
 # --- A sweep records its inputs and plugins; each kept flight its own plugin -------------------------
 printf 'name: base\nsimulation: {duration: 1, dt: 0.01}\n' >"$tmp/base.yaml"
@@ -94,7 +101,7 @@ expect_eq "sweep: sweep file sha256" "$(json "$j" 'd["provenance"]["inputs"][0][
 expect_eq "sweep: base scene sha256" "$(json "$j" 'd["provenance"]["inputs"][1]["sha256"]')" "$(sha "$tmp/base.yaml")"
 expect_eq "sweep: plugins" "$(json "$j" '[(p["controller"], p["sha256"]) for p in d["provenance"]["plugins"]]')" \
   "[('lqr_hover', '$(sha "$build/plugins/lqr_hover.so")'), ('pd_hover', '$(sha "$build/plugins/pd_hover.so")')]"
-expect_eq "sweep: BLAS" "$(json "$j" 'd["provenance"]["numeric_environment"]["blas"]')" "$(loaded '^libblas')"
+expect_eq "sweep: BLAS" "$(json "$j" 'd["provenance"]["numeric_environment"]["blas"]')" "$blas_now"
 expect_eq "sweep: flight 5's plugin" \
   "$(json "$tmp/sw/flights/5/summary.json" '[p["controller"] for p in d["provenance"]["plugins"]]')" "['pd_hover']"
 cp -r "$tmp/sw" "$tmp/sw_done"  # Uninterrupted results to compare resumed ones with.
@@ -126,7 +133,7 @@ expect_status 0 "the other lqr_hover.so flies" -- "$hb" run "$tmp/short.yaml" --
 # Another BLAS is a warning, named, also in sweep.json.
 expect_status 0 "resume, another BLAS" -- env LD_LIBRARY_PATH="$tmp/blas" "$hb" sweep "$tmp/grid.yaml" --out "$tmp/sw" \
   --quiet --resume --keep all
-expect_message "resume, another BLAS" "were flown with another numeric environment: BLAS $(loaded '^libblas') when the run started, $tmp/blas/libblas.so.3 now"
+expect_message "resume, another BLAS" "were flown with another numeric environment: BLAS $blas_now when the run started, $(loaded_all '^libblas|^libopenblas' LD_LIBRARY_PATH="$tmp/blas") now"
 grep -qF "another numeric environment: BLAS" "$tmp/sw/sweep.json" && ok || fail "resume, another BLAS: not in sweep.json's warnings"
 cmp -s "$tmp/sw/results.csv" "$tmp/sw_done/results.csv" && ok || fail "resume, another BLAS: results changed"
 
@@ -196,7 +203,7 @@ if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
   # Another BLAS on rank 1: a warning naming it; the results are those of one process.
   expect_status 0 "mpi, another BLAS" -- "${mpi[@]}" -n 1 "$hb" sweep "$tmp/grid.yaml" --out "$tmp/mpi" --quiet \
     : -n 1 env LD_LIBRARY_PATH="$tmp/blas" "$hb" sweep "$tmp/grid.yaml" --out "$tmp/mpi" --quiet
-  expect_message "mpi, another BLAS" "rank 1 flies with another numeric environment than rank 0: BLAS $(loaded '^libblas') on rank 0, $tmp/blas/libblas.so.3 on rank 1"
+  expect_message "mpi, another BLAS" "rank 1 flies with another numeric environment than rank 0: BLAS $blas_now on rank 0, $(loaded_all '^libblas|^libopenblas' LD_LIBRARY_PATH="$tmp/blas") on rank 1"
   cmp -s "$tmp/mpi/results.csv" "$tmp/sw_done/results.csv" && ok || fail "mpi, another BLAS: results differ"
 else
   echo "SKIPPED: MPI checks (no mpirun on PATH, or hummingbird built without MPI)"

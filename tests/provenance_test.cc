@@ -55,12 +55,26 @@ bool real_file(const std::string& path) {
          fs::canonical(path).string() == path;
 }
 
+// Every entry of a ", "-joined list of loaded objects is a real file (OpenBLAS's libblas.so.3
+// brings libopenblas with it, so there may be two).
+bool real_files(const std::string& list) {
+  if (list.empty()) return false;
+  for (size_t at = 0;;) {
+    const size_t comma = list.find(", ", at);
+    if (!real_file(list.substr(at, comma == std::string::npos ? std::string::npos : comma - at))) return false;
+    if (comma == std::string::npos) return true;
+    at = comma + 2;
+  }
+}
+
 // This test links Simbody, whose libSimTKmath needs liblapack.so.3 and libblas.so.3: both must be
 // named by their real files (Debian's alternatives resolved), and Simbody must report itself.
 TEST(NumericEnvironment, NamesTheLoadedLibrariesByTheirRealFiles) {
   const NumericEnvironment n = numeric_environment();
-  EXPECT_TRUE(real_file(n.blas)) << n.blas;
-  EXPECT_TRUE(real_file(n.lapack)) << n.lapack;
+  EXPECT_TRUE(real_files(n.blas)) << n.blas;
+  EXPECT_TRUE(real_files(n.lapack)) << n.lapack;
+  EXPECT_EQ(n.lapack_calls, "linked statically");  // The reference copies in this test program.
+  EXPECT_EQ(n.blas_calls, "linked statically");
   EXPECT_NE(n.blas.find("blas"), std::string::npos) << n.blas;
   EXPECT_NE(n.lapack.find("lapack"), std::string::npos) << n.lapack;
   EXPECT_TRUE(n.designs == "linked statically" || n.designs == "system LAPACK") << n.designs;
