@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 namespace hummingbird {
 namespace {
@@ -55,13 +55,26 @@ bool real_file(const std::string& path) {
          fs::canonical(path).string() == path;
 }
 
+// "major.minor.build": three runs of digits joined by dots. (Not std::regex: GCC 12 warns inside
+// <regex> under the sanitizer build's -Werror.)
+bool dotted_version(const std::string& v) {
+  int parts = 0;
+  for (size_t at = 0; at <= v.size(); ++parts) {
+    const size_t dot = std::min(v.find('.', at), v.size());
+    if (dot == at || v.find_first_not_of("0123456789", at) < dot) return false;
+    at = dot + 1;
+  }
+  return parts == 3;
+}
+
 // Every entry of a ", "-joined list of loaded objects is a real file (OpenBLAS's libblas.so.3
 // brings libopenblas with it, so there may be two).
 bool real_files(const std::string& list) {
   if (list.empty()) return false;
   for (size_t at = 0;;) {
     const size_t comma = list.find(", ", at);
-    if (!real_file(list.substr(at, comma == std::string::npos ? std::string::npos : comma - at))) return false;
+    if (!real_file(list.substr(at, comma == std::string::npos ? std::string::npos : comma - at)))
+      return false;
     if (comma == std::string::npos) return true;
     at = comma + 2;
   }
@@ -78,8 +91,7 @@ TEST(NumericEnvironment, NamesTheLoadedLibrariesByTheirRealFiles) {
   EXPECT_NE(n.blas.find("blas"), std::string::npos) << n.blas;
   EXPECT_NE(n.lapack.find("lapack"), std::string::npos) << n.lapack;
   EXPECT_TRUE(n.designs == "linked statically" || n.designs == "system LAPACK") << n.designs;
-  EXPECT_TRUE(std::regex_match(n.simbody.version, std::regex("[0-9]+\\.[0-9]+\\.[0-9]+")))
-      << n.simbody.version;
+  EXPECT_TRUE(dotted_version(n.simbody.version)) << n.simbody.version;
   EXPECT_TRUE(real_file(n.simbody.library)) << n.simbody.library;
   EXPECT_NE(n.simbody.library.find("libSimTKsimbody"), std::string::npos) << n.simbody.library;
   EXPECT_TRUE(n.simbody.build == "debug" || n.simbody.build == "release") << n.simbody.build;
