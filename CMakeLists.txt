@@ -47,6 +47,23 @@ if(HB_SANITIZE)
 endif()
 
 find_package(Simbody REQUIRED)
+# Simbody's imported targets name the shared libblas.so and liblapack.so as their link interface.
+# Dropped here, so that nothing on a link line defines a BLAS or LAPACK routine before the static
+# reference archives do (see hb_simbody in src/); libSimTKmath.so still names liblapack.so.3 itself,
+# so the loader maps it, and nothing calls it.
+foreach(t SimTKcommon SimTKmath SimTKsimbody)
+  if(NOT TARGET ${t})
+    continue()
+  endif()
+  foreach(p IMPORTED_LINK_INTERFACE_LIBRARIES_NONE IMPORTED_LINK_INTERFACE_LIBRARIES_RELEASE
+            IMPORTED_LINK_INTERFACE_LIBRARIES_RELWITHDEBINFO IMPORTED_LINK_INTERFACE_LIBRARIES INTERFACE_LINK_LIBRARIES)
+    get_target_property(libs ${t} ${p})
+    if(libs)
+      list(FILTER libs EXCLUDE REGEX "/lib(blas|lapack)\\.so$")
+      set_property(TARGET ${t} PROPERTY ${p} "${libs}")
+    endif()
+  endforeach()
+endforeach()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

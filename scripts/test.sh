@@ -3,7 +3,9 @@
 #   1 the CTest suite on the Release build (build/)
 #   2 the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/),
 #     less the valgrind tests (valgrind and ASan do not mix) and the whole-sweep byte checks (blas,
-#     shipped_sweeps: minutes of flights that the Release stage has already compared)
+#     shipped_sweeps: minutes of flights that the Release stage has already compared), and crash_cli
+#     (its plugins crash on purpose, which UBSan reports and stops first, and its LD_PRELOAD disk-full
+#     shim cannot come before ASan's runtime)
 #   3 the scene fuzzer (clang, libFuzzer + ASan + UBSan) for HB_FUZZ_SECONDS (default 30) seconds
 # scripts/test.sh --quick runs step 1 only.
 set -euo pipefail
@@ -37,7 +39,7 @@ cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
   LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest -j"$jobs" --output-on-failure --timeout 900 -E 'simbody_valgrind|shipped_sweeps|^blas$' | tee "$root/build-asan/ctest.log")
+  ctest -j"$jobs" --output-on-failure --timeout 900 -E 'simbody_valgrind|shipped_sweeps|^blas$|^crash_cli$' | tee "$root/build-asan/ctest.log")
 stage_end
 
 stage_start "fuzzer: the scene fuzzer for ${HB_FUZZ_SECONDS:-30} s"
