@@ -5,7 +5,8 @@
 #     less the valgrind tests (valgrind and ASan do not mix) and the whole-sweep byte checks (blas,
 #     shipped_sweeps: minutes of flights that the Release stage has already compared), and crash_cli
 #     (its plugins crash on purpose, which UBSan reports and stops first, and its LD_PRELOAD disk-full
-#     shim cannot come before ASan's runtime)
+#     shim cannot come before ASan's runtime), and elf (it checks the Release build's hardening, and
+#     its LD_PRELOAD control library cannot come before ASan's runtime either)
 #   3 the scene fuzzer (clang, libFuzzer + ASan + UBSan) for HB_FUZZ_SECONDS (default 30) seconds
 # scripts/test.sh --quick runs step 1 only.
 set -euo pipefail
