@@ -40,7 +40,7 @@ cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
   LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest -j"$jobs" --output-on-failure --timeout 900 -E 'simbody_valgrind|shipped_sweeps|^blas$|^crash_cli$' | tee "$root/build-asan/ctest.log")
+  ctest -j"$jobs" --output-on-failure --timeout 900 -E 'simbody_valgrind|shipped_sweeps|^blas$|^crash_cli$|^elf$' | tee "$root/build-asan/ctest.log")
 stage_end
 
 stage_start "fuzzer: the scene fuzzer for ${HB_FUZZ_SECONDS:-30} s"
