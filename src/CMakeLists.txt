@@ -138,26 +138,46 @@ if(MPI_C_FOUND)
   target_compile_definitions(hb_cluster PRIVATE HB_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 endif()
 
-# The application: run / analyze / compare / plugins, and everything they write.
+# Processes and descriptors: child processes without a shell (ffmpeg, gnuplot), a fork-watched child
+# for a run or a sweep flight, descriptors 0-2. Used by the CLI, and by figures and media for their
+# child programs; never by a room that flies.
+add_library(hb_platform STATIC platform/child_process.cc platform/std_streams.cc platform/supervise.cc)
+target_link_libraries(hb_platform PUBLIC hb_flight)
+target_compile_options(hb_platform PRIVATE ${HB_WARNINGS})
+
+# The output folder (transaction, lock, manifest) and the files written into it: state.csv,
+# measured.csv, summary.json, pictures checked whole, PNG frames.
+add_library(hb_output STATIC output/output_folder.cc output/writers.cc output/picture_files.cc)
+target_link_libraries(hb_output PUBLIC hb_flight nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
+target_compile_options(hb_output PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_output PRIVATE HB_VERSION="${HB_VERSION_STRING}")
+
+# Every figure: the gnuplot runner, a run's six plots, the comparator's error plot, a sweep's maps.
+add_library(hb_figures STATIC figures/gnuplot.cc figures/plots.cc figures/sweep_plots.cc)
+target_link_libraries(hb_figures PUBLIC hb_sweep hb_output PRIVATE hb_platform)
+target_compile_options(hb_figures PRIVATE ${HB_WARNINGS})
+
+# Frames and movie: the recorded frame states drawn by the render module, PNG-encoded on a worker
+# thread and streamed to ffmpeg.
+add_library(hb_media STATIC render/media.cc render/movie_view.cc)
+target_link_libraries(hb_media PUBLIC hb_flight hb_render_loader PRIVATE hb_output hb_platform Threads::Threads)
+target_compile_options(hb_media PRIVATE ${HB_WARNINGS})
+
+# The comparator: Simbody's flight against the hand-derived reference, sample by sample.
+add_library(hb_comparator STATIC reference/comparator.cc)
+target_link_libraries(hb_comparator PUBLIC hb_flight hb_reference)
+target_compile_options(hb_comparator PRIVATE ${HB_WARNINGS})
+
+# The application: run / analyze / compare / plugins / sweep.
 add_library(hb_app STATIC
   app/analyze.cc
-  app/child_process.cc
   app/compare.cc
-  app/comparator.cc
-  app/output_folder.cc
-  app/outputs.cc
   app/commands.cc
-  app/media.cc
-  app/movie_view.cc
-  app/plots.cc
-  app/std_streams.cc
-  app/supervise.cc
-  app/sweep_command.cc
-  app/sweep_plots.cc)
+  app/sweep_command.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_provenance hb_reference hb_render_loader
-  nlohmann_json::nlohmann_json
-  PRIVATE PNG::PNG Threads::Threads)
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_provenance hb_comparator hb_media
+  hb_figures hb_output hb_platform nlohmann_json::nlohmann_json
+  PRIVATE Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 target_compile_options(hb_app PRIVATE ${HB_WARNINGS})
 

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/comparator.h"
+#include "reference/comparator.h"
 
 namespace hummingbird {
 namespace {

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/comparator.h"
-#include "app/outputs.h"
+#include "reference/comparator.h"
+#include "output/writers.h"
 #include "core/wind.h"
 #include "flight/sensors.h"
 #include "model/simbody_model.h"

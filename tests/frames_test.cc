@@ -8,8 +8,8 @@
 
 #include <cstdio>
 
-#include "app/media.h"
-#include "app/movie_view.h"
+#include "render/media.h"
+#include "render/movie_view.h"
 #include "flight/flight.h"
 #include "host/plugin_host.h"
 #include "render/renderer.h"

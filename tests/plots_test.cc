@@ -2,7 +2,7 @@
 // whole PNG and a whole one-page PDF; the plot areas (the black border boxes, found by pixel
 // analysis) are the same in all six so they tile; the input figure has two panels (torques, thrust)
 // and the overview six cells (seven boxes: the input's cell holds two).
-#include "app/plots.h"
+#include "figures/plots.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,7 +14,10 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/media.h"
+#include "figures/gnuplot.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+#include "render/media.h"
 #include "scene/scene.h"
 
 #define STB_IMAGE_IMPLEMENTATION

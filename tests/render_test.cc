@@ -11,8 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "app/media.h"
-#include "app/movie_view.h"
+#include "figures/gnuplot.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+#include "render/media.h"
+#include "render/movie_view.h"
 #include "host/plugin_host.h"
 
 #define STB_IMAGE_IMPLEMENTATION

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/outputs.h"
+#include "output/writers.h"
 #include "app/prepare.h"
 #include "core/lqr_design.h"
 #include "flight/flight.h"

@@ -13,11 +13,14 @@
 #include <filesystem>
 #include <iostream>
 
-#include "app/media.h"
-#include "app/outputs.h"
-#include "app/plots.h"
+#include "figures/gnuplot.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+#include "render/media.h"
+#include "output/writers.h"
+#include "figures/plots.h"
 #include "app/prepare.h"
-#include "app/supervise.h"
+#include "platform/supervise.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
 #include "host/plugin_fault.h"

@@ -7,9 +7,12 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/comparator.h"
-#include "app/media.h"
-#include "app/outputs.h"
+#include "reference/comparator.h"
+#include "figures/gnuplot.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+#include "render/media.h"
+#include "output/writers.h"
 #include "app/prepare.h"
 #include "provenance/provenance.h"
 
@@ -103,7 +106,9 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     finish(compare_json(so_far, scene, plugin->name(), folder));
     std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
   };
-  CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance, {}, on_stuck);
+  CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance, {}, on_stuck, [&](const Scene& s) {
+    return guarded_create(*plugin, s, "compare");
+  });
 
   bool output_failed = false;
   try {

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "app/commands.h"
-#include "app/outputs.h"
-#include "app/std_streams.h"
+#include "output/writers.h"
+#include "platform/std_streams.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/output_folder.h"
+#include "output/output_folder.h"
 #include "host/plugin_host.h"
 #include "scene/scene.h"
 

@@ -34,12 +34,12 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "app/output_folder.h"
-#include "app/outputs.h"
+#include "output/output_folder.h"
+#include "output/writers.h"
 #include "app/prepare.h"
-#include "app/std_streams.h"
-#include "app/supervise.h"
-#include "app/sweep_plots.h"
+#include "platform/std_streams.h"
+#include "platform/supervise.h"
+#include "figures/sweep_plots.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
 #include "host/plugin_fault.h"

@@ -11,10 +11,13 @@
 #include <ctime>
 #include <filesystem>
 
-#include "app/comparator.h"
-#include "app/media.h"
-#include "app/movie_view.h"
-#include "app/outputs.h"
+#include "reference/comparator.h"
+#include "figures/gnuplot.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+#include "render/media.h"
+#include "render/movie_view.h"
+#include "output/writers.h"
 #include "core/lqr_design.h"
 #include "flight/flight.h"
 #include "sweep/runner.h"

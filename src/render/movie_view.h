@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/media.h"
+#include "render/media.h"
 #include "render/renderer.h"
 
 namespace hummingbird {

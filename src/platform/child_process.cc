@@ -1,6 +1,6 @@
 // posix_spawnp with pipes; non-blocking writes and reads multiplexed with poll(2), so neither a
 // slow child nor a stop request can block the program.
-#include "app/child_process.h"
+#include "platform/child_process.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -12,8 +12,10 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <chrono>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -209,6 +211,16 @@ std::string ChildProcess::how_it_ended() const {
   if (WIFEXITED(status_)) return "exit status " + std::to_string(WEXITSTATUS(status_));
   if (WIFSIGNALED(status_)) return "killed by signal " + std::to_string(WTERMSIG(status_));
   return "ended";
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::stringstream ss(path);
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && ::access((dir + "/" + program).c_str(), X_OK) == 0) return true;
+  return false;
 }
 
 }  // namespace hummingbird

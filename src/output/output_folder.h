@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "app/outputs.h"
+#include "output/writers.h"
 
 namespace hummingbird {
 

@@ -2,7 +2,7 @@
 // gnuplot draws every picture from results.csv itself, selecting one controller's rows by their index
 // range (index = controller * points + point), so no name from the sweep reaches gnuplot's parser
 // except as a quoted title or label.
-#include "app/sweep_plots.h"
+#include "figures/sweep_plots.h"
 
 #include <algorithm>
 #include <cctype>
@@ -13,7 +13,8 @@
 #include <set>
 #include <sstream>
 
-#include "app/outputs.h"
+#include "output/picture_files.h"
+#include "output/writers.h"
 #include "core/euler_ode.h"
 
 namespace hummingbird {

@@ -2,7 +2,7 @@
 // (absent, empty, our previous result, or someone else's files), stage, commit. See output_folder.h.
 // Every path below the target is checked component by component with lstat(2): nothing is removed,
 // written or moved through a symbolic link.
-#include "app/output_folder.h"
+#include "output/output_folder.h"
 
 #include <fcntl.h>
 #include <signal.h>

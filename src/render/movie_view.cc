@@ -5,7 +5,7 @@
 //   running minimum then a running mean of the same width, which never exceeds the distance asked
 //   for, so the zoom is smooth and the vehicle never smaller than planned; a few rounds correct
 //   what perspective makes differ from the 1/distance estimate.
-#include "app/movie_view.h"
+#include "render/movie_view.h"
 
 #include <algorithm>
 #include <cmath>

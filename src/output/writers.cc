@@ -1,6 +1,6 @@
 // state.csv rows are formatted with std::to_chars (shortest round-trip text) and written with one
 // write(2) per row, so a stopped run keeps every whole row and CSV costs little next to Simbody.
-#include "app/outputs.h"
+#include "output/writers.h"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -4,7 +4,7 @@
 // 3 plots_script() draws each figure alone as PNG and as PDF, then all six tiled on the overview.
 // state.csv's columns (src/app/outputs.cc): t, o 2-4, theta 5-7, v 8-10, w 11-13, u 14-17,
 // sigma 18-21, ubar 22-25.
-#include "app/plots.h"
+#include "figures/plots.h"
 
 #include <cstdio>
 #include <functional>

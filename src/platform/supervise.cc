@@ -1,5 +1,5 @@
 // fork(2), a close-on-exec pipe the child writes its word on, and waitpid(2).
-#include "app/supervise.h"
+#include "platform/supervise.h"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,8 +1,7 @@
 // Both sides start from the scene's x0; the reference's state at each sample comes from integrating
 // its own ODE over one period with the period's held s, never from Simbody's state.
-#include "app/comparator.h"
+#include "reference/comparator.h"
 
-#include "app/prepare.h"
 #include "core/mixer.h"
 #include "flight/sensors.h"
 #include "flight/stop.h"
@@ -30,17 +29,15 @@ std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::
 
 CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin, const std::string& mode,
                              double tolerance, const ModelErrors& model_errors,
-                             const CompareStuckHandler& on_stuck) {
+                             const CompareStuckHandler& on_stuck, const ControllerFactory& create) {
   // Both sides integrate tightly, so what remains is a difference of models, not of step sizes.
   Scene scene = flown;
   scene.simulation.accuracy = flown.compare.simulation_accuracy;
   CompareResult c;
   c.mode = mode;
   c.tolerance = tolerance;
-  // With on_stuck (the command), create() is held to the time limit and ended by a stop request too.
   auto make_controller = [&] {
-    return on_stuck ? guarded_create(plugin, scene, "compare")
-                    : plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    return create ? create(scene) : plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
   };
   const auto sim_controller = make_controller();
   StuckHandler sim_stuck;

@@ -1,15 +1,10 @@
 // Frame rendering runs on the calling thread while a worker thread encodes PNGs and a pipe feeds
-// ffmpeg, so the two cores of a small machine are both busy. Plots are a gnuplot script on a pipe.
-#include "app/media.h"
+// ffmpeg, so the two cores of a small machine are both busy.
+#include "render/media.h"
 
-#include <png.h>
 #include <pthread.h>
 #include <signal.h>
-#include <sys/stat.h>
-#include <sys/statvfs.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -18,17 +13,14 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <thread>
 
-#include "app/child_process.h"
-#include "app/movie_view.h"
-#include "app/outputs.h"
 #include "flight/stop.h"
 #include "flight/target.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+#include "render/movie_view.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -49,133 +41,6 @@ void FrameRecorder::on_observe(double t, const State12& x, const Eigen::Vector4d
 }
 
 Eigen::Vector3d scene_target(const Scene& scene) { return flight_target(scene).o; }
-
-bool on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::stringstream ss(path);
-  std::string dir;
-  while (std::getline(ss, dir, ':'))
-    if (!dir.empty() && ::access((dir + "/" + program).c_str(), X_OK) == 0) return true;
-  return false;
-}
-
-namespace {
-// libpng reports errors through this instead of printing them: the caller names the file.
-extern "C" void png_quiet_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
-extern "C" void png_quiet_warning(png_structp, png_const_charp) {}
-
-// The statvfs view of why a write may have failed: "No space left on device" when the disk is full.
-std::string disk_full_cause(const std::string& path) {
-  struct statvfs v;
-  const std::string dir = fs::path(path).parent_path().string();
-  if (::statvfs(dir.empty() ? "." : dir.c_str(), &v) == 0 && v.f_bavail * v.f_frsize < 64 * 1024)
-    return std::strerror(ENOSPC);
-  return "";
-}
-}  // namespace
-
-void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height) {
-  FILE* f = std::fopen(path.c_str(), "wbe");
-  if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_quiet_error, png_quiet_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  auto fail = [&](int err) {
-    std::fclose(f);
-    std::remove(path.c_str());  // No half-written frame is left behind.
-    const std::string full = disk_full_cause(path);
-    throw std::runtime_error("cannot write '" + path + "': " +
-                             (err             ? std::strerror(err)
-                              : !full.empty() ? full
-                                              : "libpng failed"));
-  };
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    const int err = errno;
-    png_destroy_write_struct(&png, &info);
-    fail(err);
-  }
-  errno = 0;
-  png_init_io(png, f);
-  png_set_compression_level(png, 1);  // Speed over size: frames are intermediate output.
-  // No filter: for these flat-coloured frames both the fastest and the smallest (frame 15 of the
-  // hover flight: 8.2 ms and 74 KB, against 11.4 ms and 78 KB with the Sub filter).
-  png_set_filter(png, 0, PNG_FILTER_NONE);
-  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int y = 0; y < height; ++y)
-    png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<size_t>(y) * width * 3));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  errno = 0;
-  const bool flushed = std::fflush(f) == 0 && !std::ferror(f);
-  const int err = errno;
-  if (!flushed) fail(err);
-  if (std::fclose(f) != 0) {
-    const int e = errno;
-    std::remove(path.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(e));
-  }
-}
-
-bool png_complete(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  char head[8], tail[12];
-  if (!in.read(head, 8) || std::memcmp(head, kSignature, 8) != 0) return false;
-  in.seekg(-12, std::ios::end);
-  // The last chunk is IEND: length 0, type "IEND", its CRC.
-  return in.read(tail, 12) && std::memcmp(tail, "\0\0\0\0IEND", 8) == 0;
-}
-
-bool pdf_complete(const std::string& path) {
-  // A PDF starts with "%PDF-" and its trailer ends with "%%EOF" (and maybe an end of line): a file
-  // cut short by a full disk has no trailer.
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return false;
-  const std::streamoff size = in.tellg();
-  if (size < 16) return false;
-  char head[5], tail[8];
-  in.seekg(0);
-  if (!in.read(head, 5) || std::memcmp(head, "%PDF-", 5) != 0) return false;
-  in.seekg(size - 8);
-  if (!in.read(tail, 8)) return false;
-  const std::string t(tail, 8);
-  return t.find("%%EOF") != std::string::npos;
-}
-
-bool picture_complete(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  return ext == ".pdf" ? pdf_complete(path) : png_complete(path);
-}
-
-bool mp4_complete(const std::string& path) {
-  // Top-level boxes (32-bit big-endian size, 4-character type) must tile the file exactly, and one
-  // of them is the movie header 'moov' (written last by ffmpeg, so a cut file has none).
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return false;
-  const std::streamoff size = in.tellg();
-  std::streamoff at = 0;
-  bool moov = false;
-  for (int boxes = 0; at < size && boxes < 10000; ++boxes) {
-    unsigned char h[16];
-    in.seekg(at);
-    if (!in.read(reinterpret_cast<char*>(h), 8)) return false;
-    uint64_t box = (uint64_t(h[0]) << 24) | (uint64_t(h[1]) << 16) | (uint64_t(h[2]) << 8) | h[3];
-    if (box == 1) {  // A 64-bit size follows the type.
-      if (!in.read(reinterpret_cast<char*>(h + 8), 8)) return false;
-      box = 0;
-      for (int i = 8; i < 16; ++i) box = (box << 8) | h[i];
-    } else if (box == 0) {
-      box = static_cast<uint64_t>(size - at);  // To the end of the file.
-    }
-    if (box < 8 || box > static_cast<uint64_t>(size - at)) return false;
-    if (std::memcmp(h + 4, "moov", 4) == 0) moov = true;
-    at += static_cast<std::streamoff>(box);
-  }
-  return moov && at == size;
-}
 
 namespace {
 
@@ -415,74 +280,6 @@ MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::F
   if (!options.frames) fs::remove_all(frames_dir, ec);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
-}
-
-PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
-                       const std::vector<std::string>& files) {
-  PlotResult r;
-  if (!on_path("gnuplot")) {
-    r.warnings.push_back("gnuplot is not on PATH; no " + what);
-    return r;
-  }
-  std::error_code ec;
-  fs::create_directories(dir + "/plots", ec);
-  const std::string script =
-      "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
-      "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n" +
-      body;
-  try {
-    ChildProcess gp({"gnuplot"}, dir);
-    ChildProcess::Result res = gp.write(script.data(), script.size());
-    if (res == ChildProcess::Result::kOk) res = gp.finish();
-    if (res == ChildProcess::Result::kStopped) {
-      r.stop_signal = stop_signal();
-    } else if (res == ChildProcess::Result::kFailed) {
-      gp.finish();
-      r.warnings.push_back("gnuplot failed (" + gp.how_it_ended() + ")" +
-                           (gp.output().empty() ? "" : ": " + gp.output()) + "; the " + what +
-                           " may be incomplete");
-    }
-  } catch (const std::exception& e) {
-    r.warnings.push_back(std::string("could not start gnuplot: ") + e.what() + "; no " + what);
-    return r;
-  }
-  // gnuplot does not report a failed write: check every picture is whole.
-  if (r.stop_signal || !r.warnings.empty()) return r;
-  for (const std::string& f : files) {
-    const std::string path = dir + "/" + f;
-    if (picture_complete(path)) continue;
-    const std::string full = disk_full_cause(path);
-    std::remove(path.c_str());  // Every cut picture goes; the first one names the failure.
-    if (!full.empty()) {
-      if (r.error.empty()) r.error = "cannot write '" + path + "': " + full;
-    } else {
-      r.warnings.push_back("gnuplot left '" + path + "' incomplete; removed it");
-    }
-  }
-  return r;
-}
-
-PlotResult write_compare_plot(const std::string& dir, double tolerance) {
-  // compare.csv: t, 12 simulated and 12 reference state columns, then the four errors.
-  constexpr int kFirstErrorColumn = 1 + 2 * 12 + 1;
-  std::ostringstream gp;
-  gp << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
-     << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
-     << "f(x) = x > 0 ? x : 1/0\n";
-  std::ostringstream plot;
-  plot << "plot ";
-  const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
-                         "|{/Symbol D}w| (rad/s)"};
-  for (int k = 0; k < 4; ++k)
-    plot << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
-         << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
-  plot << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
-  // The same plot as PNG and as PDF.
-  gp << "set output 'plots/compare_errors.png'\n"
-     << plot.str() << "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n"
-     << "set output 'plots/compare_errors.pdf'\n"
-     << plot.str() << "unset output\n";
-  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png", "plots/compare_errors.pdf"});
 }
 
 }  // namespace hummingbird

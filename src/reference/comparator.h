@@ -45,11 +45,16 @@ std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::
 // controller.time_limit, or after a stop request; gets the comparison so far and must end the process.
 using CompareStuckHandler = std::function<void(const CompareResult& so_far)>;
 
+// Makes one controller instance for the (comparison's) scene: plugin.create() by default; the CLI's
+// holds create() to controller.time_limit.
+using ControllerFactory = std::function<std::unique_ptr<ControllerPlugin::Instance>(const Scene&)>;
+
 // Runs both sides, honouring stop requests (flight/stop.h) on both. With on_stuck, every controller
 // call on both sides is held to controller.time_limit. Throws PluginLoadError when the plugin cannot
 // make a second instance.
 CompareResult compare_flight(const Scene& scene, const ControllerPlugin& plugin, const std::string& mode,
                              double tolerance, const ModelErrors& errors = {},
-                             const CompareStuckHandler& on_stuck = nullptr);
+                             const CompareStuckHandler& on_stuck = nullptr,
+                             const ControllerFactory& create = nullptr);
 
 }  // namespace hummingbird

@@ -48,4 +48,7 @@ class ChildProcess {
   std::string output_;
 };
 
+// Whether an executable of this name is on PATH.
+bool on_path(const std::string& program);
+
 }  // namespace hummingbird

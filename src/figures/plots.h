@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/media.h"
+#include "figures/gnuplot.h"
 #include "scene/scene.h"
 
 namespace hummingbird {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "app/media.h"
+#include "figures/gnuplot.h"
 #include "sweep/sweep.h"
 
 namespace hummingbird {

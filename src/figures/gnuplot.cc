@@ -1,0 +1,83 @@
+// The gnuplot runner every figure goes through, and the comparator's error plot.
+#include "figures/gnuplot.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "flight/stop.h"
+#include "output/picture_files.h"
+#include "platform/child_process.h"
+
+namespace hummingbird {
+namespace fs = std::filesystem;
+
+PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
+                       const std::vector<std::string>& files) {
+  PlotResult r;
+  if (!on_path("gnuplot")) {
+    r.warnings.push_back("gnuplot is not on PATH; no " + what);
+    return r;
+  }
+  std::error_code ec;
+  fs::create_directories(dir + "/plots", ec);
+  const std::string script =
+      "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
+      "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n" +
+      body;
+  try {
+    ChildProcess gp({"gnuplot"}, dir);
+    ChildProcess::Result res = gp.write(script.data(), script.size());
+    if (res == ChildProcess::Result::kOk) res = gp.finish();
+    if (res == ChildProcess::Result::kStopped) {
+      r.stop_signal = stop_signal();
+    } else if (res == ChildProcess::Result::kFailed) {
+      gp.finish();
+      r.warnings.push_back("gnuplot failed (" + gp.how_it_ended() + ")" +
+                           (gp.output().empty() ? "" : ": " + gp.output()) + "; the " + what +
+                           " may be incomplete");
+    }
+  } catch (const std::exception& e) {
+    r.warnings.push_back(std::string("could not start gnuplot: ") + e.what() + "; no " + what);
+    return r;
+  }
+  // gnuplot does not report a failed write: check every picture is whole.
+  if (r.stop_signal || !r.warnings.empty()) return r;
+  for (const std::string& f : files) {
+    const std::string path = dir + "/" + f;
+    if (picture_complete(path)) continue;
+    const std::string full = disk_full_cause(path);
+    std::remove(path.c_str());  // Every cut picture goes; the first one names the failure.
+    if (!full.empty()) {
+      if (r.error.empty()) r.error = "cannot write '" + path + "': " + full;
+    } else {
+      r.warnings.push_back("gnuplot left '" + path + "' incomplete; removed it");
+    }
+  }
+  return r;
+}
+
+PlotResult write_compare_plot(const std::string& dir, double tolerance) {
+  // compare.csv: t, 12 simulated and 12 reference state columns, then the four errors.
+  constexpr int kFirstErrorColumn = 1 + 2 * 12 + 1;
+  std::ostringstream gp;
+  gp << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m, rad, m/s, rad/s)'\n"
+     << "set title 'Simbody against the hand-derived Euler-angle ODEs'\n"
+     << "f(x) = x > 0 ? x : 1/0\n";
+  std::ostringstream plot;
+  plot << "plot ";
+  const char* names[] = {"|{/Symbol D}o| (m)", "attitude angle (rad)", "|{/Symbol D}v| (m/s)",
+                         "|{/Symbol D}w| (rad/s)"};
+  for (int k = 0; k < 4; ++k)
+    plot << (k ? ", " : "") << "'compare.csv' using 1:(f($" << kFirstErrorColumn + k
+         << ")) skip 1 with lines lw 2 title '" << names[k] << "'";
+  plot << ", " << tolerance << " with lines dt 2 lc 'black' title 'tolerance'\n";
+  // The same plot as PNG and as PDF.
+  gp << "set output 'plots/compare_errors.png'\n"
+     << plot.str() << "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n"
+     << "set output 'plots/compare_errors.pdf'\n"
+     << plot.str() << "unset output\n";
+  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png", "plots/compare_errors.pdf"});
+}
+
+}  // namespace hummingbird

@@ -1,0 +1,27 @@
+// The room of every figure: gnuplot runs here, as a child process fed a script on a pipe, with the
+// look all our plots share. figures/plots.h draws a run's six plots, figures/sweep_plots.h a sweep's
+// maps; both go through run_gnuplot.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hummingbird {
+
+struct PlotResult {
+  std::vector<std::string> warnings;
+  int stop_signal = 0;  // A stop request ended gnuplot.
+  std::string error;    // A picture could not be written (a full disk): the run fails.
+};
+// Runs gnuplot in DIR with the look every plot shares (pngcairo 1000x600, sans 11, key outside right,
+// grid, x label 'time t (s)'; body may set others), then body. The script must name files only
+// relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
+// parser; DIR/plots is created. what names the output in the warnings (gnuplot missing or failing:
+// the rest goes on). Every file of files must be a whole PNG (or PDF, by its extension) afterwards:
+// a cut one is removed, and is an error when the disk is full, else a warning.
+PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
+                       const std::vector<std::string>& files);
+// The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
+PlotResult write_compare_plot(const std::string& dir, double tolerance);
+
+}  // namespace hummingbird
