@@ -76,12 +76,13 @@ target_compile_options(hb_model PRIVATE ${HB_WARNINGS})
 # Controller host: finds, loads and checks plugins; drives them.
 # libelf (elfutils) reads a candidate's dynamic symbol table without loading it.
 pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET GLOBAL libelf)
-add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc host/plugin_fault.cc)
+add_library(hb_host STATIC host/plugin_host.cc host/plugin_file.cc host/plugin_fault.cc host/home.cc)
 add_library(hummingbird::host ALIAS hb_host)
 target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LIBELF)
 target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_host PRIVATE
-  HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins")
+  HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins"
+  HB_BUILD_DIR="${PROJECT_BINARY_DIR}")
 
 # The hand-derived reference simulation (Boost.Odeint), independent of Simbody.
 add_library(hb_reference STATIC reference/reference_sim.cc)
@@ -163,10 +164,24 @@ add_library(hb_media STATIC render/media.cc render/movie_view.cc)
 target_link_libraries(hb_media PUBLIC hb_flight hb_render_loader PRIVATE hb_output hb_platform Threads::Threads)
 target_compile_options(hb_media PRIVATE ${HB_WARNINGS})
 
+# Homework problems 1, 3 and 4 for a scene, as numbers (W, bounding, hover, Ac, Bc, Ad, Bd, Kd).
+add_library(hb_analysis STATIC analysis/analysis.cc)
+target_link_libraries(hb_analysis PUBLIC hb_scene hb_output)
+target_compile_options(hb_analysis PRIVATE ${HB_WARNINGS})
+
 # The comparator: Simbody's flight against the hand-derived reference, sample by sample.
-add_library(hb_comparator STATIC reference/comparator.cc)
-target_link_libraries(hb_comparator PUBLIC hb_flight hb_reference)
+add_library(hb_comparator STATIC reference/comparator.cc reference/compare_files.cc)
+target_link_libraries(hb_comparator PUBLIC hb_flight hb_reference PRIVATE hb_output)
 target_compile_options(hb_comparator PRIVATE ${HB_WARNINGS})
+
+# libhummingbird's C++ API (api/hummingbird/api.h): what the command line, Python and Octave share.
+add_library(hb_api STATIC api/scene_file.cc api/fly.cc api/write.cc api/analyze_compare.cc)
+add_library(hummingbird::api ALIAS hb_api)
+target_include_directories(hb_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/api>)
+target_link_libraries(hb_api PUBLIC hb_flight hb_sweep hb_analysis hb_comparator hb_media hb_figures hb_output
+  hb_provenance yaml-cpp)
+target_compile_options(hb_api PRIVATE ${HB_WARNINGS})
+target_compile_definitions(hb_api PRIVATE HB_BUILD_DIR="${PROJECT_BINARY_DIR}" HB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The application: run / analyze / compare / plugins / sweep.
 add_library(hb_app STATIC
@@ -175,7 +190,7 @@ add_library(hb_app STATIC
   app/commands.cc
   app/sweep_command.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_provenance hb_comparator hb_media
+target_link_libraries(hb_app PUBLIC hb_api hb_flight hb_sweep hb_cluster hb_provenance hb_comparator hb_media
   hb_figures hb_output hb_platform nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")

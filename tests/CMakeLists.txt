@@ -33,6 +33,7 @@ add_dependencies(compare_test hover_feedforward lqr_hover)
 add_dependencies(model_test hover_feedforward abi_mismatch wrong_size no_entry create_fails
   update_error nan_output throws)
 hb_test(sweep_test hb_sweep)
+hb_test(api_test hb_api)
 add_dependencies(sweep_test lqr_hover pd_hover hover_feedforward slow)
 hb_test(provenance_test hb_provenance)
 add_dependencies(provenance_test lqr_hover)

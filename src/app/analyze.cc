@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "output/writers.h"
 #include "app/prepare.h"
+#include "analysis/analysis.h"
 #include "core/lqr_design.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
@@ -17,21 +18,6 @@
 
 namespace hummingbird {
 namespace {
-
-nlohmann::json rows(const Eigen::MatrixXd& M) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
-    j.push_back(row);
-  }
-  return j;
-}
-nlohmann::json list(const Eigen::VectorXd& v) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v(i));
-  return j;
-}
 
 // Aligned, 6 significant digits, exact zeros printed as 0.
 void print_matrix(const char* name, const Eigen::MatrixXd& M, const char* unit = "") {
@@ -70,97 +56,26 @@ int stopped(const char* stage) {
   return 128 + sig;
 }
 
-}  // namespace
-
-int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
-  Scene scene;
-  LqrSettings settings;
-  HoverLqr design;
-  try {
-    scene = load_scene(find_scene(args.scene, exe_dir));
-    nlohmann::json config = nlohmann::json::object();
-    if (scene.controller.plugin == "lqr_hover") config = nlohmann::json::parse(scene.controller.config_json);
-    try {
-      settings = lqr_settings_from_config(config);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args.scene, "controller.config", scene.controller.config_line, 0, e.what());
-    }
-    if (!config.contains("discretization")) settings.discretization = scene.analysis.discretization;
-    try {
-      design = design_hover_lqr(scene.vehicle, scene.simulation.dt, settings);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args.scene, "controller.config", scene.controller.config_line, 0,
-                       std::string("the hover LQR cannot be designed: ") + e.what());
-    }
-  } catch (const InputError& e) {
-    if (stop_signal()) return stopped("while reading the scene");  // A read cut short is no bad input.
-    std::cerr << "hummingbird analyze: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  if (stop_signal()) return stopped("while designing the hover LQR");
-  const Vehicle& v = scene.vehicle;
-  const Mixer mixer(v);
-  const DlqrResult& lqr = design.lqr;
-
-  if (args.json) {
-    nlohmann::json j;
-    j["vehicle"] = vehicle_json(v);
-    j["dt"] = scene.simulation.dt;
-    j["discretization"] = to_string(settings.discretization);
-    j["W"] = rows(mixer.W());
-    j["det_W"] = mixer.W().determinant();
-    j["W_inv"] = rows(mixer.W_inv());
-    j["bounding_examples"] = nlohmann::json::array();
-    for (const auto& ubar : scene.analysis.bounding_examples) {
-      const BoundedInput b = mixer.bound(ubar);
-      j["bounding_examples"].push_back({{"u_desired", list(b.u_desired)},
-                                        {"s_desired", list(b.s_desired)},
-                                        {"s", list(b.s)},
-                                        {"sigma", list(b.sigma)},
-                                        {"u", list(b.u)}});
-    }
-    j["hover"] = {{"u", list(design.hover.u)},
-                  {"s", list(design.hover.bounded.s)},
-                  {"sigma", list(design.hover.bounded.sigma)}};
-    j["Ac"] = rows(design.continuous.Ac);
-    j["Bc"] = rows(design.continuous.Bc);
-    j["Ad"] = rows(design.discrete.Ad);
-    j["Bd"] = rows(design.discrete.Bd);
-    j["Qd"] = rows(settings.Qd);
-    j["Rd"] = rows(settings.Rd);
-    j["Kd"] = rows(lqr.Kd);
-    j["dare_residual"] = lqr.residual;
-    j["closed_loop_eigenvalues"] = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < lqr.closed_loop_eigenvalues.size(); ++i)
-      j["closed_loop_eigenvalues"].push_back(
-          {lqr.closed_loop_eigenvalues(i).real(), lqr.closed_loop_eigenvalues(i).imag()});
-    std::cout << j.dump(2) << "\n";
-    return kExitOk;
-  }
-
-  std::printf(
-      "Scene %s (%s): m = %g kg, g = %g m/s^2, kF = %g N/(rad/s)^2, kM = %g N m/(rad/s)^2, "
-      "sigma_max = %g rad/s\n\n",
-      scene.name.c_str(), scene.path.c_str(), v.m, v.g, v.kF, v.kM, v.sigma_max);
+// Problems 1b to 1e: W, its determinant and inverse, the bounding examples, the force and torque.
+void print_problem1(const Analysis& a) {
+  const Vehicle& v = a.scene.vehicle;
   std::printf("1b. u = W s, s = sigma^2 (rows: u1 u2 u3 torque in frame 1 [N m], u4 thrust along -z1 [N])\n");
-  print_matrix("W", mixer.W(), "[N m or N per (rad/s)^2]");
+  print_matrix("W", a.W, "[N m or N per (rad/s)^2]");
   double l;
   if (is_plus_layout(v, &l))
     std::printf(
         "  plus layout with l = %g m: W = [[0, -l kF, 0, l kF], [l kF, 0, -l kF, 0],\n"
         "                                 [kM, -kM, kM, -kM], [kF, kF, kF, kF]]\n",
         l);
-  std::printf("\n1c. det W = %.6g (relative to its columns' norms: %.3g)\n", mixer.W().determinant(),
-              relative_det(mixer.W()));
+  std::printf("\n1c. det W = %.6g (relative to its columns' norms: %.3g)\n", a.det_W, relative_det(a.W));
   if (is_plus_layout(v, &l))
     std::printf(
         "  for the plus layout det W = 8 l^2 kF^3 kM = %.6g, non-zero since l, kF, kM > 0,\n"
         "  so W is invertible and u can be treated as the input.\n",
         8 * l * l * std::pow(v.kF, 3) * v.kM);
-  print_matrix("W^-1", mixer.W_inv());
+  print_matrix("W^-1", a.W_inv);
   std::printf("\n1d. Bounding, s in [0, sigma_max^2] = [0, %g]:\n", v.s_max());
-  for (const auto& ubar : scene.analysis.bounding_examples) {
-    const BoundedInput b = mixer.bound(ubar);
+  for (const BoundedInput& b : a.bounding) {
     print_vector("ubar", b.u_desired, "(N m, N m, N m, N)");
     print_vector("sbar", b.s_desired, "(rad/s)^2");
     print_vector("s", b.s, "(rad/s)^2");
@@ -171,6 +86,12 @@ int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
   std::printf(
       "1e. f^0 = R_1^0 (0, 0, -u4) + (0, 0, m g)   [N]\n"
       "    tau^1 = (u1, u2, u3)                     [N m]\n\n");
+}
+
+// Problems 3 and 4: hover, the linearization, the discretization and dlqr.
+void print_problems3_4(const Analysis& a) {
+  const HoverLqr& design = a.design;
+  const DlqrResult& lqr = design.lqr;
   std::printf("3a. Hover with zero yaw (theta = 0, v = w = 0): u = (0, 0, 0, m g)\n");
   print_vector("u", design.hover.u, "(N m, N m, N m, N)");
   print_vector("s", design.hover.bounded.s, "(rad/s)^2");
@@ -179,13 +100,13 @@ int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
   std::printf("3b. x = (o, theta, v, w), u = (u1..u4); linearized about hover\n");
   print_matrix("Ac", design.continuous.Ac);
   print_matrix("Bc", design.continuous.Bc);
-  std::printf("\n3c. dt = %g s, discretization %s\n", scene.simulation.dt,
-              to_string(settings.discretization).c_str());
+  std::printf("\n3c. dt = %g s, discretization %s\n", a.scene.simulation.dt,
+              to_string(a.settings.discretization).c_str());
   print_matrix("Ad", design.discrete.Ad);
   print_matrix("Bd", design.discrete.Bd);
   std::printf("\n4. dlqr(Ad, Bd, Qd, Rd)\n");
-  print_matrix("Qd", settings.Qd);
-  print_matrix("Rd", settings.Rd);
+  print_matrix("Qd", a.settings.Qd);
+  print_matrix("Rd", a.settings.Rd);
   print_matrix("Kd", lqr.Kd);
   std::printf("  closed-loop eigenvalues of Ad - Bd Kd (largest |lambda| = %.6f):\n", lqr.spectral_radius);
   for (Eigen::Index i = 0; i < lqr.closed_loop_eigenvalues.size(); ++i)
@@ -195,6 +116,31 @@ int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
               lqr.residual, lqr.residual_doubling, lqr.doubling_iterations);
   std::printf("  ||P_slicot - P_doubling|| / ||P|| = %.2e (bound %.0e)\n", lqr.relative_difference,
               kDareAgreement);
+}
+
+}  // namespace
+
+int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
+  Analysis a;
+  try {
+    a = analyze_scene(load_scene(find_scene(args.scene, exe_dir)));
+  } catch (const InputError& e) {
+    if (stop_signal()) return stopped("while reading the scene");  // A read cut short is no bad input.
+    std::cerr << "hummingbird analyze: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (stop_signal()) return stopped("while designing the hover LQR");
+  if (args.json) {
+    std::cout << analysis_json(a).dump(2) << "\n";
+    return kExitOk;
+  }
+  const Vehicle& v = a.scene.vehicle;
+  std::printf(
+      "Scene %s (%s): m = %g kg, g = %g m/s^2, kF = %g N/(rad/s)^2, kM = %g N m/(rad/s)^2, "
+      "sigma_max = %g rad/s\n\n",
+      a.scene.name.c_str(), a.scene.path.c_str(), v.m, v.g, v.kF, v.kM, v.sigma_max);
+  print_problem1(a);
+  print_problems3_4(a);
   return kExitOk;
 }
 

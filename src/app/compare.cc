@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "reference/compare_files.h"
 #include "reference/comparator.h"
 #include "figures/gnuplot.h"
 #include "output/picture_files.h"
@@ -17,41 +18,6 @@
 #include "provenance/provenance.h"
 
 namespace hummingbird {
-namespace {
-
-nlohmann::json compare_json(const CompareResult& c, const Scene& scene, const std::string& controller,
-                            const OutputFolder& folder) {
-  nlohmann::json j = {{"version", version()}, {"mode", c.mode},           {"tolerance", c.tolerance},
-                      {"passed", c.passed()}, {"status", c.status},       {"message", c.message},
-                      {"scene", scene.path},  {"controller", controller}, {"samples", c.rows.size()}};
-  if (c.status == "interrupted") j["stage"] = c.stage;
-  for (int k = 0; k < kMeasures; ++k) {
-    j[std::string("max_") + kMeasureNames[k] + "_error"] = c.max_error[k];
-    j[std::string("t_max_") + kMeasureNames[k] + "_error"] = c.t_max_error[k];
-  }
-  return j;
-}
-
-// compare.csv, a whole row at a time. Throws OutputError.
-void write_compare_csv(const std::string& path, const CompareResult& c) {
-  std::string header = "t";
-  for (const char* side : {"sim", "ref"})
-    for (const char* q : {"o1", "o2", "o3", "theta1", "theta2", "theta3", "v1", "v2", "v3", "w1", "w2", "w3"})
-      header += std::string(",") + q + "_" + side;
-  for (int k = 0; k < kMeasures; ++k) header += std::string(",") + kMeasureNames[k] + "_error";
-  RowFile csv(path, header + "\n");
-  std::string row;
-  for (const CompareRow& r : c.rows) {
-    row = format_double(r.t);
-    for (int i = 0; i < 12; ++i) row += "," + format_double(r.x_sim(i));
-    for (int i = 0; i < 12; ++i) row += "," + format_double(r.x_ref(i));
-    for (double e : r.error) row += "," + format_double(e);
-    row += "\n";
-    csv.write_row(row.data(), row.size());
-  }
-}
-
-}  // namespace
 
 int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
   Prepared prep;
@@ -103,7 +69,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     } catch (const OutputError& e) {
       std::fprintf(stderr, "hummingbird compare: %s\n", e.what());
     }
-    finish(compare_json(so_far, scene, plugin->name(), folder));
+    finish(compare_json(so_far, scene, plugin->name()));
     std::_Exit(so_far.signal ? 128 + so_far.signal : kExitRunFailed);
   };
   CompareResult c = compare_flight(scene, *plugin, args.mode, args.tolerance, {}, on_stuck, [&](const Scene& s) {
@@ -140,7 +106,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
     std::fprintf(stderr, "hummingbird compare: %s; nothing was put in place\n", c.message.c_str());
     return 128 + c.signal;
   }
-  if (!finish(compare_json(c, scene, plugin->name(), folder))) return kExitRunFailed;
+  if (!finish(compare_json(c, scene, plugin->name()))) return kExitRunFailed;
   if (c.status != "completed" && c.status != "output_error")  // An output error was said already.
     std::fprintf(stderr, "hummingbird compare: %s\n", folder.display(c.message).c_str());
 

@@ -14,18 +14,8 @@
 #include "platform/std_streams.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
+#include "host/home.h"
 
-namespace {
-
-std::string exe_dir() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  std::string p(buf, n);
-  return p.substr(0, p.find_last_of('/'));
-}
-
-}  // namespace
 
 // A positive, finite number (CLI11's own range check prints its 310-digit bound and lets NaN through).
 const CLI::Validator positive_finite(
@@ -150,7 +140,7 @@ int main(int argc, char** argv) {
     return checked_stdout(kExitBadInput, "hummingbird");
   }
 
-  const std::string dir = exe_dir();
+  const std::string dir = library_dir();  // Plugins, scenes and the render module are found from it.
   std::string who = "hummingbird";
   try {
     if (r->parsed()) {

@@ -172,148 +172,224 @@ Eigen::Vector4d initial_sigma(const Scene& scene) {
   return hover_point(scene.vehicle, mixer).bounded.sigma;
 }
 
-RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller, RunObserver* observer,
-                   const std::vector<double>& observe_times, const StuckHandler& on_stuck,
-                   const Vehicle* onboard) {
-  const auto start = std::chrono::steady_clock::now();
-  // The onboard mixer knows the vehicle the controller was designed for; the rotors are the plant's.
-  const Mixer mixer(onboard ? *onboard : scene.vehicle);
-  const std::optional<Mixer> plant_mixer =
-      onboard ? std::optional<Mixer>(std::in_place, scene.vehicle) : std::nullopt;
-  SimbodyModel model(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects);
-  model.initialize(scene.x0, initial_sigma(scene));
-  Sensors sensors(scene.sensors);
+namespace {
 
-  RunResult r;
-  const double dt = scene.simulation.dt;
-  const long N = scene.simulation.samples() - 1;
-  r.trajectory.reserve(N + 1);
-  std::array<long, 4> clipped{};
-  size_t next_observe = 0;
-  const auto wall = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  std::unique_ptr<ControllerWatchdog> watchdog;
-  if (on_stuck) {
-    watchdog = std::make_unique<ControllerWatchdog>(
-        scene.controller.time_limit, [&](const std::string& message, int signal) {
-          // The run's thread is stuck inside the plugin, so r is not changing under us.
-          RunResult so_far = r;
-          so_far.outcome = signal ? Outcome::kInterrupted : Outcome::kControllerError;
-          so_far.signal = signal;
-          so_far.message = message;
-          so_far.wall_time_s = wall();
-          on_stuck(so_far);
-        });
+// One flight in the making: the model, the onboard and plant mixers, the sensors, the watchdog and
+// the result so far. run() is the sample loop; each step of a sample is a method of its own.
+class FlightLoop {
+ public:
+  FlightLoop(const Scene& scene, Controller& controller, const FlightOptions& options);
+  RunResult run();
+
+ private:
+  double wall() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
-  // A plugin that ends the process (exit, abort, a fatal signal) is reported as a stuck one is:
-  // on_stuck gets the run so far, as a controller error naming the call and t.
-  std::optional<PluginFaultScope> fault_scope;
-  if (on_stuck)
-    fault_scope.emplace(-1, "", [&](const PluginFault& fault) {
-      if (watchdog) watchdog->disarm();
-      RunResult so_far = r;
-      so_far.outcome = Outcome::kControllerError;
-      so_far.message = fault.what();
-      so_far.wall_time_s = wall();
-      on_stuck(so_far);
-    });
-  controller.reset();
-  const std::function<bool()> should_stop = [] { return stop_signal() != 0; };
-  auto stopped = [&](double t, const char* where) {
-    r.outcome = Outcome::kInterrupted;
-    r.signal = stop_signal();
-    std::ostringstream at;
-    at.precision(6);
-    at << where << " t = " << t << " s";
-    r.message = stop_message(r.signal, at.str());
-  };
+  bool stop_requested() const { return stop_signal() || (options_.stop && options_.stop->load()); }
+  void guard_controller();
+  void stopped(double t, const char* where);
+  bool ended_before_control(const Sample& s);
+  bool control(long i, Sample& s);
+  bool record(const Sample& s);
+  bool advance(double t, double t_next, const Sample& s);
+  void observe_last();
 
+  const Scene& scene_;
+  Controller& controller_;
+  const FlightOptions& options_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  const Mixer mixer_;                   // The vehicle the controller was designed for.
+  const std::optional<Mixer> plant_;    // The rotors flown, when they differ.
+  SimbodyModel model_;
+  Sensors sensors_;
+  RunResult r_;
+  std::array<long, 4> clipped_{};
+  size_t next_observe_ = 0;
+  std::unique_ptr<ControllerWatchdog> watchdog_;
+  std::optional<PluginFaultScope> fault_scope_;
+  const std::function<bool()> should_stop_ = [this] { return stop_requested(); };
+};
+
+FlightLoop::FlightLoop(const Scene& scene, Controller& controller, const FlightOptions& options)
+    : scene_(scene),
+      controller_(controller),
+      options_(options),
+      mixer_(options.onboard ? *options.onboard : scene.vehicle),
+      plant_(options.onboard ? std::optional<Mixer>(std::in_place, scene.vehicle) : std::nullopt),
+      model_(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects),
+      sensors_(scene.sensors) {
+  model_.initialize(scene.x0, initial_sigma(scene));
+  r_.trajectory.reserve(scene.simulation.samples());
+  if (options.on_stuck) guard_controller();
+}
+
+// The watchdog, and the fault scope: a plugin that ends the process (exit, abort, a fatal signal) is
+// reported as a stuck one is, on_stuck getting the run so far as a controller error naming the call
+// and t.
+void FlightLoop::guard_controller() {
+  watchdog_ = std::make_unique<ControllerWatchdog>(
+      scene_.controller.time_limit, [this](const std::string& message, int signal) {
+        // The run's thread is stuck inside the plugin, so r_ is not changing under us.
+        RunResult so_far = r_;
+        so_far.outcome = signal ? Outcome::kInterrupted : Outcome::kControllerError;
+        so_far.signal = signal;
+        so_far.message = message;
+        so_far.wall_time_s = wall();
+        options_.on_stuck(so_far);
+      });
+  fault_scope_.emplace(-1, "", [this](const PluginFault& fault) {
+    if (watchdog_) watchdog_->disarm();
+    RunResult so_far = r_;
+    so_far.outcome = Outcome::kControllerError;
+    so_far.message = fault.what();
+    so_far.wall_time_s = wall();
+    options_.on_stuck(so_far);
+  });
+}
+
+void FlightLoop::stopped(double t, const char* where) {
+  r_.outcome = Outcome::kInterrupted;
+  r_.signal = stop_signal();
+  std::ostringstream at;
+  at.precision(6);
+  at << where << " t = " << t << " s";
+  r_.message = r_.signal ? stop_message(r_.signal, at.str()) : "stopped on request " + at.str();
+}
+
+// Divergence, the ground and a stop request, checked on the sample before the controller sees it.
+bool FlightLoop::ended_before_control(const Sample& s) {
+  if (const std::string d = divergence(s.x, s.t, scene_.limits); !d.empty()) {
+    r_.outcome = Outcome::kDiverged;
+    r_.message = d;
+  } else if (const std::string c = ground_crash(scene_, s.t, s.x, s.R_1in0); !c.empty()) {
+    r_.outcome = Outcome::kCrashed;
+    r_.message = c;
+  } else if (stop_requested()) {
+    stopped(s.t, "during the flight, at");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// The sensors, the controller's ubar and its bound through the mixer; false on a controller error.
+bool FlightLoop::control(long i, Sample& s) {
+  try {
+    if (watchdog_) watchdog_->arm(s.t);
+    s.y = sensors_.measure(i, s.x);
+    const Eigen::Vector4d ubar = controller_.update(s.t, s.y);
+    if (watchdog_) watchdog_->disarm();
+    if (!ubar.allFinite()) {
+      std::ostringstream msg;
+      msg.precision(6);
+      msg << "update() returned a non-finite ubar at t = " << s.t << " s";
+      throw ControllerError(msg.str());
+    }
+    s.input = mixer_.bound(ubar);
+  } catch (const std::exception& e) {
+    if (watchdog_) watchdog_->disarm();
+    r_.outcome = Outcome::kControllerError;
+    r_.message = e.what();
+    return false;
+  }
+  if (plant_) {
+    // A plant's rotor saturates at its own sigma_max; u is what its kF and kM make of s.
+    for (int k = 0; k < 4; ++k)
+      if (s.input.s[k] > plant_->s_max()) {
+        s.input.s[k] = plant_->s_max();
+        s.input.sigma[k] = std::sqrt(s.input.s[k]);
+        s.input.clipped[k] = true;
+      }
+    s.input.u = plant_->W() * s.input.s;
+  }
+  if (!model_.motor_lag()) s.sigma = s.input.sigma;
+  return true;
+}
+
+// The sample into the result and to the observer; false when the observer could not record it.
+bool FlightLoop::record(const Sample& s) {
+  for (int k = 0; k < 4; ++k) clipped_[k] += s.input.clipped[k];
+  model_.hold(s.input.sigma);
+  r_.trajectory.push_back(s);
+  if (!options_.observer) return true;
+  try {
+    options_.observer->on_sample(s);
+  } catch (const std::exception& e) {
+    r_.outcome = Outcome::kOutputError;
+    r_.message = e.what();
+    return false;
+  }
+  return true;
+}
+
+// The observations inside [t, t_next) and the integration to t_next; false when it ended the flight.
+bool FlightLoop::advance(double t, double t_next, const Sample& s) {
+  const std::vector<double>& times = options_.observe_times;
+  try {
+    // Frames and other observations inside this period see the same held input; they peek at a
+    // copy of the state, so the run's own integration is the same with or without them.
+    while (next_observe_ < times.size() && times[next_observe_] < t_next - 1e-12) {
+      const double to = times[next_observe_++];
+      const SimbodyModel::Snapshot snap = model_.peek(to > t + 1e-12 ? to : t, should_stop_);
+      if (options_.observer) options_.observer->on_observe(to, snap.x, s.input.sigma, snap.decorations);
+    }
+    if (!model_.advance_to(t_next, should_stop_)) {
+      stopped(t, "inside the integrator step after");
+      return false;
+    }
+  } catch (const std::exception& e) {
+    // Simbody gave up (for example a state so violent no step meets the accuracy): stop here.
+    r_.outcome = Outcome::kDiverged;
+    r_.message = "Simbody's integrator failed between t = " + std::to_string(t) + " s and " +
+                 std::to_string(t_next) + " s: " + e.what();
+    return false;
+  }
+  return true;
+}
+
+// An observation at the very end (t = duration) falls on the last sample.
+void FlightLoop::observe_last() {
+  const std::vector<double>& times = options_.observe_times;
+  while (r_.ok() && options_.observer && next_observe_ < times.size()) {
+    const double to = times[next_observe_++];
+    const SimbodyModel::Snapshot snap = model_.peek(model_.time());
+    options_.observer->on_observe(to, snap.x, r_.trajectory.back().input.sigma, snap.decorations);
+  }
+}
+
+RunResult FlightLoop::run() {
+  controller_.reset();
+  const double dt = scene_.simulation.dt;
+  const long N = scene_.simulation.samples() - 1;
   for (long i = 0; i <= N; ++i) {
     const double t = i * dt;
-    Sample s{t, model.state(), model.R_1in0(), {}, model.sigma(), {}};
-    if (const std::string d = divergence(s.x, t, scene.limits); !d.empty()) {
-      r.outcome = Outcome::kDiverged;
-      r.message = d;
-      break;
-    }
-    if (const std::string c = ground_crash(scene, t, s.x, s.R_1in0); !c.empty()) {
-      r.outcome = Outcome::kCrashed;
-      r.message = c;
-      break;
-    }
-    if (stop_signal()) {
-      stopped(t, "during the flight, at");
-      break;
-    }
-    try {
-      if (watchdog) watchdog->arm(t);
-      s.y = sensors.measure(i, s.x);
-      const Eigen::Vector4d ubar = controller.update(t, s.y);
-      if (watchdog) watchdog->disarm();
-      s.input = mixer.bound(ubar);
-      if (plant_mixer) {
-        // A plant's rotor saturates at its own sigma_max; u is what its kF and kM make of s.
-        for (int k = 0; k < 4; ++k)
-          if (s.input.s[k] > plant_mixer->s_max()) {
-            s.input.s[k] = plant_mixer->s_max();
-            s.input.sigma[k] = std::sqrt(s.input.s[k]);
-            s.input.clipped[k] = true;
-          }
-        s.input.u = plant_mixer->W() * s.input.s;
-      }
-      if (!model.motor_lag()) s.sigma = s.input.sigma;
-    } catch (const ControllerError& e) {
-      if (watchdog) watchdog->disarm();
-      r.outcome = Outcome::kControllerError;
-      r.message = e.what();
-      break;
-    }
-    for (int k = 0; k < 4; ++k) clipped[k] += s.input.clipped[k];
-    model.hold(s.input.sigma);
-    r.trajectory.push_back(s);
-    if (observer) {
-      try {
-        observer->on_sample(s);
-      } catch (const std::exception& e) {
-        r.outcome = Outcome::kOutputError;
-        r.message = e.what();
-        break;
-      }
-    }
-    if (i == N) break;
-    const double t_next = (i + 1) * dt;
-    try {
-      // Frames and other observations inside this period see the same held input; they peek at a
-      // copy of the state, so the run's own integration is the same with or without them.
-      while (next_observe < observe_times.size() && observe_times[next_observe] < t_next - 1e-12) {
-        const double to = observe_times[next_observe++];
-        const SimbodyModel::Snapshot snap = model.peek(to > t + 1e-12 ? to : t, should_stop);
-        if (observer) observer->on_observe(to, snap.x, s.input.sigma, snap.decorations);
-      }
-      if (!model.advance_to(t_next, should_stop)) {
-        stopped(t, "inside the integrator step after");
-        break;
-      }
-    } catch (const std::exception& e) {
-      // Simbody gave up (for example a state so violent no step meets the accuracy): stop here.
-      r.outcome = Outcome::kDiverged;
-      r.message = "Simbody's integrator failed between t = " + std::to_string(t) + " s and " +
-                  std::to_string(t_next) + " s: " + e.what();
-      break;
-    }
+    Sample s{t, model_.state(), model_.R_1in0(), {}, model_.sigma(), {}};
+    if (ended_before_control(s) || !control(i, s) || !record(s) || i == N) break;
+    if (!advance(t, (i + 1) * dt, s)) break;
   }
-  // An observation at the very end (t = duration) falls on the last sample.
-  while (r.ok() && observer && next_observe < observe_times.size()) {
-    const double to = observe_times[next_observe++];
-    const SimbodyModel::Snapshot snap = model.peek(model.time());
-    observer->on_observe(to, snap.x, r.trajectory.back().input.sigma, snap.decorations);
-  }
-  const double n = std::max<size_t>(r.trajectory.size(), 1);
-  for (int k = 0; k < 4; ++k) r.saturation_fraction[k] = clipped[k] / n;
-  r.integrator_steps = model.steps_taken();
-  r.wall_time_s = wall();
-  return r;
+  observe_last();
+  const double n = std::max<size_t>(r_.trajectory.size(), 1);
+  for (int k = 0; k < 4; ++k) r_.saturation_fraction[k] = clipped_[k] / n;
+  r_.integrator_steps = model_.steps_taken();
+  r_.wall_time_s = wall();
+  return r_;
+}
+
+}  // namespace
+
+RunResult simulate(const Scene& scene, Controller& controller, const FlightOptions& options) {
+  return FlightLoop(scene, controller, options).run();
+}
+
+RunResult simulate(const Scene& scene, Controller& controller, RunObserver* observer,
+                   const std::vector<double>& observe_times, const StuckHandler& on_stuck,
+                   const Vehicle* onboard) {
+  FlightOptions options;
+  options.observer = observer;
+  options.observe_times = observe_times;
+  options.on_stuck = on_stuck;
+  options.onboard = onboard;
+  return simulate(scene, controller, options);
 }
 
 }  // namespace hummingbird

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -93,13 +94,28 @@ class ControllerWatchdog {
   std::unique_ptr<Impl> impl_;
 };
 
-// observe_times must be increasing and inside [0, duration]. Without on_stuck no watchdog runs
-// (the controller's time limit is then not enforced). onboard: the vehicle the onboard mixer
-// (W^-1 and the bound on s) believes in, when it is not the one flown, scene.vehicle (model error:
-// a sweep's plant); the plant's rotors still saturate at its own sigma_max, and u is W_plant s.
-RunResult simulate(const Scene& scene, ControllerPlugin::Instance& controller,
-                   RunObserver* observer = nullptr, const std::vector<double>& observe_times = {},
-                   const StuckHandler& on_stuck = nullptr, const Vehicle* onboard = nullptr);
+// What a flight is given besides its scene and controller.
+struct FlightOptions {
+  // Sees every sample, and the state at each of observe_times (increasing, inside [0, duration]).
+  RunObserver* observer = nullptr;
+  std::vector<double> observe_times;
+  // Without on_stuck no watchdog runs (the controller's time limit is then not enforced) and a plugin
+  // that ends the process ends it: both act on the whole process, so only a command sets it.
+  StuckHandler on_stuck;
+  // The vehicle the onboard mixer (W^-1 and the bound on s) believes in, when it is not the one flown,
+  // scene.vehicle (model error: a sweep's plant); the plant's rotors still saturate at its own
+  // sigma_max, and u is W_plant s.
+  const Vehicle* onboard = nullptr;
+  // A caller's stop flag, polled as a stop request (flight/stop.h) is: set, the flight ends as
+  // kInterrupted with signal 0 at the next sample or inside the integrator step.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+RunResult simulate(const Scene& scene, Controller& controller, const FlightOptions& options);
+// The same, the options given one by one.
+RunResult simulate(const Scene& scene, Controller& controller, RunObserver* observer = nullptr,
+                   const std::vector<double>& observe_times = {}, const StuckHandler& on_stuck = nullptr,
+                   const Vehicle* onboard = nullptr);
 
 // The rotors' spin rates at t = 0: with motor lag the vehicle's hover spin rates (it was hovering
 // before the flight began), else zero (the held command takes over at once).

@@ -35,6 +35,18 @@ struct ControllerError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A controller as a flight drives it: reset() once before the first sample, then update() at every
+// sample with what the sensors hand it. A plugin's instance is one; a caller of the library
+// (api/hummingbird/api.h) may fly any object of its own, in process.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual void reset() {}
+  // ubar, the desired input (u1, u2, u3 in N m, u4 in N), for the state y at t. Throws
+  // ControllerError (or any std::exception, reported as a controller error) when it cannot give one.
+  virtual Eigen::Vector4d update(double t, const State12& y) = 0;
+};
+
 struct PluginInfo {
   std::string name;  // As the plugin reports it.
   std::string path;  // Where it was found.
@@ -81,14 +93,14 @@ class ControllerPlugin {
   const std::string& description() const { return description_; }
 
   // A controller instance; several may live at once (the comparator's closed-loop mode runs two).
-  class Instance {
+  class Instance : public Controller {
    public:
-    ~Instance();
+    ~Instance() override;
     Instance(const Instance&) = delete;
     Instance& operator=(const Instance&) = delete;
-    void reset();  // Throws ControllerError.
+    void reset() override;  // Throws ControllerError.
     // One sample: ubar for state x at t. Throws ControllerError on an error code or a non-finite ubar.
-    Eigen::Vector4d update(double t, const State12& x);
+    Eigen::Vector4d update(double t, const State12& x) override;
 
    private:
     friend class ControllerPlugin;

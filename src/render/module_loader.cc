@@ -1,5 +1,6 @@
 // The loader of the OSMesa module (hummingbird_render.so): where it is looked for (the build's own
-// folder for a program of the build tree, the install's own lib/hummingbird for an installed one),
+// folder for a library of the build tree, the install's own lib/hummingbird for an installed one,
+// both from the folder of the file holding the library: host/home.h),
 // and the checks made on the file before dlopen() runs any of its code, as for controller plugins
 // (host/plugin_file.h): a regular file, an ELF shared object for this CPU whose loadable segments lie
 // in the file, and the version string read from the file. Only then is it loaded.
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "host/home.h"
 #include "host/plugin_file.h"
 #include "render/renderer.h"
 
@@ -25,14 +27,6 @@ std::atomic<bool> g_loaded{false};
 constexpr const char* kModuleName = "hummingbird_render.so";
 constexpr const char* kVersionSymbol = "hb_render_module_abi";
 constexpr const char* kWantedVersion = "hummingbird " HB_VERSION;
-
-std::string exe_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  std::string path(buf, static_cast<size_t>(n));
-  return path.substr(0, path.find_last_of('/'));
-}
 
 std::string canonical(const std::string& p) {
   char buf[PATH_MAX];
@@ -64,7 +58,7 @@ std::string refusal(const std::string& path) {
 CreateFn open_module() {
   std::string tried;
   bool any_there = false;
-  for (const std::string& path : render_module_paths(exe_dir())) {
+  for (const std::string& path : render_module_paths(library_dir())) {
     std::string why = refusal(path);
     if (why.empty()) {
       void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);

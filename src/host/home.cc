@@ -1,0 +1,49 @@
+#include "host/home.h"
+
+#include <dlfcn.h>
+#include <limits.h>
+#include <link.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+namespace hummingbird {
+namespace {
+
+std::string canonical(const std::string& path) {
+  char buf[PATH_MAX];
+  return ::realpath(path.c_str(), buf) ? std::string(buf) : path;
+}
+
+std::string folder_of(const std::string& file) {
+  const std::string path = canonical(file);
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+}
+
+std::string executable() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  return n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string(".");
+}
+
+}  // namespace
+
+std::string library_dir() {
+  Dl_info info{};
+  link_map* map = nullptr;
+  // The link map names the shared object; the main program's has an empty name.
+  if (::dladdr1(reinterpret_cast<void*>(&library_dir), &info, reinterpret_cast<void**>(&map),
+                RTLD_DL_LINKMAP) != 0 &&
+      map && map->l_name && map->l_name[0] != '\0')
+    return folder_of(map->l_name);
+  return folder_of(executable());
+}
+
+std::string shipped_root() {
+  const std::string dir = library_dir(), build = canonical(HB_BUILD_DIR);
+  const bool in_build = dir == build || (dir.size() > build.size() && dir.compare(0, build.size(), build) == 0 &&
+                                         dir[build.size()] == '/');
+  return in_build ? build : dir;
+}
+
+}  // namespace hummingbird

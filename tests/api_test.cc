@@ -1,0 +1,241 @@
+// libhummingbird's API without the command line: this program links hb_api alone (no src/app) and
+// loads, edits, flies, writes, analyzes, compares and sweeps through api/hummingbird/api.h. The hover
+// flight it writes must be the bytes `hummingbird run scenes/hover.yaml` writes
+// (tests/data/hover_state_csv.sha256), so the two front ends cannot drift apart.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hummingbird/api.h"
+#include "provenance/provenance.h"
+
+namespace hummingbird {
+namespace {
+namespace fs = std::filesystem;
+
+std::string hover_path() { return api::shipped("scenes/hover.yaml"); }
+
+std::string committed_hover_hash() {
+  std::ifstream in(std::string(HB_SOURCE_DIR) + "/tests/data/hover_state_csv.sha256");
+  std::string hash;
+  in >> hash;
+  return hash;
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("hb_api_test_" + std::to_string(::getpid()));
+  TempDir() { fs::remove_all(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+TEST(Api, ShippedSceneIsFoundFromTheLibrary) {
+  EXPECT_TRUE(fs::is_regular_file(hover_path())) << hover_path();
+  EXPECT_EQ(api::shipped("/no/such/scene.yaml"), "/no/such/scene.yaml");
+  EXPECT_FALSE(api::home().empty());
+}
+
+TEST(Api, HoverFlightWritesTheCommandLinesBytes) {
+  const api::SceneFile file = api::SceneFile::load(hover_path());
+  const api::Flight flight = api::fly(file.scene());
+  ASSERT_TRUE(flight.result.ok()) << flight.result.message;
+  EXPECT_EQ(flight.controller, "lqr_hover");
+  EXPECT_EQ(static_cast<long>(flight.result.trajectory.size()), file.scene().simulation.samples());
+  EXPECT_TRUE(flight.target.reached);
+  TempDir dir;
+  const api::Written w = api::write_flight(flight, dir.path.string());
+  EXPECT_EQ(w.frames, 0);
+  EXPECT_EQ(sha256_file((dir.path / "state.csv").string()), committed_hover_hash());
+  std::ifstream summary(dir.path / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(summary);
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["target"]["reached"], true);
+  EXPECT_FALSE(j["provenance"]["plugins"].empty());
+}
+
+TEST(Api, ArraysAreTheFlightSampleBySample) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 1.0);
+  api::FlightArrays arrays;
+  api::FlyOptions options;
+  options.observers = {&arrays};
+  const api::Flight flight = api::fly(file.scene(), options);
+  ASSERT_EQ(arrays.size(), 101);
+  const Eigen::MatrixXd x = arrays.x(), s = arrays.s(), u = arrays.u();
+  ASSERT_EQ(x.rows(), 101);
+  ASSERT_EQ(x.cols(), 12);
+  for (long i = 0; i < arrays.size(); ++i) {
+    const Sample& k = flight.result.trajectory[static_cast<size_t>(i)];
+    EXPECT_EQ(arrays.t()(i), k.t);
+    EXPECT_EQ(x.row(i).transpose(), k.x);
+    EXPECT_EQ(s.row(i).transpose(), k.input.s);
+    EXPECT_EQ(u.row(i).transpose(), k.input.u);
+  }
+  // The homework's x0 has theta = (0.1, 0.1, 0.1) rad at the start; the LQR brings it to hover.
+  EXPECT_NEAR(x(0, kTheta), file.scene().x0(kTheta), 0);
+  EXPECT_LT(std::abs(x(100, kTheta)), std::abs(x(0, kTheta)));
+}
+
+TEST(Api, SetUsesTheSweepKeySyntaxAndChecksAgain) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("initial_state.theta_deg[1]", 20.0);
+  EXPECT_NEAR(file.scene().x0(kTheta + 1), 20 * M_PI / 180, 1e-15);
+  file.set("vehicle.mass", "0.9");
+  EXPECT_EQ(file.scene().vehicle.m, 0.9);
+  try {
+    file.set("vehicle.mass", "-1");
+    FAIL() << "a negative mass was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), hover_path());
+    EXPECT_NE(std::string(e.what()).find("vehicle.mass"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(file.scene().vehicle.m, 0.9);  // Unchanged by the refused edit.
+  try {
+    file.set("simulation.durration", "3");
+    FAIL() << "a misspelt key was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("durration"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(file.set("initial_state.o[x]", "1"), InputError);
+  EXPECT_THROW(file.set("simulation.duration", std::nan("")), InputError);
+}
+
+TEST(Api, BadSceneFileNamesFileKeyAndLine) {
+  try {
+    api::SceneFile::parse("simulation:\n  dt: -0.01\n", "mine.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "mine.yaml");
+    EXPECT_EQ(e.key(), "simulation.dt");
+    EXPECT_EQ(e.line(), 2);
+  }
+  api::SceneFile file = api::SceneFile::parse("controller:\n  plugin: no_such_controller\n", "mine.yaml");
+  try {
+    api::fly(file.scene());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "controller.plugin");
+    EXPECT_NE(std::string(e.what()).find("no_such_controller"), std::string::npos);
+  }
+}
+
+// A caller's own controller, in process: here one that hands every call on to the lqr_hover plugin,
+// so the flight must be the plugin's flight bit for bit.
+class Forwarding : public Controller {
+ public:
+  explicit Forwarding(Controller& inner) : inner_(inner) {}
+  void reset() override {
+    ++resets;
+    inner_.reset();
+  }
+  Eigen::Vector4d update(double t, const State12& y) override {
+    ++updates;
+    return inner_.update(t, y);
+  }
+  int resets = 0, updates = 0;
+
+ private:
+  Controller& inner_;
+};
+
+TEST(Api, OwnControllerFliesLikeThePlugin) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 2.0);
+  const api::Flight by_plugin = api::fly(file.scene());
+  api::ControllerOf lqr = api::make_controller(file.scene());
+  Forwarding mine(*lqr.instance);
+  const api::Flight own = api::fly(file.scene(), mine, "forwarding");
+  ASSERT_TRUE(own.result.ok()) << own.result.message;
+  EXPECT_EQ(mine.resets, 1);
+  EXPECT_EQ(mine.updates, 201);
+  ASSERT_EQ(own.result.trajectory.size(), by_plugin.result.trajectory.size());
+  for (size_t i = 0; i < own.result.trajectory.size(); ++i)
+    ASSERT_EQ(own.result.trajectory[i].x, by_plugin.result.trajectory[i].x) << "sample " << i;
+  EXPECT_EQ(own.summary()["controller"], "forwarding");
+}
+
+class Failing : public Controller {
+ public:
+  explicit Failing(double bad) : bad_(bad) {}
+  Eigen::Vector4d update(double t, const State12&) override {
+    if (t >= 0.5) {
+      if (std::isnan(bad_)) return Eigen::Vector4d::Constant(bad_);
+      throw std::runtime_error("sensor unplugged");
+    }
+    return Eigen::Vector4d(0, 0, 0, 9.81);
+  }
+
+ private:
+  double bad_;
+};
+
+TEST(Api, OwnControllerThatFailsIsAControllerError) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 2.0);
+  Failing throws(0);
+  const api::Flight a = api::fly(file.scene(), throws, "throws");
+  EXPECT_EQ(a.result.outcome, Outcome::kControllerError);
+  EXPECT_EQ(a.result.message, "sensor unplugged");
+  EXPECT_EQ(a.result.trajectory.size(), 50u);
+  Failing nan(std::nan(""));
+  const api::Flight b = api::fly(file.scene(), nan, "nan");
+  EXPECT_EQ(b.result.outcome, Outcome::kControllerError);
+  EXPECT_NE(b.result.message.find("non-finite ubar at t = 0.5 s"), std::string::npos) << b.result.message;
+}
+
+TEST(Api, StopFlagEndsTheFlightAtTheNextSample) {
+  const api::SceneFile file = api::SceneFile::load(hover_path());
+  std::atomic<bool> stop{false};
+  api::FlyOptions options;
+  options.stop = &stop;
+  long last = 0, total = 0;
+  options.progress = [&](double, long done, long all) {
+    last = done;
+    total = all;
+    if (done == 40) stop = true;
+  };
+  const api::Flight f = api::fly(file.scene(), options);
+  EXPECT_EQ(f.result.outcome, Outcome::kInterrupted);
+  EXPECT_EQ(f.result.signal, 0);
+  EXPECT_EQ(f.result.trajectory.size(), 40u);
+  EXPECT_EQ(last, 40);
+  EXPECT_EQ(total, file.scene().simulation.samples());
+  EXPECT_NE(f.result.message.find("stopped on request"), std::string::npos) << f.result.message;
+}
+
+TEST(Api, AnalyzeWorksTheHomework) {
+  const api::SceneFile file = api::SceneFile::load(hover_path());
+  const Analysis a = api::analyze(file.scene());
+  const Vehicle& v = file.scene().vehicle;
+  const double l = v.rotors[0].position.norm();
+  EXPECT_NEAR(a.det_W, 8 * l * l * std::pow(v.kF, 3) * v.kM, 1e-12 * std::abs(a.det_W));
+  EXPECT_NEAR(a.design.hover.u(3), v.m * v.g, 1e-12);
+  EXPECT_EQ(a.design.lqr.Kd.rows(), 4);
+  EXPECT_EQ(a.design.lqr.Kd.cols(), 12);
+  EXPECT_LT(a.design.lqr.spectral_radius, 1);
+  EXPECT_EQ(analysis_json(a)["Kd"].size(), 4u);
+}
+
+TEST(Api, CompareAgreesAndWritesItsFiles) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 2.0);
+  const CompareResult c = api::compare(file.scene(), "replay", 1e-6);
+  EXPECT_TRUE(c.passed()) << c.message;
+  EXPECT_LT(c.max_error[kPositionError], 1e-9);
+  EXPECT_EQ(c.rows.size(), 201u);
+  EXPECT_THROW(api::compare(file.scene(), "sideways"), InputError);
+  TempDir dir;
+  api::write_comparison(c, file.scene(), dir.path.string());
+  std::ifstream csv(dir.path / "compare.csv");
+  long lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 202);
+  std::ifstream json(dir.path / "compare.json");
+  EXPECT_EQ(nlohmann::json::parse(json)["passed"], true);
+}
+
+}  // namespace
+}  // namespace hummingbird
