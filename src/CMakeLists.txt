@@ -142,7 +142,8 @@ endif()
 # Processes and descriptors: child processes without a shell (ffmpeg, gnuplot), a fork-watched child
 # for a run or a sweep flight, descriptors 0-2. Used by the CLI, and by figures and media for their
 # child programs; never by a room that flies.
-add_library(hb_platform STATIC platform/child_process.cc platform/std_streams.cc platform/supervise.cc)
+add_library(hb_platform STATIC platform/child_process.cc platform/signals.cc platform/std_streams.cc
+  platform/supervise.cc)
 target_link_libraries(hb_platform PUBLIC hb_flight)
 target_compile_options(hb_platform PRIVATE ${HB_WARNINGS})
 
@@ -187,7 +188,9 @@ target_compile_definitions(hb_api PRIVATE HB_BUILD_DIR="${PROJECT_BINARY_DIR}" H
 add_library(hb_app STATIC
   app/analyze.cc
   app/compare.cc
-  app/commands.cc
+  app/plugins.cc
+  app/prepare.cc
+  app/run.cc
   app/sweep_command.cc)
 add_library(hummingbird::app ALIAS hb_app)
 target_link_libraries(hb_app PUBLIC hb_api hb_flight hb_sweep hb_cluster hb_provenance hb_comparator hb_media

@@ -11,11 +11,14 @@
 
 #include "app/commands.h"
 #include "output/writers.h"
+#include "platform/signals.h"
 #include "platform/std_streams.h"
 #include "cluster/cluster.h"
 #include "flight/stop.h"
 #include "host/home.h"
 
+
+namespace {
 
 // A positive, finite number (CLI11's own range check prints its 310-digit bound and lets NaN through).
 const CLI::Validator positive_finite(
@@ -57,6 +60,100 @@ const CLI::Validator job_count(
     },
     "JOBS");
 
+// Every subcommand's arguments, as CLI11 fills them.
+struct Options {
+  hummingbird::RunArgs run;
+  double duration = 0;
+  bool no_frames = false, no_movie = false, no_plots = false, quiet = false;
+  hummingbird::AnalyzeArgs analyze;
+  hummingbird::CompareArgs compare;
+  bool compare_no_plots = false;
+  bool show_skipped = false;
+  hummingbird::SweepArgs sweep;
+  bool sweep_quiet = false;
+  CLI::App *r = nullptr, *a = nullptr, *c = nullptr, *sw = nullptr;
+  CLI::Option* dur = nullptr;
+};
+
+void add_run(CLI::App& app, Options& o) {
+  auto* r = o.r =
+      app.add_subcommand("run", "simulate a scene; write state.csv, summary.json, frames, movie, plots");
+  r->add_option("scene", o.run.scene, "scene file (YAML)")->required();
+  r->add_option("--out", o.run.out, "output folder (default output/<scene name>)")->check(folder_name);
+  r->add_option("--controller", o.run.controller, "controller plugin name or path (overrides the scene)");
+  o.dur = r->add_option("--duration", o.duration, "flight time in s (overrides the scene)")->check(positive_finite);
+  r->add_flag("--no-frames", o.no_frames, "do not write frames/ (the movie is still made unless --no-movie)");
+  r->add_flag("--no-movie", o.no_movie, "do not encode movie.mp4");
+  r->add_flag("--no-plots", o.no_plots, "do not draw the six plots");
+  r->add_flag("--quiet", o.quiet, "no progress bar");
+  r->add_flag("--force", o.run.force,
+              "write into a folder that holds other files (they are left untouched; only an earlier run's "
+              "own files are replaced)");
+}
+
+void add_analyze_compare(CLI::App& app, Options& o) {
+  auto* a = o.a = app.add_subcommand("analyze", "walk through homework problems 1, 3 and 4 for a scene");
+  a->add_option("scene", o.analyze.scene, "scene file (YAML)")->required();
+  a->add_flag("--json", o.analyze.json, "print one JSON object instead of the walk-through");
+
+  auto* c = o.c = app.add_subcommand("compare", "check Simbody's flight against the hand-derived Euler-angle ODEs");
+  c->add_option("scene", o.compare.scene, "scene file (YAML)")->required();
+  c->add_option("--mode", o.compare.mode, "replay (same inputs) or closed-loop (own controller)")
+      ->check(CLI::IsMember({"replay", "closed-loop"}));
+  c->add_option("--tolerance", o.compare.tolerance, "largest error allowed in each measure's unit")
+      ->check(positive_finite);
+  c->add_option("--out", o.compare.out, "output folder (default output/<scene name>-compare-<mode>)")
+      ->check(folder_name);
+  c->add_option("--controller", o.compare.controller, "controller plugin name or path (overrides the scene)");
+  c->add_flag("--no-plots", o.compare_no_plots, "do not draw the error plot");
+  c->add_flag("--force", o.compare.force, "write into a folder that holds other files (left untouched)");
+}
+
+void add_plugins_sweep(CLI::App& app, Options& o) {
+  auto* pl = app.add_subcommand("plugins", "list the controller plugins found, and where");
+  pl->add_flag("--skipped", o.show_skipped, "also list the .so files that are not plugins, and why");
+
+  auto* sw = o.sw =
+      app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
+  sw->add_option("sweep", o.sweep.sweep, "sweep file (YAML)")->required();
+  sw->add_option("--jobs", o.sweep.jobs, "threads (default: every core)")->check(job_count);
+  sw->add_option("--out", o.sweep.out, "output folder (default output/<sweep name>)")->check(folder_name);
+  sw->add_flag("--resume", o.sweep.resume, "keep the finished flights of the folder's results; fly the rest");
+  sw->add_option("--keep", o.sweep.keep, "which flights get flights/<index>/ (default failures)")
+      ->check(CLI::IsMember({"failures", "all", "none"}));
+  sw->add_flag("--quiet", o.sweep_quiet, "no progress line");
+  sw->add_flag("--force", o.sweep.force, "write into a folder that holds other files (left untouched)");
+}
+
+// The parsed subcommand, run; its exit status.
+int dispatch(Options& o, const std::string& dir, std::string& who) {
+  using namespace hummingbird;
+  if (o.r->parsed()) {
+    who += " run";
+    if (*o.dur) o.run.duration = o.duration;
+    o.run.frames = !o.no_frames;
+    o.run.movie = !o.no_movie;
+    o.run.plots = !o.no_plots;
+    o.run.progress = !o.quiet;
+    return checked_stdout(cmd_run(o.run, dir), who.c_str());
+  }
+  if (o.a->parsed()) return checked_stdout(cmd_analyze(o.analyze, dir), "hummingbird analyze");
+  if (o.c->parsed()) {
+    who += " compare";
+    o.compare.plots = !o.compare_no_plots;
+    return checked_stdout(cmd_compare(o.compare, dir), who.c_str());
+  }
+  if (o.sw->parsed()) {
+    who += " sweep";
+    o.sweep.progress = !o.sweep_quiet;
+    return checked_stdout(cmd_sweep(o.sweep, dir), who.c_str());
+  }
+  who += " plugins";
+  return checked_stdout(cmd_plugins(dir, o.show_skipped), who.c_str());
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace hummingbird;
   // Before anything is opened: a closed stdout or stderr must not become our next file.
@@ -72,61 +169,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hummingbird ") + version() +
                                         (mpi.empty() ? "" : " (sweeps across MPI ranks: " + mpi + ")"));
   app.require_subcommand(1);
-
-  RunArgs run;
-  double duration = 0;
-  bool no_frames = false, no_movie = false, no_plots = false, quiet = false;
-  auto* r =
-      app.add_subcommand("run", "simulate a scene; write state.csv, summary.json, frames, movie, plots");
-  r->add_option("scene", run.scene, "scene file (YAML)")->required();
-  r->add_option("--out", run.out, "output folder (default output/<scene name>)")->check(folder_name);
-  r->add_option("--controller", run.controller, "controller plugin name or path (overrides the scene)");
-  auto* dur =
-      r->add_option("--duration", duration, "flight time in s (overrides the scene)")->check(positive_finite);
-  r->add_flag("--no-frames", no_frames, "do not write frames/ (the movie is still made unless --no-movie)");
-  r->add_flag("--no-movie", no_movie, "do not encode movie.mp4");
-  r->add_flag("--no-plots", no_plots, "do not draw the six plots");
-  r->add_flag("--quiet", quiet, "no progress bar");
-  r->add_flag("--force", run.force,
-              "write into a folder that holds other files (they are left untouched; only an earlier run's "
-              "own files are replaced)");
-
-  AnalyzeArgs analyze;
-  auto* a = app.add_subcommand("analyze", "walk through homework problems 1, 3 and 4 for a scene");
-  a->add_option("scene", analyze.scene, "scene file (YAML)")->required();
-  a->add_flag("--json", analyze.json, "print one JSON object instead of the walk-through");
-
-  CompareArgs compare;
-  bool compare_no_plots = false;
-  auto* c = app.add_subcommand("compare", "check Simbody's flight against the hand-derived Euler-angle ODEs");
-  c->add_option("scene", compare.scene, "scene file (YAML)")->required();
-  c->add_option("--mode", compare.mode, "replay (same inputs) or closed-loop (own controller)")
-      ->check(CLI::IsMember({"replay", "closed-loop"}));
-  c->add_option("--tolerance", compare.tolerance, "largest error allowed in each measure's unit")
-      ->check(positive_finite);
-  c->add_option("--out", compare.out, "output folder (default output/<scene name>-compare-<mode>)")
-      ->check(folder_name);
-  c->add_option("--controller", compare.controller, "controller plugin name or path (overrides the scene)");
-  c->add_flag("--no-plots", compare_no_plots, "do not draw the error plot");
-  c->add_flag("--force", compare.force, "write into a folder that holds other files (left untouched)");
-
-  bool show_skipped = false;
-  auto* pl = app.add_subcommand("plugins", "list the controller plugins found, and where");
-  pl->add_flag("--skipped", show_skipped, "also list the .so files that are not plugins, and why");
-
-  SweepArgs sweep;
-  bool sweep_quiet = false;
-  auto* sw =
-      app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
-  sw->add_option("sweep", sweep.sweep, "sweep file (YAML)")->required();
-  sw->add_option("--jobs", sweep.jobs, "threads (default: every core)")->check(job_count);
-  sw->add_option("--out", sweep.out, "output folder (default output/<sweep name>)")->check(folder_name);
-  sw->add_flag("--resume", sweep.resume, "keep the finished flights of the folder's results; fly the rest");
-  sw->add_option("--keep", sweep.keep, "which flights get flights/<index>/ (default failures)")
-      ->check(CLI::IsMember({"failures", "all", "none"}));
-  sw->add_flag("--quiet", sweep_quiet, "no progress line");
-  sw->add_flag("--force", sweep.force, "write into a folder that holds other files (left untouched)");
-
+  Options o;
+  add_run(app, o);
+  add_analyze_compare(app, o);
+  add_plugins_sweep(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -143,28 +189,7 @@ int main(int argc, char** argv) {
   const std::string dir = library_dir();  // Plugins, scenes and the render module are found from it.
   std::string who = "hummingbird";
   try {
-    if (r->parsed()) {
-      who += " run";
-      if (*dur) run.duration = duration;
-      run.frames = !no_frames;
-      run.movie = !no_movie;
-      run.plots = !no_plots;
-      run.progress = !quiet;
-      return checked_stdout(cmd_run(run, dir), who.c_str());
-    }
-    if (a->parsed()) return checked_stdout(cmd_analyze(analyze, dir), "hummingbird analyze");
-    if (c->parsed()) {
-      who += " compare";
-      compare.plots = !compare_no_plots;
-      return checked_stdout(cmd_compare(compare, dir), who.c_str());
-    }
-    if (sw->parsed()) {
-      who += " sweep";
-      sweep.progress = !sweep_quiet;
-      return checked_stdout(cmd_sweep(sweep, dir), who.c_str());
-    }
-    who += " plugins";
-    return checked_stdout(cmd_plugins(dir, show_skipped), who.c_str());
+    return dispatch(o, dir, who);
   } catch (const std::exception& e) {
     // Nothing should reach here; if something does, say what rather than abort.
     std::fprintf(stderr, "%s: internal error: %s\n", who.c_str(), e.what());

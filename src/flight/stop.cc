@@ -1,7 +1,9 @@
-// The handler writes two lock-free atomics; nothing else happens in signal context.
+// The stop request: two lock-free atomics that a signal handler (platform/signals.h), a caller of the
+// library or a rank told by rank 0 may set; everything else reads them.
 #include "flight/stop.h"
 
 #include <signal.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -15,24 +17,6 @@ std::atomic<pid_t> g_sender{0};     // The pid that sent g_signal (0 for request
 std::atomic<pid_t> g_forwarder{0};  // A supervising parent: its signals keep the sender as it was.
 static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
 static_assert(std::atomic<pid_t>::is_always_lock_free, "the sender must be lock-free");
-extern "C" void on_signal(int sig, siginfo_t* info, void*) {
-  const pid_t from = info ? info->si_pid : 0;
-  if (from == 0 || from != g_forwarder.load(std::memory_order_relaxed))
-    g_sender.store(from, std::memory_order_relaxed);
-  g_signal.store(sig, std::memory_order_relaxed);
-}
-
-// Catches sig unless it was inherited ignored (our own handler from an earlier call is replaced).
-void catch_unless_ignored(int sig) {
-  struct sigaction old {};
-  if (sigaction(sig, nullptr, &old) == 0 && !(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) return;
-  struct sigaction sa {};
-  sa.sa_sigaction = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_SIGINFO;  // No SA_RESTART: a blocking call in the main thread returns EINTR.
-  sigaction(sig, &sa, nullptr);
-}
-
 // A rank of an Open MPI launch, signalled by mpirun or its orted (they signal each rank's group).
 bool sent_by_mpirun() {
   const pid_t sender = g_sender.load(std::memory_order_relaxed);
@@ -46,13 +30,15 @@ bool sent_by_mpirun() {
 }
 }  // namespace
 
-void install_stop_handlers() {
+void record_stop(int sig, int sender) {
+  if (sender == 0 || sender != g_forwarder.load(std::memory_order_relaxed))
+    g_sender.store(sender, std::memory_order_relaxed);
+  g_signal.store(sig, std::memory_order_relaxed);
+}
+
+void clear_stop() {
   g_signal = 0;
   g_sender = 0;
-  catch_unless_ignored(SIGINT);
-  catch_unless_ignored(SIGTERM);
-  catch_unless_ignored(SIGHUP);  // The terminal closed: stop as for SIGTERM, keeping the results.
-  ::signal(SIGPIPE, SIG_IGN);
 }
 
 int stop_signal() { return g_signal.load(std::memory_order_relaxed); }

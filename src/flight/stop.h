@@ -1,19 +1,19 @@
-// Stop requests: SIGINT, SIGTERM and SIGHUP only record the signal (async-signal-safe); every long stage of
-// a run (the flight loop, an integrator period, rendering, plotting, encoding, the comparator's
-// reference) polls stop_signal() and ends within a fraction of a second. SIGPIPE is ignored, so a
-// child process that stops reading (ffmpeg, gnuplot) shows up as a write error, never as a kill.
-// A stop signal the process inherited as ignored (`nohup`, a shell script's `cmd &` for SIGINT) stays
-// ignored, as the one who started us asked.
+// Stop requests: the command line's handlers for SIGINT, SIGTERM and SIGHUP (platform/signals.h), a
+// library caller, or rank 0 telling a rank, only record the request here (async-signal-safe); every
+// long stage of a run (the flight loop, an integrator period, rendering, plotting, encoding, the
+// comparator's reference) polls stop_signal() and ends within a fraction of a second.
 #pragma once
 
 #include <string>
 
 namespace hummingbird {
 
-// Installs the handlers; call once at the start of a command, before any thread is started.
-void install_stop_handlers();
-// 0, or the signal (SIGINT, SIGTERM, SIGHUP) received since install_stop_handlers().
+// 0, or the signal (SIGINT, SIGTERM, SIGHUP) received since clear_stop().
 int stop_signal();
+// Records signal sig from process `sender` (0: unknown). Async-signal-safe: a handler calls it.
+void record_stop(int sig, int sender);
+// Forgets any stop request.
+void clear_stop();
 // For tests, and for a rank told by rank 0: as if the signal had arrived.
 void request_stop(int signal);
 // The signal as messages name it: "signal 15 (SIGTERM)". A SIGTERM that mpirun (or its orted) sent
