@@ -121,7 +121,7 @@ target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads
 target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
 # Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
-# the metrics of a flight and the thread pool. Writes no files; app/sweep_command.cc does.
+# the metrics of a flight and the thread pool. Writes no files; hb_sweep_job does.
 add_library(hb_sweep STATIC sweep/sweep.cc sweep/runner.cc)
 add_library(hummingbird::sweep ALIAS hb_sweep)
 target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVATE nlohmann_json::nlohmann_json
@@ -168,14 +168,31 @@ add_library(hb_comparator STATIC reference/comparator.cc)
 target_link_libraries(hb_comparator PUBLIC hb_flight hb_reference)
 target_compile_options(hb_comparator PRIVATE ${HB_WARNINGS})
 
+# A whole sweep as one call (sweep/sweep_job.h): the input checked on every rank, rank 0's output
+# folder, journal and --resume, the local pool, rank 0's dispatcher, a worker rank's outbox, the
+# flights in a watched child. Prints nothing, never exits: the CLI and the bindings stand on it.
+add_library(hb_sweep_job STATIC
+  sweep/sweep_job.cc
+  sweep/job_input.cc
+  sweep/job_output.cc
+  sweep/results.cc
+  sweep/pool.cc
+  sweep/dispatcher.cc
+  sweep/outbox.cc
+  sweep/supervisor.cc)
+add_library(hummingbird::sweep_job ALIAS hb_sweep_job)
+target_link_libraries(hb_sweep_job PUBLIC hb_sweep hb_output hb_cluster hb_provenance
+  PRIVATE hb_figures hb_platform nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(hb_sweep_job PRIVATE ${HB_WARNINGS})
+
 # The application: run / analyze / compare / plugins / sweep.
 add_library(hb_app STATIC
   app/analyze.cc
   app/compare.cc
   app/commands.cc
-  app/sweep_command.cc)
+  app/sweep.cc)
 add_library(hummingbird::app ALIAS hb_app)
-target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_cluster hb_provenance hb_comparator hb_media
+target_link_libraries(hb_app PUBLIC hb_flight hb_sweep hb_sweep_job hb_cluster hb_provenance hb_comparator hb_media
   hb_figures hb_output hb_platform nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads)
 target_compile_definitions(hb_app PRIVATE HB_VERSION="${HB_VERSION_STRING}")

@@ -24,7 +24,7 @@ namespace hummingbird {
 // controllers: the controllers' names, in the sweep's order.
 std::vector<std::string> sweep_plot_files(const Sweep& sweep, const std::vector<std::string>& controllers);
 
-// Reads DIR/results.csv (as sweep_command.cc writes it) and draws sweep_plot_files into DIR/plots.
+// Reads DIR/results.csv (as run_sweep, sweep/sweep_job.h, writes it) and draws sweep_plot_files into DIR/plots.
 // Never throws: a results.csv that cannot be read is a warning.
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
                              const std::string& dir);

@@ -3,7 +3,7 @@
 // The sweep file (YAML) names the base scene, the controllers, the axes that vary (a full grid, or
 // random samples from a seed), an optional plant error (what Simbody flies differs from what the
 // controller is handed) and the success criterion. Every problem is an InputError naming the sweep
-// file, line, column and key. This module writes no files: src/app/sweep_command.cc does.
+// file, line, column and key. This module writes no files: src/sweep/sweep_job.h does.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
