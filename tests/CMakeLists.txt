@@ -34,6 +34,8 @@ add_dependencies(model_test hover_feedforward abi_mismatch wrong_size no_entry c
   update_error nan_output throws)
 hb_test(sweep_test hb_sweep)
 add_dependencies(sweep_test lqr_hover pd_hover hover_feedforward slow)
+hb_test(sweep_api_test hb_sweep_job)
+add_dependencies(sweep_api_test lqr_hover)
 hb_test(provenance_test hb_provenance)
 add_dependencies(provenance_test lqr_hover)
 hb_test(host_test hb_host)

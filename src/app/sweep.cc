@@ -42,8 +42,9 @@ struct Console {
     last = now;
     const double rate = p.wall_s > 0 ? p.flown / p.wall_s : 0;
     const double eta = rate > 0 ? (p.to_fly - p.flown) / rate : 0;
-    std::fprintf(stderr, "\r%s: %ld/%ld flights, %ld failures, %.1f flights/s, ETA %ldm %02lds   ", p.name.c_str(),
-                 p.done, p.total, p.failures, rate, static_cast<long>(eta) / 60, static_cast<long>(eta) % 60);
+    std::fprintf(stderr, "\r%s: %ld/%ld flights, %ld failures, %.1f flights/s, ETA %ldm %02lds   ",
+                 p.name.c_str(), p.done, p.total, p.failures, rate, static_cast<long>(eta) / 60,
+                 static_cast<long>(eta) % 60);
     open = true;
   }
 };
@@ -51,13 +52,15 @@ struct Console {
 // The summary of a sweep whose results are in place.
 void print_summary(const SweepReport& r, Console& console) {
   if (r.kept_capped)
-    console.line("", "flights/ keeps the " + std::to_string(r.kept_cap) + " failing flights of lowest index of " +
-                         std::to_string(r.failures) + " (--keep all keeps every one)");
+    console.line("", "flights/ keeps the " + std::to_string(r.kept_cap) +
+                         " failing flights of lowest index of " + std::to_string(r.failures) +
+                         " (--keep all keeps every one)");
   console.close();
   const std::string ranks = r.ranks > 1 ? " on each of " + std::to_string(r.ranks) + " ranks" : "";
-  std::printf("%s: %s, %ld of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs%s)\n",
-              r.name.c_str(), r.status.c_str(), r.done, r.flights, r.failures, r.flown, r.wall_s,
-              r.wall_s > 0 ? r.flown / r.wall_s : 0.0, r.jobs, ranks.c_str());
+  std::printf(
+      "%s: %s, %ld of %ld flights (%ld failures), %ld flown in %.3f s wall (%.2f flights/s, %d jobs%s)\n",
+      r.name.c_str(), r.status.c_str(), r.done, r.flights, r.failures, r.flown, r.wall_s,
+      r.wall_s > 0 ? r.flown / r.wall_s : 0.0, r.jobs, ranks.c_str());
   std::printf("outputs: %s/results.csv, %s/sweep.json%s%s\n", r.shown.c_str(), r.shown.c_str(),
               r.flights_dir ? (", " + r.shown + "/flights/").c_str() : "",
               r.plots ? (", " + r.shown + "/plots/").c_str() : "");

@@ -14,12 +14,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cluster/cluster.h"
 #include "output/output_folder.h"
@@ -69,10 +68,10 @@ struct SweepJob {
   std::string shown, header;
   std::map<long, Row> rows;  // The finished rows, resumed ones first.
   long resumed = 0;
-  std::vector<long> todo;               // The flights left to fly, in index order.
-  std::unique_ptr<RowFile> journal;     // Every finished row as it comes, for a --resume after a kill.
-  long journaled = 0;                   // Rows written to it.
-  KeptFailures kept;                    // --keep failures: which of them have a folder.
+  std::vector<long> todo;            // The flights left to fly, in index order.
+  std::unique_ptr<RowFile> journal;  // Every finished row as it comes, for a --resume after a kill.
+  long journaled = 0;                // Rows written to it.
+  KeptFailures kept;                 // --keep failures: which of them have a folder.
   bool flights_dir = false;
   std::vector<std::string> warnings;       // sweep.json's, said at the end.
   std::vector<std::string> plugin_faults;  // The flights whose plugin ended the (child) process.
@@ -85,7 +84,7 @@ struct SweepJob {
   std::chrono::steady_clock::time_point start;
   double wall = 0;  // From start to the end's sweep.json.
   int jobs = 1;
-  std::string output_error;  // The first flights/ record that could not be written (a full disk).
+  std::string output_error;       // The first flights/ record that could not be written (a full disk).
   std::atomic<size_t> cursor{0};  // Rank 0: the next of todo to hand out.
   std::atomic<bool> halt{false};  // Take no new flights (the stop flag, another rank's stuck controller).
   // A stuck controller call (its thread cannot be given back): the first one's message, and whether
@@ -129,7 +128,8 @@ struct SweepJob {
 std::optional<SweepReport> check_input(SweepJob& job);
 // Collective: rank 0's verdict of every rank's (code, message); code 0 goes on. Bad input throws
 // (this rank's own `error` when rank 0 decides on it), a stop is a report.
-std::optional<SweepReport> agreed(SweepJob& job, int code, const std::string& message, std::exception_ptr error);
+std::optional<SweepReport> agreed(SweepJob& job, int code, const std::string& message,
+                                  std::exception_ptr error);
 // job_output.cc: rank 0 opens the output folder and takes the finished rows of --resume; every rank
 // then knows the flights left (std::nullopt) or the stop that ended it.
 std::optional<SweepReport> open_output(SweepJob& job);

@@ -117,7 +117,8 @@ void read_input(SweepJob& job, std::string* stage) {
     for (const auto* list : {&job.sweep.base.warnings, &job.sweep.warnings})
       for (const auto& w : *list) job.warn(w);
   if (!job.sweep.scene_installed.empty() && job.root)
-    job.say("'" + job.sweep.scene_installed + "' is not there; using the installed scene " + job.sweep.scene_path);
+    job.say("'" + job.sweep.scene_installed + "' is not there; using the installed scene " +
+            job.sweep.scene_path);
   for (size_t c = 0; c < job.sweep.controllers.size(); ++c) load_controller(job, c, stage);
   for (const auto& p : job.plugins) job.row_names.push_back(csv_safe(p->name()));
 }
@@ -159,7 +160,8 @@ Provenance sweep_provenance(const Sweep& s, const std::vector<std::unique_ptr<Co
 
 }  // namespace
 
-std::optional<SweepReport> agreed(SweepJob& job, int code, const std::string& message, std::exception_ptr error) {
+std::optional<SweepReport> agreed(SweepJob& job, int code, const std::string& message,
+                                  std::exception_ptr error) {
   int verdict = code;
   std::string text = message;
   int from = 0;

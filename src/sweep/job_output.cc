@@ -206,7 +206,8 @@ void salvage_kept(SweepJob& job) {
 namespace {
 
 // sweep.json, but for its plots and warnings.
-nlohmann::json sweep_summary(SweepJob& job, const std::string& status, const std::string& message, double wall) {
+nlohmann::json sweep_summary(SweepJob& job, const std::string& status, const std::string& message,
+                             double wall) {
   nlohmann::json j;
   j["version"] = version();
   j["sweep"] = resolved_sweep(job.sweep, job.plugins);

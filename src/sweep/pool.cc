@@ -44,7 +44,8 @@ void keep_flight(SweepJob& job, const FlightRecord& rec, const FlightScenes& f, 
 void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
   Row row = make_row(rec, job.row_names[rec.controller]);
   if (f && r && keeps(job, row) &&
-      make_room(job, rec.index, job.root ? fs::path(job.folder->staging()) / "flights" : fs::path(job.scratch)))
+      make_room(job, rec.index,
+                job.root ? fs::path(job.folder->staging()) / "flights" : fs::path(job.scratch)))
     keep_flight(job, rec, *f, *r);
   if (job.root) {
     add_row(job, rec.index, std::move(row));
@@ -80,12 +81,14 @@ void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const
       message += so_far.message;
     } else if (ended_the_process(so_far.message)) {
       record(job, rec, &f, &so_far);
-      message += "controller '" + job.name_of(rec.controller) + "' " + so_far.message +
-                 "; recorded as controller_error and the sweep stops here: --resume flies the remaining flights";
+      message +=
+          "controller '" + job.name_of(rec.controller) + "' " + so_far.message +
+          "; recorded as controller_error and the sweep stops here: --resume flies the remaining flights";
     } else {
       record(job, rec, &f, &so_far);
-      message += "controller '" + job.name_of(rec.controller) + "': " + so_far.message +
-                 "; the sweep stops here (the stuck call cannot be ended): --resume flies the remaining flights";
+      message +=
+          "controller '" + job.name_of(rec.controller) + "': " + so_far.message +
+          "; the sweep stops here (the stuck call cannot be ended): --resume flies the remaining flights";
     }
     if (job.stuck.empty()) {
       job.stuck = message;
@@ -129,7 +132,8 @@ void add_row(SweepJob& job, long index, Row row) {
   if (job.cb.progress) job.cb.progress(done, total);
   if (job.cb.progress_detail) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
-    job.cb.progress_detail({job.sweep.name, done, total, job.failures, job.finished, static_cast<long>(job.todo.size()), wall});
+    job.cb.progress_detail(
+        {job.sweep.name, done, total, job.failures, job.finished, static_cast<long>(job.todo.size()), wall});
   }
 }
 
@@ -158,7 +162,9 @@ void set_up_pool(SweepJob& job) {
   // A plugin that ends the process: its flight's row goes into the journal first (a dup of the
   // journal's descriptor, so it stays valid even if the journal is closed after an error).
   opts.fault_fd = job.root && job.journal ? ::dup(job.journal->fd()) : -1;
-  opts.fault_row = [&job](const FlightRecord& rec) { return make_row(rec, job.row_names[rec.controller]).text; };
+  opts.fault_row = [&job](const FlightRecord& rec) {
+    return make_row(rec, job.row_names[rec.controller]).text;
+  };
 }
 
 void start_pool(SweepJob& job) {

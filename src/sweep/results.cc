@@ -15,7 +15,6 @@
 namespace hummingbird {
 namespace fs = std::filesystem;
 
-
 std::string fingerprint(const Sweep& s) {
   uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sweep file and the base scene.
   for (const std::string* text : {&s.text, &s.scene_text}) {
@@ -163,7 +162,8 @@ std::string kept_size_note(const Sweep& sweep, const std::string& keep, const st
   const double flight_mb = rows * kStateRowBytes / 1e6;
   const long n = keep == "all" ? sweep.flights() : std::min<long>(sweep.flights(), kMaxKeptFailures);
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%s each, up to %s)",
+  std::snprintf(buf, sizeof buf,
+                "%ld flights of about %ld samples; %s/flights/ keeps %s %ld (%s each, up to %s)",
                 sweep.flights(), rows, shown.c_str(),
                 keep == "all" ? "every flight:" : "the failing flights of lowest index, at most", n,
                 size_text(flight_mb).c_str(), size_text(n * flight_mb).c_str());
@@ -286,7 +286,8 @@ nlohmann::json controller_tally(long done, long ok, const nlohmann::json& verdic
 
 }  // namespace
 
-void add_tallies(nlohmann::json& j, const std::vector<const Row*>& rows, const std::vector<std::string>& names) {
+void add_tallies(nlohmann::json& j, const std::vector<const Row*>& rows,
+                 const std::vector<std::string>& names) {
   nlohmann::json counts = nlohmann::json::object();
   nlohmann::json verdicts = no_verdicts();
   std::vector<nlohmann::json> verdicts_of(names.size(), no_verdicts());

@@ -7,12 +7,11 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "host/plugin_host.h"
 #include "sweep/runner.h"
@@ -41,7 +40,8 @@ std::string csv_safe(std::string s);
 Row make_row(const FlightRecord& rec, const std::string& name);
 // A whole results.csv row (without its '\n') read back. A row that is not one this sweep could have
 // written for its index, or holds a control character, is none. names: the csv_safe names.
-std::optional<Row> parse_row(const std::string& line, const Sweep& sweep, const std::vector<std::string>& names);
+std::optional<Row> parse_row(const std::string& line, const Sweep& sweep,
+                             const std::vector<std::string>& names);
 long row_index(const std::string& text);
 
 // FNV-1a over the sweep file and the base scene, as sweep.json's "fingerprint".
@@ -66,8 +66,8 @@ class KeptFailures {
 
 // flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all. Throws
 // OutputError.
-void write_flight_record(const std::filesystem::path& dir, const FlightScenes& f, const std::string& controller,
-                         const RunResult& r, const nlohmann::json& provenance);
+void write_flight_record(const std::filesystem::path& dir, const FlightScenes& f,
+                         const std::string& controller, const RunResult& r, const nlohmann::json& provenance);
 // A file's bytes; throws OutputError.
 std::string read_whole(const std::filesystem::path& path);
 
@@ -77,6 +77,7 @@ std::string kept_size_note(const Sweep& sweep, const std::string& keep, const st
 // sweep.json's "sweep": the sweep as resolved (controllers by name and path, axes, plant).
 nlohmann::json resolved_sweep(const Sweep& s, const std::vector<std::unique_ptr<ControllerPlugin>>& plugins);
 // sweep.json's "counts", "verdicts" and "controllers" of the rows.
-void add_tallies(nlohmann::json& j, const std::vector<const Row*>& rows, const std::vector<std::string>& names);
+void add_tallies(nlohmann::json& j, const std::vector<const Row*>& rows,
+                 const std::vector<std::string>& names);
 
 }  // namespace hummingbird

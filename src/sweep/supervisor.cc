@@ -20,7 +20,8 @@ size_t take_journaled(SweepJob& job) {
   std::string line;
   for (int k = 0; k < 2 && std::getline(jin, line);) ++k;  // The fingerprint and the header.
   while (std::getline(jin, line) && !jin.eof())
-    if (std::optional<Row> r = parse_row(line, job.sweep, job.row_names); r && !job.rows.count(row_index(line))) {
+    if (std::optional<Row> r = parse_row(line, job.sweep, job.row_names);
+        r && !job.rows.count(row_index(line))) {
       job.failures += r->failure();
       ++job.finished;
       ++job.journaled;
@@ -83,8 +84,8 @@ std::optional<SweepReport> supervise_flights(SweepJob& job) {
     } else if (!explained && !blame_first_unfinished(job, end)) {
       // It died outside any flight: say so and keep the journal rather than try for ever.
       job.say("the flights' process ended (" + end.how() + ") after its last flight; the " +
-              std::to_string(job.journaled) + " finished flights are kept in '" + job.folder->staging() + "/" +
-              kJournal + "': run the same command with --resume to finish");
+              std::to_string(job.journaled) + " finished flights are kept in '" + job.folder->staging() +
+              "/" + kJournal + "': run the same command with --resume to finish");
       return child_ended(job, kSweepRunFailed);
     }
     job.todo.clear();

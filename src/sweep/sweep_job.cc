@@ -87,9 +87,10 @@ SweepReport end_sweep(SweepJob& job, const std::string& missing) {
     report.exit_status = kSweepRunFailed;
   } else {
     fill_summary(job, report, "completed", finish(job, "completed", ""));
-    report.exit_status = !report.written || !job.plugin_faults.empty() ? kSweepRunFailed  // A plugin ended it.
-                         : job.plot_signal                              ? 128 + job.plot_signal
-                                                                        : 0;
+    report.exit_status = !report.written || !job.plugin_faults.empty()
+                             ? kSweepRunFailed  // A plugin ended it.
+                         : job.plot_signal ? 128 + job.plot_signal
+                                           : 0;
   }
   return report;
 }
@@ -99,7 +100,8 @@ SweepReport fly(std::unique_ptr<SweepJob> owned) {
   SweepJob& job = *owned;
   for (const auto& [i, r] : job.rows) job.failures += r.failure();
   job.start = std::chrono::steady_clock::now();
-  job.jobs = job.req.jobs > 0 ? job.req.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  job.jobs =
+      job.req.jobs > 0 ? job.req.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (job.root) salvage_kept(job);
   make_scratch(job);
   set_up_pool(job);

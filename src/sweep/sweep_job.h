@@ -61,15 +61,15 @@ struct SweepInputError : std::runtime_error {
 };
 
 struct SweepReport {
-  int exit_status = 0;     // What the command returns: 0, 1 (a failure at the end), 128 + a signal.
-  int signal = 0;          // The stop request that ended it early, or 0.
-  bool stopped = false;    // Ended early: a signal, the stop flag, a stuck controller or a lost rank.
-  std::string message;     // Nothing written (a stop before the first flight): why, else "".
-  bool written = false;    // results.csv and sweep.json are in place: the summary below holds.
-  std::string status;      // sweep.json's: completed | interrupted | stopped | output_error.
+  int exit_status = 0;   // What the command returns: 0, 1 (a failure at the end), 128 + a signal.
+  int signal = 0;        // The stop request that ended it early, or 0.
+  bool stopped = false;  // Ended early: a signal, the stop flag, a stuck controller or a lost rank.
+  std::string message;   // Nothing written (a stop before the first flight): why, else "".
+  bool written = false;  // results.csv and sweep.json are in place: the summary below holds.
+  std::string status;    // sweep.json's: completed | interrupted | stopped | output_error.
   // The summary line.
-  std::string name;        // The sweep's.
-  std::string shown;       // The output folder as the user gave it.
+  std::string name;   // The sweep's.
+  std::string shown;  // The output folder as the user gave it.
   long done = 0, flights = 0, failures = 0, flown = 0;
   double wall_s = 0;
   int jobs = 0, ranks = 1;
