@@ -237,5 +237,53 @@ TEST(Api, CompareAgreesAndWritesItsFiles) {
   EXPECT_EQ(nlohmann::json::parse(json)["passed"], true);
 }
 
+std::string committed_tiny_hash() {
+  std::ifstream in(std::string(HB_SOURCE_DIR) + "/tests/data/shipped_sweeps.sha256");
+  for (std::string hash, file; in >> hash >> file;)
+    if (file.find("tiny/results.csv") != std::string::npos) return hash;
+  return "";
+}
+
+TEST(Api, SweepWritesTheShippedBytes) {
+  TempDir dir;
+  SweepRequest request;
+  request.sweep = api::shipped("sweeps/tiny.yaml");
+  request.out = (dir.path / "tiny").string();
+  request.jobs = 2;
+  std::vector<long> done;
+  SweepCallbacks callbacks;
+  callbacks.progress = [&](long d, long total) {
+    done.push_back(d);
+    EXPECT_EQ(total, 9);
+  };
+  const SweepReport r = api::sweep(request, callbacks);
+  EXPECT_EQ(r.exit_status, 0) << r.message;
+  ASSERT_EQ(r.rows.size(), 9u);
+  EXPECT_EQ(done.back(), 9);
+  ASSERT_FALSE(committed_tiny_hash().empty());
+  EXPECT_EQ(sha256_file(request.out + "/results.csv"), committed_tiny_hash());
+}
+
+TEST(Api, SweepStopFlagEndsTheRunningFlight) {
+  TempDir dir;
+  SweepRequest request;
+  request.sweep = api::shipped("sweeps/tiny.yaml");
+  request.out = (dir.path / "tiny").string();
+  request.jobs = 1;
+  std::atomic<bool> stop{false};
+  SweepCallbacks callbacks;
+  callbacks.stop = &stop;
+  callbacks.progress = [&](long d, long) {
+    if (d == 1) stop = true;
+  };
+  const SweepReport r = api::sweep(request, callbacks);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(r.rows.size(), 1u);
+  request.resume = true;
+  const SweepReport rest = api::sweep(request);
+  EXPECT_EQ(rest.rows.size(), 9u);
+  EXPECT_EQ(sha256_file(request.out + "/results.csv"), committed_tiny_hash());
+}
+
 }  // namespace
 }  // namespace hummingbird

@@ -141,6 +141,7 @@ void set_up_pool(SweepJob& job) {
   RunnerOptions& opts = job.opts;
   opts.jobs = job.jobs;
   opts.halt = &job.halt;
+  opts.stop = job.cb.stop;
   if (job.root)
     opts.next = [&job](long* index) {
       if (job.caller_stopped()) return false;

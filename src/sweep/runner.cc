@@ -34,7 +34,7 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
   const long points = sweep.points();
 
   const auto worker = [&] {
-    while (!stop_signal() && !(options.halt && *options.halt)) {
+    while (!stop_signal() && !(options.halt && *options.halt) && !(options.stop && *options.stop)) {
       long index = 0;
       if (options.next) {
         if (!options.next(&index)) break;
@@ -104,7 +104,11 @@ RunnerSummary run_flights(const Sweep& sweep, const std::vector<const Controller
         options.on_hung(flight_record(sweep, f, so_far), f, so_far, so_far.signal);
       };
       // The mixer onboard is the nominal vehicle's, as the controller is: the error is all the plant's.
-      const RunResult r = simulate(f.plant, *controller, nullptr, {}, on_stuck, &f.nominal.vehicle);
+      FlightOptions flight;
+      flight.on_stuck = on_stuck;
+      flight.onboard = &f.nominal.vehicle;
+      flight.stop = options.stop;  // The caller's stop flag ends a running flight too.
+      const RunResult r = simulate(f.plant, *controller, flight);
       if (r.outcome == Outcome::kInterrupted) continue;  // Not done: --resume flies it again.
       options.on_done(flight_record(sweep, f, r), &f, &r);
       ++done;

@@ -33,6 +33,9 @@ struct RunnerOptions {
   int jobs = 1;
   // When set and true, no new flight is taken (the running ones end normally and are reported).
   const std::atomic<bool>* halt = nullptr;
+  // A caller's stop flag: as halt, and a running flight ends at its next sample (it is not done:
+  // --resume flies it again).
+  const std::atomic<bool>* stop = nullptr;
   // When set, the flights come from here instead of `indices`: the next index, or false when there
   // are no more (it may wait for one). Called on the worker threads, concurrently.
   std::function<bool(long* index)> next;

@@ -28,6 +28,7 @@
 #include "render/media.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
+#include "sweep/sweep_job.h"
 
 namespace hummingbird::api {
 
@@ -153,5 +154,12 @@ CompareResult compare(const Scene& scene, const std::string& mode = "replay", do
 // compare.csv and compare.json (and plots/compare_errors.png with plots) into dir.
 std::vector<std::string> write_comparison(const CompareResult& c, const Scene& scene, const std::string& dir,
                                           bool plots = false);
+
+// A sweep (sweep/sweep_job.h): many flights of one scene into an output folder, results.csv in index
+// order, sweep.json, the maps. Plugins and installed scenes are found from the library (an empty
+// plugin_dir or data_dir); progress, warnings and notes go to the callbacks, and the stop flag ends
+// it with every finished flight kept (a later request with resume flies the rest). Never forks:
+// request.supervise is the command line's.
+SweepReport sweep(SweepRequest request, const SweepCallbacks& callbacks = {});
 
 }  // namespace hummingbird::api
