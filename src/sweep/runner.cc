@@ -25,104 +25,154 @@ FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunR
   return rec;
 }
 
+namespace {
+
+// The workers' shared state; each worker thread runs work().
+class Pool {
+ public:
+  Pool(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins, const std::vector<long>& indices,
+       const RunnerOptions& options)
+      : sweep_(sweep), plugins_(plugins), indices_(indices), options_(options) {}
+  void work();
+  long done() const { return done_; }
+
+ private:
+  bool stopping() const {
+    return stop_signal() || (options_.halt && *options_.halt) || (options_.stop && *options_.stop);
+  }
+  bool take(long* index);
+  FlightRecord rejected_record(long index) const;
+  void reject(FlightRecord record, const std::string& why);
+  std::unique_ptr<ControllerPlugin::Instance> create(const FlightScenes& f);
+  void fly(const FlightScenes& f, FlightRecord& crashed);
+  void one(long index);
+
+  const Sweep& sweep_;
+  const std::vector<const ControllerPlugin*>& plugins_;
+  const std::vector<long>& indices_;
+  const RunnerOptions& options_;
+  std::atomic<size_t> next_{0};
+  std::atomic<long> done_{0};
+  std::mutex create_mutex_;
+};
+
+// The next flight to fly: from options.next, else the next of indices; false when there is none.
+bool Pool::take(long* index) {
+  if (options_.next) return options_.next(index);
+  const size_t k = next_.fetch_add(1);
+  if (k >= indices_.size()) return false;
+  *index = indices_[k];
+  return true;
+}
+
+FlightRecord Pool::rejected_record(long index) const {
+  FlightRecord rejected;
+  rejected.index = index;
+  rejected.controller = static_cast<int>(index / sweep_.points());
+  rejected.values = sweep_.values(index % sweep_.points());
+  rejected.status = "rejected";
+  rejected.verdict = flight_verdict(rejected.status, rejected.metrics, sweep_.success);
+  return rejected;
+}
+
+void Pool::reject(FlightRecord record, const std::string& why) {
+  record.message = why;
+  options_.on_done(record, nullptr, nullptr);
+  ++done_;
+}
+
+// The flight's controller, its create() held to controller.time_limit and ended by a stop request, as
+// update() is. Throws PluginLoadError when the plugin refuses the flight's config.
+std::unique_ptr<ControllerPlugin::Instance> Pool::create(const FlightScenes& f) {
+  std::lock_guard<std::mutex> lock(create_mutex_);
+  ControllerWatchdog watchdog(
+      f.nominal.controller.time_limit,
+      [&](const std::string& message, int signal) {
+        RunResult so_far;
+        so_far.outcome = signal ? Outcome::kInterrupted : Outcome::kControllerError;
+        so_far.signal = signal;
+        so_far.message = message;
+        options_.on_hung(flight_record(sweep_, f, so_far), f, so_far, signal);
+      },
+      "create()");
+  watchdog.arm(0);
+  auto controller =
+      plugins_[f.controller]->create(f.nominal.vehicle, f.nominal.controller.config_json, f.nominal.simulation.dt);
+  watchdog.disarm();
+  return controller;
+}
+
+// One flight flown; crashed is the row a plugin that ends the process leaves.
+void Pool::fly(const FlightScenes& f, FlightRecord& crashed) {
+  std::unique_ptr<ControllerPlugin::Instance> controller;
+  try {
+    controller = create(f);
+  } catch (const PluginLoadError& e) {
+    reject(rejected_record(f.index), e.what());
+    return;
+  }
+  FlightOptions flight;
+  flight.on_stuck = [&](const RunResult& so_far) {
+    if (ended_the_process(so_far.message)) {  // The same row as the journal's: not flown.
+      crashed.message = so_far.message;
+      options_.on_hung(crashed, f, so_far, 0);
+    }
+    options_.on_hung(flight_record(sweep_, f, so_far), f, so_far, so_far.signal);
+  };
+  // The mixer onboard is the nominal vehicle's, as the controller is: the error is all the plant's.
+  flight.onboard = &f.nominal.vehicle;
+  flight.stop = options_.stop;  // The caller's stop flag ends a running flight too.
+  const RunResult r = simulate(f.plant, *controller, flight);
+  if (r.outcome == Outcome::kInterrupted) return;  // Not done: --resume flies it again.
+  options_.on_done(flight_record(sweep_, f, r), &f, &r);
+  ++done_;
+}
+
+void Pool::one(long index) {
+  const FlightRecord rejected = rejected_record(index);
+  FlightScenes f;
+  try {
+    f = make_flight(sweep_, index);
+  } catch (const InputError& e) {
+    reject(rejected, e.what());
+    return;
+  }
+  // Declared before the controller, so its destroy() is watched too.
+  FlightRecord crashed = rejected;
+  crashed.status = to_string(Outcome::kControllerError);
+  crashed.verdict = flight_verdict(crashed.status, crashed.metrics, sweep_.success);
+  const auto ended = [&](const PluginFault& fault) {
+    RunResult so_far;
+    so_far.outcome = Outcome::kControllerError;
+    so_far.message = fault.what();
+    crashed.message = so_far.message;
+    options_.on_hung(crashed, f, so_far, 0);
+  };
+  const PluginFaultScope fault_scope(options_.fault_fd, options_.fault_row ? options_.fault_row(crashed) : "",
+                                     ended, "flight " + std::to_string(index));
+  fly(f, crashed);
+}
+
+void Pool::work() {
+  long index = 0;
+  while (!stopping() && take(&index)) one(index);
+}
+
+}  // namespace
+
 RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
                           const std::vector<long>& indices, const RunnerOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  std::atomic<size_t> next{0};
-  std::atomic<long> done{0};
-  std::mutex create_mutex;
-  const long points = sweep.points();
-
-  const auto worker = [&] {
-    while (!stop_signal() && !(options.halt && *options.halt) && !(options.stop && *options.stop)) {
-      long index = 0;
-      if (options.next) {
-        if (!options.next(&index)) break;
-      } else {
-        const size_t k = next.fetch_add(1);
-        if (k >= indices.size()) break;
-        index = indices[k];
-      }
-      FlightRecord rejected;
-      rejected.index = index;
-      rejected.controller = static_cast<int>(index / points);
-      rejected.values = sweep.values(index % points);
-      rejected.status = "rejected";
-      rejected.verdict = flight_verdict(rejected.status, rejected.metrics, sweep.success);
-      FlightScenes f;
-      try {
-        f = make_flight(sweep, index);
-      } catch (const InputError& e) {
-        rejected.message = e.what();
-        options.on_done(rejected, nullptr, nullptr);
-        ++done;
-        continue;
-      }
-      // Declared before the controller, so its destroy() is watched too.
-      FlightRecord crashed = rejected;
-      crashed.status = to_string(Outcome::kControllerError);
-      crashed.verdict = flight_verdict(crashed.status, crashed.metrics, sweep.success);
-      const auto ended = [&](const PluginFault& fault) {
-        RunResult so_far;
-        so_far.outcome = Outcome::kControllerError;
-        so_far.message = fault.what();
-        crashed.message = so_far.message;
-        options.on_hung(crashed, f, so_far, 0);
-      };
-      const PluginFaultScope fault_scope(options.fault_fd,
-                                         options.fault_row ? options.fault_row(crashed) : "", ended,
-                                         "flight " + std::to_string(index));
-      std::unique_ptr<ControllerPlugin::Instance> controller;
-      try {
-        std::lock_guard<std::mutex> lock(create_mutex);
-        // create() is held to controller.time_limit, and a stop request ends it, as update() is.
-        ControllerWatchdog watchdog(
-            f.nominal.controller.time_limit,
-            [&](const std::string& message, int signal) {
-              RunResult so_far;
-              so_far.outcome = signal ? Outcome::kInterrupted : Outcome::kControllerError;
-              so_far.signal = signal;
-              so_far.message = message;
-              options.on_hung(flight_record(sweep, f, so_far), f, so_far, signal);
-            },
-            "create()");
-        watchdog.arm(0);
-        controller = plugins[f.controller]->create(f.nominal.vehicle, f.nominal.controller.config_json,
-                                                   f.nominal.simulation.dt);
-        watchdog.disarm();
-      } catch (const PluginLoadError& e) {
-        rejected.message = e.what();
-        options.on_done(rejected, nullptr, nullptr);
-        ++done;
-        continue;
-      }
-      const StuckHandler on_stuck = [&](const RunResult& so_far) {
-        if (ended_the_process(so_far.message)) {  // The same row as the journal's: not flown.
-          crashed.message = so_far.message;
-          options.on_hung(crashed, f, so_far, 0);
-        }
-        options.on_hung(flight_record(sweep, f, so_far), f, so_far, so_far.signal);
-      };
-      // The mixer onboard is the nominal vehicle's, as the controller is: the error is all the plant's.
-      FlightOptions flight;
-      flight.on_stuck = on_stuck;
-      flight.onboard = &f.nominal.vehicle;
-      flight.stop = options.stop;  // The caller's stop flag ends a running flight too.
-      const RunResult r = simulate(f.plant, *controller, flight);
-      if (r.outcome == Outcome::kInterrupted) continue;  // Not done: --resume flies it again.
-      options.on_done(flight_record(sweep, f, r), &f, &r);
-      ++done;
-    }
-  };
+  Pool pool(sweep, plugins, indices, options);
   const int jobs = options.next ? std::max(1, options.jobs)
-                                 : std::max(1, std::min<int>(options.jobs,
-                                                             static_cast<int>(std::max<size_t>(indices.size(), 1))));
+                                : std::max(1, std::min<int>(options.jobs,
+                                                            static_cast<int>(std::max<size_t>(indices.size(), 1))));
   std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
+  for (int j = 1; j < jobs; ++j) threads.emplace_back([&pool] { pool.work(); });
+  pool.work();
   for (auto& t : threads) t.join();
   RunnerSummary s;
-  s.done = done;
+  s.done = pool.done();
   s.signal = stop_signal();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
