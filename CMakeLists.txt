@@ -20,7 +20,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # Debian's Simbody 3.7 changes StateImpl's layout with NDEBUG and corrupts the heap when its headers
-# are compiled with it (see README, "Known pitfalls"). Release therefore optimizes without defining NDEBUG.
+# are compiled with it (see docs/reliability.md, "Known pitfalls"). Release therefore optimizes without defining NDEBUG.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG: Simbody 3.7 ABI)" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
 set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)

@@ -1,5 +1,5 @@
 # The shipped controller plugins. Each is a MODULE library named <name>.so with one exported C entry
-# point; they build against the SDK exactly as an out-of-tree plugin does (see README).
+# point; they build against the SDK exactly as an out-of-tree plugin does (see docs/controllers.md, "Writing a controller").
 function(hb_add_controller name)
   add_library(${name} MODULE ${name}.cc)
   target_link_libraries(${name} PRIVATE hummingbird::sdk hummingbird::core)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Shared by run.sh and test.sh: install missing packages, configure and build in build/ (Release,
-# optimized without NDEBUG: see README, "Known pitfalls"). Shows one line per stage and the build's
+# optimized without NDEBUG: see docs/reliability.md, "Known pitfalls"). Shows one line per stage and the build's
 # own progress lines; the full output is kept in build/build.log and shown when something fails.
 #
 # scripts/build.sh --release-simbody builds in build-fast/ against the Simbody 3.7 Release build that

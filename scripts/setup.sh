@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Hummingbird builds and runs with, if any is missing.
 # Idempotent and quiet when everything is present; needs root (or sudo) only when it installs.
-# Each package and why it is here is listed in README.md ("Dependencies").
+# Each package and why it is here is listed in docs/dependencies.md.
 #
 # scripts/setup.sh --release-simbody additionally builds Simbody 3.7 from Debian's own source package
 # (apt-get source simbody, with Debian's patches) as an optimized Release build (-O3, NDEBUG) into

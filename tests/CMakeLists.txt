@@ -49,6 +49,7 @@ add_test(NAME effects_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/effects_cli_test.s
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME blas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blas_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME provenance_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/provenance_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME sizes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/sizes.py 80 500 ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME crash_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crash_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME shipped_sweeps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shipped_sweeps_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # The longest test (4600 flights): started first so that it overlaps the others.

@@ -31,7 +31,7 @@ TEST(Comparator, ShippedScenesPassBothModes) {
       const CompareResult c = compare(scene, mode, 1e-6);
       EXPECT_TRUE(c.passed()) << scene << " " << mode << " " << c.message;
       EXPECT_EQ(c.rows.size(), 1001u);
-      // The README's figure: agreement to 1e-9 m and rad, in replay too.
+      // docs/comparator.md's figure: agreement to 1e-9 m and rad, in replay too.
       EXPECT_LT(c.max_error[kPositionError], 1e-9) << scene << " " << mode;
       EXPECT_LT(c.max_error[kAttitudeError], 1e-9) << scene << " " << mode;
     }

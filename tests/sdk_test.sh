@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# README's "Writing a controller", end to end, as a user meets it: install to a prefix, put its bin
+# docs/controllers.md's "Writing a controller", end to end, as a user meets it: install to a prefix, put its bin
 # on PATH, build a shipped plugin's source out of tree with find_package(Hummingbird), and fly it
 # from an empty folder with the installed scenes. Usage: sdk_test.sh BUILD_DIR SOURCE_DIR
 set -eu

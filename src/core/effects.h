@@ -2,7 +2,7 @@
 // wind (constant plus gusts) and sensor noise with delay. Every effect is off by default, so a
 // scene without these sections flies the homework's ideal model bit for bit.
 // Plain structs in SI units and the homework's frames; the equations they enter are written out in
-// core/effects_ode.h (the reference) and model/simbody_model.cc (Simbody), and in the README.
+// core/effects_ode.h (the reference) and model/simbody_model.cc (Simbody), and in docs/realism.md.
 #pragma once
 
 #include <Eigen/Dense>

@@ -21,7 +21,7 @@ struct LqrSettings {
 };
 
 // Bryson's rule, Q_ii = 1 / (largest acceptable x_i)^2, R_jj = 1 / (largest acceptable u_j)^2,
-// with the acceptable excursions below (see README, "The hover LQR").
+// with the acceptable excursions below (see docs/controllers.md, "The hover LQR").
 LqrSettings default_lqr_settings();
 // Keys: Q, R (diagonal list or full matrix), o_des, yaw, discretization ("forward_euler" | "zoh").
 // Throws std::invalid_argument naming the key.

@@ -133,7 +133,7 @@ struct AnalysisSettings {
 
 struct CompareSettings {
   double reference_accuracy = 1e-13;   // Odeint's absolute and relative tolerance.
-  double simulation_accuracy = 3e-13;  // Simbody's accuracy for the compared run (tight: see README).
+  double simulation_accuracy = 3e-13;  // Simbody's accuracy for the compared run (tight: see docs/comparator.md).
   double singular_cos_theta2 = 1e-3;   // Stop the comparison where |cos theta2| falls below this.
 };
 

@@ -1,4 +1,4 @@
-# Google Benchmark target for the README's performance figures. Not a test: run it by hand.
+# Google Benchmark target for the performance figures of docs/performance.md. Not a test: run it by hand.
 find_package(benchmark REQUIRED)
 add_executable(hummingbird_bench hummingbird_bench.cc)
 target_link_libraries(hummingbird_bench PRIVATE hb_app benchmark::benchmark)

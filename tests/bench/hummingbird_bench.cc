@@ -1,4 +1,4 @@
-// Benchmarks behind the README's performance figures (run: build/tests/bench/hummingbird_bench).
+// Benchmarks behind the performance figures of docs/performance.md (run: build/tests/bench/hummingbird_bench).
 // 1 a 10 s hover flight (scenes/hover.yaml) without outputs, and with state.csv written
 // 2 the hover LQR design (linearize, discretize, both Riccati solvers) and the Riccati solve alone
 // 3 compare on the hover scene (replay), to set against the plain run

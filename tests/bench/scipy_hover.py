@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The homework-4 hover flight as a student would write it in SciPy: the yardstick for the speed of a
-whole `hummingbird run scenes/hover.yaml --no-frames --no-movie --no-plots` process (README,
+whole `hummingbird run scenes/hover.yaml --no-frames --no-movie --no-plots` process (docs/performance.md,
 "Performance"). The same vehicle, LQR design (forward-Euler discretization, Bryson weights, dare),
 sample-and-hold at dt = 0.01 s with the bounding of s, and the twelve Euler-angle ODEs integrated with
 solve_ivp (RK45, rtol = atol = 1e-9) over each period for 10 s; writes the state to a CSV as `run`

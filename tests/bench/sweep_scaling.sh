@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sweep's scaling on this machine, as the README states it: the same sweep with --jobs 1, --jobs 2
+# The sweep's scaling on this machine, as docs/sweeps.md states it: the same sweep with --jobs 1, --jobs 2
 # and (when built with MPI) mpirun -n 2 --jobs 1, each run REPEATS times in turn (1, 2, mpi, 1, 2,
 # mpi, ...), the median wall time of each, and the ratios of flights per second against --jobs 1.
 # Not a test: run it by hand on a quiet machine.
