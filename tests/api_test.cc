@@ -244,12 +244,18 @@ std::string committed_tiny_hash() {
   return "";
 }
 
-TEST(Api, SweepWritesTheShippedBytes) {
-  TempDir dir;
+// The shipped tiny sweep (a 3 x 3 grid of initial roll and pitch) into dir/tiny.
+SweepRequest tiny(const TempDir& dir, int jobs) {
   SweepRequest request;
   request.sweep = api::shipped("sweeps/tiny.yaml");
   request.out = (dir.path / "tiny").string();
-  request.jobs = 2;
+  request.jobs = jobs;
+  return request;
+}
+
+TEST(Api, SweepWritesTheShippedBytes) {
+  TempDir dir;
+  const SweepRequest request = tiny(dir, 2);
   std::vector<long> done;
   SweepCallbacks callbacks;
   callbacks.progress = [&](long d, long total) {
@@ -266,10 +272,7 @@ TEST(Api, SweepWritesTheShippedBytes) {
 
 TEST(Api, SweepStopFlagEndsTheRunningFlight) {
   TempDir dir;
-  SweepRequest request;
-  request.sweep = api::shipped("sweeps/tiny.yaml");
-  request.out = (dir.path / "tiny").string();
-  request.jobs = 1;
+  SweepRequest request = tiny(dir, 1);
   std::atomic<bool> stop{false};
   SweepCallbacks callbacks;
   callbacks.stop = &stop;
