@@ -61,45 +61,55 @@ void RowFile::write_row(const char* data, size_t size) {
   size_ += static_cast<off_t>(size);
 }
 
+namespace {
+
+// One CSV row built in place, as state.csv and measured.csv write theirs: each number as its
+// shortest round-trip text followed by a comma, the last comma turned into the row's newline.
+class CsvRow {
+ public:
+  void put(double x) {
+    p_ = std::to_chars(p_, end_, x).ptr;
+    *p_++ = ',';
+  }
+  // One write(2) of the whole row (at least one number was put).
+  void write_to(RowFile& file) {
+    p_[-1] = '\n';
+    file.write_row(row_, static_cast<size_t>(p_ - row_));
+  }
+
+ private:
+  char row_[1024];  // 29 numbers of at most 24 characters and a comma each: 725 bytes at the most.
+  char* p_ = row_;
+  char* const end_ = row_ + sizeof row_;
+};
+
+}  // namespace
+
 CsvWriter::CsvWriter(const std::string& path, bool motor_lag)
     : file_(path, std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4" +
                       (motor_lag ? ",sigma_cmd1,sigma_cmd2,sigma_cmd3,sigma_cmd4" : "") + "\n"),
       motor_lag_(motor_lag) {}
 
 void CsvWriter::on_sample(const Sample& s) {
-  char row[1024];
-  char* p = row;
-  char* const end = row + sizeof row;
-  auto put = [&](double x) {
-    p = std::to_chars(p, end, x).ptr;
-    *p++ = ',';
-  };
-  put(s.t);
-  for (int i = 0; i < 12; ++i) put(s.x(i));
-  for (int i = 0; i < 4; ++i) put(s.input.u(i));
-  for (int i = 0; i < 4; ++i) put(motor_lag_ ? s.sigma(i) : s.input.sigma(i));
-  for (int i = 0; i < 4; ++i) put(s.input.u_desired(i));
+  CsvRow row;
+  row.put(s.t);
+  for (int i = 0; i < 12; ++i) row.put(s.x(i));
+  for (int i = 0; i < 4; ++i) row.put(s.input.u(i));
+  for (int i = 0; i < 4; ++i) row.put(motor_lag_ ? s.sigma(i) : s.input.sigma(i));
+  for (int i = 0; i < 4; ++i) row.put(s.input.u_desired(i));
   if (motor_lag_)
-    for (int i = 0; i < 4; ++i) put(s.input.sigma(i));
-  p[-1] = '\n';
-  file_.write_row(row, p - row);
+    for (int i = 0; i < 4; ++i) row.put(s.input.sigma(i));
+  row.write_to(file_);
 }
 
 MeasuredCsvWriter::MeasuredCsvWriter(const std::string& path)
     : file_(path, "t,o1,o2,o3,theta1,theta2,theta3,v1,v2,v3,w1,w2,w3\n") {}
 
 void MeasuredCsvWriter::on_sample(const Sample& s) {
-  char row[512];
-  char* p = row;
-  char* const end = row + sizeof row;
-  auto put = [&](double x) {
-    p = std::to_chars(p, end, x).ptr;
-    *p++ = ',';
-  };
-  put(s.t);
-  for (int i = 0; i < 12; ++i) put(s.y(i));
-  p[-1] = '\n';
-  file_.write_row(row, p - row);
+  CsvRow row;
+  row.put(s.t);
+  for (int i = 0; i < 12; ++i) row.put(s.y(i));
+  row.write_to(file_);
 }
 
 std::string ReservedFile::dump_json(const nlohmann::json& j) {
@@ -193,9 +203,11 @@ nlohmann::json scene_json(const Scene& s) {
   nlohmann::json camera = {{"follow", s.output.camera_follow}};
   if (s.output.camera_position) camera["position"] = vec(*s.output.camera_position);
   if (s.output.camera_target) camera["target"] = vec(*s.output.camera_target);
-  j["output"] = {
-      {"fps", s.output.fps},       {"width", s.output.width}, {"height", s.output.height},
-      {"antialias", s.output.antialias}, {"camera", camera}};
+  j["output"] = {{"fps", s.output.fps},
+                 {"width", s.output.width},
+                 {"height", s.output.height},
+                 {"antialias", s.output.antialias},
+                 {"camera", camera}};
   // The realism effects as flown (all zero: the homework's ideal model).
   const Effects& e = s.effects;
   j["motors"] = {{"time_constant", e.motors.time_constant}};
