@@ -1,7 +1,7 @@
 // The reading of checked keys that every YAML input of Hummingbird shares (scenes, sweep files):
 // each failure is an InputError naming the file, the key, the line and column, and what was
 // expected; unknown keys suggest the nearest known one. Readers of one kind of file add their own
-// checks on top (class Reader in scene.cc, SweepReader in sweep.cc).
+// checks on top (SceneReader in scene_reader.h, SweepReader in sweep_file.cc).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
