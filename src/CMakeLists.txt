@@ -124,7 +124,8 @@ target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
 # Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
 # the metrics of a flight and the thread pool. Writes no files; hb_sweep_job does.
-add_library(hb_sweep STATIC sweep/sweep.cc sweep/runner.cc)
+add_library(hb_sweep STATIC sweep/sweep.cc sweep/sweep_file.cc sweep/scene_keys.cc sweep/flight_scenes.cc
+  sweep/flight_metrics.cc sweep/runner.cc)
 add_library(hummingbird::sweep ALIAS hb_sweep)
 target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVATE nlohmann_json::nlohmann_json
   Threads::Threads)
