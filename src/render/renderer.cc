@@ -11,8 +11,6 @@
 // Built as the module hummingbird_render.so, loaded only by processes that draw (see load_renderer()).
 #include "render/renderer.h"
 
-#include "render/overlay.h"
-
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
@@ -22,12 +20,13 @@
 #include <memory>
 #include <stdexcept>
 
+#include "render/overlay.h"
 
 namespace hummingbird {
 namespace {
 
-constexpr int kSegments = 24;   // Around cylinders, discs and spheres.
-constexpr int kSupersample = 2;  // Samples per pixel along each axis with anti-aliasing.
+constexpr int kSegments = 24;           // Around cylinders, discs and spheres.
+constexpr int kSupersample = 2;         // Samples per pixel along each axis with anti-aliasing.
 constexpr int kMaxSupersampled = 8192;  // Largest supersampled buffer side (pixels).
 const Eigen::Vector3d kBackground(0.96, 0.97, 0.99);
 const Eigen::Vector3d kGridColor(0.74, 0.76, 0.8);
@@ -199,6 +198,210 @@ void Impl::mesh(const Primitive& p) const {
   }
 }
 
+// The projection and the view of camera; the fill light fixed to the camera (set with an identity
+// modelview), the key light fixed in frame 0 (set after the view), so the shadow falls where the
+// lighting says.
+void set_view(const Camera& camera, double aspect) {
+  glMatrixMode(GL_PROJECTION);
+  load(projection_matrix(camera, aspect));
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  const GLfloat fill[] = {0.6f, -0.3f, 0.75f, 0};
+  glLightfv(GL_LIGHT1, GL_POSITION, fill);
+  const Eigen::Matrix4d view = view_matrix(camera);
+  load(view);
+  const GLfloat key[] = {float(kToKeyLight.x()), float(kToKeyLight.y()), float(kToKeyLight.z()), 0};
+  glLightfv(GL_LIGHT0, GL_POSITION, key);
+}
+
+// The grid's lines in each direction from its centre.
+int grid_lines(const Grid& g) { return static_cast<int>(std::ceil(g.half_extent / g.spacing)); }
+
+// Step 1: the ground under everything (it never hides what is drawn later): the vehicle's shadow,
+// then the grid lines over it. s: buffer pixels per frame pixel.
+void draw_ground(const Impl& m, const FrameContent& content, const Grid& g, int s) {
+  const int n = grid_lines(g);
+  const double half = n * g.spacing, zg = g.center.z();
+  glDisable(GL_LIGHTING);
+  glDisable(GL_BLEND);    // Opaque surfaces skip blending: fill rate is what a software renderer spends.
+  glDepthMask(GL_FALSE);  // The ground is under everything: it never hides what is drawn later.
+  glDisable(GL_DEPTH_TEST);
+  if (content.shadow) {
+    // The ground is the plain background, so the shadow is one opaque colour (the background
+    // darkened), drawn before the grid: overlapping solids darken it once, with no blending, and
+    // supersampling softens its edge.
+    color((1 - kShadowDarkening) * kBackground);
+    glPushMatrix();
+    multiply(shadow_matrix(kToKeyLight, zg));
+    for (const Primitive& p : content.primitives) {
+      if (!is_solid(p.kind) || p.opacity <= 0) continue;
+      glPushMatrix();
+      multiply(p.X_0D.matrix());
+      m.mesh(p);
+      glPopMatrix();
+    }
+    glPopMatrix();
+  }
+  glLineWidth(static_cast<float>(s));
+  color(kGridColor);
+  glBegin(GL_LINES);
+  for (int i = -n; i <= n; ++i) {
+    const double a = i * g.spacing;
+    glVertex3d(g.center.x() + a, g.center.y() - half, zg);
+    glVertex3d(g.center.x() + a, g.center.y() + half, zg);
+    glVertex3d(g.center.x() - half, g.center.y() + a, zg);
+    glVertex3d(g.center.x() + half, g.center.y() + a, zg);
+  }
+  glEnd();
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
+}
+
+// The world axes at the origin of frame 0 (x red, y green, z blue, pointing down), the path, the
+// target as a small cross with its drop line to the ground.
+void draw_world_marks(const FrameContent& content, const Grid& g, int s) {
+  if (g.axes_length > 0) {
+    glLineWidth(static_cast<float>(2.5 * s));
+    glBegin(GL_LINES);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d c = Eigen::Vector3d::Constant(0.15), d = Eigen::Vector3d::Zero();
+      c(k) = 0.85;
+      d(k) = g.axes_length;
+      color(c);
+      vertex(Eigen::Vector3d::Zero());
+      vertex(d);
+    }
+    glEnd();
+  }
+  if (content.path.size() > 1) {
+    glLineWidth(static_cast<float>(2 * s));
+    color(kPathColor);
+    glBegin(GL_LINE_STRIP);
+    for (const auto& p : content.path) vertex(p);
+    glEnd();
+  }
+  if (content.target) {
+    const Eigen::Vector3d& t = *content.target;
+    glLineWidth(static_cast<float>(2 * s));
+    color(kTargetColor);
+    glBegin(GL_LINES);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d(k) = 0.08;
+      vertex(t - d);
+      vertex(t + d);
+    }
+    vertex(t);
+    vertex(Eigen::Vector3d(t.x(), t.y(), g.center.z()));
+    glEnd();
+  }
+}
+
+// The model's solids, lit (translucent ones blended).
+void draw_solids(const Impl& m, const FrameContent& content) {
+  glEnable(GL_LIGHTING);
+  for (const Primitive& p : content.primitives) {
+    if (!is_solid(p.kind)) continue;
+    if (p.opacity < 1)
+      glEnable(GL_BLEND);
+    else
+      glDisable(GL_BLEND);
+    color(p.color, p.opacity);
+    glPushMatrix();
+    multiply(p.X_0D.matrix());
+    glPolygonMode(GL_FRONT_AND_BACK, p.wireframe ? GL_LINE : GL_FILL);
+    m.mesh(p);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glPopMatrix();
+  }
+  glDisable(GL_LIGHTING);
+}
+
+// The model's lines (an arrow is drawn as its shaft) and points, blended.
+void draw_lines_and_points(const FrameContent& content, int s) {
+  using K = Primitive::Kind;
+  glEnable(GL_BLEND);
+  for (const Primitive& p : content.primitives) {
+    glLineWidth(static_cast<float>(p.line_width * s));
+    if (p.kind == K::kLine || p.kind == K::kArrow) {
+      color(p.color, p.opacity);
+      glBegin(GL_LINES);
+      vertex(p.p1);
+      vertex(p.p2);
+      glEnd();
+    } else if (p.kind == K::kPoint) {
+      glPointSize(static_cast<float>(4 * s));
+      color(p.color, p.opacity);
+      glBegin(GL_POINTS);
+      vertex(p.p1);
+      glEnd();
+    }
+  }
+}
+
+// Body axes triads: x red, y green, z blue, drawn on top so the arms never hide them.
+void draw_body_axes(const FrameContent& content, int s) {
+  glDisable(GL_DEPTH_TEST);
+  for (const Primitive& p : content.primitives) {
+    if (p.kind != Primitive::Kind::kFrame) continue;
+    glLineWidth(static_cast<float>(4 * s));
+    glBegin(GL_LINES);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d c = Eigen::Vector3d::Constant(0.05);
+      c(k) = 0.9;
+      color(c);
+      vertex(p.X_0D.translation());
+      vertex(p.X_0D.translation() + p.X_0D.linear().col(k) * p.size(0));
+    }
+    glEnd();
+  }
+  glEnable(GL_DEPTH_TEST);
+}
+
+// The model's text primitives and the world axes' names, at their projected points (those behind
+// the camera are left out).
+std::vector<Label> frame_labels(const Renderer& r, const Camera& camera, const FrameContent& content,
+                                const Grid& g) {
+  std::vector<Label> labels;
+  auto label = [&](const std::string& text, const Eigen::Vector3d& at, const Eigen::Vector3d& c) {
+    if (!text.empty() && depth(camera, at) > 0) labels.push_back({text, r.project(at), c});
+  };
+  for (const Primitive& p : content.primitives)
+    if (p.kind == Primitive::Kind::kText) label(p.text, p.X_0D.translation(), p.color);
+  if (g.axes_length > 0)
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d(k) = 1.25 * g.axes_length;
+      label(std::string(1, char('x' + k)) + "0", d, kAxisLabelColor);
+    }
+  return labels;
+}
+
+// What GL drew, to RGB rows top to bottom (GL's are bottom-up) in m.rgb_out, averaging s x s samples
+// per pixel.
+void to_rgb(Impl& m, int width, int height, int s) {
+  m.rgb_out.resize(static_cast<size_t>(width) * height * 3);
+  const size_t stride = static_cast<size_t>(width) * s * 4;
+  for (int y = 0; y < height; ++y) {
+    uint8_t* dst = m.rgb_out.data() + static_cast<size_t>(y) * width * 3;
+    const uint8_t* row = m.rgba.data() + static_cast<size_t>(height - 1 - y) * s * stride;
+    if (s == 1) {
+      for (int x = 0; x < width; ++x) {
+        dst[3 * x] = row[4 * x];
+        dst[3 * x + 1] = row[4 * x + 1];
+        dst[3 * x + 2] = row[4 * x + 2];
+      }
+      continue;
+    }
+    const uint8_t* row2 = row + stride;
+    for (int x = 0; x < width; ++x) {
+      const uint8_t *a = row + 8 * x, *b = row2 + 8 * x;
+      for (int c = 0; c < 3; ++c)
+        dst[3 * x + c] = static_cast<uint8_t>((a[c] + a[4 + c] + b[c] + b[4 + c] + 2) >> 2);
+    }
+  }
+}
+
 class OsmesaRenderer final : public Renderer {
  public:
   OsmesaRenderer(int width, int height);
@@ -268,184 +471,20 @@ void OsmesaRenderer::draw(const FrameContent& content) {
   // it no edge is blended (every pixel is one surface's colour).
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glMatrixMode(GL_PROJECTION);
-  load(projection_matrix(camera_, double(width_) / height_));
-  glMatrixMode(GL_MODELVIEW);
-  // The fill light is fixed to the camera (set with an identity modelview); the key light is fixed in
-  // frame 0 (set after the view), so the shadow falls where the lighting says.
-  glLoadIdentity();
-  const GLfloat fill[] = {0.6f, -0.3f, 0.75f, 0};
-  glLightfv(GL_LIGHT1, GL_POSITION, fill);
-  const Eigen::Matrix4d view = view_matrix(camera_);
-  load(view);
-  const GLfloat key[] = {float(kToKeyLight.x()), float(kToKeyLight.y()), float(kToKeyLight.z()), 0};
-  glLightfv(GL_LIGHT0, GL_POSITION, key);
+  set_view(camera_, double(width_) / height_);
 
   // 1 The ground: the shadow, then the grid lines over it.
-  const Grid& g = grid_;
-  const int n = static_cast<int>(std::ceil(g.half_extent / g.spacing));
-  const double half = n * g.spacing, zg = g.center.z();
-  glDisable(GL_LIGHTING);
-  glDisable(GL_BLEND);    // Opaque surfaces skip blending: fill rate is what a software renderer spends.
-  glDepthMask(GL_FALSE);  // The ground is under everything: it never hides what is drawn later.
-  glDisable(GL_DEPTH_TEST);
-  if (content.shadow) {
-    // The ground is the plain background, so the shadow is one opaque colour (the background
-    // darkened), drawn before the grid: overlapping solids darken it once, with no blending, and
-    // supersampling softens its edge.
-    color((1 - kShadowDarkening) * kBackground);
-    glPushMatrix();
-    multiply(shadow_matrix(kToKeyLight, zg));
-    for (const Primitive& p : content.primitives) {
-      if (!is_solid(p.kind) || p.opacity <= 0) continue;
-      glPushMatrix();
-      multiply(p.X_0D.matrix());
-      m.mesh(p);
-      glPopMatrix();
-    }
-    glPopMatrix();
-  }
-  glLineWidth(static_cast<float>(s));
-  color(kGridColor);
-  glBegin(GL_LINES);
-  for (int i = -n; i <= n; ++i) {
-    const double a = i * g.spacing;
-    glVertex3d(g.center.x() + a, g.center.y() - half, zg);
-    glVertex3d(g.center.x() + a, g.center.y() + half, zg);
-    glVertex3d(g.center.x() - half, g.center.y() + a, zg);
-    glVertex3d(g.center.x() + half, g.center.y() + a, zg);
-  }
-  glEnd();
-  glDepthMask(GL_TRUE);
-  glEnable(GL_DEPTH_TEST);
-
-  // 2 The world axes at the origin of frame 0 (x red, y green, z blue, pointing down), the path, the
-  // target as a small cross with its drop line to the ground.
-  if (g.axes_length > 0) {
-    glLineWidth(static_cast<float>(2.5 * s));
-    glBegin(GL_LINES);
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d c = Eigen::Vector3d::Constant(0.15), d = Eigen::Vector3d::Zero();
-      c(k) = 0.85;
-      d(k) = g.axes_length;
-      color(c);
-      vertex(Eigen::Vector3d::Zero());
-      vertex(d);
-    }
-    glEnd();
-  }
-  if (content.path.size() > 1) {
-    glLineWidth(static_cast<float>(2 * s));
-    color(kPathColor);
-    glBegin(GL_LINE_STRIP);
-    for (const auto& p : content.path) vertex(p);
-    glEnd();
-  }
-  if (content.target) {
-    const Eigen::Vector3d& t = *content.target;
-    glLineWidth(static_cast<float>(2 * s));
-    color(kTargetColor);
-    glBegin(GL_LINES);
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      d(k) = 0.08;
-      vertex(t - d);
-      vertex(t + d);
-    }
-    vertex(t);
-    vertex(Eigen::Vector3d(t.x(), t.y(), zg));
-    glEnd();
-  }
-
-  // The model's solids, lit (translucent ones blended); then its lines and points; the body axes
-  // last, over everything.
-  using K = Primitive::Kind;
-  glEnable(GL_LIGHTING);
-  for (const Primitive& p : content.primitives) {
-    if (!is_solid(p.kind)) continue;
-    if (p.opacity < 1)
-      glEnable(GL_BLEND);
-    else
-      glDisable(GL_BLEND);
-    color(p.color, p.opacity);
-    glPushMatrix();
-    multiply(p.X_0D.matrix());
-    glPolygonMode(GL_FRONT_AND_BACK, p.wireframe ? GL_LINE : GL_FILL);
-    m.mesh(p);
-    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-    glPopMatrix();
-  }
-  glDisable(GL_LIGHTING);
-  glEnable(GL_BLEND);
-  for (const Primitive& p : content.primitives) {
-    glLineWidth(static_cast<float>(p.line_width * s));
-    if (p.kind == K::kLine || p.kind == K::kArrow) {  // An arrow is drawn as its shaft.
-      color(p.color, p.opacity);
-      glBegin(GL_LINES);
-      vertex(p.p1);
-      vertex(p.p2);
-      glEnd();
-    } else if (p.kind == K::kPoint) {
-      glPointSize(static_cast<float>(4 * s));
-      color(p.color, p.opacity);
-      glBegin(GL_POINTS);
-      vertex(p.p1);
-      glEnd();
-    }
-  }
-  glDisable(GL_DEPTH_TEST);
-  for (const Primitive& p : content.primitives) {
-    if (p.kind != K::kFrame) continue;
-    // Body axes triad: x red, y green, z blue, drawn on top so the arms never hide them.
-    glLineWidth(static_cast<float>(4 * s));
-    glBegin(GL_LINES);
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d c = Eigen::Vector3d::Constant(0.05);
-      c(k) = 0.9;
-      color(c);
-      vertex(p.X_0D.translation());
-      vertex(p.X_0D.translation() + p.X_0D.linear().col(k) * p.size(0));
-    }
-    glEnd();
-  }
-  glEnable(GL_DEPTH_TEST);
+  draw_ground(m, content, grid_, s);
+  // 2 The world marks, the model's solids, lines and points, the body axes over everything.
+  draw_world_marks(content, grid_, s);
+  draw_solids(m, content);
+  draw_lines_and_points(content, s);
+  draw_body_axes(content, s);
   glFinish();
 
-  // Labels for step 3, while the camera is at hand: the model's text primitives and the world axes'
-  // names, at their projected points (those behind the camera are left out).
-  std::vector<Label> labels;
-  auto label = [&](const std::string& text, const Eigen::Vector3d& at, const Eigen::Vector3d& c) {
-    if (!text.empty() && depth(camera_, at) > 0) labels.push_back({text, project(at), c});
-  };
-  for (const Primitive& p : content.primitives)
-    if (p.kind == K::kText) label(p.text, p.X_0D.translation(), p.color);
-  if (g.axes_length > 0)
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      d(k) = 1.25 * g.axes_length;
-      label(std::string(1, char('x' + k)) + "0", d, kAxisLabelColor);
-    }
-
-  // To RGB rows top to bottom (GL's are bottom-up), averaging s x s samples per pixel.
-  m.rgb_out.resize(static_cast<size_t>(width_) * height_ * 3);
-  const size_t stride = static_cast<size_t>(width_) * s * 4;
-  for (int y = 0; y < height_; ++y) {
-    uint8_t* dst = m.rgb_out.data() + static_cast<size_t>(y) * width_ * 3;
-    const uint8_t* row = m.rgba.data() + static_cast<size_t>(height_ - 1 - y) * s * stride;
-    if (s == 1) {
-      for (int x = 0; x < width_; ++x) {
-        dst[3 * x] = row[4 * x];
-        dst[3 * x + 1] = row[4 * x + 1];
-        dst[3 * x + 2] = row[4 * x + 2];
-      }
-      continue;
-    }
-    const uint8_t* row2 = row + stride;
-    for (int x = 0; x < width_; ++x) {
-      const uint8_t *a = row + 8 * x, *b = row2 + 8 * x;
-      for (int c = 0; c < 3; ++c) dst[3 * x + c] = static_cast<uint8_t>((a[c] + a[4 + c] + b[c] + b[4 + c] + 2) >> 2);
-    }
-  }
+  // Labels for step 3, while the camera is at hand.
+  const std::vector<Label> labels = frame_labels(*this, camera_, content, grid_);
+  to_rgb(m, width_, height_, s);
 
   // 3 The screen-space part, at the frame's own resolution: labels, then the panel over them.
   Canvas canvas(m.rgb_out.data(), width_, height_);
