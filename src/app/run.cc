@@ -17,6 +17,7 @@
 #include "host/plugin_fault.h"
 #include "hummingbird/api.h"
 #include "output/writers.h"
+#include "platform/progress_bar.h"
 #include "platform/supervise.h"
 #include "provenance/provenance.h"
 #include "render/media.h"
@@ -173,7 +174,7 @@ void RunCommand::render_stage(const api::Flight& flight, AfterFlight* after) {
   if (!after->go_on() || !render() || flight.frames.empty()) return;
   const bool bar = args_.progress && ::isatty(STDERR_FILENO);
   try {
-    MediaOptions options{args_.frames, args_.movie, bar, name_};
+    MediaOptions options{args_.frames, args_.movie, bar ? progress_bar : nullptr, name_};
     after->media = render_frames(scene_, flight.frames, out_, options);
     const MediaResult& media = after->media;
     after->warnings = media.warnings;

@@ -119,13 +119,6 @@ class PngWriter {
   std::thread thread_;
 };
 
-void progress_bar(const char* what, int done, int total) {
-  const int width = 40, filled = total ? width * done / total : width;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %d/%d", what, filled, "########################################",
-               width - filled, "", done, total);
-  if (done == total) std::fprintf(stderr, "\n");
-}
-
 }  // namespace
 
 double grid_spacing(double half_extent) {
@@ -139,145 +132,169 @@ double grid_spacing(double half_extent) {
   }
 }
 
-MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
-                          const std::string& dir, const MediaOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  MediaResult result;
-  const int W = scene.output.width, H = scene.output.height;
-  // The module first: a run whose module is refused makes no frames/ and starts no ffmpeg.
-  const std::unique_ptr<Renderer> renderer_ptr = load_renderer(W, H);
-  const std::string frames_dir = dir + "/frames";
+namespace {
+
+// ffmpeg writes this in DIR, renamed to movie.mp4 when complete.
+constexpr const char* kPartialMovie = "movie.partial.mp4";
+
+// No movie.mp4: the partial one removed; a full disk (checked before the removal frees the space) is
+// a write failure of the run, like a frame that cannot be written; anything else is ffmpeg's, the
+// warning given.
+void no_movie(const std::string& dir, const std::string& warning, MediaResult* result) {
   std::error_code ec;
-  if (options.frames && (!fs::create_directories(frames_dir, ec) && ec)) {
-    result.error = "cannot create '" + frames_dir + "': " + ec.message();
-    result.stage = "rendering";
-    return result;
+  const std::string full = disk_full_cause(dir + "/movie.mp4");
+  fs::remove(fs::path(dir) / kPartialMovie, ec);
+  if (!full.empty()) {
+    result->error = "cannot write '" + dir + "/movie.mp4': " + full;
+    result->stage = "encoding";
+  } else {
+    result->warnings.push_back(warning);
   }
+}
 
-  // ffmpeg gets argv directly (no shell) and runs in dir, so the output name is a plain relative
-  // one that it cannot take for an option. It writes movie.partial.mp4, renamed when complete.
-  const char* kPartialMovie = "movie.partial.mp4";
+// ffmpeg stopped working (what: how): it is ended and waited for, and no_movie says why.
+void ffmpeg_failed(std::unique_ptr<ChildProcess>& ffmpeg, const std::string& what, const std::string& dir,
+                   MediaResult* result) {
+  std::string msg = "ffmpeg " + what;
+  if (ffmpeg) {
+    ffmpeg->finish();
+    msg += " (" + ffmpeg->how_it_ended() + ")";
+    if (!ffmpeg->output().empty()) msg += ": " + ffmpeg->output();
+    ffmpeg.reset();
+  }
+  no_movie(dir, msg + "; no movie.mp4 (the rest of the run goes on)", result);
+}
+
+// ffmpeg, reading raw RGB frames on its standard input; none (and a warning) when it is not on PATH
+// or cannot start. It gets argv directly (no shell) and runs in dir, so the output name is a plain
+// relative one that it cannot take for an option.
+std::unique_ptr<ChildProcess> start_ffmpeg(const Scene& scene, const std::string& dir, MediaResult* result) {
+  if (!on_path("ffmpeg")) {
+    result->warnings.push_back("ffmpeg is not on PATH; no movie.mp4 (the frames are there)");
+    return nullptr;
+  }
+  const int W = scene.output.width, H = scene.output.height;
+  char fps[32];
+  std::snprintf(fps, sizeof fps, "%.17g", scene.output.fps);
+  try {
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{
+            "ffmpeg",   "-nostdin", "-hide_banner", "-loglevel",
+            "error",    "-y",       "-f",           "rawvideo",
+            "-pix_fmt", "rgb24",    "-s",           std::to_string(W) + "x" + std::to_string(H),
+            "-r",       fps,        "-i",           "pipe:0",
+            "-c:v",     "libx264",  "-preset",      "veryfast",
+            "-crf",     "20",       "-pix_fmt",     "yuv420p",
+            "-f",       "mp4",      kPartialMovie},
+        dir);
+  } catch (const std::exception& e) {
+    result->warnings.push_back(std::string("could not start ffmpeg: ") + e.what() +
+                               "; no movie.mp4 (the frames are there)");
+    return nullptr;
+  }
+}
+
+// Where each drawn frame goes: ffmpeg's pipe, the PNG writer (either may be absent).
+struct FrameSinks {
   std::unique_ptr<ChildProcess> ffmpeg;
-  auto ffmpeg_failed = [&](const std::string& what) {
-    std::string msg = "ffmpeg " + what;
-    if (ffmpeg) {
-      ffmpeg->finish();
-      msg += " (" + ffmpeg->how_it_ended() + ")";
-      if (!ffmpeg->output().empty()) msg += ": " + ffmpeg->output();
-      ffmpeg.reset();
-    }
-    // ffmpeg failing on a full disk (it says so only in its own words) is a write failure of the
-    // run, like a frame that cannot be written; anything else is ffmpeg's (a warning). Checked
-    // before the partial movie is removed, which frees the space.
-    const std::string full = disk_full_cause(dir + "/movie.mp4");
-    fs::remove(fs::path(dir) / kPartialMovie, ec);
-    if (!full.empty()) {
-      result.error = "cannot write '" + dir + "/movie.mp4': " + full;
-      result.stage = "encoding";
-    } else {
-      result.warnings.push_back(msg + "; no movie.mp4 (the rest of the run goes on)");
-    }
-  };
-  if (options.movie) {
-    if (on_path("ffmpeg")) {
-      char fps[32];
-      std::snprintf(fps, sizeof fps, "%.17g", scene.output.fps);
-      try {
-        ffmpeg = std::make_unique<ChildProcess>(
-            std::vector<std::string>{
-                "ffmpeg",   "-nostdin", "-hide_banner", "-loglevel",
-                "error",    "-y",       "-f",           "rawvideo",
-                "-pix_fmt", "rgb24",    "-s",           std::to_string(W) + "x" + std::to_string(H),
-                "-r",       fps,        "-i",           "pipe:0",
-                "-c:v",     "libx264",  "-preset",      "veryfast",
-                "-crf",     "20",       "-pix_fmt",     "yuv420p",
-                "-f",       "mp4",      kPartialMovie},
-            dir);
-      } catch (const std::exception& e) {
-        result.warnings.push_back(std::string("could not start ffmpeg: ") + e.what() +
-                                  "; no movie.mp4 (the frames are there)");
-      }
-    } else {
-      result.warnings.push_back("ffmpeg is not on PATH; no movie.mp4 (the frames are there)");
-    }
-  }
+  std::unique_ptr<PngWriter> png;
+  std::string frames_dir;
+};
 
-  Renderer& renderer = *renderer_ptr;
+// Draws every frame and hands it to the sinks, until the last, a stop request or a write failure.
+void draw_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames, const std::string& dir,
+                 const MediaOptions& options, Renderer& renderer, FrameSinks& sinks, MediaResult* result) {
   const Eigen::Vector3d target = scene_target(scene);
   const MovieView view = plan_movie(scene, frames, target);
   renderer.set_grid(view.grid);
-
-  std::unique_ptr<PngWriter> png;
-  if (options.frames) png = std::make_unique<PngWriter>(W, H);
   std::vector<uint8_t> rgb;
   char name[64];
   for (size_t k = 0; k < frames.size(); ++k) {
     if (const int sig = stop_signal()) {
-      result.stop_signal = sig;
-      result.stage = "rendering";
+      result->stop_signal = sig;
+      result->stage = "rendering";
       break;
     }
     const FrameContent content = frame_content(scene, options.controller, view, frames, k, target);
     renderer.set_camera(view.cameras[k]);
     renderer.draw(content);
     renderer.read_rgb(rgb);
-    if (ffmpeg) {
-      const ChildProcess::Result w = ffmpeg->write(rgb.data(), rgb.size());
+    if (sinks.ffmpeg) {
+      const ChildProcess::Result w = sinks.ffmpeg->write(rgb.data(), rgb.size());
       if (w == ChildProcess::Result::kStopped) {
-        result.stop_signal = stop_signal();
-        result.stage = "encoding";
+        result->stop_signal = stop_signal();
+        result->stage = "encoding";
         break;
       }
       if (w == ChildProcess::Result::kFailed) {
-        ffmpeg_failed("stopped reading frames");
-        if (!result.error.empty()) break;
+        ffmpeg_failed(sinks.ffmpeg, "stopped reading frames", dir, result);
+        if (!result->error.empty()) break;
       }
     }
-    if (png) {
+    if (sinks.png) {
       std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
-      if (!png->push(frames_dir + name, rgb)) break;
+      if (!sinks.png->push(sinks.frames_dir + name, rgb)) break;
     }
-    if (options.progress) progress_bar("rendering", static_cast<int>(k + 1), static_cast<int>(frames.size()));
+    if (options.progress)
+      options.progress("rendering", static_cast<int>(k + 1), static_cast<int>(frames.size()));
   }
-  if (png) {
-    const std::string png_error = png->finish();
-    result.frames_written = png->written();
+}
+
+// After the last frame: ffmpeg finishes the movie, which is renamed into place when it is complete;
+// after a stop or a failure it is ended and its partial movie removed.
+void finish_movie(std::unique_ptr<ChildProcess>& ffmpeg, const std::string& dir, MediaResult* result) {
+  std::error_code ec;
+  if (result->stop_signal || !result->error.empty()) {
+    ffmpeg.reset();  // Ends it and waits for it.
+    fs::remove(fs::path(dir) / kPartialMovie, ec);
+    return;
+  }
+  const ChildProcess::Result done = ffmpeg->finish();
+  if (done == ChildProcess::Result::kStopped) {
+    result->stop_signal = stop_signal();
+    result->stage = "encoding";
+    fs::remove(fs::path(dir) / kPartialMovie, ec);
+  } else if (done == ChildProcess::Result::kFailed) {
+    ffmpeg_failed(ffmpeg, "failed", dir, result);
+  } else if (!mp4_complete(dir + "/" + kPartialMovie)) {
+    // ffmpeg said it finished, yet the file is cut short.
+    no_movie(dir, "ffmpeg wrote an incomplete movie (no 'moov' box); no movie.mp4", result);
+  } else {
+    fs::rename(fs::path(dir) / kPartialMovie, fs::path(dir) / "movie.mp4", ec);
+    result->movie_written = !ec;
+    if (ec) result->warnings.push_back("cannot rename the movie into place: " + ec.message());
+  }
+}
+
+}  // namespace
+
+MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                          const std::string& dir, const MediaOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  MediaResult result;
+  // The module first: a run whose module is refused makes no frames/ and starts no ffmpeg.
+  const std::unique_ptr<Renderer> renderer = load_renderer(scene.output.width, scene.output.height);
+  FrameSinks sinks;
+  sinks.frames_dir = dir + "/frames";
+  std::error_code ec;
+  if (options.frames && (!fs::create_directories(sinks.frames_dir, ec) && ec)) {
+    result.error = "cannot create '" + sinks.frames_dir + "': " + ec.message();
+    result.stage = "rendering";
+    return result;
+  }
+  if (options.movie) sinks.ffmpeg = start_ffmpeg(scene, dir, &result);
+  if (options.frames) sinks.png = std::make_unique<PngWriter>(scene.output.width, scene.output.height);
+  draw_frames(scene, frames, dir, options, *renderer, sinks, &result);
+  if (sinks.png) {
+    const std::string png_error = sinks.png->finish();
+    result.frames_written = sinks.png->written();
     if (result.error.empty() && !png_error.empty()) {
       result.error = png_error;
       result.stage = "rendering";
     }
   }
-  if (ffmpeg) {
-    if (result.stop_signal || !result.error.empty()) {
-      ffmpeg.reset();  // Ends it and waits for it.
-      fs::remove(fs::path(dir) / kPartialMovie, ec);
-    } else {
-      const ChildProcess::Result done = ffmpeg->finish();
-      if (done == ChildProcess::Result::kStopped) {
-        result.stop_signal = stop_signal();
-        result.stage = "encoding";
-        fs::remove(fs::path(dir) / kPartialMovie, ec);
-      } else if (done == ChildProcess::Result::kFailed) {
-        ffmpeg_failed("failed");
-      } else if (!mp4_complete(dir + "/" + kPartialMovie)) {
-        // ffmpeg said it finished, yet the file is cut short: a full disk is a write failure of the
-        // run; anything else is ffmpeg's (a warning).
-        const std::string full = disk_full_cause(dir + "/movie.mp4");
-        fs::remove(fs::path(dir) / kPartialMovie, ec);
-        if (!full.empty()) {
-          result.error = "cannot write '" + dir + "/movie.mp4': " + full;
-          result.stage = "encoding";
-        } else {
-          result.warnings.push_back("ffmpeg wrote an incomplete movie (no 'moov' box); no movie.mp4");
-        }
-      } else {
-        fs::rename(fs::path(dir) / kPartialMovie, fs::path(dir) / "movie.mp4", ec);
-        result.movie_written = !ec;
-        if (ec) result.warnings.push_back("cannot rename the movie into place: " + ec.message());
-      }
-    }
-  }
-  if (!options.frames) fs::remove_all(frames_dir, ec);
+  if (sinks.ffmpeg) finish_movie(sinks.ffmpeg, dir, &result);
+  if (!options.frames) fs::remove_all(sinks.frames_dir, ec);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

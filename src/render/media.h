@@ -3,6 +3,7 @@
 // ffmpeg: a warning, the frames are still written.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,9 @@ Eigen::Vector3d scene_target(const Scene& scene);
 
 struct MediaOptions {
   bool frames = true, movie = true;
-  bool progress = false;   // A progress bar on stderr.
+  // Called after each frame is drawn with ("rendering", frames drawn, frames in all); none: nothing
+  // is shown. The library prints nothing itself: the CLI passes its progress bar here.
+  std::function<void(const char* what, int done, int total)> progress;
   std::string controller;  // The controller's name, shown in the overlay.
 };
 struct MediaResult {
@@ -54,9 +57,9 @@ constexpr int kMaxGridLines = 100;
 // Points of the flown path drawn at most (older points are thinned out evenly).
 constexpr size_t kMaxPathPoints = 4000;
 
-// Renders every recorded frame (as app/movie_view.h plans it) to DIR/frames (PNG, encoded on a worker thread) and, when ffmpeg is
-// on PATH, streams them to DIR/movie.mp4 (written as movie.partial.mp4 and renamed when complete).
-// Never throws for a write error or a stop: both are reported in the result.
+// Renders every recorded frame (as app/movie_view.h plans it) to DIR/frames (PNG, encoded on a worker thread)
+// and, when ffmpeg is on PATH, streams them to DIR/movie.mp4 (written as movie.partial.mp4 and renamed when
+// complete). Never throws for a write error or a stop: both are reported in the result.
 MediaResult render_frames(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
                           const std::string& dir, const MediaOptions& options);
 // The grid spacing (m) for a ground grid of this half extent: 0.25 m while that draws at most

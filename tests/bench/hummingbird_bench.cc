@@ -166,7 +166,7 @@ void BM_RenderFramesPipelined(benchmark::State& st) {
   FrameRecorder rec;
   simulate(f.scene, *c, &rec, FrameRecorder::frame_times(f.scene.simulation.duration, f.scene.output.fps));
   const std::string dir = std::filesystem::temp_directory_path() / "hb_bench_frames";
-  for (auto _ : st) render_frames(f.scene, rec.frames(), dir, {true, false, false, "lqr_hover"});
+  for (auto _ : st) render_frames(f.scene, rec.frames(), dir, {true, false, nullptr, "lqr_hover"});
   st.counters["frames_per_s"] =
       benchmark::Counter(double(st.iterations()) * rec.frames().size(), benchmark::Counter::kIsRate);
   std::filesystem::remove_all(dir);
