@@ -151,7 +151,8 @@ target_compile_options(hb_platform PRIVATE ${HB_WARNINGS})
 
 # The output folder (transaction, lock, manifest) and the files written into it: state.csv,
 # measured.csv, summary.json, pictures checked whole, PNG frames.
-add_library(hb_output STATIC output/output_folder.cc output/writers.cc output/picture_files.cc)
+add_library(hb_output STATIC output/output_folder.cc output/folder_entries.cc output/process_identity.cc
+  output/writers.cc output/picture_files.cc)
 target_link_libraries(hb_output PUBLIC hb_flight nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
 target_compile_options(hb_output PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_output PRIVATE HB_VERSION="${HB_VERSION_STRING}")

@@ -74,6 +74,10 @@ class OutputFolder {
   static std::string manifest_name(const std::string& command);
 
  private:
+  // The constructor's steps for a target that exists: what is there, and whether it is all ours.
+  void classify(const std::string& shown, bool force, const std::vector<std::string>& writes);
+  void check_names_free(const std::string& shown, const std::vector<std::string>& writes,
+                        const std::vector<std::string>& foreign, bool manifest_ours) const;
   std::vector<std::string> commit_beside();
   // Lists what the staging folder holds into the (reserved) manifest there; returns the entries.
   std::vector<std::string> write_manifest();
