@@ -106,7 +106,7 @@ target_compile_options(hb_render_loader PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_render_loader PRIVATE HB_VERSION="${HB_VERSION_STRING}"
   HB_BUILD_RENDER_DIR="${PROJECT_BINARY_DIR}" HB_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
   HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
-add_library(hb_render_module MODULE render/renderer.cc render/overlay.cc)
+add_library(hb_render_module MODULE render/renderer.cc render/unit_meshes.cc render/overlay.cc)
 target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
 target_include_directories(hb_render_module SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_options(hb_render_module PRIVATE ${HB_WARNINGS})
