@@ -61,7 +61,8 @@ target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING
   HB_DESIGNS_LINKAGE="${HB_DESIGNS_LINKAGE}")
 
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
-add_library(hb_scene STATIC scene/scene.cc scene/scene_error.cc scene/yaml_reader.cc)
+add_library(hb_scene STATIC scene/scene.cc scene/scene_sections.cc scene/vehicle_reader.cc
+  scene/scene_reader.cc scene/scene_error.cc scene/yaml_reader.cc scene/yaml_document.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
 target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
@@ -105,7 +106,7 @@ target_compile_options(hb_render_loader PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_render_loader PRIVATE HB_VERSION="${HB_VERSION_STRING}"
   HB_BUILD_RENDER_DIR="${PROJECT_BINARY_DIR}" HB_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
   HB_INSTALL_RENDER_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird")
-add_library(hb_render_module MODULE render/renderer.cc render/overlay.cc)
+add_library(hb_render_module MODULE render/renderer.cc render/unit_meshes.cc render/overlay.cc)
 target_link_libraries(hb_render_module PRIVATE hb_render PkgConfig::OSMESA)
 target_include_directories(hb_render_module SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_options(hb_render_module PRIVATE ${HB_WARNINGS})
@@ -123,7 +124,8 @@ target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
 # Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
 # the metrics of a flight and the thread pool. Writes no files; hb_sweep_job does.
-add_library(hb_sweep STATIC sweep/sweep.cc sweep/runner.cc)
+add_library(hb_sweep STATIC sweep/sweep.cc sweep/sweep_file.cc sweep/scene_keys.cc sweep/flight_scenes.cc
+  sweep/flight_metrics.cc sweep/runner.cc)
 add_library(hummingbird::sweep ALIAS hb_sweep)
 target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVATE nlohmann_json::nlohmann_json
   Threads::Threads)
@@ -142,14 +144,15 @@ endif()
 # Processes and descriptors: child processes without a shell (ffmpeg, gnuplot), a fork-watched child
 # for a run or a sweep flight, descriptors 0-2. Used by the CLI, and by figures and media for their
 # child programs; never by a room that flies.
-add_library(hb_platform STATIC platform/child_process.cc platform/signals.cc platform/std_streams.cc
-  platform/supervise.cc)
+add_library(hb_platform STATIC platform/child_process.cc platform/progress_bar.cc platform/signals.cc
+  platform/std_streams.cc platform/supervise.cc)
 target_link_libraries(hb_platform PUBLIC hb_flight)
 target_compile_options(hb_platform PRIVATE ${HB_WARNINGS})
 
 # The output folder (transaction, lock, manifest) and the files written into it: state.csv,
 # measured.csv, summary.json, pictures checked whole, PNG frames.
-add_library(hb_output STATIC output/output_folder.cc output/writers.cc output/picture_files.cc)
+add_library(hb_output STATIC output/output_folder.cc output/folder_entries.cc output/process_identity.cc
+  output/writers.cc output/picture_files.cc)
 target_link_libraries(hb_output PUBLIC hb_flight nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
 target_compile_options(hb_output PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_output PRIVATE HB_VERSION="${HB_VERSION_STRING}")
