@@ -26,8 +26,11 @@ std::string committed_hover_hash() {
   return hash;
 }
 
+// A fresh folder of its own, removed with it.
 struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("hb_api_test_" + std::to_string(::getpid()));
+  static inline int made = 0;
+  fs::path path = fs::temp_directory_path() /
+                  ("hb_api_test_" + std::to_string(::getpid()) + "_" + std::to_string(made++));
   TempDir() { fs::remove_all(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -54,6 +57,33 @@ TEST(Api, HoverFlightWritesTheCommandLinesBytes) {
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["target"]["reached"], true);
   EXPECT_FALSE(j["provenance"]["plugins"].empty());
+}
+
+TEST(Api, FramesOfAFlightFlownWithFrames) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 0.5);
+  file.set("output.width", 320.0);
+  file.set("output.height", 180.0);
+  api::FlyOptions options;
+  options.frames = true;
+  const api::Flight flight = api::fly(file.scene(), options);
+  ASSERT_EQ(flight.frames.size(), 16u);  // t = k / 30 s, k = 0 .. 15.
+  TempDir dir;
+  api::OutputSet outputs;
+  outputs.frames = true;
+  int last = 0;
+  outputs.progress = [&](const char*, int done, int) { last = done; };
+  const api::Written w = api::write_flight(flight, dir.path.string(), outputs);
+  EXPECT_EQ(w.frames, 16);
+  EXPECT_EQ(last, 16);
+  EXPECT_TRUE(fs::is_regular_file(dir.path / "frames" / "frame_00015.png"));
+  EXPECT_FALSE(fs::exists(dir.path / "frames" / "frame_00016.png"));
+  // Flown without frames: there are none to write, and the library says so.
+  const api::Flight plain = api::fly(file.scene());
+  TempDir other;
+  const api::Written none = api::write_flight(plain, other.path.string(), outputs);
+  EXPECT_EQ(none.frames, 0);
+  ASSERT_EQ(none.warnings.size(), 1u);
 }
 
 TEST(Api, ArraysAreTheFlightSampleBySample) {

@@ -29,6 +29,7 @@ void write_media(const Flight& flight, const std::string& dir, const OutputSet& 
   media.frames = outputs.frames;
   media.movie = outputs.movie;
   media.controller = flight.controller;
+  media.progress = outputs.progress;
   const MediaResult m = render_frames(flight.scene, flight.frames, dir, media);
   if (!m.error.empty()) throw OutputError(m.error);
   w->frames = m.frames_written;
