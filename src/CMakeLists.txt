@@ -223,7 +223,8 @@ add_executable(hummingbird app/main.cc)
 add_dependencies(hummingbird hb_render_module)
 target_link_libraries(hummingbird PRIVATE hb_app CLI11::CLI11)
 target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
-# Plugins are found next to the executable (build/plugins) or in the install prefix.
+# Plugins are found from the folder of the file holding the library (host/home.h: build/plugins for
+# this executable) or in the install prefix.
 set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

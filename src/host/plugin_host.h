@@ -54,7 +54,8 @@ struct PluginInfo {
 };
 
 // Directories searched for a plugin given by name, in order: $HUMMINGBIRD_PLUGIN_PATH (':'-separated),
-// <exe_dir>/plugins, <exe_dir>, <exe_dir>/../lib/hummingbird/plugins, the install prefix's.
+// <exe_dir>/plugins, <exe_dir>, <exe_dir>/../lib/hummingbird/plugins, the install prefix's; exe_dir is
+// the library's home (host/home.h: library_dir() for the command line, shipped_root() for the API).
 std::vector<std::string> plugin_search_path(const std::string& exe_dir);
 // A name ("pd_hover") is looked up as <dir>/<name>.so along the search path: the first regular file of
 // that name wins; a directory, device or FIFO of that name is passed over. Anything with a '/' or ending
