@@ -109,6 +109,44 @@ TEST(Api, ArraysAreTheFlightSampleBySample) {
   EXPECT_LT(std::abs(x(100, kTheta)), std::abs(x(0, kTheta)));
 }
 
+// A caller that wants only what its observer takes keeps no trajectory; the target report is the
+// same as the one computed from the whole trajectory.
+TEST(Api, FlightWithoutSamplesKeepsNoneAndReportsTheSameTarget) {
+  const api::SceneFile file = api::SceneFile::load(hover_path());
+  const api::Flight kept = api::fly(file.scene());
+  api::FlightArrays arrays;
+  api::FlyOptions options;
+  options.keep_samples = false;
+  options.observers = {&arrays};
+  const api::Flight lean = api::fly(file.scene(), options);
+  EXPECT_TRUE(lean.result.trajectory.empty());
+  EXPECT_EQ(lean.result.samples, 1001);
+  EXPECT_EQ(arrays.size(), 1001);
+  EXPECT_EQ(lean.result.saturation_fraction, kept.result.saturation_fraction);
+  const TargetReport from_all = target_report(file.scene(), kept.result);
+  ASSERT_TRUE(from_all.reached);
+  EXPECT_EQ(lean.target.settle_time, from_all.settle_time);
+  EXPECT_EQ(kept.target.settle_time, from_all.settle_time);
+  EXPECT_EQ(lean.target.final_position_error, from_all.final_position_error);
+  EXPECT_EQ(lean.target.final_attitude_error, from_all.final_attitude_error);
+  EXPECT_EQ(arrays.x().row(1000).transpose(), kept.result.trajectory.back().x);
+  TempDir dir;
+  EXPECT_THROW(api::write_flight(lean, dir.path.string()), OutputError);
+}
+
+// The streamed settle time is the reversed scan's on flights that leave the tolerance again late.
+TEST(Api, TargetTrackerMatchesTheTrajectoryScan) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 4.0);
+  for (const char* tilt : {"0", "10", "45", "80"}) {
+    file.set("initial_state.theta_deg[1]", tilt);
+    const api::Flight f = api::fly(file.scene());
+    const TargetReport scan = target_report(file.scene(), f.result);
+    EXPECT_EQ(f.target.settle_time, scan.settle_time) << tilt;
+    EXPECT_EQ(f.target.reached, scan.reached) << tilt;
+  }
+}
+
 TEST(Api, SetUsesTheSweepKeySyntaxAndChecksAgain) {
   api::SceneFile file = api::SceneFile::load(hover_path());
   file.set("initial_state.theta_deg[1]", 20.0);

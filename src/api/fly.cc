@@ -13,9 +13,10 @@ namespace {
 // Hands every sample to each observer in turn, then reports progress.
 class Fanout : public RunObserver {
  public:
-  Fanout(const FlyOptions& options, FrameRecorder* frames, long total)
-      : options_(options), frames_(frames), total_(total) {}
+  Fanout(const FlyOptions& options, FrameRecorder* frames, TargetTracker* target, long total)
+      : options_(options), frames_(frames), target_(target), total_(total) {}
   void on_sample(const Sample& s) override {
+    target_->on_sample(s);
     for (RunObserver* o : options_.observers) o->on_sample(s);
     ++done_;
     if (options_.progress) options_.progress(s.t, done_, total_);
@@ -29,6 +30,7 @@ class Fanout : public RunObserver {
  private:
   const FlyOptions& options_;
   FrameRecorder* frames_;
+  TargetTracker* target_;
   long total_, done_ = 0;
 };
 
@@ -98,14 +100,16 @@ Flight fly(const Scene& scene, Controller& controller, const std::string& contro
   f.scene = scene;
   f.controller = controller_name;
   FrameRecorder recorder;
-  Fanout fanout(options, options.frames ? &recorder : nullptr, scene.simulation.samples());
+  TargetTracker target(scene);
+  Fanout fanout(options, options.frames ? &recorder : nullptr, &target, scene.simulation.samples());
   FlightOptions flight;
   flight.observer = &fanout;
   if (options.frames) flight.observe_times = FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps);
   flight.stop = options.stop;
   flight.on_stuck = options.on_stuck;
+  flight.keep_trajectory = options.keep_samples;
   f.result = simulate(scene, controller, flight);
-  f.target = target_report(scene, f.result);
+  f.target = target.report(f.result);
   f.frames = recorder.frames();
   return f;
 }

@@ -44,6 +44,9 @@ Written write_flight(const Flight& flight, const std::string& dir, const OutputS
   fs::create_directories(dir, ec);
   if (ec) throw OutputError("cannot create the folder '" + dir + "': " + ec.message());
   Written w;
+  if ((outputs.csv || outputs.plots) && flight.result.samples > 0 && flight.result.trajectory.empty())
+    throw OutputError("this flight kept no samples (flown with FlyOptions::keep_samples = false): there is "
+                      "nothing to write in '" + dir + "/state.csv'");
   // The plots are drawn from state.csv.
   if (outputs.csv || outputs.plots) write_csv(flight, dir);
   if (outputs.frames || outputs.movie) write_media(flight, dir, outputs, &w);

@@ -1,5 +1,5 @@
 // The sample-and-hold loop. Its cost is one controller call, one mixer bound and one Simbody stepTo
-// per period; nothing here allocates per sample except the trajectory's growth.
+// per period; nothing here allocates per sample except the trajectory's growth (none without it).
 #include "flight/flight.h"
 
 #include <atomic>
@@ -205,6 +205,7 @@ class FlightLoop {
   RunResult r_;
   std::array<long, 4> clipped_{};
   size_t next_observe_ = 0;
+  Eigen::Vector4d last_sigma_ = Eigen::Vector4d::Zero();  // The last sample's held sigma.
   std::unique_ptr<ControllerWatchdog> watchdog_;
   std::optional<PluginFaultScope> fault_scope_;
   const std::function<bool()> should_stop_ = [this] { return stop_requested(); };
@@ -219,7 +220,7 @@ FlightLoop::FlightLoop(const Scene& scene, Controller& controller, const FlightO
       model_(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects),
       sensors_(scene.sensors) {
   model_.initialize(scene.x0, initial_sigma(scene));
-  r_.trajectory.reserve(scene.simulation.samples());
+  if (options.keep_trajectory) r_.trajectory.reserve(scene.simulation.samples());
   if (options.on_stuck) guard_controller();
 }
 
@@ -310,7 +311,9 @@ bool FlightLoop::control(long i, Sample& s) {
 bool FlightLoop::record(const Sample& s) {
   for (int k = 0; k < 4; ++k) clipped_[k] += s.input.clipped[k];
   model_.hold(s.input.sigma);
-  r_.trajectory.push_back(s);
+  ++r_.samples;
+  last_sigma_ = s.input.sigma;
+  if (options_.keep_trajectory) r_.trajectory.push_back(s);
   if (!options_.observer) return true;
   try {
     options_.observer->on_sample(s);
@@ -353,7 +356,7 @@ void FlightLoop::observe_last() {
   while (r_.ok() && options_.observer && next_observe_ < times.size()) {
     const double to = times[next_observe_++];
     const SimbodyModel::Snapshot snap = model_.peek(model_.time());
-    options_.observer->on_observe(to, snap.x, r_.trajectory.back().input.sigma, snap.decorations);
+    options_.observer->on_observe(to, snap.x, last_sigma_, snap.decorations);
   }
 }
 
@@ -368,7 +371,7 @@ RunResult FlightLoop::run() {
     if (!advance(t, (i + 1) * dt, s)) break;
   }
   observe_last();
-  const double n = std::max<size_t>(r_.trajectory.size(), 1);
+  const double n = static_cast<double>(std::max<long>(r_.samples, 1));
   for (int k = 0; k < 4; ++k) r_.saturation_fraction[k] = clipped_[k] / n;
   r_.integrator_steps = model_.steps_taken();
   r_.wall_time_s = wall();

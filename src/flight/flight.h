@@ -56,7 +56,9 @@ struct RunResult {
   Outcome outcome = Outcome::kCompleted;
   std::string message;
   int signal = 0;                  // The signal that interrupted the run, if any.
-  std::vector<Sample> trajectory;  // Every sample computed (the last one may be the one that failed).
+  std::vector<Sample> trajectory;  // Every sample computed (the last one may be the one that failed),
+                                   // when FlightOptions::keep_trajectory.
+  long samples = 0;                // Samples computed, kept or not.
   std::array<double, 4> saturation_fraction{};  // Share of samples in which s_i was clipped.
   long integrator_steps = 0;
   double wall_time_s = 0;
@@ -109,6 +111,9 @@ struct FlightOptions {
   // A caller's stop flag, polled as a stop request (flight/stop.h) is: set, the flight ends as
   // kInterrupted with signal 0 at the next sample or inside the integrator step.
   const std::atomic<bool>* stop = nullptr;
+  // Keep every sample in RunResult::trajectory. Without it memory is flat in the flight's length:
+  // what the caller wants of the samples, its observer takes as they come.
+  bool keep_trajectory = true;
 };
 
 RunResult simulate(const Scene& scene, Controller& controller, const FlightOptions& options);

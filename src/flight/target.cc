@@ -61,4 +61,25 @@ TargetReport target_report(const Scene& scene, const RunResult& flown) {
   return r;
 }
 
+void TargetTracker::on_sample(const Sample& s) {
+  any_ = true;
+  last_ = s.x;
+  if (!within(s.x, target_, kReachedTolerance))
+    since_.reset();
+  else if (!since_)
+    since_ = s.t;
+}
+
+TargetReport TargetTracker::report(const RunResult& flown) const {
+  TargetReport r;
+  r.target = target_;
+  if (!any_) return r;
+  r.final_position_error = position_error(last_, r.target);
+  r.final_attitude_error = attitude_error(last_, r.target);
+  // A flight that stopped early has no end to stay at: it has not reached the target.
+  if (flown.ok()) r.settle_time = since_;
+  r.reached = r.settle_time.has_value();
+  return r;
+}
+
 }  // namespace hummingbird

@@ -55,4 +55,18 @@ struct TargetReport {
 // flown: the flight's own outcome (a later rendering or plotting failure does not undo a flight).
 TargetReport target_report(const Scene& scene, const RunResult& flown);
 
+// The same report taken sample by sample, for a flight that keeps no trajectory: an observer.
+class TargetTracker : public RunObserver {
+ public:
+  explicit TargetTracker(const Scene& scene) : target_(flight_target(scene)) {}
+  void on_sample(const Sample& s) override;
+  TargetReport report(const RunResult& flown) const;
+
+ private:
+  Target target_;
+  bool any_ = false;
+  State12 last_ = State12::Zero();
+  std::optional<double> since_;  // The first time of the run of samples within, up to the last one.
+};
+
 }  // namespace hummingbird

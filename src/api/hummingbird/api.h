@@ -24,6 +24,7 @@
 #include "flight/flight.h"
 #include "flight/target.h"
 #include "host/plugin_host.h"
+#include "output/writers.h"
 #include "reference/comparator.h"
 #include "render/media.h"
 #include "scene/scene.h"
@@ -101,6 +102,9 @@ using FlightProgress = std::function<void(double t, long done, long total)>;
 struct FlyOptions {
   std::vector<RunObserver*> observers;  // Each sees every sample, in order.
   bool frames = false;                  // Record the state at t = k / output.fps for write_flight.
+  // Keep every sample in Flight::result.trajectory (write_flight's CSV and plots need them). Without
+  // it memory is flat in the flight's length: the target report and your observers see every sample.
+  bool keep_samples = true;
   const std::atomic<bool>* stop = nullptr;
   FlightProgress progress;
   // For a command that owns its process only (flight/flight.h): holds every controller call to
