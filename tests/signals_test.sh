@@ -14,6 +14,11 @@
 # Usage: signals_test.sh BUILD_DIR SOURCE_DIR
 set -u
 build=$(cd "$1" && pwd); src=$(cd "$2" && pwd)
+# In the sanitizer stage: every case here ends a process while its threads and children are
+# mid-stage, and LeakSanitizer's exit-time scan has crashed there ("Tracer caught signal 11"),
+# turning a right exit status into 1. Exit statuses are what this test checks; leaks are checked by
+# every other test of that stage.
+[ -n "${ASAN_OPTIONS:-}" ] && export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
 hb="$build/hummingbird"
 tmp=$(mktemp -d)
 cleanup() {

@@ -116,8 +116,12 @@ long take_journal(SweepJob& job, const std::string& stale) {
     if (job.rows.count(index)) continue;
     std::error_code ec;
     const fs::path kept = fs::path(stale) / "flights" / std::to_string(index);
-    // Killed while writing it (or it cannot be copied): fly it again.
-    if (fs::exists(kept, ec) && !take_kept(job, stale, index)) continue;
+    // Killed while writing it (or it cannot be copied): fly it again. Killed after the row and before
+    // its folder came (another rank's flight files follow its row): with --keep all, fly it again too,
+    // as for a folder missing from the previous results.
+    if (fs::exists(kept, ec) ? !take_kept(job, stale, index)
+                             : job.req.keep == "all" && r->status != "controller_error")
+      continue;
     job.rows[index] = std::move(*r);
   }
   return invalid;
