@@ -19,7 +19,7 @@ std::string home() { return library_dir(); }
 std::string shipped(const std::string& path) {
   std::error_code ec;
   if (path.empty() || path[0] == '/' || fs::exists(path, ec)) return path;
-  const fs::path installed = fs::path(home()) / ".." / "share" / "hummingbird" / path;
+  const fs::path installed = fs::path(installed_data_dir(home())) / path;
   if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
   // A library of the build tree: the source tree's scenes/ and sweeps/.
   if (shipped_root() != home() || fs::equivalent(home(), HB_BUILD_DIR, ec)) {

@@ -1,5 +1,4 @@
 // The API's sweeps: run_sweep with the library's own plugin and data folders.
-#include <filesystem>
 
 #include "host/home.h"
 #include "hummingbird/api.h"
@@ -8,8 +7,7 @@ namespace hummingbird::api {
 
 SweepReport sweep(SweepRequest request, const SweepCallbacks& callbacks) {
   if (request.plugin_dir.empty()) request.plugin_dir = shipped_root();
-  if (request.data_dir.empty())
-    request.data_dir = (std::filesystem::path(home()) / ".." / "share" / "hummingbird").lexically_normal().string();
+  if (request.data_dir.empty()) request.data_dir = installed_data_dir(home());
   request.supervise = false;
   return run_sweep(request, callbacks);
 }

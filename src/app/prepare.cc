@@ -26,10 +26,6 @@
 namespace hummingbird {
 namespace fs = std::filesystem;
 
-std::string installed_data_dir(const std::string& exe_dir) {
-  return (fs::path(exe_dir) / ".." / "share" / "hummingbird").lexically_normal().string();
-}
-
 std::string find_installed(const std::string& path, const std::string& exe_dir, const std::string& noun) {
   std::error_code ec;
   if (path.empty() || path[0] == '/' || fs::exists(path, ec)) return path;

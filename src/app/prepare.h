@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "output/output_folder.h"
+#include "host/home.h"
 #include "host/plugin_host.h"
 #include "scene/scene.h"
 
@@ -49,8 +50,6 @@ std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugi
 std::string find_scene(const std::string& path, const std::string& exe_dir);
 // The same for any installed file (noun names it in the note, e.g. "sweep file").
 std::string find_installed(const std::string& path, const std::string& exe_dir, const std::string& noun);
-// <exe_dir>/../share/hummingbird: where the scenes/ and sweeps/ are installed.
-std::string installed_data_dir(const std::string& exe_dir);
 
 // The default output folder's name part for a controller given on the command line: its name with
 // anything but letters, digits, '_', '-' and '.' replaced by '_'.

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <filesystem>
+
 namespace hummingbird {
 namespace {
 
@@ -37,6 +39,10 @@ std::string library_dir() {
       map && map->l_name && map->l_name[0] != '\0')
     return folder_of(map->l_name);
   return folder_of(executable());
+}
+
+std::string installed_data_dir(const std::string& dir) {
+  return (std::filesystem::path(dir) / ".." / "share" / "hummingbird").lexically_normal().string();
 }
 
 std::string shipped_root() {

@@ -13,5 +13,7 @@ std::string library_dir();
 // the build tree's top for a library anywhere in the build tree (a test program in build/tests, a
 // Python module in build/python), else library_dir().
 std::string shipped_root();
+// <dir>/../share/hummingbird: where an installed program's scenes/ and sweeps/ are, for its home dir.
+std::string installed_data_dir(const std::string& dir);
 
 }  // namespace hummingbird
