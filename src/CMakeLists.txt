@@ -18,7 +18,9 @@ add_library(hb_core STATIC
   core/linearize.cc
   core/dlqr.cc
   core/lqr_design.cc
-  core/wind.cc)
+  core/wind.cc
+  core/flatness.cc
+  trajectory/reference.cc)
 add_library(hummingbird::core ALIAS hb_core)
 target_include_directories(hb_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -199,9 +199,9 @@ class Forwarding : public Controller {
     ++resets;
     inner_.reset();
   }
-  Eigen::Vector4d update(double t, const State12& y) override {
+  Eigen::Vector4d update(double t, const State12& y, const FlatOutputs& ref) override {
     ++updates;
-    return inner_.update(t, y);
+    return inner_.update(t, y, ref);
   }
   int resets = 0, updates = 0;
 
@@ -228,7 +228,7 @@ TEST(Api, OwnControllerFliesLikeThePlugin) {
 class Failing : public Controller {
  public:
   explicit Failing(double bad) : bad_(bad) {}
-  Eigen::Vector4d update(double t, const State12&) override {
+  Eigen::Vector4d update(double t, const State12&, const FlatOutputs&) override {
     if (t >= 0.5) {
       if (std::isnan(bad_)) return Eigen::Vector4d::Constant(bad_);
       throw std::runtime_error("sensor unplugged");

@@ -375,7 +375,7 @@ TEST(PluginMessages, EachBadPathSaysWhatItIs) {
   EXPECT_TRUE(contains(load_error(kLibc), "has no entry point")) << load_error(kLibc);
   // The ABI check still runs once the file passes.
   EXPECT_TRUE(contains(load_error(kFaulty + "abi_mismatch.so"),
-                       "built for controller ABI version 2, this simulator speaks version 1"));
+                       "built for controller ABI version 3, this simulator speaks versions 1 and 2"));
 }
 
 // If this fails, a plugin that cannot be read is reported as missing or as not a plugin.

@@ -243,24 +243,27 @@ TEST(PlotsScript, ControlCharactersInNamesStayInsideTheTitle) {
   EXPECT_EQ(enhanced_literal("a\nb"), "a b");
 }
 
-// If this fails, the position plot's dashed target is not the controller's: o_des for the LQR,
-// only o3 = z_des for pd_hover (it does not control o1, o2), none for an open-loop command.
+// If this fails, the position plot's dashed target is not the flight's: the scene's reference when
+// it names one; else the origin for the LQR, only o3 for pd_hover (it does not control o1, o2), none
+// for an open-loop command.
 TEST(PlotsScript, TargetFollowsTheController) {
   Scene scene = load_scene(kHover);
   auto t = plot_target(scene, "lqr_hover");
   ASSERT_TRUE(t[0] && t[1] && t[2]);
   EXPECT_EQ(*t[2], 0.0);
-  scene.controller.config_json = R"({"o_des": [1, 2, -3]})";
+  scene.reference.center = Eigen::Vector3d(1, 2, -3);
   t = plot_target(scene, "lqr_hover");
   EXPECT_EQ(*t[0], 1.0);
   EXPECT_EQ(*t[2], -3.0);
-  scene.controller.config_json = R"({"z_des": -1.5})";
   t = plot_target(scene, "pd_hover");
   EXPECT_FALSE(t[0]);
-  EXPECT_EQ(*t[2], -1.5);
-  scene.controller.config_json = "{}";
+  EXPECT_EQ(*t[2], -3.0);
   t = plot_target(scene, "hover_feedforward");
   EXPECT_FALSE(t[0] || t[1] || t[2]);
+  scene.reference.given = true;
+  t = plot_target(scene, "hover_feedforward");
+  ASSERT_TRUE(t[0] && t[1] && t[2]);
+  EXPECT_EQ(*t[1], 2.0);
 }
 
 // If this fails, a PDF cut short (a full disk) would be taken for a whole one.

@@ -147,7 +147,7 @@ TEST(Sweep, OnboardMixerIsNominalSoAPlantKfErrorIsFelt) {
 TEST(Sweep, SuccessCriterionOnSyntheticTrajectories) {
   RunResult r;
   for (int i = 0; i <= 100; ++i) {
-    Sample s{0.0, State12::Zero(), Eigen::Matrix3d::Identity(), {}, Eigen::Vector4d::Zero(), State12::Zero()};
+    Sample s{0.0, State12::Zero(), Eigen::Matrix3d::Identity(), {}, Eigen::Vector4d::Zero(), State12::Zero(), {}};
     s.input.u_desired = s.input.s_desired = s.input.s = s.input.u = Eigen::Vector4d::Zero();
     s.t = i * 0.1;
     s.x = State12::Zero();
@@ -157,19 +157,19 @@ TEST(Sweep, SuccessCriterionOnSyntheticTrajectories) {
     r.trajectory.push_back(s);
   }
   SuccessCriterion c{0.01, 0.01, 8.0};
-  FlightMetrics m = flight_metrics(r, Target{}, c);
+  FlightMetrics m = flight_metrics(r, c);
   EXPECT_TRUE(m.success);
   EXPECT_DOUBLE_EQ(m.settle_time, 5.0);
   EXPECT_DOUBLE_EQ(m.final_position_error, 0.001);
   EXPECT_DOUBLE_EQ(m.max_tilt, 0.5);
   EXPECT_EQ(m.peak_sigma, 900);
   c.by = 4.0;  // Still outside at t = 4.9.
-  EXPECT_FALSE(flight_metrics(r, Target{}, c).success);
-  Target moved;
-  moved.o = Eigen::Vector3d(0.001, 0, 0);
-  EXPECT_EQ(flight_metrics(r, moved, {0.01, 0.01, 8}).final_position_error, 0);
+  EXPECT_FALSE(flight_metrics(r, c).success);
+  RunResult moved = r;  // The reference at each sample is the target: here 1 mm along o1.
+  for (Sample& s : moved.trajectory) s.ref.o = Eigen::Vector3d(0.001, 0, 0);
+  EXPECT_EQ(flight_metrics(moved, {0.01, 0.01, 8}).final_position_error, 0);
   r.outcome = Outcome::kDiverged;  // A flight that did not complete never succeeds.
-  m = flight_metrics(r, Target{}, {0.01, 0.01, 8});
+  m = flight_metrics(r, {0.01, 0.01, 8});
   EXPECT_FALSE(m.success);
   EXPECT_LT(m.settle_time, 0);
 }
@@ -427,7 +427,7 @@ template <class F>
 RunResult synthetic(int samples, double dt, F x) {
   RunResult r;
   for (int i = 0; i < samples; ++i) {
-    Sample s{i * dt, x(i), Eigen::Matrix3d::Identity(), {}, Eigen::Vector4d::Zero(), State12::Zero()};
+    Sample s{i * dt, x(i), Eigen::Matrix3d::Identity(), {}, Eigen::Vector4d::Zero(), State12::Zero(), {}};
     s.input.u_desired = s.input.s_desired = s.input.s = s.input.u = s.input.sigma = Eigen::Vector4d::Zero();
     r.trajectory.push_back(s);
   }
@@ -435,27 +435,25 @@ RunResult synthetic(int samples, double dt, F x) {
 }
 
 // If this fails, run, sweeps and frames could disagree about where a flight should end: the target
-// is o_des and yaw of controller.config, z_des for o3, else the origin with yaw 0.
-TEST(Target, FromTheControllersConfig) {
+// is the scene's reference (hover at the origin with yaw 0 without one), and a scene's deprecated
+// controller.config.o_des / yaw is read into it.
+TEST(Target, FromTheScenesReference) {
   Scene scene = parse_scene("name: t\n", "t.yaml");
   Target t = flight_target(scene);
   EXPECT_EQ(t.o, Eigen::Vector3d::Zero());
   EXPECT_EQ(t.yaw, 0);
-  scene.controller.config_json = R"({"o_des": [1, -2, -3], "yaw": 0.5})";
+  scene.reference.center = Eigen::Vector3d(1, -2, -3);
+  scene.reference.yaw = 0.5;
   t = flight_target(scene);
   EXPECT_EQ(t.o, Eigen::Vector3d(1, -2, -3));
   EXPECT_EQ(t.yaw, 0.5);
-  scene.controller.config_json = R"({"z_des": -1.5, "kp_z": 4})";
+  scene = parse_scene("name: t\ncontroller: {plugin: lqr_hover, config: {o_des: [1, -2, -3], yaw: 0.5}}\n",
+                      "t.yaml");
   t = flight_target(scene);
-  EXPECT_EQ(t.o, Eigen::Vector3d(0, 0, -1.5));
-  scene.controller.config_json = R"({"o_des": [1, "x", 3], "yaw": "north"})";  // A plugin refuses these.
-  t = flight_target(scene);
-  EXPECT_EQ(t.o, Eigen::Vector3d(1, 0, 3));
-  EXPECT_EQ(t.yaw, 0);
+  EXPECT_EQ(t.o, Eigen::Vector3d(1, -2, -3));
+  EXPECT_EQ(t.yaw, 0.5);
 }
 
-// If this fails, the attitude error is not the angle of the rotation between the two attitudes: it
-// would see yaw 2 pi - 0.001 as 6.28 rad from yaw 0, or miss a tilt hidden in the Euler angles.
 TEST(Target, AttitudeErrorIsTheRotationAngle) {
   Target t;
   State12 x = State12::Zero();
@@ -514,9 +512,10 @@ TEST(Target, ACrashNeverSettles) {
   RunResult left = arrived;
   left.trajectory.back().x(kO + 1) = 0.02;
   EXPECT_FALSE(target_report(scene, left).settle_time);
-  // The target moved by the config: the same flight is now far from it.
-  scene.controller.config_json = R"({"o_des": [0, 0, -1]})";
-  r = target_report(scene, arrived);
+  // The target moved by the reference: the same flight is now far from it.
+  RunResult moved = arrived;
+  for (Sample& s : moved.trajectory) s.ref.o = Eigen::Vector3d(0, 0, -1);
+  r = target_report(scene, moved);
   EXPECT_FALSE(r.reached);
   EXPECT_NEAR(*r.final_position_error, std::hypot(0.009, 1.0), 1e-12);
   EXPECT_FALSE(target_report(scene, RunResult{}).final_position_error);
@@ -559,7 +558,7 @@ TEST(Verdict, CriterionOnTheRotationAngle) {
     x(kTheta) = 2 * M_PI - 0.005;
     return x;
   });
-  const FlightMetrics m = flight_metrics(r, Target{}, {0.01, 0.01, 5});
+  const FlightMetrics m = flight_metrics(r, {0.01, 0.01, 5});
   EXPECT_TRUE(m.success);
   EXPECT_NEAR(m.final_angle_error, 0.005, 1e-12);
   EXPECT_DOUBLE_EQ(m.settle_time, 0);

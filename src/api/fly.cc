@@ -13,10 +13,12 @@ namespace {
 // Hands every sample to each observer in turn, then reports progress.
 class Fanout : public RunObserver {
  public:
-  Fanout(const FlyOptions& options, FrameRecorder* frames, TargetTracker* target, long total)
-      : options_(options), frames_(frames), target_(target), total_(total) {}
+  Fanout(const FlyOptions& options, FrameRecorder* frames, TargetTracker* target, TrackingTracker* tracking,
+         long total)
+      : options_(options), frames_(frames), target_(target), tracking_(tracking), total_(total) {}
   void on_sample(const Sample& s) override {
     target_->on_sample(s);
+    tracking_->on_sample(s);
     for (RunObserver* o : options_.observers) o->on_sample(s);
     ++done_;
     if (options_.progress) options_.progress(s.t, done_, total_);
@@ -31,6 +33,7 @@ class Fanout : public RunObserver {
   const FlyOptions& options_;
   FrameRecorder* frames_;
   TargetTracker* target_;
+  TrackingTracker* tracking_;
   long total_, done_ = 0;
 };
 
@@ -67,7 +70,8 @@ ControllerOf make_controller(const Scene& scene) {
   ControllerOf c;
   c.plugin = scene_plugin(scene);
   try {
-    c.instance = c.plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+    c.instance = c.plugin->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt,
+                                   start_reference(scene));
   } catch (const PluginLoadError& e) {
     throw InputError(scene.path, "controller.config", scene.controller.config_line, 0, e.what());
   }
@@ -101,7 +105,8 @@ Flight fly(const Scene& scene, Controller& controller, const std::string& contro
   f.controller = controller_name;
   FrameRecorder recorder;
   TargetTracker target(scene);
-  Fanout fanout(options, options.frames ? &recorder : nullptr, &target, scene.simulation.samples());
+  TrackingTracker tracking(scene.simulation.duration / 2);
+  Fanout fanout(options, options.frames ? &recorder : nullptr, &target, &tracking, scene.simulation.samples());
   FlightOptions flight;
   flight.observer = &fanout;
   if (options.frames) flight.observe_times = FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps);
@@ -110,6 +115,7 @@ Flight fly(const Scene& scene, Controller& controller, const std::string& contro
   flight.keep_trajectory = options.keep_samples;
   f.result = simulate(scene, controller, flight);
   f.target = target.report(f.result);
+  f.tracking = tracking.report();
   f.frames = recorder.frames();
   return f;
 }
@@ -124,6 +130,7 @@ Flight fly(const Scene& scene, const FlyOptions& options) {
 nlohmann::json Flight::summary() const {
   nlohmann::json j = summary_json(scene, controller, result);
   j["target"] = target_json(target);
+  j["tracking"] = tracking_json(tracking);
   std::vector<NamedFile> plugins;
   if (!plugin_path.empty()) plugins.push_back({controller, plugin_path});
   j["provenance"] = to_json(collect_provenance(plugins));

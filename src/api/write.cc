@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void write_csv(const Flight& flight, const std::string& dir) {
-  CsvWriter csv(dir + "/state.csv", flight.scene.effects.motors.on());
+  CsvWriter csv = CsvWriter::for_scene(dir + "/state.csv", flight.scene);
   std::unique_ptr<MeasuredCsvWriter> measured;
   if (flight.scene.sensors.on()) measured = std::make_unique<MeasuredCsvWriter>(dir + "/measured.csv");
   for (const Sample& s : flight.result.trajectory) {

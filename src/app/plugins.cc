@@ -1,5 +1,6 @@
-// `hummingbird plugins`: every controller plugin on the search path, and with --skipped the .so
-// files that are not plugins, with the reason.
+// `hummingbird plugins`: every controller plugin on the search path with its ABI version (abi 1: built
+// before the reference was handed over, flown without it; abi 2), and with --skipped the .so files
+// that are not plugins, with the reason.
 #include <cstdio>
 
 #include "app/commands.h"
@@ -22,7 +23,8 @@ int cmd_plugins(const std::string& exe_dir, bool show_skipped) {
     for (const auto& d : plugin_search_path(exe_dir)) std::printf("  %s\n", d.c_str());
   }
   for (const auto& p : found)
-    std::printf("%-20s %s\n%-20s   %s\n", p.name.c_str(), p.path.c_str(), "", p.description.c_str());
+    std::printf("%-20s abi %u  %s\n%-20s   %s\n", p.name.c_str(), p.abi_version, p.path.c_str(), "",
+                p.description.c_str());
   if (show_skipped) {
     std::printf("skipped (%zu):\n", skipped.size());
     for (const auto& s : skipped) std::printf("  %s: %s\n", s.path.c_str(), s.reason.c_str());

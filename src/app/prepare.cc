@@ -90,7 +90,8 @@ std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugi
       },
       "create()");
   watchdog.arm(0);
-  auto instance = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  auto instance = plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt,
+                                start_reference(scene));
   watchdog.disarm();
   return instance;
 }

@@ -102,7 +102,7 @@ bool RunCommand::open_files() {
     summary_file_ = std::make_unique<ReservedFile>(
         out_, "summary.json",
         ReservedFile::kMinBytes + 2 * (scene_.controller.config_json.size() + scene_.path.size()));
-    csv_ = std::make_unique<CsvWriter>(out_ + "/state.csv", scene_.effects.motors.on());
+    csv_ = std::make_unique<CsvWriter>(out_ + "/state.csv", scene_.effects.motors.on(), scene_.reference.moving());
     if (scene_.sensors.on()) measured_ = std::make_unique<MeasuredCsvWriter>(out_ + "/measured.csv");
   } catch (const OutputError& e) {
     std::cerr << "hummingbird run: output folder '" << shown_ << "': " << folder_.display(e.what()) << "\n";
@@ -211,6 +211,7 @@ int RunCommand::report(const api::Flight& flight, AfterFlight& after) {
   nlohmann::json summary = summary_json(scene_, name_, final_result);
   // The target as the flight left it: a failure to render or plot afterwards does not undo it.
   summary["target"] = target_json(flight.target);
+  summary["tracking"] = tracking_json(flight.tracking);
   if (!after.stage.empty()) summary["stage"] = after.stage;
   summary["frames"] = after.media.frames_written;
   summary["movie"] = after.media.movie_written;

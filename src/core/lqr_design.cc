@@ -32,7 +32,14 @@ LqrSettings default_lqr_settings() {
 }
 
 LqrSettings lqr_settings_from_config(const nlohmann::json& config) {
-  const sdk::ConfigReader cfg(config, {"Q", "R", "o_des", "yaw", "discretization"});
+  // o_des and yaw were the target before the scene's reference: section was; a scene that still
+  // gives them has them moved there (scene/reference_reader.cc), so here they are a caller's mistake.
+  for (const char* moved : {"o_des", "yaw"})
+    if (config.is_object() && config.contains(moved))
+      throw std::invalid_argument(std::string("config key '") + moved +
+                                  "' is no longer a controller setting: the target is the scene's "
+                                  "reference: section (reference: {hover: {o: [o1, o2, o3]}, yaw: rad})");
+  const sdk::ConfigReader cfg(config, {"Q", "R", "discretization"});
   LqrSettings s = default_lqr_settings();
   std::vector<double> qd(12), rd(4);
   for (int i = 0; i < 12; ++i) qd[i] = s.Qd(i, i);
@@ -41,9 +48,6 @@ LqrSettings lqr_settings_from_config(const nlohmann::json& config) {
   const auto R = cfg.matrix("R", 4, rd);
   s.Qd = Eigen::Map<const Eigen::Matrix<double, 12, 12, Eigen::RowMajor>>(Q.data());
   s.Rd = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(R.data());
-  const auto o = cfg.numbers("o_des", 3, {0, 0, 0});
-  s.o_des = Eigen::Vector3d(o[0], o[1], o[2]);
-  s.yaw = cfg.number("yaw", 0);
   if (cfg.has("discretization")) {
     const auto& d = config.at("discretization");
     if (d == "zoh")

@@ -15,16 +15,17 @@ namespace hummingbird {
 struct LqrSettings {
   Eigen::MatrixXd Qd;                               // 12x12, state weight.
   Eigen::MatrixXd Rd;                               // 4x4, input weight.
-  Eigen::Vector3d o_des = Eigen::Vector3d::Zero();  // Target position in frame 0 (m).
-  double yaw = 0;                                   // Target theta1 (rad).
+  Eigen::Vector3d o_des = Eigen::Vector3d::Zero();  // Hover position in frame 0 (m): the reference's at t = 0.
+  double yaw = 0;                                   // Hover theta1 (rad): the reference's at t = 0.
   Discretization discretization = Discretization::kForwardEuler;
 };
 
 // Bryson's rule, Q_ii = 1 / (largest acceptable x_i)^2, R_jj = 1 / (largest acceptable u_j)^2,
 // with the acceptable excursions below (see docs/controllers.md, "The hover LQR").
 LqrSettings default_lqr_settings();
-// Keys: Q, R (diagonal list or full matrix), o_des, yaw, discretization ("forward_euler" | "zoh").
-// Throws std::invalid_argument naming the key.
+// Keys: Q, R (diagonal list or full matrix), discretization ("forward_euler" | "zoh"). The hover
+// point (o_des, yaw) is the caller's: the scene's reference at t = 0. Throws std::invalid_argument
+// naming the key.
 LqrSettings lqr_settings_from_config(const nlohmann::json& config);
 
 struct HoverLqr {

@@ -175,13 +175,13 @@ std::string enhanced_literal(const std::string& text) {
 std::array<std::optional<double>, 3> plot_target(const Scene& scene, const std::string& controller) {
   // The numbers are the flight's target (flight/target.h); which of them are drawn follows what the
   // controller steers.
+  // A scene that names its reference is drawn whole; else the shipped hover controllers' own
+  // (pd_hover steers only o3).
   const Eigen::Vector3d o = flight_target(scene).o;
-  const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json, nullptr, false);
-  const auto given = [&](const char* key) { return c.is_object() && c.contains(key); };
   std::array<std::optional<double>, 3> t;
-  if (given("o_des") || (!given("z_des") && controller == "lqr_hover")) {
+  if (scene.reference.given || controller == "lqr_hover") {
     t = {o(0), o(1), o(2)};
-  } else if (given("z_des") || controller == "pd_hover") {
+  } else if (controller == "pd_hover") {
     t[2] = o(2);
   }
   return t;

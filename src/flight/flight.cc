@@ -172,6 +172,8 @@ Eigen::Vector4d initial_sigma(const Scene& scene) {
   return hover_point(scene.vehicle, mixer).bounded.sigma;
 }
 
+FlatOutputs start_reference(const Scene& scene) { return make_reference(scene.reference)->at(0); }
+
 namespace {
 
 // One flight in the making: the model, the onboard and plant mixers, the sensors, the watchdog and
@@ -202,6 +204,7 @@ class FlightLoop {
   const std::optional<Mixer> plant_;    // The rotors flown, when they differ.
   SimbodyModel model_;
   Sensors sensors_;
+  const std::shared_ptr<const Reference> reference_;
   RunResult r_;
   std::array<long, 4> clipped_{};
   size_t next_observe_ = 0;
@@ -218,7 +221,8 @@ FlightLoop::FlightLoop(const Scene& scene, Controller& controller, const FlightO
       mixer_(options.onboard ? *options.onboard : scene.vehicle),
       plant_(options.onboard ? std::optional<Mixer>(std::in_place, scene.vehicle) : std::nullopt),
       model_(scene.vehicle, scene.simulation.integrator, scene.simulation.accuracy, scene.effects),
-      sensors_(scene.sensors) {
+      sensors_(scene.sensors),
+      reference_(make_reference(scene.reference)) {
   model_.initialize(scene.x0, initial_sigma(scene));
   if (options.keep_trajectory) r_.trajectory.reserve(scene.simulation.samples());
   if (options.on_stuck) guard_controller();
@@ -278,7 +282,7 @@ bool FlightLoop::control(long i, Sample& s) {
   try {
     if (watchdog_) watchdog_->arm(s.t);
     s.y = sensors_.measure(i, s.x);
-    const Eigen::Vector4d ubar = controller_.update(s.t, s.y);
+    const Eigen::Vector4d ubar = controller_.update(s.t, s.y, s.ref);
     if (watchdog_) watchdog_->disarm();
     if (!ubar.allFinite()) {
       std::ostringstream msg;
@@ -366,7 +370,7 @@ RunResult FlightLoop::run() {
   const long N = scene_.simulation.samples() - 1;
   for (long i = 0; i <= N; ++i) {
     const double t = i * dt;
-    Sample s{t, model_.state(), model_.R_1in0(), {}, model_.sigma(), {}};
+    Sample s{t, model_.state(), model_.R_1in0(), {}, model_.sigma(), {}, reference_->at(t)};
     if (ended_before_control(s) || !control(i, s) || !record(s) || i == N) break;
     if (!advance(t, (i + 1) * dt, s)) break;
   }

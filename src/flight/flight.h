@@ -40,6 +40,7 @@ struct Sample {
                            // lag: the command sigma_cmd and its s, u).
   Eigen::Vector4d sigma;   // The rotors' achieved spin rates at t (rad/s); input.sigma without lag.
   State12 y;               // What the controller was handed at t (sensors; x without them).
+  FlatOutputs ref;         // The scene's reference at t, as the controller was handed it.
 };
 
 class RunObserver {
@@ -125,6 +126,9 @@ RunResult simulate(const Scene& scene, Controller& controller, RunObserver* obse
 // The rotors' spin rates at t = 0: with motor lag the vehicle's hover spin rates (it was hovering
 // before the flight began), else zero (the held command takes over at once).
 Eigen::Vector4d initial_sigma(const Scene& scene);
+
+// The scene's reference at t = 0, which a controller is created with (ControllerPlugin::create).
+FlatOutputs start_reference(const Scene& scene);
 
 // The first sample that breaks a divergence limit, as a message naming time, quantity and value, or "".
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits);

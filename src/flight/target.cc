@@ -3,28 +3,16 @@
 // away whatever its angles say.
 #include "flight/target.h"
 
+#include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "core/euler_ode.h"
 
 namespace hummingbird {
 
-Target flight_target(const Scene& scene) {
-  Target t;
-  const nlohmann::json c = nlohmann::json::parse(scene.controller.config_json, nullptr, false);
-  if (!c.is_object()) return t;
-  const auto number = [](const nlohmann::json& j, double* out) {
-    if (j.is_number()) *out = j.get<double>();
-  };
-  if (c.contains("o_des") && c["o_des"].is_array() && c["o_des"].size() == 3) {
-    for (int i = 0; i < 3; ++i) number(c["o_des"][i], &t.o(i));
-  } else if (c.contains("z_des")) {
-    number(c["z_des"], &t.o(2));
-  }
-  if (c.contains("yaw")) number(c["yaw"], &t.yaw);
-  return t;
-}
+Target target_at(const FlatOutputs& ref) { return {ref.o, ref.yaw}; }
+
+Target flight_target(const Scene& scene) { return target_at(start_reference(scene)); }
 
 double position_error(const State12& x, const Target& target) { return (x.segment<3>(kO) - target.o).norm(); }
 
@@ -41,10 +29,10 @@ bool within(const State12& x, const Target& target, const Tolerance& tol) {
   return position_error(x, target) <= tol.position && attitude_error(x, target) <= tol.angle;
 }
 
-std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Target& target,
-                                  const Tolerance& tol) {
+std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Tolerance& tol) {
   std::optional<double> t;
-  for (auto it = trajectory.rbegin(); it != trajectory.rend() && within(it->x, target, tol); ++it) t = it->t;
+  for (auto it = trajectory.rbegin(); it != trajectory.rend() && within(it->x, target_at(it->ref), tol); ++it)
+    t = it->t;
   return t;
 }
 
@@ -52,11 +40,12 @@ TargetReport target_report(const Scene& scene, const RunResult& flown) {
   TargetReport r;
   r.target = flight_target(scene);
   if (flown.trajectory.empty()) return r;
+  r.target = target_at(flown.trajectory.back().ref);
   const State12& last = flown.trajectory.back().x;
   r.final_position_error = position_error(last, r.target);
   r.final_attitude_error = attitude_error(last, r.target);
   // A flight that stopped early has no end to stay at: it has not reached the target.
-  if (flown.ok()) r.settle_time = settle_time(flown.trajectory, r.target, kReachedTolerance);
+  if (flown.ok()) r.settle_time = settle_time(flown.trajectory, kReachedTolerance);
   r.reached = r.settle_time.has_value();
   return r;
 }
@@ -64,6 +53,7 @@ TargetReport target_report(const Scene& scene, const RunResult& flown) {
 void TargetTracker::on_sample(const Sample& s) {
   any_ = true;
   last_ = s.x;
+  target_ = target_at(s.ref);
   if (!within(s.x, target_, kReachedTolerance))
     since_.reset();
   else if (!since_)
@@ -80,6 +70,35 @@ TargetReport TargetTracker::report(const RunResult& flown) const {
   if (flown.ok()) r.settle_time = since_;
   r.reached = r.settle_time.has_value();
   return r;
+}
+
+double yaw_error(const State12& x, const FlatOutputs& ref) {
+  return std::remainder(x(kTheta) - ref.yaw, 2 * M_PI);
+}
+
+void TrackingTracker::on_sample(const Sample& s) {
+  const double e = (s.x.segment<3>(kO) - s.ref.o).norm(), y = yaw_error(s.x, s.ref);
+  for (Sums* sums : {&whole_, &second_}) {
+    if (sums == &second_ && s.t < half_time_ - 1e-12) continue;
+    sums->position2 += e * e;
+    // NaN (a non-finite state) stays NaN in the sums and makes the maximum NaN too.
+    sums->max_position = std::isnan(e) ? e : std::max(sums->max_position, e);
+    sums->yaw2 += y * y;
+    ++sums->n;
+  }
+}
+
+TrackingReport TrackingTracker::report() const {
+  const auto errors = [](const Sums& s) {
+    TrackingErrors e;
+    e.samples = s.n;
+    if (s.n == 0) return e;
+    e.rms_position_error = std::sqrt(s.position2 / s.n);
+    e.max_position_error = s.max_position;
+    e.rms_yaw_error = std::sqrt(s.yaw2 / s.n);
+    return e;
+  };
+  return {errors(whole_), errors(second_)};
 }
 
 }  // namespace hummingbird

@@ -1,7 +1,8 @@
 // The target of a flight and how near the flight came to it: the one vocabulary that `run`'s
 // summary, the sweeps' criterion and verdicts, the plots and the frames share.
-// 1 The target is where the flight should end up: today controller.config's o_des and yaw (z_des
-//   for pd_hover's o3), else the origin with yaw 0.
+// 1 The target is the scene's reference (trajectory/reference.h) at the sample's time: its position
+//   o and its yaw (hover at the origin with yaw 0 without a reference: section). For a moving
+//   reference "within 1 cm and 0.01 rad of the target" is of the reference at that time.
 // 2 A sample's distance from it is |o - o_des| (m); its attitude error is the angle of the rotation
 //   between R_1^0(theta) and the target's R_1^0(yaw, 0, 0) (rad, in [0, pi]; no wrap-around).
 // 3 A flight settles at the first sample time after which every sample stays within a tolerance;
@@ -20,8 +21,9 @@ struct Target {
   Eigen::Vector3d o = Eigen::Vector3d::Zero();  // Position (m, frame 0).
   double yaw = 0;                               // theta1 (rad); roll and pitch are 0.
 };
-// The scene's target (1 above). A config key that is not a number (a plugin would refuse it) counts
-// as not given.
+// The target a reference gives at one time (1 above).
+Target target_at(const FlatOutputs& ref);
+// The scene's target at t = 0.
 Target flight_target(const Scene& scene);
 
 // |o - target.o| (m) of state x.
@@ -40,14 +42,14 @@ constexpr Tolerance kReachedTolerance{0.01, 0.01};
 // Whether x is within tol of the target (a non-finite state is not).
 bool within(const State12& x, const Target& target, const Tolerance& tol);
 
-// The first sample time after which every sample of the trajectory stays within tol; none when the
-// last sample is outside (or there are none). Takes no account of how the flight ended.
-std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Target& target,
-                                  const Tolerance& tol);
+// The first sample time after which every sample of the trajectory stays within tol of its own
+// target (the reference at its time); none when the last sample is outside (or there are none).
+// Takes no account of how the flight ended.
+std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Tolerance& tol);
 
 // summary.json's target block.
 struct TargetReport {
-  Target target;
+  Target target;  // The target at the last sample (at t = 0 without samples).
   std::optional<double> settle_time;  // Within kReachedTolerance; only for a completed flight.
   bool reached = false;               // settle_time is set.
   std::optional<double> final_position_error, final_attitude_error;  // None without samples.
@@ -58,15 +60,49 @@ TargetReport target_report(const Scene& scene, const RunResult& flown);
 // The same report taken sample by sample, for a flight that keeps no trajectory: an observer.
 class TargetTracker : public RunObserver {
  public:
-  explicit TargetTracker(const Scene& scene) : target_(flight_target(scene)) {}
+  explicit TargetTracker(const Scene& scene) : target_(flight_target(scene)) {}  // Until a sample.
   void on_sample(const Sample& s) override;
   TargetReport report(const RunResult& flown) const;
 
  private:
-  Target target_;
+  Target target_;  // The last sample's.
   bool any_ = false;
   State12 last_ = State12::Zero();
   std::optional<double> since_;  // The first time of the run of samples within, up to the last one.
 };
+
+}  // namespace hummingbird
+
+namespace hummingbird {
+
+// How closely a flight followed its reference: summary.json's tracking block, over the whole flight
+// and over its second half (t >= duration / 2). Position error |o - o_des| (m); yaw error theta1 -
+// yaw_des wrapped to (-pi, pi] (rad).
+struct TrackingErrors {
+  double rms_position_error = 0, max_position_error = 0, rms_yaw_error = 0;
+  long samples = 0;
+};
+struct TrackingReport {
+  TrackingErrors whole, second_half;
+};
+
+// The tracking errors taken sample by sample: an observer.
+class TrackingTracker : public RunObserver {
+ public:
+  explicit TrackingTracker(double half_time) : half_time_(half_time) {}
+  void on_sample(const Sample& s) override;
+  TrackingReport report() const;
+
+ private:
+  struct Sums {
+    double position2 = 0, max_position = 0, yaw2 = 0;
+    long n = 0;
+  };
+  double half_time_;
+  Sums whole_, second_;
+};
+
+// The yaw error theta1 - yaw_des of x, wrapped to (-pi, pi] (rad).
+double yaw_error(const State12& x, const FlatOutputs& ref);
 
 }  // namespace hummingbird

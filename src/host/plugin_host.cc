@@ -45,6 +45,21 @@ std::string canonical_dir(const std::string& d) {
 
 }  // namespace
 
+hb_reference to_abi(const FlatOutputs& ref) {
+  hb_reference r{};
+  for (int i = 0; i < 3; ++i) {
+    r.o[i] = ref.o(i);
+    r.v[i] = ref.v(i);
+    r.a[i] = ref.a(i);
+    r.jerk[i] = ref.jerk(i);
+    r.snap[i] = ref.snap(i);
+  }
+  r.yaw = ref.yaw;
+  r.yaw_rate = ref.yaw_rate;
+  r.yaw_acceleration = ref.yaw_acceleration;
+  return r;
+}
+
 ConfigRejected::ConfigRejected(const std::string& plugin_name, const std::string& plugin_path,
                                const std::string& why)
     : PluginLoadError("controller '" + plugin_name + "' (" + plugin_path + ") rejected its config: " + why),
@@ -134,7 +149,7 @@ std::vector<PluginInfo> list_plugins(const std::string& exe_dir, std::vector<Ski
       }
       try {
         const ControllerPlugin p(path);
-        out.push_back({p.name(), p.path(), p.description()});
+        out.push_back({p.name(), p.path(), p.description(), p.abi_version()});
       } catch (const PluginLoadError& e) {
         // Exports the entry point but cannot be loaded or is of another ABI: not usable by `run`.
         const std::string what = e.what(), lead = "controller plugin '" + path + "' ";
@@ -170,29 +185,50 @@ ControllerPlugin::ControllerPlugin(const std::string& path) : path_(path) {
                           "' (is it a Hummingbird controller? see README, \"Writing a controller\")");
   }
   const auto entry = reinterpret_cast<hb_controller_entry_fn>(sym);
+  const void* descriptor;
   {
     const PluginCall mark(path_.c_str(), "its entry point");
-    api_ = entry();
+    descriptor = entry();
   }
-  std::string problem;
-  if (!api_) {
-    problem = "its entry point returned NULL";
-  } else if (api_->abi_version != HB_CONTROLLER_ABI_VERSION) {
-    problem = "it was built for controller ABI version " + std::to_string(api_->abi_version) +
-              ", this simulator speaks version " + std::to_string(HB_CONTROLLER_ABI_VERSION) +
-              "; rebuild it against this SDK";
-  } else if (api_->struct_size != sizeof(hb_controller_api)) {
-    problem = "its hb_controller_api is " + std::to_string(api_->struct_size) + " bytes, expected " +
-              std::to_string(sizeof(hb_controller_api)) + "; rebuild it against this SDK";
-  } else if (!api_->create || !api_->update || !api_->destroy || !api_->name) {
-    problem = "its descriptor lacks a name or the create, update or destroy function";
-  }
+  const std::string problem = check_descriptor(descriptor);
   if (!problem.empty()) {
     ::dlclose(handle_);
     throw PluginLoadError("controller plugin '" + path + "' refused: " + problem);
   }
-  name_ = api_->name;
-  description_ = api_->description ? api_->description : "";
+}
+
+std::string ControllerPlugin::check_descriptor(const void* descriptor) {
+  if (!descriptor) return "its entry point returned NULL";
+  // abi_version and struct_size lead both versions' descriptors.
+  const auto* head = static_cast<const hb_controller_api_v1*>(descriptor);
+  const uint32_t version = head->abi_version;
+  if (version != HB_CONTROLLER_ABI_VERSION && version != HB_CONTROLLER_ABI_VERSION_1)
+    return "it was built for controller ABI version " + std::to_string(version) +
+           ", this simulator speaks versions " + std::to_string(HB_CONTROLLER_ABI_VERSION_1) + " and " +
+           std::to_string(HB_CONTROLLER_ABI_VERSION) + "; rebuild it against this SDK";
+  const size_t expected = version == HB_CONTROLLER_ABI_VERSION_1 ? sizeof(hb_controller_api_v1)
+                                                                  : sizeof(hb_controller_api);
+  if (head->struct_size != expected)
+    return "its version-" + std::to_string(version) + " hb_controller_api is " +
+           std::to_string(head->struct_size) + " bytes, expected " + std::to_string(expected) +
+           "; rebuild it against this SDK";
+  const char* name;
+  const char* description;
+  bool complete;
+  if (version == HB_CONTROLLER_ABI_VERSION_1) {
+    api_v1_ = head;
+    name = api_v1_->name, description = api_v1_->description;
+    complete = api_v1_->create && api_v1_->update && api_v1_->destroy;
+  } else {
+    api_ = static_cast<const hb_controller_api*>(descriptor);
+    name = api_->name, description = api_->description;
+    complete = api_->create && api_->update && api_->destroy;
+  }
+  if (!complete || !name) return "its descriptor lacks a name or the create, update or destroy function";
+  abi_version_ = version;
+  name_ = name;
+  description_ = description ? description : "";
+  return "";
 }
 
 ControllerPlugin::~ControllerPlugin() {
@@ -200,14 +236,16 @@ ControllerPlugin::~ControllerPlugin() {
 }
 
 std::unique_ptr<ControllerPlugin::Instance> ControllerPlugin::create(const Vehicle& vehicle,
-                                                                     const std::string& config_json,
-                                                                     double dt) const {
+                                                                     const std::string& config_json, double dt,
+                                                                     const FlatOutputs& reference0) const {
   const hb_vehicle abi = to_abi(vehicle);
+  const hb_reference ref0 = to_abi(reference0);
   char err[kMessageSize] = {0};
   void* self = nullptr;
   {
     const PluginCall mark(name_.c_str(), "create()");
-    self = api_->create(&abi, config_json.c_str(), dt, err, sizeof err);
+    self = api_ ? api_->create(&abi, config_json.c_str(), dt, &ref0, err, sizeof err)
+                : api_v1_->create(&abi, config_json.c_str(), dt, err, sizeof err);
   }
   if (!self) throw ConfigRejected(name_, path_, message_or(err, "create() returned NULL without a message"));
   return std::unique_ptr<Instance>(new Instance(*this, self));
@@ -215,25 +253,35 @@ std::unique_ptr<ControllerPlugin::Instance> ControllerPlugin::create(const Vehic
 
 ControllerPlugin::Instance::~Instance() {
   const PluginCall mark(plugin_.name_.c_str(), "destroy()");
-  plugin_.api_->destroy(self_);
+  if (plugin_.api_) {
+    plugin_.api_->destroy(self_);
+  } else {
+    plugin_.api_v1_->destroy(self_);
+  }
 }
 
 void ControllerPlugin::Instance::reset() {
-  if (!plugin_.api_->reset) return;
+  const auto reset = plugin_.api_ ? plugin_.api_->reset : plugin_.api_v1_->reset;
+  if (!reset) return;
   char err[kMessageSize] = {0};
   const PluginCall mark(plugin_.name_.c_str(), "reset()");
-  if (plugin_.api_->reset(self_, err, sizeof err) != HB_OK)
+  if (reset(self_, err, sizeof err) != HB_OK)
     throw ControllerError("controller '" + plugin_.name_ +
                           "' reset() failed: " + message_or(err, "no message"));
 }
 
-Eigen::Vector4d ControllerPlugin::Instance::update(double t, const State12& x) {
+Eigen::Vector4d ControllerPlugin::Instance::update(double t, const State12& x, const FlatOutputs& ref) {
   char err[kMessageSize] = {0};
   double ubar[HB_INPUT_SIZE] = {0, 0, 0, 0};
   int status;
   {
     const PluginCall mark(plugin_.name_.c_str(), "update()", t);
-    status = plugin_.api_->update(self_, t, x.data(), ubar, err, sizeof err);
+    if (plugin_.api_) {
+      const hb_reference r = to_abi(ref);
+      status = plugin_.api_->update(self_, t, x.data(), &r, ubar, err, sizeof err);
+    } else {
+      status = plugin_.api_v1_->update(self_, t, x.data(), ubar, err, sizeof err);
+    }
   }
   std::ostringstream at;
   if (status != HB_OK) {

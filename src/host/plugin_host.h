@@ -12,6 +12,7 @@
 #include "core/euler_ode.h"
 #include "core/vehicle.h"
 #include "hummingbird/controller.h"
+#include "trajectory/reference.h"
 
 namespace hummingbird {
 
@@ -36,21 +37,26 @@ struct ControllerError : std::runtime_error {
 };
 
 // A controller as a flight drives it: reset() once before the first sample, then update() at every
-// sample with what the sensors hand it. A plugin's instance is one; a caller of the library
-// (api/hummingbird/api.h) may fly any object of its own, in process.
+// sample with what the sensors hand it and the scene's reference at that time. A plugin's instance is
+// one; a caller of the library (api/hummingbird/api.h) may fly any object of its own, in process.
 class Controller {
  public:
   virtual ~Controller() = default;
   virtual void reset() {}
-  // ubar, the desired input (u1, u2, u3 in N m, u4 in N), for the state y at t. Throws
-  // ControllerError (or any std::exception, reported as a controller error) when it cannot give one.
-  virtual Eigen::Vector4d update(double t, const State12& y) = 0;
+  // ubar, the desired input (u1, u2, u3 in N m, u4 in N), for the state y and the reference ref at t.
+  // Throws ControllerError (or any std::exception, reported as a controller error) when it cannot give
+  // one.
+  virtual Eigen::Vector4d update(double t, const State12& y, const FlatOutputs& ref) = 0;
 };
+
+// The reference as the plugin ABI hands it over.
+hb_reference to_abi(const FlatOutputs& ref);
 
 struct PluginInfo {
   std::string name;  // As the plugin reports it.
   std::string path;  // Where it was found.
   std::string description;
+  uint32_t abi_version = HB_CONTROLLER_ABI_VERSION;  // 1 (sees no reference) or 2.
 };
 
 // Directories searched for a plugin given by name, in order: $HUMMINGBIRD_PLUGIN_PATH (':'-separated),
@@ -92,6 +98,9 @@ class ControllerPlugin {
   const std::string& name() const { return name_; }
   const std::string& path() const { return path_; }
   const std::string& description() const { return description_; }
+  // The ABI the plugin was built for: HB_CONTROLLER_ABI_VERSION_1 (flown without the reference) or
+  // HB_CONTROLLER_ABI_VERSION.
+  uint32_t abi_version() const { return abi_version_; }
 
   // A controller instance; several may live at once (the comparator's closed-loop mode runs two).
   class Instance : public Controller {
@@ -100,8 +109,9 @@ class ControllerPlugin {
     Instance(const Instance&) = delete;
     Instance& operator=(const Instance&) = delete;
     void reset() override;  // Throws ControllerError.
-    // One sample: ubar for state x at t. Throws ControllerError on an error code or a non-finite ubar.
-    Eigen::Vector4d update(double t, const State12& x) override;
+    // One sample: ubar for state x and reference ref at t (a version-1 plugin is not handed ref).
+    // Throws ControllerError on an error code or a non-finite ubar.
+    Eigen::Vector4d update(double t, const State12& x, const FlatOutputs& ref) override;
 
    private:
     friend class ControllerPlugin;
@@ -110,12 +120,18 @@ class ControllerPlugin {
     void* self_;
   };
   // Throws ConfigRejected (a PluginLoadError) with the plugin's own message when it rejects its config.
-  std::unique_ptr<Instance> create(const Vehicle& vehicle, const std::string& config_json, double dt) const;
+  // reference0: the reference at t = 0 (hover at the origin with yaw 0 when not given).
+  std::unique_ptr<Instance> create(const Vehicle& vehicle, const std::string& config_json, double dt,
+                                   const FlatOutputs& reference0 = FlatOutputs{}) const;
 
  private:
+  // The descriptor's problem, or "" when it is one this host flies.
+  std::string check_descriptor(const void* descriptor);
   std::string path_, name_, description_;
   void* handle_ = nullptr;
-  const hb_controller_api* api_ = nullptr;
+  uint32_t abi_version_ = 0;
+  const hb_controller_api* api_ = nullptr;        // Version 2.
+  const hb_controller_api_v1* api_v1_ = nullptr;  // Version 1.
 };
 
 }  // namespace hummingbird

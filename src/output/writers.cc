@@ -78,17 +78,23 @@ class CsvRow {
   }
 
  private:
-  char row_[1024];  // 29 numbers of at most 24 characters and a comma each: 725 bytes at the most.
+  char row_[1024];  // 36 numbers of at most 24 characters and a comma each: 900 bytes at the most.
   char* p_ = row_;
   char* const end_ = row_ + sizeof row_;
 };
 
 }  // namespace
 
-CsvWriter::CsvWriter(const std::string& path, bool motor_lag)
+CsvWriter::CsvWriter(const std::string& path, bool motor_lag, bool reference)
     : file_(path, std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4" +
-                      (motor_lag ? ",sigma_cmd1,sigma_cmd2,sigma_cmd3,sigma_cmd4" : "") + "\n"),
-      motor_lag_(motor_lag) {}
+                      (motor_lag ? ",sigma_cmd1,sigma_cmd2,sigma_cmd3,sigma_cmd4" : "") +
+                      (reference ? ",o_des1,o_des2,o_des3,v_des1,v_des2,v_des3,yaw_des" : "") + "\n"),
+      motor_lag_(motor_lag),
+      reference_(reference) {}
+
+CsvWriter CsvWriter::for_scene(const std::string& path, const Scene& scene) {
+  return CsvWriter(path, scene.effects.motors.on(), scene.reference.moving());
+}
 
 void CsvWriter::on_sample(const Sample& s) {
   CsvRow row;
@@ -99,6 +105,11 @@ void CsvWriter::on_sample(const Sample& s) {
   for (int i = 0; i < 4; ++i) row.put(s.input.u_desired(i));
   if (motor_lag_)
     for (int i = 0; i < 4; ++i) row.put(s.input.sigma(i));
+  if (reference_) {
+    for (int i = 0; i < 3; ++i) row.put(s.ref.o(i));
+    for (int i = 0; i < 3; ++i) row.put(s.ref.v(i));
+    row.put(s.ref.yaw);
+  }
   row.write_to(file_);
 }
 
@@ -250,7 +261,21 @@ nlohmann::json summary_json(const Scene& scene, const std::string& controller, c
     j["peak_sigma"] = peak_sigma;
   }
   j["target"] = target_json(target_report(scene, r));
+  TrackingTracker tracking(scene.simulation.duration / 2);
+  for (const Sample& s : r.trajectory) tracking.on_sample(s);
+  j["tracking"] = tracking_json(tracking.report());
   return j;
+}
+
+nlohmann::json tracking_json(const TrackingReport& t) {
+  const auto block = [](const TrackingErrors& e) {
+    if (e.samples == 0)
+      return nlohmann::json{{"rms_position_error", nullptr}, {"max_position_error", nullptr}, {"rms_yaw_error", nullptr}};
+    return nlohmann::json{{"rms_position_error", e.rms_position_error},
+                          {"max_position_error", e.max_position_error},
+                          {"rms_yaw_error", e.rms_yaw_error}};
+  };
+  return {{"whole", block(t.whole)}, {"second_half", block(t.second_half)}};
 }
 
 nlohmann::json target_json(const TargetReport& t) {

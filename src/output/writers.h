@@ -44,15 +44,19 @@ class RowFile {
 };
 
 // state.csv: one row per control sample. With motor_lag, sigma1..4 are the achieved spin rates at t
-// and four more columns, sigma_cmd1..4, hold the command.
+// and four more columns, sigma_cmd1..4, hold the command. With a moving reference, the last columns
+// are the reference at t: o_des1..3, v_des1..3, yaw_des.
 class CsvWriter : public RunObserver {
  public:
-  explicit CsvWriter(const std::string& path, bool motor_lag = false);  // Throws OutputError.
+  // Throws OutputError.
+  explicit CsvWriter(const std::string& path, bool motor_lag = false, bool reference = false);
+  // The columns of a scene's state.csv.
+  static CsvWriter for_scene(const std::string& path, const Scene& scene);
   void on_sample(const Sample& s) override;
 
  private:
   RowFile file_;
-  bool motor_lag_;
+  bool motor_lag_, reference_;
 };
 
 // measured.csv: t and the state the controller was handed at t (o1..w3), one row per sample.
@@ -96,6 +100,9 @@ nlohmann::json summary_json(const Scene& scene, const std::string& controller, c
 // summary.json's target block: o, yaw, reached, settle_time, final_position_error,
 // final_attitude_error (null when unknown).
 nlohmann::json target_json(const TargetReport& t);
+// summary.json's tracking block: {whole, second_half} each {rms_position_error, max_position_error,
+// rms_yaw_error} (null without samples).
+nlohmann::json tracking_json(const TrackingReport& t);
 
 // Shortest text that reads back to the same double.
 std::string format_double(double x);

@@ -74,7 +74,7 @@ struct ReferenceSide {
     if (controller) {
       try {
         if (watchdog) watchdog->arm(s.t);
-        held = mixer.bound(controller->update(s.t, sensors.measure(static_cast<long>(i), x_ref->x)));
+        held = mixer.bound(controller->update(s.t, sensors.measure(static_cast<long>(i), x_ref->x), s.ref));
         if (watchdog) watchdog->disarm();
       } catch (const ControllerError& e) {
         if (watchdog) watchdog->disarm();
@@ -136,7 +136,8 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
   c.tolerance = tolerance;
   auto make_controller = [&] {
     return create ? create(scene)
-                  : plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+                  : plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt,
+                                  start_reference(scene));
   };
   const auto sim_controller = make_controller();
   const RunResult sim = fly_simbody(scene, *sim_controller, on_stuck, c);

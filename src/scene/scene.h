@@ -13,6 +13,7 @@
 #include "core/linearize.h"
 #include "core/vehicle.h"
 #include "scene/scene_error.h"
+#include "trajectory/reference.h"
 
 namespace hummingbird {
 
@@ -154,6 +155,10 @@ struct Scene {
   // aero: drag, a gust seed without gusts). The commands print them as warnings.
   std::vector<std::string> warnings;
   Ground ground;
+  // reference: the path the flight follows (trajectory/reference.h); hover at the origin with yaw 0
+  // when the scene has none. The one target of the flight: the controller is handed it, the summary,
+  // the sweeps' criterion, the plots and the frames measure against it.
+  ReferenceSpec reference;
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was

@@ -44,7 +44,7 @@ void guarded_check_create(std::unique_ptr<ControllerPlugin>& plugin, const Scene
   std::thread thread([call, p, scene] {
     std::exception_ptr error;
     try {
-      p->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+      p->create(scene.vehicle, scene.controller.config_json, scene.simulation.dt, start_reference(scene));
     } catch (...) {
       error = std::current_exception();
     }

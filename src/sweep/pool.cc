@@ -42,7 +42,7 @@ void keep_flight(SweepJob& job, const FlightRecord& rec, const FlightScenes& f, 
 
 // Mutex held: a finished flight of this rank.
 void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
-  Row row = make_row(rec, job.row_names[rec.controller]);
+  Row row = make_row(rec, job.row_names[rec.controller], job.sweep.tracks);
   if (f && r && keeps(job, row) &&
       make_room(job, rec.index,
                 job.root ? fs::path(job.folder->staging()) / "flights" : fs::path(job.scratch)))
@@ -164,7 +164,7 @@ void set_up_pool(SweepJob& job) {
   // journal's descriptor, so it stays valid even if the journal is closed after an error).
   opts.fault_fd = job.root && job.journal ? ::dup(job.journal->fd()) : -1;
   opts.fault_row = [&job](const FlightRecord& rec) {
-    return make_row(rec, job.row_names[rec.controller]).text;
+    return make_row(rec, job.row_names[rec.controller], job.sweep.tracks).text;
   };
 }
 

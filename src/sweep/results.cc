@@ -81,7 +81,7 @@ std::optional<Row> parse_row(const std::string& line, const Sweep& sweep,
                   [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
     return std::nullopt;
   const auto f = split_csv_row(line);
-  if (f.size() != status_col + 10 || !whole_number(f[0]) || (f[0].size() > 1 && f[0][0] == '0'))
+  if (f.size() != status_col + (sweep.tracks ? 11 : 10) || !whole_number(f[0]) || (f[0].size() > 1 && f[0][0] == '0'))
     return std::nullopt;
   const long index = std::strtol(f[0].c_str(), nullptr, 10);
   if (index < 0 || index >= sweep.flights() || !row_valid(f, index, sweep, names)) return std::nullopt;
@@ -102,7 +102,7 @@ void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::
   fs::create_directory(dir, ec);
   if (ec) throw OutputError("cannot create '" + dir.string() + "': " + ec.message());
   {
-    CsvWriter csv(dir.string() + "/state.csv");
+    CsvWriter csv(dir.string() + "/state.csv", false, f.plant.reference.moving());
     for (const Sample& s : r.trajectory) csv.on_sample(s);
   }
   ReservedFile summary(dir.string(), "summary.json");
@@ -222,7 +222,7 @@ std::string json_line(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-Row make_row(const FlightRecord& rec, const std::string& name) {
+Row make_row(const FlightRecord& rec, const std::string& name, bool tracks) {
   Row row;
   row.controller = rec.controller;
   row.status = rec.status;
@@ -238,9 +238,10 @@ Row make_row(const FlightRecord& rec, const std::string& name) {
     for (double x :
          {m.final_position_error, m.final_angle_error, m.max_tilt, m.peak_sigma, m.saturation_fraction})
       t += "," + format_double(x);
+    if (tracks) t += "," + format_double(m.tracking_rms);
     t += "," + std::to_string(m.integrator_steps);
   } else {
-    t += ",,,,,,,";
+    t += tracks ? ",,,,,,,," : ",,,,,,,";
   }
   row.text = t + "\n";
   return row;
@@ -253,7 +254,8 @@ std::string results_header(const Sweep& sweep) {
   for (const auto& a : sweep.axes) header += "," + a.key;
   return header +
          ",status,verdict,success,settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,"
-         "saturation_fraction,integrator_steps\n";
+         "saturation_fraction," +
+         (sweep.tracks ? "tracking_rms," : "") + "integrator_steps\n";
 }
 
 namespace {

@@ -36,8 +36,9 @@ struct Row {
 std::string results_header(const Sweep& sweep);
 // A controller's name as results.csv gives it (',', '"' and control characters become '_').
 std::string csv_safe(std::string s);
-// The row of a finished flight; name: its controller's csv_safe name.
-Row make_row(const FlightRecord& rec, const std::string& name);
+// The row of a finished flight; name: its controller's csv_safe name; tracks: the sweep's (the
+// tracking_rms column).
+Row make_row(const FlightRecord& rec, const std::string& name, bool tracks);
 // A whole results.csv row (without its '\n') read back. A row that is not one this sweep could have
 // written for its index, or holds a control character, is none. names: the csv_safe names.
 std::optional<Row> parse_row(const std::string& line, const Sweep& sweep,

@@ -20,7 +20,7 @@ FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunR
   rec.status = to_string(r.outcome);
   rec.message = r.message;
   rec.flown = true;
-  rec.metrics = flight_metrics(r, flight_target(f.nominal), sweep.success);
+  rec.metrics = flight_metrics(r, sweep.success);
   rec.verdict = flight_verdict(rec.status, rec.metrics, sweep.success);
   return rec;
 }
@@ -97,7 +97,8 @@ std::unique_ptr<ControllerPlugin::Instance> Pool::create(const FlightScenes& f) 
       "create()");
   watchdog.arm(0);
   auto controller =
-      plugins_[f.controller]->create(f.nominal.vehicle, f.nominal.controller.config_json, f.nominal.simulation.dt);
+      plugins_[f.controller]->create(f.nominal.vehicle, f.nominal.controller.config_json,
+                                     f.nominal.simulation.dt, start_reference(f.nominal));
   watchdog.disarm();
   return controller;
 }

@@ -41,7 +41,7 @@ bool blame_first_unfinished(SweepJob& job, const ChildEnd& end) {
   rec.values = job.sweep.values(*it % job.sweep.points());
   rec.status = to_string(Outcome::kControllerError);
   rec.verdict = flight_verdict(rec.status, rec.metrics, job.sweep.success);
-  Row row = make_row(rec, job.row_names[rec.controller]);
+  Row row = make_row(rec, job.row_names[rec.controller], job.sweep.tracks);
   const std::string why = "flight " + std::to_string(*it) + ": controller '" + job.name_of(rec.controller) +
                           "' ended the process while flying it (" + end.how() +
                           "; a plugin's _exit() or SIGKILL cannot be caught, so t is not known); recorded "

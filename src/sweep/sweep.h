@@ -41,6 +41,11 @@ struct SuccessCriterion {
   double position = 0.01;  // m from the target (flight/target.h).
   double angle = 0.01;     // rad: the attitude error, the angle of rotation from the target's attitude.
   double by = 0;           // s: from this time on, every sample within both.
+  // success: {tracking_rms, from}: judged on tracking instead. When tracking_rms > 0 a flight succeeds
+  // when it completed and the RMS of |o - o_des| over the samples with t >= from is at most it.
+  double tracking_rms = 0;  // m; 0: the position and angle criterion above.
+  double from = 0;          // s.
+  bool on_tracking() const { return tracking_rms > 0; }
 };
 // A flight whose final error is more than this many times the criterion is `far`, not a near miss.
 constexpr double kFarFactor = 10;
@@ -66,6 +71,9 @@ struct Sweep {
   std::vector<std::pair<std::string, std::string>> plant_vehicle;
   int plant_line = 0;
   SuccessCriterion success;
+  // Whether results.csv has the tracking_rms column: the base scene's reference moves, an axis varies
+  // the reference, or success is judged on tracking. (Without, results.csv is as before paths were.)
+  bool tracks = false;
   std::string text;  // The sweep file's text (its fingerprint for --resume).
 
   std::vector<std::string> warnings;  // "file:line: key: ..." for an axis that has no effect (wind
@@ -136,11 +144,14 @@ struct FlightMetrics {
   double final_position_error = 0, final_angle_error = 0, max_tilt = 0, peak_sigma = 0;
   double saturation_fraction = 0;  // Max over rotors.
   long integrator_steps = 0;
+  // RMS of |o - o_des| (m) over the samples with t >= the criterion's `from` (tracking criterion) or
+  // `by` (else); NaN without such samples.
+  double tracking_rms = 0;
 };
 // settle_time: the first sample time from which every later sample is within the criterion (only for
 // a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
-// Distances to the target as flight/target.h defines them.
-FlightMetrics flight_metrics(const RunResult& r, const Target& target, const SuccessCriterion& criterion);
+// Distances to the target (the reference at each sample's time) as flight/target.h defines them.
+FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& criterion);
 
 // results.csv's verdict of a flight with this status (to_string(Outcome), or "rejected"):
 // "success"; "near_miss" (completed, not a success, final errors within kFarFactor x the criterion);

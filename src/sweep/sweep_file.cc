@@ -273,14 +273,37 @@ void read_plant(const SweepReader& r, const YAML::Node& root, Sweep* s) {
   }
 }
 
-// success: {position, angle, by}; by defaults to half the base scene's duration.
+// success: {tracking_rms, from}: the RMS of |o - o_des| from `from` on (default: half the duration).
+void read_tracking_success(const SweepReader& r, const YAML::Node& sc, Sweep* s) {
+  for (const char* other : {"position", "angle", "by"})
+    if (sc[other])
+      r.fail(sc[other], std::string("success.") + other,
+             "give either tracking_rms (and from) or position, angle and by, not both");
+  s->success.tracking_rms = r.number(sc["tracking_rms"], "success.tracking_rms");
+  if (!(s->success.tracking_rms > 0))
+    r.fail(sc["tracking_rms"], "success.tracking_rms", "expected a positive RMS distance (m)");
+  s->success.from = sc["from"] ? r.number(sc["from"], "success.from") : s->base.simulation.duration / 2;
+  if (s->success.from < 0 || s->success.from > s->base.simulation.duration)
+    r.fail(sc["from"], "success.from",
+           "expected a time from 0 to the base scene's duration, " + shortest(s->base.simulation.duration) +
+               " s");
+}
+
+// success: {position, angle, by}; by defaults to half the base scene's duration. Or the tracking
+// criterion above.
 void read_success(const SweepReader& r, const YAML::Node& root, Sweep* s) {
   const YAML::Node sc = root["success"];
   if (!sc) {
     s->success.by = s->base.simulation.duration / 2;
     return;
   }
-  r.map(sc, "success", {"position", "angle", "by"});
+  r.map(sc, "success", {"position", "angle", "by", "tracking_rms", "from"});
+  if (sc["from"] && !sc["tracking_rms"])
+    r.fail(sc["from"], "success.from", "from belongs to tracking_rms; give it too, or use by");
+  if (sc["tracking_rms"]) {
+    read_tracking_success(r, sc, s);
+    return;
+  }
   if (sc["position"]) s->success.position = r.number(sc["position"], "success.position");
   if (sc["angle"]) s->success.angle = r.number(sc["angle"], "success.angle");
   if (sc["by"]) s->success.by = r.number(sc["by"], "success.by");
@@ -384,6 +407,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const std::s
   read_plant(r, root, &s);
   read_success(r, root, &s);
   SceneChecks(r, root, vary, s).run();
+  s.tracks = s.base.reference.moving() || s.success.on_tracking() ||
+             std::any_of(s.axes.begin(), s.axes.end(),
+                         [](const SweepAxis& a) { return a.key.rfind("reference.", 0) == 0; });
   return s;
 }
 

@@ -74,12 +74,12 @@ static int update(void* s, double t, const double* x, double* u, char* e, size_t
   return HB_OK;
 }
 static void destroy(void* s) { free(s); }
-static const hb_controller_api api = {HB_CONTROLLER_ABI_VERSION,
-                                      sizeof(hb_controller_api),
+static const hb_controller_api_v1 api = {HB_CONTROLLER_ABI_VERSION_1,
+                                      sizeof(hb_controller_api_v1),
                                       "crash",
                                       "ends the process on purpose",
                                       create,
                                       reset,
                                       update,
                                       destroy};
-HB_EXPORT const hb_controller_api* hummingbird_controller(void) { return &api; }
+HB_EXPORT const hb_controller_api_v1* hummingbird_controller(void) { return &api; }

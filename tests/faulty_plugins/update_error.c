@@ -17,6 +17,6 @@ static int update(void* s, double t, const double* x, double* u, char* e, size_t
   return HB_OK;
 }
 static void destroy(void* s) {}
-static const hb_controller_api api = {
-    HB_CONTROLLER_ABI_VERSION, sizeof(hb_controller_api), "update_error", "", create, 0, update, destroy};
-HB_EXPORT const hb_controller_api* hummingbird_controller(void) { return &api; }
+static const hb_controller_api_v1 api = {
+    HB_CONTROLLER_ABI_VERSION_1, sizeof(hb_controller_api_v1), "update_error", "", create, 0, update, destroy};
+HB_EXPORT const hb_controller_api_v1* hummingbird_controller(void) { return &api; }

@@ -119,6 +119,7 @@ struct Flight {
   std::string plugin_path;  // The plugin file flown ("" for a caller's own controller).
   RunResult result;
   TargetReport target;
+  TrackingReport tracking;  // How closely it followed the reference (summary.json's tracking).
   std::vector<FrameRecorder::Frame> frames;  // With FlyOptions::frames.
   // summary.json's content: the scene with defaults filled in, the outcome, the target block, the
   // provenance of the numbers.

@@ -15,6 +15,11 @@
  * The controller returns the desired input ubar = (u1 u2 u3 u4): u1..u3 the rotor torque in frame 1
  * (N m), u4 the total thrust along -z1 (N). The simulator bounds it through the mixer (homework 1d).
  *
+ * ABI version 2 (this header's hb_controller_api) hands the controller the scene's reference, the path
+ * it should follow: create() gets it at t = 0 (a hover design needs its yaw) and update() at every t.
+ * The host still loads and flies version-1 plugins (hb_controller_api_v1 below); they see no reference.
+ * Migrating a v1 plugin: see docs/controllers.md, "ABI versions".
+ *
  * Running in parallel (`hummingbird sweep --jobs N`): the host opens a plugin once and makes one
  * instance per flight, and flies several flights at once on different threads. A plugin must
  * therefore keep all mutable state inside its instance: instances share no mutable state (no
@@ -33,8 +38,10 @@
 extern "C" {
 #endif
 
-/* Bumped whenever hb_controller_api or hb_vehicle changes layout or meaning. */
-#define HB_CONTROLLER_ABI_VERSION 1u
+/* Bumped whenever hb_controller_api, hb_vehicle or hb_reference changes layout or meaning. */
+#define HB_CONTROLLER_ABI_VERSION 2u
+/* The first ABI (no reference), which the host still loads: see hb_controller_api_v1. */
+#define HB_CONTROLLER_ABI_VERSION_1 1u
 
 #define HB_STATE_SIZE 12
 #define HB_INPUT_SIZE 4
@@ -71,6 +78,20 @@ typedef struct hb_vehicle {
   hb_rotor rotors[HB_ROTOR_COUNT];
 } hb_vehicle;
 
+/* The reference at one time t: the flat outputs of the path (Mellinger and Kumar, ICRA 2011), frame 0
+ * (z down), SI units. Without a reference: section in the scene it is hover at the origin with yaw 0
+ * (every entry 0). Past the end of a finite reference (waypoints, a file) its last point, at rest. */
+typedef struct hb_reference {
+  double o[3];    /* o_des: desired position (m) */
+  double v[3];    /* v_des = d o_des / dt (m/s) */
+  double a[3];    /* acceleration (m/s^2) */
+  double jerk[3]; /* m/s^3 */
+  double snap[3]; /* m/s^4 */
+  double yaw;              /* desired theta1 (rad) */
+  double yaw_rate;         /* rad/s */
+  double yaw_acceleration; /* rad/s^2 */
+} hb_reference;
+
 typedef struct hb_controller_api {
   uint32_t abi_version; /* HB_CONTROLLER_ABI_VERSION the plugin was built against */
   uint32_t struct_size; /* sizeof(hb_controller_api) the plugin was built against */
@@ -79,19 +100,37 @@ typedef struct hb_controller_api {
 
   /* Make an instance. config_json is the scene's controller.config as JSON text ("{}" when empty);
    * dt the control period (s). On failure return NULL and write a message (NUL-terminated) into
-   * error[0..error_size). */
-  void* (*create)(const hb_vehicle* vehicle, const char* config_json, double dt, char* error,
-                  size_t error_size);
-  /* Forget any internal state (integrators, filters) before a new run. */
+   * error[0..error_size).
+   * reference0 is the reference at t = 0. */
+  void* (*create)(const hb_vehicle* vehicle, const char* config_json, double dt,
+                  const hb_reference* reference0, char* error, size_t error_size);
+  /* Forget any internal state (integrators, filters) before a new run. May be NULL. */
   int (*reset)(void* self, char* error, size_t error_size);
-  /* One control sample: state x at time t (s) in, desired input ubar out. Returns HB_OK, or HB_ERROR
-   * with a message in error. */
-  int (*update)(void* self, double t, const double x[HB_STATE_SIZE], double ubar[HB_INPUT_SIZE], char* error,
-                size_t error_size);
+  /* One control sample: state x and the reference at time t (s) in, desired input ubar out. Returns
+   * HB_OK, or HB_ERROR with a message in error. */
+  int (*update)(void* self, double t, const double x[HB_STATE_SIZE], const hb_reference* reference,
+                double ubar[HB_INPUT_SIZE], char* error, size_t error_size);
   void (*destroy)(void* self);
 } hb_controller_api;
 
-/* The one symbol a plugin exports. */
+/* ABI version 1, as plugins built before the reference was part of the ABI hand it over: the same
+ * fields without the reference arguments (abi_version HB_CONTROLLER_ABI_VERSION_1, struct_size
+ * sizeof(hb_controller_api_v1)). The host flies them with the reference left out. */
+typedef struct hb_controller_api_v1 {
+  uint32_t abi_version;
+  uint32_t struct_size;
+  const char* name;
+  const char* description;
+  void* (*create)(const hb_vehicle* vehicle, const char* config_json, double dt, char* error,
+                  size_t error_size);
+  int (*reset)(void* self, char* error, size_t error_size);
+  int (*update)(void* self, double t, const double x[HB_STATE_SIZE], double ubar[HB_INPUT_SIZE], char* error,
+                size_t error_size);
+  void (*destroy)(void* self);
+} hb_controller_api_v1;
+
+/* The one symbol a plugin exports. It returns its hb_controller_api (or, for a version-1 plugin, its
+ * hb_controller_api_v1: the host reads abi_version first, at the same place in both). */
 typedef const hb_controller_api* (*hb_controller_entry_fn)(void);
 #define HB_CONTROLLER_ENTRY_SYMBOL "hummingbird_controller"
 

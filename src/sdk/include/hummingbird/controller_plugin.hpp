@@ -3,11 +3,17 @@
 //
 //   class MyController {
 //    public:
-//     MyController(const hb_vehicle& vehicle, const nlohmann::json& config, double dt);
+//     MyController(const hb_vehicle& vehicle, const nlohmann::json& config, double dt,
+//                  const hb_reference& reference0);
 //     void reset();
-//     void update(double t, const double x[12], double ubar[4]);  // throw to report an error
+//     // ref: the scene's reference at t (o, v, a, jerk, snap, yaw, ...). Throw to report an error.
+//     void update(double t, const double x[12], const hb_reference& ref, double ubar[4]);
 //   };
 //   HUMMINGBIRD_CONTROLLER(MyController, "my_controller", "What it does")
+//
+// The plugin is built for ABI version 2. A class written for version 1 (a constructor without
+// reference0, an update without ref) still compiles and makes a version-2 plugin: the wrapper leaves
+// the reference out of the calls it does not take (docs/controllers.md, "ABI versions").
 //
 // hummingbird::sdk::ConfigReader reads the JSON config and refuses unknown keys and wrong types.
 #pragma once
@@ -19,6 +25,8 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "hummingbird/controller.h"
@@ -94,11 +102,28 @@ inline void write_error(char* error, size_t size, const char* text) {
   if (error && size > 0) std::snprintf(error, size, "%s", text);
 }
 
+// Whether the class takes the reference (ABI version 2's constructor and update), or not (version 1's).
+template <class C>
+constexpr bool kCreatesWithReference =
+    std::is_constructible_v<C, const hb_vehicle&, const nlohmann::json&, double, const hb_reference&>;
+template <class C, class = void>
+struct UpdatesWithReference : std::false_type {};
+template <class C>
+struct UpdatesWithReference<C, std::void_t<decltype(std::declval<C&>().update(
+                                   0.0, std::declval<const double*>(), std::declval<const hb_reference&>(),
+                                   std::declval<double*>()))>> : std::true_type {};
+
 template <class Controller>
-void* create(const hb_vehicle* vehicle, const char* config_json, double dt, char* error, size_t size) {
+void* create(const hb_vehicle* vehicle, const char* config_json, double dt, const hb_reference* reference0,
+             char* error, size_t size) {
   try {
     const nlohmann::json config = nlohmann::json::parse(config_json && *config_json ? config_json : "{}");
-    return new Controller(*vehicle, config, dt);
+    if constexpr (kCreatesWithReference<Controller>) {
+      const hb_reference hover{};  // A host that hands no reference: hover at the origin, yaw 0.
+      return new Controller(*vehicle, config, dt, reference0 ? *reference0 : hover);
+    } else {
+      return new Controller(*vehicle, config, dt);
+    }
   } catch (const std::exception& e) {
     write_error(error, size, e.what());
   } catch (...) {
@@ -121,9 +146,15 @@ int reset(void* self, char* error, size_t size) {
 }
 
 template <class Controller>
-int update(void* self, double t, const double* x, double* ubar, char* error, size_t size) {
+int update(void* self, double t, const double* x, const hb_reference* ref, double* ubar, char* error,
+           size_t size) {
   try {
-    static_cast<Controller*>(self)->update(t, x, ubar);
+    if constexpr (UpdatesWithReference<Controller>::value) {
+      const hb_reference hover{};
+      static_cast<Controller*>(self)->update(t, x, ref ? *ref : hover, ubar);
+    } else {
+      static_cast<Controller*>(self)->update(t, x, ubar);
+    }
     return HB_OK;
   } catch (const std::exception& e) {
     write_error(error, size, e.what());
