@@ -11,14 +11,17 @@ target_include_directories(hb_sdk INTERFACE
 target_link_libraries(hb_sdk INTERFACE nlohmann_json::nlohmann_json)
 set_target_properties(hb_sdk PROPERTIES EXPORT_NAME sdk)
 
-# Core maths, no Simbody: mixer, hand-derived ODE, linearization, dlqr. Also part of the SDK so a
-# user's controller can derive gains the same way lqr_hover does.
+# Core maths, no Simbody: mixer, hand-derived ODE, linearization, dlqr, the references (trajectory/).
+# Also part of the SDK so a user's controller can derive gains the same way lqr_hover does.
 add_library(hb_core STATIC
   core/mixer.cc
   core/linearize.cc
   core/dlqr.cc
   core/lqr_design.cc
-  core/wind.cc)
+  core/wind.cc
+  trajectory/reference.cc
+  trajectory/septic_spline.cc
+  trajectory/tangent_yaw.cc)
 add_library(hummingbird::core ALIAS hb_core)
 target_include_directories(hb_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -237,6 +240,7 @@ install(TARGETS hb_sdk hb_core EXPORT HummingbirdTargets
 install(DIRECTORY sdk/include/hummingbird DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES core/vehicle.h core/mixer.h core/euler_ode.h core/linearize.h core/dlqr.h core/lqr_design.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hummingbird/core)
+install(FILES trajectory/reference.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hummingbird/trajectory)
 install(EXPORT HummingbirdTargets NAMESPACE Hummingbird::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Hummingbird)
 include(CMakePackageConfigHelpers)

@@ -14,6 +14,7 @@ endfunction()
 
 hb_test(mixer_test hb_core)
 hb_test(analysis_test hb_core)
+hb_test(trajectory_test hb_core)
 hb_test(scene_test hb_scene)
 hb_test(model_test hb_app)
 hb_test(compare_test hb_app)
