@@ -65,7 +65,8 @@ target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING
 
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
 add_library(hb_scene STATIC scene/scene.cc scene/scene_sections.cc scene/vehicle_reader.cc
-  scene/scene_reader.cc scene/scene_error.cc scene/yaml_reader.cc scene/yaml_document.cc)
+  scene/scene_reader.cc scene/scene_error.cc scene/yaml_reader.cc scene/yaml_document.cc
+  scene/reference_reader.cc scene/reference_csv.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
 target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})

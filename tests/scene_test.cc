@@ -551,6 +551,35 @@ std::vector<NumericKey> numeric_keys() {
   keys.push_back({"sensors.delay_samples", "sensors: {delay_samples: @}\n"});
   keys.push_back({"sensors.seed", "sensors: {seed: @}\n"});
   keys.push_back({"ground.height", "ground: {height: @}\n"});
+  // The reference (and its deprecated spellings in controller.config).
+  for (int i = 0; i < 3; ++i) {
+    keys.push_back(
+        {"reference.hover.o" + idx(i), "reference: {hover: {o: " + vec(i, {"0", "0", "-1"}) + "}}\n"});
+    keys.push_back(
+        {"reference.waypoints.points[1]" + idx(i),
+         "reference: {waypoints: {points: [[0, 0, 0], " + vec(i, {"1", "0", "-1"}) + "], times: [0, 2]}}\n"});
+    keys.push_back({"controller.config.o_des" + idx(i),
+                    "controller: {config: {o_des: " + vec(i, {"0", "0", "-1"}) + "}}\n"});
+  }
+  // kind: {center: [0, 0, -1], name: value, ...} with the value of `at` replaced by '@'.
+  const auto fields = [](const std::string& kind, const std::vector<std::pair<std::string, std::string>>& kv,
+                         const std::string& at) {
+    std::string y = "reference: {" + kind + ": {center: [0, 0, -1]";
+    for (const auto& [k, v] : kv) y += ", " + k + ": " + (k == at ? "@" : v);
+    return y + "}}\n";
+  };
+  for (const char* k : {"radius", "period", "phase"})
+    keys.push_back({std::string("reference.circle.") + k,
+                    fields("circle", {{"radius", "1"}, {"period", "6"}, {"phase", "0"}}, k)});
+  for (const char* k : {"size", "period"})
+    keys.push_back({std::string("reference.lemniscate.") + k,
+                    fields("lemniscate", {{"size", "1"}, {"period", "8"}}, k)});
+  keys.push_back(
+      {"reference.waypoints.times[1]",
+       "reference: {waypoints: {points: [[0, 0, 0], [1, 0, -1], [1, 1, -1]], times: [0, @, 1e5]}}\n"});
+  keys.push_back({"reference.yaw", "reference: {hover: {o: [0, 0, 0]}, yaw: @}\n"});
+  keys.push_back({"controller.config.z_des", "controller: {plugin: pd_hover, config: {z_des: @}}\n"});
+  keys.push_back({"controller.config.yaw", "controller: {config: {yaw: @}}\n"});
   return keys;
 }
 

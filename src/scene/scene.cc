@@ -3,7 +3,7 @@
 // keys); then parse_scene reads each section (scene_sections.cc, vehicle_reader.cc), every key
 // checked for type, length and range (scene_reader.cc), unknown keys refused with the nearest known
 // key suggested. Here: parse_scene itself, the scene's name, the sample count of a flight and the
-// plugin path relative to the scene file.
+// paths relative to the scene file (the plugin, a reference file).
 #include "scene/scene.h"
 
 #include <sys/stat.h>
@@ -92,7 +92,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   try {
     r.map(root, "",
           {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
-           "compare", "motors", "aero", "wind", "sensors", "ground"});
+           "compare", "motors", "aero", "wind", "sensors", "ground", "reference"});
     Scene s;
     s.path = path;
     if (root["name"]) {
@@ -114,6 +114,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
              "theta2 = +-pi/2 is the ZYX Euler angles' singularity; start elsewhere");
     if (root["simulation"]) s.simulation = read_simulation(r, root["simulation"]);
     if (root["controller"]) s.controller = read_controller(r, root["controller"]);
+    if (root["reference"]) s.reference = read_reference(r, root["reference"]);
     if (root["limits"]) s.limits = read_limits(r, root["limits"]);
     if (root["output"]) s.output = read_output(r, root["output"]);
     s.analysis = read_analysis(r, root["analysis"] ? root["analysis"] : YAML::Node(YAML::NodeType::Map));
@@ -123,6 +124,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (root["wind"]) s.effects.wind = read_wind(r, root["wind"]);
     if (root["sensors"]) s.sensors = read_sensors(r, root["sensors"]);
     s.warnings = no_effect_warnings(s, root);
+    move_deprecated_reference_keys(r, root, &s);  // Adds its warnings.
     if (root["ground"]) {
       s.ground = read_ground(r, root["ground"]);
       check_start_above_ground(r, root["ground"]["height"], s);
@@ -133,14 +135,18 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   }
 }
 
+std::string path_relative_to(const std::string& path, const std::string& file) {
+  struct stat st;
+  // A pipe (bash's <(...)) has no folder of its own: its paths stay relative to the working folder.
+  if (path.empty() || path[0] == '/' || ::stat(file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return path;
+  const std::string::size_type slash = file.find_last_of('/');
+  return slash == std::string::npos ? path : file.substr(0, slash + 1) + path;
+}
+
 std::string plugin_relative_to(const std::string& plugin, const std::string& file) {
   const bool is_path = plugin.find('/') != std::string::npos ||
                        (plugin.size() >= 3 && plugin.compare(plugin.size() - 3, 3, ".so") == 0);
-  struct stat st;
-  // A pipe (bash's <(...)) has no folder of its own: its paths stay relative to the working folder.
-  if (!is_path || plugin[0] == '/' || ::stat(file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return plugin;
-  const std::string::size_type slash = file.find_last_of('/');
-  return slash == std::string::npos ? plugin : file.substr(0, slash + 1) + plugin;
+  return is_path ? path_relative_to(plugin, file) : plugin;
 }
 
 Scene load_scene(const std::string& path) {

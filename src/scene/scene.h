@@ -13,6 +13,7 @@
 #include "core/linearize.h"
 #include "core/vehicle.h"
 #include "scene/scene_error.h"
+#include "trajectory/reference.h"
 
 namespace hummingbird {
 
@@ -74,6 +75,18 @@ constexpr int kMaxDelaySamples = 1000;
 // Every seed: a whole number in [0, kMaxSeed] (2^53, so it reads back exactly from YAML and JSON),
 // read exactly from its text (2^53 + 1 is refused, not rounded).
 constexpr long long kMaxSeed = 9007199254740992LL;
+// reference: (see docs/references.md). Waypoints or a file's rows: at least 2, at most
+// kMaxReferencePoints; the CSV file at most kMaxReferenceFileBytes (16 MiB: 1e5 rows of 5 numbers at
+// full precision). Every position (hover.o, center, points, a file's o1..o3) and radius or size (m) of
+// magnitude at most kMaxReferenceDistance; every time in [0, kMaxReferenceTime] s; a period in
+// [kMinReferencePeriod, kMaxReferenceTime] s; a phase or yaw (rad) of magnitude at most
+// kMaxReferenceAngle. Within these the snap (radius (4 pi / period)^4 at most) stays finite.
+constexpr long kMaxReferencePoints = 100'000;
+constexpr long kMaxReferenceFileBytes = 16L << 20;
+constexpr double kMaxReferenceDistance = 1e6;
+constexpr double kMaxReferenceTime = 1e6;
+constexpr double kMinReferencePeriod = 1e-2;
+constexpr double kMaxReferenceAngle = 1e3;
 
 // The number of control samples N + 1 (t_i = i dt, i = 0..N) of a flight of `duration` seconds at
 // control period `dt` seconds, checked: both positive and finite, dt <= duration, N + 1 <= kMaxSamples,
@@ -154,6 +167,10 @@ struct Scene {
   // aero: drag, a gust seed without gusts). The commands print them as warnings.
   std::vector<std::string> warnings;
   Ground ground;
+  // reference: what the flight tracks (absent: hover at the origin, yaw 0). Also set, with a warning,
+  // from the deprecated controller.config keys (lqr_hover's o_des and yaw, pd_hover's z_des), which
+  // are then removed from controller.config_json. file: is resolved relative to the scene file.
+  ReferenceSpec reference;
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was
@@ -165,6 +182,10 @@ Scene load_scene(const std::string& path);
 // the folder of `file`, like a sweep's scene:. A plugin name, an absolute path, or any path named in
 // a file that is not a regular file (a pipe) is returned as it is. load_scene() applies it.
 std::string plugin_relative_to(const std::string& plugin, const std::string& file);
+// A file's path named in `file` (reference.file of a scene): a relative path is joined to the folder of
+// `file` when `file` is a regular file; an absolute path, or any path named in a pipe, is returned as it
+// is. parse_scene applies it to reference.file.
+std::string path_relative_to(const std::string& path, const std::string& file);
 // The same from YAML text (path is used in messages only). For tests and the fuzzer. The text must hold
 // one YAML document within the caps above; duplicate keys anywhere in it are refused.
 Scene parse_scene(const std::string& yaml_text, const std::string& path);

@@ -29,6 +29,16 @@ MotorModel read_motors(const SceneReader& r, const YAML::Node& n);
 AeroModel read_aero(const SceneReader& r, const YAML::Node& n);
 WindModel read_wind(const SceneReader& r, const YAML::Node& n);
 SensorModel read_sensors(const SceneReader& r, const YAML::Node& n);
+// reference: (reference_reader.cc), checked and built once (a spec make_reference refuses is an
+// InputError on its kind's key); a file: named relative to the scene file `r.file()`.
+ReferenceSpec read_reference(const SceneReader& r, const YAML::Node& n);
+// The deprecated spellings of the reference in controller.config (lqr_hover's o_des and yaw, pd_hover's
+// z_des): moved into s->reference with a warning each, removed from s->controller.config_json; an
+// InputError when a reference: section is given too. root: the scene document.
+void move_deprecated_reference_keys(const SceneReader& r, const YAML::Node& root, Scene* s);
+// A reference CSV (reference_csv.cc): header t,o1,o2,o3[,yaw], one row per time, into s->times,
+// s->points and s->file_yaw. Errors name the CSV file, its line and the column.
+void read_reference_csv(const std::string& path, ReferenceSpec* s);
 // Sections and keys that have no effect without another one, each a warning naming both.
 std::vector<std::string> no_effect_warnings(const Scene& s, const YAML::Node& root);
 

@@ -176,7 +176,9 @@ YAML::Node load_yaml_document(const std::string& text, const std::string& path, 
   return loaded;
 }
 
-std::string read_yaml_file(const std::string& path, const std::string& noun) {
+std::string read_input_file(const std::string& path, const std::string& noun, const std::string& format,
+                            long max_bytes) {
+  const std::string cap_text = std::to_string(max_bytes) + " bytes (" + std::to_string(max_bytes >> 20) + " MiB)";
   // Look before opening: opening a device can block or have effects, and reading /dev/zero never ends.
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
@@ -185,7 +187,7 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
         path, "", 0, 0,
         "cannot open the " + noun + (err == ENOENT ? " (does it exist?)" : "") + ": " + std::strerror(err));
   }
-  if (S_ISDIR(st.st_mode)) throw InputError(path, "", 0, 0, "is a directory, expected a " + noun + " (YAML)");
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", 0, 0, "is a directory, expected a " + noun + " (" + format + ")");
   if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
     throw InputError(path, "", 0, 0,
                      std::string("is not a regular file (a ") +
@@ -193,7 +195,7 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
                           : S_ISBLK(st.st_mode)  ? "block device"
                           : S_ISSOCK(st.st_mode) ? "socket"
                                                  : "special file") +
-                         "), expected a " + noun + " (YAML)");
+                         "), expected a " + noun + " (" + format + ")");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
@@ -205,7 +207,7 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
   std::string text;
   char buf[65536];
   int err = 0;
-  while (text.size() <= static_cast<size_t>(kMaxSceneBytes)) {
+  while (text.size() <= static_cast<size_t>(max_bytes)) {
     const ssize_t got = ::read(fd, buf, sizeof buf);
     // EINTR: a stop request's handler ran (installed without SA_RESTART for this): a FIFO that never
     // ends must not hold the stop; the caller, seeing the stop request, reports it instead.
@@ -215,11 +217,13 @@ std::string read_yaml_file(const std::string& path, const std::string& noun) {
   }
   ::close(fd);
   if (err != 0) throw InputError(path, "", 0, 0, "cannot read the " + noun + ": " + std::strerror(err));
-  if (text.size() > static_cast<size_t>(kMaxSceneBytes))
-    throw InputError(path, "", 0, 0,
-                     "the " + noun + " is larger than " + std::to_string(kMaxSceneBytes) +
-                         " bytes (1 MiB), the most a " + noun + " may have");
+  if (text.size() > static_cast<size_t>(max_bytes))
+    throw InputError(path, "", 0, 0, "the " + noun + " is larger than " + cap_text + ", the most a " + noun + " may have");
   return text;
+}
+
+std::string read_yaml_file(const std::string& path, const std::string& noun) {
+  return read_input_file(path, noun, "YAML", kMaxSceneBytes);
 }
 
 }  // namespace hummingbird

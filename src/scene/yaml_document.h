@@ -15,6 +15,9 @@ namespace hummingbird {
 // The file's text. Throws InputError naming the file: missing, unreadable, a directory or device,
 // larger than kMaxSceneBytes.
 std::string read_yaml_file(const std::string& path, const std::string& noun);
+// The same for any input file of `format` ("YAML", "CSV", named in messages) up to max_bytes.
+std::string read_input_file(const std::string& path, const std::string& noun, const std::string& format,
+                            long max_bytes);
 // The one document of text, checked as above. Throws InputError naming file, line, column and key.
 // An empty document is returned as a null node (the caller says what it expected).
 YAML::Node load_yaml_document(const std::string& text, const std::string& path, const std::string& noun);
