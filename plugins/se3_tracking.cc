@@ -18,8 +18,11 @@
 //
 // Gains (controller.config; each optional): kx, kv (N/m, N s/m) and kR, kW (N m/rad, N m s/rad, a
 // number or one per body axis). By default they place the position loop at 4 rad/s with damping 0.9
-// (kx = 16 m, kv = 7.2 m) and the attitude loop at 20 rad/s with damping 0.8 (kR_i = 400 J_ii,
-// kW_i = 32 J_ii), a tenth of the 100 Hz control rate.
+// (kx = 16 m, kv = 7.2 m), roll and pitch at 20 rad/s with damping 0.8 (kR_i = 400 J_ii, kW_i =
+// 32 J_ii, a tenth of the 100 Hz control rate) and yaw at 4 rad/s with damping 0.8 (kR_3 = 16 J_33,
+// kW_3 = 6.4 J_33): the rotors' reaction torques give yaw about 2 kM sigma_max^2 = 0.2 N m, a
+// twentieth of roll's, and the homework's bounding clips each s_i alone, so a yaw demand beyond it
+// would take the roll and pitch torque with it.
 #include <cmath>
 
 #include "core/euler_ode.h"
@@ -47,8 +50,8 @@ class Se3Tracking {
     const hummingbird::sdk::ConfigReader cfg(config, {"kx", "kv", "kR", "kW"});
     kx_ = cfg.number("kx", 16 * m_);
     kv_ = cfg.number("kv", 7.2 * m_);
-    kR_ = per_axis(cfg, config, "kR", 400 * J_.diagonal());
-    kW_ = per_axis(cfg, config, "kW", 32 * J_.diagonal());
+    kR_ = per_axis(cfg, config, "kR", Vector3d(400, 400, 16).cwiseProduct(J_.diagonal()));
+    kW_ = per_axis(cfg, config, "kW", Vector3d(32, 32, 6.4).cwiseProduct(J_.diagonal()));
     for (double k : {kx_, kv_, kR_.minCoeff(), kW_.minCoeff()})
       if (!(k > 0)) throw std::invalid_argument("the gains kx, kv, kR and kW must be positive");
   }

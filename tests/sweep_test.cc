@@ -157,19 +157,19 @@ TEST(Sweep, SuccessCriterionOnSyntheticTrajectories) {
     r.trajectory.push_back(s);
   }
   SuccessCriterion c{0.01, 0.01, 8.0};
-  FlightMetrics m = flight_metrics(r, c);
+  FlightMetrics m = flight_metrics(r, c, 9.81);
   EXPECT_TRUE(m.success);
   EXPECT_DOUBLE_EQ(m.settle_time, 5.0);
   EXPECT_DOUBLE_EQ(m.final_position_error, 0.001);
   EXPECT_DOUBLE_EQ(m.max_tilt, 0.5);
   EXPECT_EQ(m.peak_sigma, 900);
   c.by = 4.0;  // Still outside at t = 4.9.
-  EXPECT_FALSE(flight_metrics(r, c).success);
+  EXPECT_FALSE(flight_metrics(r, c, 9.81).success);
   RunResult moved = r;  // The reference at each sample is the target: here 1 mm along o1.
   for (Sample& s : moved.trajectory) s.ref.o = Eigen::Vector3d(0.001, 0, 0);
-  EXPECT_EQ(flight_metrics(moved, {0.01, 0.01, 8}).final_position_error, 0);
+  EXPECT_EQ(flight_metrics(moved, {0.01, 0.01, 8}, 9.81).final_position_error, 0);
   r.outcome = Outcome::kDiverged;  // A flight that did not complete never succeeds.
-  m = flight_metrics(r, {0.01, 0.01, 8});
+  m = flight_metrics(r, {0.01, 0.01, 8}, 9.81);
   EXPECT_FALSE(m.success);
   EXPECT_LT(m.settle_time, 0);
 }
@@ -454,23 +454,41 @@ TEST(Target, FromTheScenesReference) {
   EXPECT_EQ(t.yaw, 0.5);
 }
 
+// If this fails, a vehicle exactly on a moving reference would be judged off target: where the
+// reference accelerates, the target attitude is the tilted one that flies it (b3 along g e3 - a).
+TEST(Target, AcceleratingReferenceTiltsTheTarget) {
+  FlatOutputs turn;
+  turn.a = Eigen::Vector3d(-9.81, 0, 0);  // 1 g towards -x: tilted 45 degrees, pitched up.
+  const Target t = target_at(turn, 9.81);
+  State12 x = State12::Zero();
+  EXPECT_NEAR(attitude_error(x, t), M_PI / 4, 1e-12);  // Level is 45 degrees off.
+  x(kTheta + 1) = M_PI / 4;                           // Pitched by 45 degrees about y.
+  EXPECT_NEAR(attitude_error(x, t), 0, 1e-12);
+  EXPECT_NEAR(attitude_error(x, target_at(FlatOutputs{}, 9.81)), M_PI / 4, 1e-12);
+}
+
 TEST(Target, AttitudeErrorIsTheRotationAngle) {
-  Target t;
+  const auto at_yaw = [](double yaw) {
+    FlatOutputs level;
+    level.yaw = yaw;
+    return target_at(level, 9.81);
+  };
+  Target t = at_yaw(0);
   State12 x = State12::Zero();
   x(kTheta) = 2 * M_PI - 0.001;
   EXPECT_NEAR(attitude_error(x, t), 0.001, 1e-12);
-  t.yaw = 0.3;
+  t = at_yaw(0.3);
   x(kTheta) = 0.3;
   EXPECT_NEAR(attitude_error(x, t), 0, 1e-15);
   x(kTheta + 2) = 0.2;  // Rolled 0.2 rad about x at the target's yaw.
   EXPECT_NEAR(attitude_error(x, t), 0.2, 1e-14);
-  t.yaw = 0;
+  t = at_yaw(0);
   x << 0, 0, 0, M_PI, 0, M_PI, 0, 0, 0, 0, 0, 0;  // yaw pi and roll pi: a pitch of pi, upside down.
   EXPECT_NEAR(attitude_error(x, t), M_PI, 1e-12);
   // Against an independent formula: acos((trace(R_des^T R) - 1) / 2), away from 0 and pi.
   for (const Eigen::Vector3d& th : {Eigen::Vector3d(0.4, -0.3, 1.1), Eigen::Vector3d(-2.5, 0.7, 0.2)}) {
     x.segment<3>(kTheta) = th;
-    t.yaw = -0.8;
+    t = at_yaw(-0.8);
     const Eigen::Matrix3d Rrel = R_ZYX(t.yaw, 0.0, 0.0).transpose() * R_ZYX(th(0), th(1), th(2));
     EXPECT_NEAR(attitude_error(x, t), std::acos((Rrel.trace() - 1) / 2), 1e-12);
   }
@@ -558,7 +576,7 @@ TEST(Verdict, CriterionOnTheRotationAngle) {
     x(kTheta) = 2 * M_PI - 0.005;
     return x;
   });
-  const FlightMetrics m = flight_metrics(r, {0.01, 0.01, 5});
+  const FlightMetrics m = flight_metrics(r, {0.01, 0.01, 5}, 9.81);
   EXPECT_TRUE(m.success);
   EXPECT_NEAR(m.final_angle_error, 0.005, 1e-12);
   EXPECT_DOUBLE_EQ(m.settle_time, 0);

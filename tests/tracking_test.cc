@@ -124,7 +124,9 @@ TEST(Se3Tracking, ComparatorClosedLoopAgreesOnCircleAndFigureEight) {
     scene.x0.segment<3>(kO) = make_reference(spec)->at(0).o;
     const ControllerPlugin plugin(resolve_plugin("se3_tracking", HB_BUILD_DIR));
     const CompareResult c = compare_flight(scene, plugin, "closed-loop", 1e-6, {});
-    ASSERT_TRUE(c.passed()) << c.message;
+    ASSERT_TRUE(c.passed()) << c.status << " " << c.message << " position " << c.max_error[kPositionError]
+                            << " attitude " << c.max_error[kAttitudeError] << " velocity "
+                            << c.max_error[kVelocityError] << " w " << c.max_error[kAngularVelocityError];
     EXPECT_LT(c.max_error[kPositionError], 1e-9);
     EXPECT_LT(c.max_error[kAttitudeError], 1e-9);
   }
@@ -141,7 +143,7 @@ TEST(PluginAbi, VersionOneStillFlies) {
   auto c = v1.create(scene.vehicle, "{}", scene.simulation.dt, start_reference(scene));
   const RunResult r = simulate(scene, *c);
   EXPECT_EQ(r.outcome, Outcome::kControllerError);  // It hovers until t = 0.5 s, then fails.
-  EXPECT_NEAR(r.trajectory.back().t, 0.5, 1e-12);
+  EXPECT_NEAR(r.trajectory.back().t, 0.49, 1e-12);  // The failing sample at 0.5 s is not recorded.
 }
 
 }  // namespace

@@ -7,21 +7,26 @@
 #include <cmath>
 
 #include "core/euler_ode.h"
+#include "core/flatness.h"
 
 namespace hummingbird {
 
-Target target_at(const FlatOutputs& ref) { return {ref.o, ref.yaw}; }
+Target target_at(const FlatOutputs& ref, double g) {
+  Target t{ref.o, ref.yaw, R_ZYX(ref.yaw, 0.0, 0.0)};
+  // Where the reference accelerates the vehicle must tilt to follow it.
+  if (!ref.a.isZero(0)) t.R = flat_attitude(ref, g).R;
+  return t;
+}
 
-Target flight_target(const Scene& scene) { return target_at(start_reference(scene)); }
+Target flight_target(const Scene& scene) { return target_at(start_reference(scene), scene.vehicle.g); }
 
 double position_error(const State12& x, const Target& target) { return (x.segment<3>(kO) - target.o).norm(); }
 
 double attitude_error(const State12& x, const Target& target) {
   if (!x.segment<3>(kTheta).allFinite()) return std::nan("");
   const Eigen::Matrix3d R = R_ZYX(x(kTheta), x(kTheta + 1), x(kTheta + 2));
-  const Eigen::Matrix3d R_des = R_ZYX(target.yaw, 0.0, 0.0);
   // Through the quaternion: 2 atan2(|q_vec|, |q_w|), accurate near 0 and near pi.
-  return Eigen::AngleAxisd(R_des.transpose() * R).angle();
+  return Eigen::AngleAxisd(target.R.transpose() * R).angle();
 }
 
 bool within(const State12& x, const Target& target, const Tolerance& tol) {
@@ -29,9 +34,9 @@ bool within(const State12& x, const Target& target, const Tolerance& tol) {
   return position_error(x, target) <= tol.position && attitude_error(x, target) <= tol.angle;
 }
 
-std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Tolerance& tol) {
+std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Tolerance& tol, double g) {
   std::optional<double> t;
-  for (auto it = trajectory.rbegin(); it != trajectory.rend() && within(it->x, target_at(it->ref), tol); ++it)
+  for (auto it = trajectory.rbegin(); it != trajectory.rend() && within(it->x, target_at(it->ref, g), tol); ++it)
     t = it->t;
   return t;
 }
@@ -40,12 +45,13 @@ TargetReport target_report(const Scene& scene, const RunResult& flown) {
   TargetReport r;
   r.target = flight_target(scene);
   if (flown.trajectory.empty()) return r;
-  r.target = target_at(flown.trajectory.back().ref);
+  const double g = scene.vehicle.g;
+  r.target = target_at(flown.trajectory.back().ref, g);
   const State12& last = flown.trajectory.back().x;
   r.final_position_error = position_error(last, r.target);
   r.final_attitude_error = attitude_error(last, r.target);
   // A flight that stopped early has no end to stay at: it has not reached the target.
-  if (flown.ok()) r.settle_time = settle_time(flown.trajectory, kReachedTolerance);
+  if (flown.ok()) r.settle_time = settle_time(flown.trajectory, kReachedTolerance, g);
   r.reached = r.settle_time.has_value();
   return r;
 }
@@ -53,7 +59,7 @@ TargetReport target_report(const Scene& scene, const RunResult& flown) {
 void TargetTracker::on_sample(const Sample& s) {
   any_ = true;
   last_ = s.x;
-  target_ = target_at(s.ref);
+  target_ = target_at(s.ref, g_);
   if (!within(s.x, target_, kReachedTolerance))
     since_.reset();
   else if (!since_)

@@ -4,7 +4,9 @@
 //   o and its yaw (hover at the origin with yaw 0 without a reference: section). For a moving
 //   reference "within 1 cm and 0.01 rad of the target" is of the reference at that time.
 // 2 A sample's distance from it is |o - o_des| (m); its attitude error is the angle of the rotation
-//   between R_1^0(theta) and the target's R_1^0(yaw, 0, 0) (rad, in [0, pi]; no wrap-around).
+//   between R_1^0(theta) and the target's attitude (rad, in [0, pi]; no wrap-around): R_1^0(yaw, 0, 0)
+//   where the reference does not accelerate, else the attitude that flies it (core/flatness.h: b3
+//   along g e3 - a), so that a vehicle exactly on a circle is on target, tilted into the turn.
 // 3 A flight settles at the first sample time after which every sample stays within a tolerance;
 //   it has reached the target when it completed and settled within 1 cm and 0.01 rad.
 #pragma once
@@ -18,11 +20,12 @@
 namespace hummingbird {
 
 struct Target {
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();  // Position (m, frame 0).
-  double yaw = 0;                               // theta1 (rad); roll and pitch are 0.
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();      // Position (m, frame 0).
+  double yaw = 0;                                   // theta1 (rad).
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // R_1^0 to be at: Rz(yaw) at rest (2 above).
 };
-// The target a reference gives at one time (1 above).
-Target target_at(const FlatOutputs& ref);
+// The target a reference gives at one time (1 and 2 above), for gravity g.
+Target target_at(const FlatOutputs& ref, double g);
 // The scene's target at t = 0.
 Target flight_target(const Scene& scene);
 
@@ -45,7 +48,7 @@ bool within(const State12& x, const Target& target, const Tolerance& tol);
 // The first sample time after which every sample of the trajectory stays within tol of its own
 // target (the reference at its time); none when the last sample is outside (or there are none).
 // Takes no account of how the flight ended.
-std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Tolerance& tol);
+std::optional<double> settle_time(const std::vector<Sample>& trajectory, const Tolerance& tol, double g);
 
 // summary.json's target block.
 struct TargetReport {
@@ -60,12 +63,13 @@ TargetReport target_report(const Scene& scene, const RunResult& flown);
 // The same report taken sample by sample, for a flight that keeps no trajectory: an observer.
 class TargetTracker : public RunObserver {
  public:
-  explicit TargetTracker(const Scene& scene) : target_(flight_target(scene)) {}  // Until a sample.
+  explicit TargetTracker(const Scene& scene) : target_(flight_target(scene)), g_(scene.vehicle.g) {}
   void on_sample(const Sample& s) override;
   TargetReport report(const RunResult& flown) const;
 
  private:
-  Target target_;  // The last sample's.
+  Target target_;  // The last sample's (t = 0's until one).
+  double g_;
   bool any_ = false;
   State12 last_ = State12::Zero();
   std::optional<double> since_;  // The first time of the run of samples within, up to the last one.

@@ -8,7 +8,7 @@
 
 namespace hummingbird {
 
-FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& c) {
+FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& c, double g) {
   FlightMetrics m;
   const auto& traj = r.trajectory;
   m.integrator_steps = r.integrator_steps;
@@ -24,7 +24,7 @@ FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& c) {
     const double ct = std::cos(s.x(kTheta + 1)) * std::cos(s.x(kTheta + 2));
     m.max_tilt = std::max(m.max_tilt, std::acos(std::clamp(ct, -1.0, 1.0)));
     m.peak_sigma = std::max(m.peak_sigma, s.input.sigma.maxCoeff());
-    if (!within(s.x, target_at(s.ref), tol)) last_out = static_cast<long>(i);
+    if (!within(s.x, target_at(s.ref, g), tol)) last_out = static_cast<long>(i);
     if (s.t >= window - 1e-12) {
       const double e = (s.x.segment<3>(kO) - s.ref.o).norm();
       sum2 += e * e;
@@ -32,7 +32,7 @@ FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& c) {
     }
   }
   m.tracking_rms = in_window ? std::sqrt(sum2 / in_window) : std::nan("");
-  const Target target = target_at(traj.back().ref);
+  const Target target = target_at(traj.back().ref, g);
   m.final_position_error = position_error(traj.back().x, target);
   m.final_angle_error = attitude_error(traj.back().x, target);
   if (r.ok() && last_out + 1 < static_cast<long>(traj.size())) m.settle_time = traj[last_out + 1].t;

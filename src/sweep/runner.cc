@@ -20,7 +20,7 @@ FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunR
   rec.status = to_string(r.outcome);
   rec.message = r.message;
   rec.flown = true;
-  rec.metrics = flight_metrics(r, sweep.success);
+  rec.metrics = flight_metrics(r, sweep.success, f.nominal.vehicle.g);
   rec.verdict = flight_verdict(rec.status, rec.metrics, sweep.success);
   return rec;
 }

@@ -150,8 +150,9 @@ struct FlightMetrics {
 };
 // settle_time: the first sample time from which every later sample is within the criterion (only for
 // a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
-// Distances to the target (the reference at each sample's time) as flight/target.h defines them.
-FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& criterion);
+// Distances to the target (the reference at each sample's time, g the vehicle's gravity) as
+// flight/target.h defines them.
+FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& criterion, double g);
 
 // results.csv's verdict of a flight with this status (to_string(Outcome), or "rejected"):
 // "success"; "near_miss" (completed, not a success, final errors within kFarFactor x the criterion);
