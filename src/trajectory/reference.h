@@ -25,11 +25,14 @@ struct FlatOutputs {
   double yaw_acceleration = 0;                     // rad/s^2.
 };
 
-// What the scene's reference: section says, checked (scene/scene_sections.cc reads it).
+// What the scene's reference: section says, checked (scene/reference_reader.cc reads it; formulas in
+// docs/references.md).
 struct ReferenceSpec {
   enum class Kind { kHover, kCircle, kLemniscate, kWaypoints, kFile };
   Kind kind = Kind::kHover;
-  bool given = false;  // A reference: section was in the scene (else: hover at the origin, yaw 0).
+  // A reference: section was in the scene, or the deprecated controller.config keys (o_des, yaw, z_des)
+  // gave it (else: hover at the origin, yaw 0).
+  bool given = false;
   // hover: o; circle and lemniscate: the centre.
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 1, period = 6, phase = 0;  // circle (m, s, rad).
