@@ -130,5 +130,6 @@ if(HB_FUZZ)
 endif()
 
 add_subdirectory(src)
+add_subdirectory(src/python)
 add_subdirectory(plugins)
 add_subdirectory(tests)

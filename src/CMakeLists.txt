@@ -83,6 +83,7 @@ target_link_libraries(hb_host PUBLIC hb_core PRIVATE ${CMAKE_DL_LIBS} PkgConfig:
 target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_host PRIVATE
   HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins"
+  HB_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/hummingbird"
   HB_BUILD_DIR="${PROJECT_BINARY_DIR}")
 
 # The hand-derived reference simulation (Boost.Odeint), independent of Simbody.
@@ -117,7 +118,8 @@ install(TARGETS hb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hum
 
 # One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
 # Writes no files; `run`, `compare` and sweeps all stand on it.
-add_library(hb_flight STATIC flight/flight.cc flight/sensors.cc flight/stop.cc flight/target.cc)
+add_library(hb_flight STATIC flight/flight.cc flight/sensors.cc flight/stop.cc flight/target.cc
+  flight/stepper.cc)
 add_library(hummingbird::flight ALIAS hb_flight)
 target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})

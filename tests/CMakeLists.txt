@@ -77,3 +77,20 @@ if(VALGRIND)
     --out ${PROJECT_BINARY_DIR}/valgrind_run_effects --no-frames --no-movie --no-plots --quiet)
 endif()
 add_subdirectory(bench)
+# The Python module's pytest suite (tests/python), from a folder of its own so that the module's
+# shipped scenes and plugins are found from its own file; skipped, saying why, without the module.
+if(HB_PYTHON_MODULE)
+  add_test(NAME python_api COMMAND ${Python3_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python -q
+    -p no:cacheprovider -rs WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_api PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HB_BUILD=${PROJECT_BINARY_DIR};HUMMINGBIRD_PLUGIN_PATH=")
+  foreach(example homework4 my_controller)
+    add_test(NAME python_example_${example} COMMAND ${Python3_EXECUTABLE}
+      ${PROJECT_SOURCE_DIR}/examples/python/${example}.py --out ${CMAKE_CURRENT_BINARY_DIR}/python_${example}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_example_${example} PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  endforeach()
+else()
+  add_test(NAME python_api COMMAND sh -c "echo 'python_api: SKIPPED: the hummingbird module was not built (pybind11-dev, python3-dev missing)'; exit 77")
+  set_tests_properties(python_api PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -18,6 +18,13 @@ CompareResult compare(const Scene& scene, const std::string& mode, double tolera
   return compare_flight(scene, *scene_plugin(scene), mode, tolerance);
 }
 
+CompareResult compare(const Scene& scene, const ControllerFactory& create, const std::string& mode,
+                      double tolerance) {
+  if (mode != "replay" && mode != "closed-loop")
+    throw InputError(scene.path, "mode", 0, 0, "expected replay or closed-loop, got '" + mode + "'");
+  return compare_flight(scene, create, mode, tolerance);
+}
+
 std::vector<std::string> write_comparison(const CompareResult& c, const Scene& scene, const std::string& dir,
                                           bool plots) {
   std::error_code ec;

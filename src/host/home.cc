@@ -42,7 +42,13 @@ std::string library_dir() {
 }
 
 std::string installed_data_dir(const std::string& dir) {
-  return (std::filesystem::path(dir) / ".." / "share" / "hummingbird").lexically_normal().string();
+  const std::filesystem::path beside = (std::filesystem::path(dir) / ".." / "share" / "hummingbird").lexically_normal();
+  std::error_code ec;
+  if (std::filesystem::is_directory(beside, ec) || !std::filesystem::is_directory(HB_INSTALL_DATA_DIR, ec))
+    return beside.string();
+  // A library installed away from bin/ (a Python module in <prefix>/lib/python3/dist-packages): the
+  // data of the prefix it was built for, as the plugin search path falls back to that prefix's plugins.
+  return HB_INSTALL_DATA_DIR;
 }
 
 std::string shipped_root() {

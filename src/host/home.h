@@ -13,7 +13,9 @@ std::string library_dir();
 // the build tree's top for a library anywhere in the build tree (a test program in build/tests, a
 // Python module in build/python), else library_dir().
 std::string shipped_root();
-// <dir>/../share/hummingbird: where an installed program's scenes/ and sweeps/ are, for its home dir.
+// <dir>/../share/hummingbird: where an installed program's scenes/ and sweeps/ are, for its home dir;
+// when that is no folder, the configured prefix's share/hummingbird if it is one (a library installed
+// elsewhere than beside bin/, such as the Python module).
 std::string installed_data_dir(const std::string& dir);
 
 }  // namespace hummingbird

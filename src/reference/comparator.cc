@@ -31,7 +31,7 @@ namespace {
 
 // The Simbody side: the flight of `scene` with its own controller; with on_stuck, a stuck controller
 // call reports the comparison so far (c, as it is then) as the Simbody run's failure.
-RunResult fly_simbody(const Scene& scene, ControllerPlugin::Instance& controller,
+RunResult fly_simbody(const Scene& scene, Controller& controller,
                       const CompareStuckHandler& on_stuck, const CompareResult& c) {
   StuckHandler sim_stuck;
   if (on_stuck)
@@ -63,7 +63,7 @@ struct ReferenceSide {
   const ReferenceModel& model;
   Sensors& sensors;
   const Mixer& mixer;
-  ControllerPlugin::Instance* controller;  // Null in replay.
+  Controller* controller;                  // Null in replay.
   ControllerWatchdog* watchdog;            // Null without on_stuck.
 
   // The reference over sample i's period, from x_ref with the input held (replay: Simbody's; closed
@@ -128,16 +128,23 @@ void follow(const Scene& scene, const RunResult& sim, const ReferenceSide& ref, 
 CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin, const std::string& mode,
                              double tolerance, const ModelErrors& model_errors,
                              const CompareStuckHandler& on_stuck, const ControllerFactory& create) {
+  if (create) return compare_flight(flown, create, mode, tolerance, model_errors, on_stuck);
+  const ControllerFactory of_plugin = [&](const Scene& scene) -> std::unique_ptr<Controller> {
+    return plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
+  };
+  return compare_flight(flown, of_plugin, mode, tolerance, model_errors, on_stuck);
+}
+
+CompareResult compare_flight(const Scene& flown, const ControllerFactory& create, const std::string& mode,
+                             double tolerance, const ModelErrors& model_errors,
+                             const CompareStuckHandler& on_stuck) {
   // Both sides integrate tightly, so what remains is a difference of models, not of step sizes.
   Scene scene = flown;
   scene.simulation.accuracy = flown.compare.simulation_accuracy;
   CompareResult c;
   c.mode = mode;
   c.tolerance = tolerance;
-  auto make_controller = [&] {
-    return create ? create(scene)
-                  : plugin.create(scene.vehicle, scene.controller.config_json, scene.simulation.dt);
-  };
+  auto make_controller = [&] { return create(scene); };
   const auto sim_controller = make_controller();
   const RunResult sim = fly_simbody(scene, *sim_controller, on_stuck, c);
   if (sim.outcome == Outcome::kInterrupted) {
@@ -155,7 +162,7 @@ CompareResult compare_flight(const Scene& flown, const ControllerPlugin& plugin,
                              scene.compare.singular_cos_theta2, model_errors, scene.effects);
   Sensors ref_sensors(scene.sensors, model_errors.sensor_noise_reseeded ? 1 : 0);
   const Mixer mixer(scene.vehicle);
-  std::unique_ptr<ControllerPlugin::Instance> ref_controller;
+  std::unique_ptr<Controller> ref_controller;
   if (mode == "closed-loop") {
     ref_controller = make_controller();
     ref_controller->reset();

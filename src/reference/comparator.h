@@ -46,8 +46,8 @@ std::array<double, kMeasures> errors_between(const State12& x_sim, const Eigen::
 using CompareStuckHandler = std::function<void(const CompareResult& so_far)>;
 
 // Makes one controller instance for the (comparison's) scene: plugin.create() by default; the CLI's
-// holds create() to controller.time_limit.
-using ControllerFactory = std::function<std::unique_ptr<ControllerPlugin::Instance>(const Scene&)>;
+// holds create() to controller.time_limit; a front end's may make any Controller of its own.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const Scene&)>;
 
 // Runs both sides, honouring stop requests (flight/stop.h) on both. With on_stuck, every controller
 // call on both sides is held to controller.time_limit. Throws PluginLoadError when the plugin cannot
@@ -56,5 +56,10 @@ CompareResult compare_flight(const Scene& scene, const ControllerPlugin& plugin,
                              double tolerance, const ModelErrors& errors = {},
                              const CompareStuckHandler& on_stuck = nullptr,
                              const ControllerFactory& create = nullptr);
+// The same with the controllers `create` makes (one for each side; closed-loop resets the second
+// before its first sample).
+CompareResult compare_flight(const Scene& scene, const ControllerFactory& create, const std::string& mode,
+                             double tolerance, const ModelErrors& errors = {},
+                             const CompareStuckHandler& on_stuck = nullptr);
 
 }  // namespace hummingbird

@@ -1,7 +1,8 @@
 // libhummingbird's C++ API: what the `hummingbird` command line, and the Python and Octave front
 // ends, stand on. Load and edit a scene, fly it with a controller (a plugin, or any object of the
 // caller's), get the flight as arrays and its summary, write a flight's outputs into a folder,
-// analyze, compare with the hand-derived model, sweep.
+// analyze, compare with the hand-derived model, sweep; or step a flight one control period at a time
+// (Stepper, flight/stepper.h).
 //
 // The library never prints, never exits and never installs a signal handler. Bad input throws
 // hummingbird::InputError (file(), key(), line(), column(), expected()); a controller plugin that
@@ -22,6 +23,7 @@
 
 #include "analysis/analysis.h"
 #include "flight/flight.h"
+#include "flight/stepper.h"
 #include "flight/target.h"
 #include "host/plugin_host.h"
 #include "output/writers.h"
@@ -155,6 +157,10 @@ Analysis analyze(const Scene& scene);
 // The comparator (reference/comparator.h): Simbody's flight against the hand-derived Euler-angle
 // ODEs, mode "replay" or "closed-loop", with the scene's controller.
 CompareResult compare(const Scene& scene, const std::string& mode = "replay", double tolerance = 1e-6);
+// The same with the controllers `create` makes (a plugin's instances, or the caller's own objects: one
+// for the Simbody side and, closed-loop, one for the reference's, reset before its first sample).
+CompareResult compare(const Scene& scene, const ControllerFactory& create, const std::string& mode,
+                      double tolerance = 1e-6);
 // compare.csv and compare.json (and plots/compare_errors.png with plots) into dir.
 std::vector<std::string> write_comparison(const CompareResult& c, const Scene& scene, const std::string& dir,
                                           bool plots = false);
