@@ -16,10 +16,16 @@ endif()
 set(HB_PYTHON_MODULE ON PARENT_SCOPE)
 set(HB_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/hummingbird)
 
-# NO_EXTRAS: no LTO (a minute of linking on 2 cores for no measurable gain; the flight is in our static libraries).
-pybind11_add_module(_hummingbird MODULE NO_EXTRAS module.cc errors.cc scene.cc controller.cc fly.cc analyze.cc
+# A SHARED library with pybind11's flags rather than pybind11_add_module's MODULE: hb_core hides its
+# static SLICOT, LAPACK and BLAS inside a MODULE (a plugin's --exclude-libs), but here they must be
+# exported, as the executable exports them. Python loads the module RTLD_LOCAL, so Simbody's dgetrf_
+# then binds to the module's own reference copy (first in the module's scope), not to the
+# liblapack.so.3 Debian selects (OpenBLAS once octave is installed), and a flight is the CLI's bits.
+add_library(_hummingbird SHARED module.cc errors.cc scene.cc controller.cc fly.cc analyze.cc
   simulation.cc sweep.cc)
-target_link_libraries(_hummingbird PRIVATE hb_api)
+set_target_properties(_hummingbird PROPERTIES PREFIX "" SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}"
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(_hummingbird PRIVATE pybind11::module hb_api)
 target_compile_options(_hummingbird PRIVATE ${HB_WARNINGS})
 target_compile_definitions(_hummingbird PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 # The module is one file holding the whole library: plugins and scenes are found from its folder

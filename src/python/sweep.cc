@@ -33,8 +33,9 @@ std::string sweep_file_of(const py::dict& d, std::string* folder) {
   return path;
 }
 
-// One column of results.csv: integers, else numbers, else text.
-py::object column(const std::vector<std::string>& cells) {
+// One column of results.csv: the counts (index, integrator_steps) as integers, other numbers as
+// float64 (an axis of whole degrees too), anything else as text.
+py::object column(const std::string& name, const std::vector<std::string>& cells) {
   bool ints = true, numbers = true;
   for (const std::string& c : cells) {
     char* end = nullptr;
@@ -42,6 +43,7 @@ py::object column(const std::vector<std::string>& cells) {
     if (c.empty() || *end) numbers = ints = false;
     if (c.find_first_not_of("-0123456789") != std::string::npos) ints = false;
   }
+  ints = ints && (name == "index" || name == "integrator_steps");
   const py::module_ numpy = py::module_::import("numpy");
   py::list values;
   for (const std::string& c : cells) {
@@ -68,7 +70,7 @@ py::dict read_results(const std::string& csv) {
     for (; k < names.size(); ++k) cells[k].push_back("");
   }
   py::dict d;
-  for (size_t k = 0; k < names.size(); ++k) d[py::str(names[k])] = column(cells[k]);
+  for (size_t k = 0; k < names.size(); ++k) d[py::str(names[k])] = column(names[k], cells[k]);
   return d;
 }
 

@@ -11,16 +11,21 @@ from conftest import LqrHover
 
 def test_analyze_equals_the_cli(hover_analysis, cli):
     # Would fail if a matrix crossed transposed or from another design than `hummingbird analyze`'s.
-    j = json.loads(cli("analyze", "scenes/hover.yaml", "--json").stdout)
+    j = json.loads(cli("analyze", hb.shipped("scenes/hover.yaml"), "--json").stdout)
     a = hover_analysis
     assert a.Kd.shape == (4, 12) and a.Ad.shape == (12, 12) and a.Bd.shape == (12, 4)
     assert json.dumps(a.to_dict(), sort_keys=True) == json.dumps(j, sort_keys=True)
-    flat = json.dumps(j)
-    for name, value in [("det_W", a.det_W)]:
-        assert repr(value) in flat or "%r" % value in flat, name
+    for name in ["W", "W_inv", "Ac", "Bc", "Ad", "Bd", "Kd", "Qd", "Rd"]:
+        assert np.array_equal(getattr(a, name), np.array(j[name])), name  # JSON prints round-trip digits
+    assert a.det_W == j["det_W"] and a.dt == j["dt"]
+    assert np.array_equal(a.hover.u, j["hover"]["u"]) and np.array_equal(a.hover.sigma, j["hover"]["sigma"])
+    bad = a.Kd.copy()
+    bad[0, 0] = np.nextafter(bad[0, 0], np.inf)
+    assert not np.array_equal(bad, np.array(j["Kd"]))  # the comparison can fail
     assert np.linalg.det(a.W) == pytest.approx(a.det_W, rel=1e-12)
     assert np.allclose(a.W @ a.W_inv, np.eye(4), atol=1e-12)
-    assert a.hover.u[3] == pytest.approx(a.Ad.shape[0] and a.hover.u[3]) and a.hover.u[3] > 0
+    assert a.hover.u[3] > 0 and np.allclose(a.hover.u[:3], 0) and a.hover.feasible
+    assert np.allclose(a.W @ a.hover.s, a.hover.u, rtol=1e-12)
     # Kd stabilizes (Ad - Bd Kd): the check can fail with Kd = 0 (a double integrator).
     assert np.abs(np.linalg.eigvals(a.Ad - a.Bd @ a.Kd)).max() < 1
     assert np.abs(np.linalg.eigvals(a.Ad)).max() >= 1
@@ -32,7 +37,11 @@ def test_compare_passes_and_can_fail(hover_analysis):
     assert max(c.max_error.values()) < 1e-6
     tight = hb.compare("scenes/hover.yaml", mode="replay", tolerance=1e-300)
     assert not tight.passed
-    closed = hb.compare("scenes/hover.yaml", LqrHover, mode="closed-loop")
+    class HoverLqr(LqrHover):  # a class: compare makes one per side
+        def __init__(self):
+            super().__init__(hover_analysis)
+
+    closed = hb.compare("scenes/hover.yaml", HoverLqr, mode="closed-loop")
     assert closed.passed, closed.max_error
     plugin = hb.compare("scenes/hover.yaml", mode="closed-loop")
     for k in plugin.max_error:

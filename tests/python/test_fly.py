@@ -19,7 +19,7 @@ def read_state_csv(path):
 
 def test_hover_x_is_the_cli_state_csv_bit_for_bit(hover_flight, cli, tmp_path):
     # Would fail if the module flew another model, integrator or controller than `hummingbird run`.
-    cli("run", "scenes/hover.yaml", "--out", str(tmp_path / "cli"), "--no-frames", "--no-movie", "--no-plots",
+    cli("run", hb.shipped("scenes/hover.yaml"), "--out", str(tmp_path / "cli"), "--no-frames", "--no-movie", "--no-plots",
         "--quiet")
     header, rows = read_state_csv(tmp_path / "cli" / "state.csv")
     assert header[1:13] == ["o1", "o2", "o3", "theta1", "theta2", "theta3", "v1", "v2", "v3", "w1", "w2", "w3"]
@@ -37,7 +37,7 @@ def test_save_writes_the_cli_state_csv(hover_flight, cli, tmp_path):
     # Would fail if Flight.save wrote other bytes than `run` (the committed hover hash).
     w = hover_flight.save(str(tmp_path / "py"), plots=False)
     assert w["frames"] == 0 and not w["movie"]
-    cli("run", "scenes/hover.yaml", "--out", str(tmp_path / "cli"), "--no-frames", "--no-movie", "--no-plots",
+    cli("run", hb.shipped("scenes/hover.yaml"), "--out", str(tmp_path / "cli"), "--no-frames", "--no-movie", "--no-plots",
         "--quiet")
     assert (tmp_path / "py" / "state.csv").read_bytes() == (tmp_path / "cli" / "state.csv").read_bytes()
     assert hover_flight.summary["status"] == "completed"
@@ -78,7 +78,7 @@ def test_exception_is_a_controller_error_with_the_traceback():
     assert "t = 0.5 s" in f.message
     assert "Traceback (most recent call last)" in f.message
     assert "in helper" in f.message and "ZeroDivisionError: the student's bug" in f.message
-    assert len(f) == 51  # samples t = 0 .. 0.5, the last one failed
+    assert len(f) == 50  # samples t = 0 .. 0.49; the one at 0.5 failed before it was recorded
 
 
 def test_wrong_return_and_reset_called():
@@ -142,4 +142,6 @@ def test_numpy_first_gives_the_same_bits(tmp_path):
     x = np.load(tmp_path / "x.npy")
     reference = hb.fly("scenes/hover.yaml").x
     assert np.array_equal(x, reference)
+    numerics = hb.fly("scenes/hover.yaml", duration=0.1).summary["provenance"]["numeric_environment"]
+    assert numerics["lapack_calls"] == "linked statically" and numerics["blas_calls"] == "linked statically"
     print("openblas loaded in the child:", out.stdout.strip())
