@@ -11,7 +11,8 @@
 # scripts/setup.sh --test also installs what only the tests need: OpenBLAS (libopenblas0), so that
 # tests/blas_test.sh can fly under both the reference BLAS/LAPACK and OpenBLAS and compare the bytes.
 # Debian then selects OpenBLAS for libblas.so.3 and liblapack.so.3 (as installing octave does), so
-# the rest of the suite runs under it too; Hummingbird's results do not depend on the choice.
+# the rest of the suite runs under it too; Hummingbird's results do not depend on the choice. It also
+# installs SciPy and pytest for the Python module's example and test suite.
 set -euo pipefail
 release_simbody=0
 test_packages=0
@@ -40,8 +41,13 @@ packages=(
   libopenmpi-dev openmpi-bin         # sweeps across machines: mpirun / srun ranks
   valgrind                           # the Simbody heap-safety test
   clang-14 libclang-rt-14-dev        # the libFuzzer scene fuzzer (and LeakSanitizer's runtime)
+  pybind11-dev                       # the Python module's bindings (import hummingbird)
+  python3-dev                        # Python's headers, for building that module
+  python3-numpy                      # the module's arrays (Flight.x, Analysis.Kd, ...)
 )
 [ "$test_packages" -eq 1 ] && packages+=(libopenblas0)   # tests/blas_test.sh: the second BLAS
+[ "$test_packages" -eq 1 ] && packages+=(python3-scipy)  # examples/python/homework4.py: SciPy's DARE solver
+[ "$test_packages" -eq 1 ] && packages+=(python3-pytest) # the Python module's test suite (tests/python)
 
 missing=()
 for p in "${packages[@]}"; do
