@@ -84,8 +84,14 @@ CompareResult compare(const py::object& scene_in, const py::object& controller, 
   SignalWatch watch;
   const ControllerFactory create = [&](const Scene& s) { return choice.make(s, &watch); };
   CompareResult c;
-  run_interruptible([&] { c = api::compare(file.scene(), create, mode, tolerance); },
-                    [] { request_stop(SIGINT); });
+  // The comparator polls the process-wide stop request: made on Ctrl-C, forgotten however it ends.
+  try {
+    run_interruptible([&] { c = api::compare(file.scene(), create, mode, tolerance); },
+                      [] { request_stop(SIGINT); });
+  } catch (...) {
+    clear_stop();
+    throw;
+  }
   clear_stop();
   watch.rethrow();
   return c;

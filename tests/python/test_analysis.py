@@ -92,3 +92,21 @@ def test_small_sweep(tmp_path):
     assert list(r2["initial_state.theta_deg[1]"]) == [0.0, 10.0]
     with pytest.raises(ValueError, match="cannot be swept"):
         hb.sweep("sweeps/tiny.yaml", controller=LqrHover)
+
+
+def test_ctrl_c_stops_a_sweep_and_a_comparison(tmp_path):
+    # Would hang for minutes (or return) if the watching thread did not turn SIGINT into a stop.
+    import signal
+    import threading
+    import time
+    for call in (lambda: hb.sweep("sweeps/roa_tilt.yaml", jobs=2, progress=False, out=str(tmp_path / "roa")),
+                 lambda: hb.compare("scenes/hover.yaml", mode="closed-loop", tolerance=1)):
+        timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        start = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            call()
+            time.sleep(5)  # a call that ended before the signal: the sleep gets it
+        timer.join()
+        assert time.monotonic() - start < 5
+    assert hb.compare("scenes/hover.yaml", mode="replay").passed  # no stop request left behind
