@@ -49,6 +49,7 @@ add_dependencies(host_test lqr_hover pd_hover hover_feedforward abi_mismatch wro
 add_dependencies(host_test wrong_render_version hb_render_module)
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME tracking_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tracking_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME effects_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/effects_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME blas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blas_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

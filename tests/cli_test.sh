@@ -112,7 +112,7 @@ expect_message "not a plugin" "cannot be loaded"
 expect_no_result "not a plugin" "$tmp/bad4"
 
 expect_status 2 "ABI mismatch" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/abi_mismatch.so" --out "$tmp/bad5"
-expect_message "ABI mismatch" "built for controller ABI version 2, this simulator speaks version 1"
+expect_message "ABI mismatch" "built for controller ABI version 3, this simulator speaks versions 1 and 2"
 expect_no_result "ABI mismatch" "$tmp/bad5"
 
 expect_status 2 "no entry point" -- "$hb" run "$src/scenes/hover.yaml" --controller "$build/tests/faulty_plugins/no_entry.so" --out "$tmp/bad6"
@@ -320,7 +320,7 @@ expect_status 0 "wind without aero" -- "$hb" run "$tmp/calm.yaml" --out "$tmp/ca
 expect_message "wind without aero" "hummingbird run: warning: $tmp/calm.yaml:3: wind: has no effect without aero:"
 # The name `plugins` lists selects that plugin, even when its file is named otherwise.
 HUMMINGBIRD_PLUGIN_PATH="$build/tests/faulty_plugins" "$hb" plugins >"$tmp/plugins.txt" 2>&1
-grep -qE "^lqri_hover +$build/tests/faulty_plugins/renamed.so" "$tmp/plugins.txt" && ok || fail "plugins: $(cat "$tmp/plugins.txt")"
+grep -qE "^lqri_hover +abi 1  $build/tests/faulty_plugins/renamed.so" "$tmp/plugins.txt" && ok || fail "plugins: $(cat "$tmp/plugins.txt")"
 expect_status 0 "--controller by its listed name" -- env HUMMINGBIRD_PLUGIN_PATH="$build/tests/faulty_plugins" \
   "$hb" run "$src/scenes/hover.yaml" --controller lqri_hover --duration 0.2 --out "$tmp/renamed" --no-frames --no-movie --no-plots
 grep -q '"controller": "lqri_hover"' "$tmp/renamed/summary.json" && ok || fail "listed name: summary"
