@@ -4,6 +4,14 @@
 # finds it. Debian's pybind11-dev, python3-dev and python3-numpy; without pybind11 the build goes on.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
   "The python3 the module is built for (Debian's, which has numpy; a pyenv one first on PATH has not)")
+if(HB_SANITIZE)
+  # python3 itself is not built with ASan: the module could only be loaded with libasan preloaded.
+  # The Release build tests the module; the sanitizer build tests the library under it.
+  message(STATUS "Hummingbird: no Python module in the sanitizer build")
+  set(HB_PYTHON_MODULE OFF PARENT_SCOPE)
+  set(HB_PYTHON_WHY "the sanitizer build has no Python module (python3 is not built with ASan)" PARENT_SCOPE)
+  return()
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 if(Python3_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
@@ -11,6 +19,7 @@ endif()
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   message(STATUS "Hummingbird: no Python module (needs pybind11-dev and python3-dev for ${Python3_EXECUTABLE})")
   set(HB_PYTHON_MODULE OFF PARENT_SCOPE)
+  set(HB_PYTHON_WHY "the hummingbird module was not built (pybind11-dev, python3-dev missing)" PARENT_SCOPE)
   return()
 endif()
 set(HB_PYTHON_MODULE ON PARENT_SCOPE)
