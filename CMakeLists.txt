@@ -131,5 +131,6 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(src/python)
+add_subdirectory(src/octave)
 add_subdirectory(plugins)
 add_subdirectory(tests)
