@@ -98,3 +98,27 @@ else()
   add_test(NAME python_api COMMAND sh -c "echo 'python_api: SKIPPED: the hummingbird module was not built (pybind11-dev, python3-dev missing)'; exit 77")
   set_tests_properties(python_api PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# The Octave functions' tests (tests/octave) and example, run in octave-cli from a folder of their
+# own; skipped, saying why, without mkoctfile (then nothing was built) or octave-cli.
+find_program(HB_OCTAVE_CLI octave-cli)
+if(HB_OCTAVE_MEX AND HB_OCTAVE_CLI)
+  set(hb_octave_scratch ${CMAKE_CURRENT_BINARY_DIR}/octave_api)
+  file(MAKE_DIRECTORY ${hb_octave_scratch})
+  add_test(NAME octave_api COMMAND ${HB_OCTAVE_CLI} --no-gui -q --eval
+    "addpath('${HB_OCTAVE_DIR}'); source('${CMAKE_CURRENT_SOURCE_DIR}/octave/test_hummingbird.m')"
+    WORKING_DIRECTORY ${hb_octave_scratch})
+  set_tests_properties(octave_api PROPERTIES
+    ENVIRONMENT "HB_BUILD=${PROJECT_BINARY_DIR};HB_SOURCE=${PROJECT_SOURCE_DIR};HUMMINGBIRD_PLUGIN_PATH=")
+  add_test(NAME octave_sigint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/octave/sigint_test.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(octave_sigint PROPERTIES ENVIRONMENT "HUMMINGBIRD_PLUGIN_PATH=")
+  add_test(NAME octave_example_homework4 COMMAND ${HB_OCTAVE_CLI} --no-gui -q --eval
+    "if isempty (pkg ('list', 'control')), disp ('octave_example_homework4: SKIPPED: octave-control is not installed'), exit (77), end, addpath ('${HB_OCTAVE_DIR}'); source ('${PROJECT_SOURCE_DIR}/examples/octave/homework4.m')"
+    WORKING_DIRECTORY ${hb_octave_scratch})
+  set_tests_properties(octave_example_homework4 PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "HUMMINGBIRD_PLUGIN_PATH=")
+else()
+  foreach(t octave_api octave_sigint octave_example_homework4)
+    add_test(NAME ${t} COMMAND sh -c "echo '${t}: SKIPPED: no Octave functions (mkoctfile from liboctave-dev) or no octave-cli'; exit 77")
+    set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
