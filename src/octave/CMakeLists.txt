@@ -34,10 +34,10 @@ target_link_libraries(hb_octave PRIVATE hb_api)
 target_compile_options(hb_octave PRIVATE ${HB_WARNINGS})
 add_dependencies(hb_octave hb_render_module)
 
-# The MEX file Octave calls, by Octave's own MEX compiler.
+# The MEX file Octave calls, by Octave's own MEX compiler, with full RELRO as everything built here.
 set(HB_OCTAVE_LOADER ${HB_OCTAVE_DIR}/__hummingbird__.mex)
 add_custom_command(OUTPUT ${HB_OCTAVE_LOADER}
-  COMMAND ${HB_MKOCTFILE} --mex -o ${HB_OCTAVE_LOADER} ${CMAKE_CURRENT_SOURCE_DIR}/loader.c -ldl
+  COMMAND ${HB_MKOCTFILE} --mex -o ${HB_OCTAVE_LOADER} ${CMAKE_CURRENT_SOURCE_DIR}/loader.c -ldl -Wl,-z,relro,-z,now
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/loader.c
   COMMENT "mkoctfile --mex: octave/__hummingbird__.mex" VERBATIM)
 set(HB_OCTAVE_FILES hummingbird_fly.m hummingbird_analyze.m hummingbird_read.m __hummingbird_call__.m)
