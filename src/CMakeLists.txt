@@ -203,7 +203,8 @@ target_link_libraries(hb_sweep_job PUBLIC hb_sweep hb_output hb_cluster hb_prove
 target_compile_options(hb_sweep_job PRIVATE ${HB_WARNINGS})
 
 # libhummingbird's C++ API (api/hummingbird/api.h): what the command line, Python and Octave share.
-add_library(hb_api STATIC api/scene_file.cc api/fly.cc api/write.cc api/analyze_compare.cc api/sweep.cc)
+add_library(hb_api STATIC api/scene_file.cc api/fly.cc api/write.cc api/analyze_compare.cc api/sweep.cc
+  api/read_flight.cc)
 add_library(hummingbird::api ALIAS hb_api)
 target_include_directories(hb_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/api>)
 target_link_libraries(hb_api PUBLIC hb_flight hb_sweep hb_analysis hb_comparator hb_media hb_figures hb_output

@@ -1,105 +1,23 @@
-// hummingbird_read's command: a flight's output folder (state.csv and summary.json, as `hummingbird
-// run` or a Python Flight.save writes them) read back as the flight struct. Numbers are read with
-// from_chars, the exact inverse of the writer's shortest round-trip text, so x is hummingbird_fly's to
-// the bit. A folder Hummingbird did not write is refused, naming the file and what was expected.
-#include <algorithm>
-#include <charconv>
-#include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
-
+// hummingbird_read's command: api::read_flight of a flight's output folder as the flight struct
+// hummingbird_fly returns (the outcome, message and controller from summary.json).
 #include "commands.h"
 #include "hummingbird/api.h"
 
 namespace hummingbird::octave {
-namespace {
-namespace fs = std::filesystem;
-
-const char* const kNotOurs = " (hummingbird_read reads the folder of one flight, as `hummingbird run` writes it)";
-
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw UsageError("cannot read '" + file.string() + "': " + (fs::exists(file) ? "not readable" : "no such file") + kNotOurs);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json summary_of(const fs::path& file) {
-  nlohmann::json j = nlohmann::json::parse(text_of(file), nullptr, false);
-  if (j.is_discarded() || !j.is_object())
-    throw UsageError("'" + file.string() + "' is not a JSON object" + kNotOurs);
-  for (const char* key : {"status", "controller", "version", "message"})
-    if (!j.contains(key) || !j[key].is_string())
-      throw UsageError("'" + file.string() + "' has no string '" + key + "': not a Hummingbird summary.json" + kNotOurs);
-  if (!j.contains("provenance") || !j.contains("samples"))
-    throw UsageError("'" + file.string() + "' has no provenance or samples: not a Hummingbird summary.json" + kNotOurs);
-  return j;
-}
-
-// state.csv's rows: each line's numbers, as many as the header's columns.
-std::vector<std::vector<double>> rows_of(const fs::path& file, size_t* columns) {
-  const std::string text = text_of(file);
-  const std::string header = std::string(kStateCsvColumns) + ",ubar1,ubar2,ubar3,ubar4";
-  const size_t eol = text.find('\n');
-  const std::string first = text.substr(0, eol);
-  if (first.compare(0, header.size(), header) != 0 || (first.size() > header.size() && first[header.size()] != ','))
-    throw UsageError("'" + file.string() + "' line 1: expected the header " + header + " (and more columns)" + kNotOurs);
-  *columns = static_cast<size_t>(std::count(first.begin(), first.end(), ',')) + 1;
-  std::vector<std::vector<double>> rows;
-  size_t at = eol == std::string::npos ? text.size() : eol + 1;
-  for (long line = 2; at < text.size(); ++line) {
-    const size_t end = std::min(text.find('\n', at), text.size());
-    std::vector<double> row;
-    const char* p = text.data() + at;
-    const char* const stop = text.data() + end;
-    while (p < stop) {
-      double v = 0;
-      const auto r = std::from_chars(p, stop, v);
-      if (r.ec != std::errc() || (r.ptr < stop && *r.ptr != ','))
-        throw UsageError("'" + file.string() + "' line " + std::to_string(line) + ", column " +
-                         std::to_string(row.size() + 1) + ": expected a number");
-      row.push_back(v);
-      p = r.ptr < stop ? r.ptr + 1 : r.ptr;
-    }
-    if (row.size() != *columns)
-      throw UsageError("'" + file.string() + "' line " + std::to_string(line) + ": " + std::to_string(row.size()) +
-                       " numbers, expected " + std::to_string(*columns) + " (one per header column)");
-    rows.push_back(std::move(row));
-    at = end + 1;
-  }
-  return rows;
-}
-
-// Columns [first, first + n) of the rows as an N x n matrix.
-Eigen::MatrixXd block(const std::vector<std::vector<double>>& rows, int first, int n) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), n);
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (int j = 0; j < n; ++j) m(static_cast<Eigen::Index>(i), j) = rows[i][static_cast<size_t>(first + j)];
-  return m;
-}
-
-}  // namespace
 
 mxArray* read_command(int nrhs, const mxArray* prhs[]) {
   if (nrhs < 2) throw UsageError("hummingbird_read(folder): folder is missing");
-  const fs::path dir = string_arg(prhs[1], "folder");
-  if (!fs::is_directory(dir)) throw UsageError("'" + dir.string() + "' is not a folder" + kNotOurs);
-  const nlohmann::json summary = summary_of(dir / "summary.json");
-  size_t columns = 0;
-  const std::vector<std::vector<double>> rows = rows_of(dir / "state.csv", &columns);
-  // state.csv: t, o..w (12), u (4), sigma (4), ubar (4), then optional columns.
+  api::FlightFiles files = api::read_flight(string_arg(prhs[1], "folder"));
   FlightFields f;
-  f.t = block(rows, 0, 1).col(0);
-  f.x = block(rows, 1, 12);
-  f.u = block(rows, 13, 4);
-  f.sigma = block(rows, 17, 4);
-  f.ubar = block(rows, 21, 4);
-  f.outcome = summary["status"].get<std::string>();
-  f.message = summary["message"].get<std::string>();
-  f.controller = summary["controller"].get<std::string>();
-  f.summary_json = summary.dump(2);
+  f.t = std::move(files.t);
+  f.x = std::move(files.x);
+  f.u = std::move(files.u);
+  f.sigma = std::move(files.sigma);
+  f.ubar = std::move(files.ubar);
+  f.outcome = files.summary["status"].get<std::string>();
+  f.message = files.summary["message"].get<std::string>();
+  f.controller = files.summary["controller"].get<std::string>();
+  f.summary_json = files.summary.dump(2);
   return flight_struct(f);
 }
 

@@ -130,11 +130,11 @@ mkdir ('not_ours');
 fid = fopen ('not_ours/state.csv', 'w'); fputs (fid, "a,b\n1,2\n"); fclose (fid);
 fid = fopen ('not_ours/summary.json', 'w'); fputs (fid, '{"status": "completed"}'); fclose (fid);
 err = error_of (@() hummingbird_read ('not_ours'));
-check ('read() refuses a folder Hummingbird did not write', strcmp (err.identifier, 'hummingbird:usage') ...
-       && ! isempty (strfind (err.message, 'summary.json')), err.message);
+check ('read() refuses a folder Hummingbird did not write', strcmp (err.identifier, 'hummingbird:InputError') ...
+       && ! isempty (strfind (err.message, 'not_ours/summary.json: controller: expected a string')), err.message);
 copyfile (fullfile (out, 'summary.json'), 'not_ours/summary.json');
 err = error_of (@() hummingbird_read ('not_ours'));
-check ('... and a state.csv of other columns', ! isempty (strfind (err.message, 'state.csv'' line 1')), err.message);
+check ('... and a state.csv of other columns', ! isempty (strfind (err.message, 'not_ours/state.csv:1: expected the header t,o1')), err.message);
 err = error_of (@() hummingbird_read ('no_such_folder'));
 check ('... and a folder that is not there', ! isempty (strfind (err.message, 'no_such_folder')), err.message);
 

@@ -151,6 +151,16 @@ struct Written {
 };
 Written write_flight(const Flight& flight, const std::string& dir, const OutputSet& outputs = {});
 
+// A flight's output folder read back: state.csv and summary.json as `hummingbird run` or write_flight
+// wrote them, the numbers to the bit (from_chars of the writer's shortest round-trip text). Throws
+// InputError naming the file (and line) and what was expected, for a folder Hummingbird did not write.
+struct FlightFiles {
+  Eigen::VectorXd t;                  // N.
+  Eigen::MatrixXd x, u, sigma, ubar;  // N x 12; N x 4: u held, the rotors' sigma at t, ubar asked.
+  nlohmann::json summary;             // summary.json; its status, message and controller are strings.
+};
+FlightFiles read_flight(const std::string& folder);
+
 // Homework problems 1, 3 and 4 for the scene's vehicle: W, its inverse and determinant, the bounding
 // examples, hover, Ac, Bc, Ad, Bd and the dlqr gain Kd (from the scene's lqr_hover config, if any).
 Analysis analyze(const Scene& scene);
