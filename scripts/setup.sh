@@ -12,7 +12,8 @@
 # tests/blas_test.sh can fly under both the reference BLAS/LAPACK and OpenBLAS and compare the bytes.
 # Debian then selects OpenBLAS for libblas.so.3 and liblapack.so.3 (as installing octave does), so
 # the rest of the suite runs under it too; Hummingbird's results do not depend on the choice. It also
-# installs SciPy and pytest for the Python module's example and test suite.
+# installs SciPy and pytest for the Python module's example and test suite, and octave-control for the
+# Octave example. (liboctave-dev, installed always, brings octave and OpenBLAS with it.)
 set -euo pipefail
 release_simbody=0
 test_packages=0
@@ -44,10 +45,12 @@ packages=(
   pybind11-dev                       # the Python module's bindings (import hummingbird)
   python3-dev                        # Python's headers, for building that module
   python3-numpy                      # the module's arrays (Flight.x, Analysis.Kd, ...)
+  liboctave-dev                      # mkoctfile, for the Octave functions (brings octave, and OpenBLAS)
 )
 [ "$test_packages" -eq 1 ] && packages+=(libopenblas0)   # tests/blas_test.sh: the second BLAS
 [ "$test_packages" -eq 1 ] && packages+=(python3-scipy)  # examples/python/homework4.py: SciPy's DARE solver
 [ "$test_packages" -eq 1 ] && packages+=(python3-pytest) # the Python module's test suite (tests/python)
+[ "$test_packages" -eq 1 ] && packages+=(octave-control) # examples/octave/homework4.m: dlqr
 
 missing=()
 for p in "${packages[@]}"; do
