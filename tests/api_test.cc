@@ -86,6 +86,46 @@ TEST(Api, FramesOfAFlightFlownWithFrames) {
   ASSERT_EQ(none.warnings.size(), 1u);
 }
 
+// read_flight gives back what write_flight wrote, to the bit; wrong if it parsed with less than
+// round-trip precision or took a column for another.
+TEST(Api, ReadFlightIsTheWrittenFlightToTheBit) {
+  api::SceneFile file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 1.0);
+  api::FlightArrays arrays;
+  api::FlyOptions options;
+  options.observers = {&arrays};
+  const api::Flight flight = api::fly(file.scene(), options);
+  TempDir dir;
+  api::write_flight(flight, dir.path.string());
+  const api::FlightFiles f = api::read_flight(dir.path.string());
+  EXPECT_EQ(f.t, arrays.t());
+  EXPECT_EQ(f.x, arrays.x());
+  EXPECT_EQ(f.u, arrays.u());
+  EXPECT_EQ(f.ubar, arrays.ubar());
+  EXPECT_EQ(f.sigma, arrays.sigma());
+  EXPECT_EQ(f.summary["status"], "completed");
+  EXPECT_EQ(f.summary["controller"], "lqr_hover");
+}
+
+// A folder Hummingbird did not write is refused, naming the file and line.
+TEST(Api, ReadFlightRefusesAForeignFolder) {
+  TempDir dir;
+  fs::create_directories(dir.path);
+  std::ofstream(dir.path / "summary.json") << R"({"status": "completed", "controller": "x", "version": "1",
+    "message": "", "provenance": {}, "samples": 1})";
+  std::ofstream(dir.path / "state.csv") << "t,x\n0,1\n";
+  try {
+    api::read_flight(dir.path.string());
+    FAIL() << "a foreign state.csv was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (dir.path / "state.csv").string());
+    EXPECT_EQ(e.line(), 1);
+  }
+  std::ofstream(dir.path / "summary.json") << "{}";
+  EXPECT_THROW(api::read_flight(dir.path.string()), InputError);
+  EXPECT_THROW(api::read_flight((dir.path / "none").string()), InputError);
+}
+
 TEST(Api, ArraysAreTheFlightSampleBySample) {
   api::SceneFile file = api::SceneFile::load(hover_path());
   file.set("simulation.duration", 1.0);

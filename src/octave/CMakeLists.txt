@@ -3,6 +3,12 @@
 # the three functions. Two files: libhummingbird_octave.so (the gateway and the whole library; itself a
 # complete MEX file) and __hummingbird__.mex, a loader built with `mkoctfile --mex` that opens it with
 # RTLD_DEEPBIND (see loader.c: the flight's bits inside Octave). Without mkoctfile the build goes on.
+# Not with the sanitizers: a sanitized library cannot be loaded into an octave-cli that is not.
+if(HB_SANITIZE)
+  message(STATUS "Hummingbird: no Octave functions in a sanitizer build (octave-cli is not instrumented)")
+  set(HB_OCTAVE_MEX OFF PARENT_SCOPE)
+  return()
+endif()
 find_program(HB_MKOCTFILE mkoctfile)
 if(NOT HB_MKOCTFILE)
   message(STATUS "Hummingbird: no Octave functions (needs mkoctfile from liboctave-dev)")
