@@ -266,6 +266,102 @@ TEST(PlotsScript, TargetFollowsTheController) {
   EXPECT_EQ(*t[1], 2.0);
 }
 
+const std::string kCircle = std::string(HB_SOURCE_DIR) + "/scenes/circle.yaml";
+
+// A run of scenes/circle.yaml (a moving reference), cut to 4 s.
+class TrackingPlots : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = fs::temp_directory_path() / ("hb_tracking_plots_test_" + std::to_string(::getpid()));
+    RunArgs args;
+    args.scene = kCircle;
+    args.out = out_;
+    args.duration = 4.0;
+    args.frames = args.movie = false;
+    args.progress = false;
+    status_ = cmd_run(args, HB_BUILD_DIR);
+  }
+  static void TearDownTestSuite() { fs::remove_all(out_); }
+  static std::string out_;
+  static int status_;
+};
+std::string TrackingPlots::out_;
+int TrackingPlots::status_ = -1;
+
+// If this fails, a tracking scene lacks the tracking-error or path figure (as PNG or PDF), or
+// plot_files(true) does not list exactly what the run wrote.
+TEST_F(TrackingPlots, TrackingErrorAndPathAsPngAndPdf) {
+  ASSERT_EQ(status_, kExitOk);
+  for (const char* f : {"tracking_error", "path", "position", "overview"}) {
+    const std::string png = out_ + "/plots/" + f + ".png", pdf = out_ + "/plots/" + f + ".pdf";
+    EXPECT_TRUE(png_complete(png)) << png;
+    EXPECT_TRUE(pdf_complete(pdf)) << pdf;
+    EXPECT_EQ(pdf_pages(slurp(pdf)), 1) << pdf;
+    EXPECT_GT(fs::file_size(pdf), 5000u) << pdf;
+  }
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(out_ + "/plots")) n += e.is_regular_file();
+  EXPECT_EQ(n, plot_files(true).size());
+  EXPECT_EQ(plot_files(true).size(), plot_files().size() + 4);
+  for (const std::string& f : plot_files(true)) EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
+}
+
+// If this fails, the tracking error is not two panels in the standard plot area, the path is not
+// two views (the top view at the left edge of the others' plot area, the side view ending at its
+// right edge) or the overview does not hold all eight figures (11 plot areas, 4 rows).
+TEST_F(TrackingPlots, PanelsOfTheReferenceFigures) {
+  ASSERT_EQ(status_, kExitOk);
+  const std::vector<Box> position = plot_boxes(decode(out_ + "/plots/position.png"));
+  ASSERT_EQ(position.size(), 1u);
+  const std::vector<Box> error = plot_boxes(decode(out_ + "/plots/tracking_error.png"));
+  ASSERT_EQ(error.size(), 2u);
+  EXPECT_NEAR(error[0].x0, position[0].x0, 2);
+  EXPECT_NEAR(error[0].x1, position[0].x1, 2);
+  EXPECT_NEAR(error[0].y0, position[0].y0, 2);
+  EXPECT_NEAR(error[1].y1, position[0].y1, 2);
+  std::vector<Box> views = plot_boxes(decode(out_ + "/plots/path.png"));
+  ASSERT_EQ(views.size(), 2u);
+  std::sort(views.begin(), views.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
+  EXPECT_NEAR(views[0].x0, position[0].x0, 2);
+  EXPECT_NEAR(views[1].x1, position[0].x1, 2);
+  EXPECT_LT(views[0].x1, views[1].x0);
+  for (const Box& v : views) {
+    EXPECT_NEAR(v.y0, position[0].y0, 2);
+    EXPECT_NEAR(v.y1, position[0].y1, 2);
+  }
+  const Image overview = decode(out_ + "/plots/overview.png");
+  EXPECT_EQ(overview.w, 2000);
+  EXPECT_EQ(overview.h, 4 * 600 + 50);
+  EXPECT_EQ(plot_boxes(overview).size(), 11u);
+}
+
+// If this fails, the position plot of a moving reference does not draw o_des (state.csv's columns
+// after ubar, or after sigma_cmd with motor lag) dashed over o, or a hover scene's plot script gained
+// the reference's figures.
+TEST(PlotsScript, TrackingSceneDrawsTheReferenceDashed) {
+  Scene scene = load_scene(kCircle);
+  std::string gp = plots_script(scene, "se3_tracking");
+  for (int col : {26, 27, 28})
+    EXPECT_NE(gp.find("'state.csv' using 1:" + std::to_string(col) + " skip 1 with lines lt " +
+                      std::to_string(col - 25) + " lw 1.5 dt (8,5)"),
+              std::string::npos)
+        << col;
+  EXPECT_NE(gp.find("title 'o_{des} (dashed)'"), std::string::npos);
+  EXPECT_EQ(gp.find("title 'target (dashed)'"), std::string::npos);  // No constant target.
+  EXPECT_NE(gp.find("wrap(column(5) - column(32))"), std::string::npos);  // theta1 - yaw_des.
+  EXPECT_NE(gp.find("set output 'plots/path.png'"), std::string::npos);
+  EXPECT_NE(gp.find("set output 'plots/tracking_error.pdf'"), std::string::npos);
+  scene.effects.motors.time_constant = 0.02;
+  ASSERT_TRUE(scene.effects.motors.on());
+  gp = plots_script(scene, "se3_tracking");
+  EXPECT_NE(gp.find("'state.csv' using 1:30 skip 1 with lines lt 1 lw 1.5 dt (8,5)"), std::string::npos);
+  const std::string hover = plots_script(load_scene(kHover), "lqr_hover");
+  EXPECT_EQ(hover.find("dt (8,5) title 'o_{des}"), std::string::npos);
+  EXPECT_EQ(hover.find("plots/path"), std::string::npos);
+  EXPECT_EQ(hover.find("plots/tracking_error"), std::string::npos);
+  EXPECT_NE(hover.find("title 'target (dashed)'"), std::string::npos);
+}
+
 // If this fails, a PDF cut short (a full disk) would be taken for a whole one.
 TEST(PlotsFiles, PdfCompleteness) {
   const std::string p = fs::temp_directory_path() / ("hb_pdf_" + std::to_string(::getpid()) + ".pdf");

@@ -1,7 +1,8 @@
-// Homework problem 4's six plots as one gnuplot script: each figure is written once, as a function of
+// Homework problem 4's six plots (and, with a moving reference, the tracking error and the path seen
+// from above and from the side) as one gnuplot script: each figure is written once, as a function of
 // the page region it fills, and drawn three ways from the same text: alone as PNG, alone as PDF, and
-// in a 2 x 3 tile on plots/overview.png (and .pdf). Every plot area sits at the same fractions of its
-// region (fixed margins), so the six line up when tiled. Titles and legends use gnuplot's enhanced
+// in two columns (2 x 3, or 2 x 4 with the reference's two) on plots/overview.png (and .pdf). Every
+// plot area sits at the same fractions of its region (fixed margins), so they line up when tiled. Titles and legends use gnuplot's enhanced
 // text for the homework's notation (o^0_1, v^0_{0,1}, theta, sigma), the same in both.
 #pragma once
 
@@ -21,8 +22,9 @@ namespace hummingbird {
 std::array<std::optional<double>, 3> plot_target(const Scene& scene, const std::string& controller);
 
 // The files write_plots makes, relative to the run's folder: plots/<figure>.png and .pdf for the
-// six figures, then plots/overview.png and plots/overview.pdf.
-std::vector<std::string> plot_files();
+// six figures, then with a moving reference (tracking: the scene's reference.moving()) for
+// tracking_error and path, then plots/overview.png and plots/overview.pdf.
+std::vector<std::string> plot_files(bool tracking = false);
 
 // The gnuplot script write_plots runs (in the run's folder, reading state.csv); public for tests.
 std::string plots_script(const Scene& scene, const std::string& controller);
