@@ -263,5 +263,62 @@ TEST(Frames, GridOnTheSceneGround) {
   EXPECT_EQ(plan_movie(scene, frames, Eigen::Vector3d::Zero()).grid.center.z(), 2.5);
 }
 
+// If this fails, a moving reference's frame does not draw its path to come (green, over the next
+// kReferenceAhead seconds, from the desired point at the frame's time) or keeps the fixed start as
+// its target; or a hover frame gained either.
+TEST(Frames, MovingReferenceDrawsThePathToComeAndTheDesiredPoint) {
+  const Flight f = fly("circle.yaml");
+  ASSERT_TRUE(f.view.reference);
+  const size_t k = 200;  // t = 6.667 s, on the circle's second lap.
+  const double t = f.frames[k].t;
+  FrameContent c = scene_only(frame_content(f.scene, "test", f.view, f.frames, k, f.target));
+  const Eigen::Vector3d desired = f.view.reference->at(t).o;
+  ASSERT_TRUE(c.target);
+  EXPECT_LT((*c.target - desired).norm(), 1e-12);
+  EXPECT_GT((*c.target - f.target).norm(), 0.5);  // Not the start (1, 0, -1): o_des(6.667 s).
+  ASSERT_GE(c.reference_ahead.size(), 2u);
+  EXPECT_LT((c.reference_ahead.front() - desired).norm(), 1e-12);
+  EXPECT_LT((c.reference_ahead.back() - f.view.reference->at(t + kReferenceAhead).o).norm(), 1e-12);
+  EXPECT_EQ(c.reference_ahead.size(), static_cast<size_t>(kReferenceAhead / kReferenceStep + 1.5));
+  const auto rp = load_renderer(f.scene.output.width, f.scene.output.height);
+  Renderer& r = *rp;
+  r.set_grid(f.view.grid);
+  FrameContent no_path = c;
+  no_path.reference_ahead.clear();
+  const auto with = draw(r, f.view.cameras[k], c), without = draw(r, f.view.cameras[k], no_path);
+  // The pixels the path adds are green (the target's colour); count them.
+  int changed = 0, green = 0;
+  for (size_t i = 0; i < with.size() / 3; ++i) {
+    if (!differ(with, without, i)) continue;
+    ++changed;
+    green += with[3 * i + 1] > 120 && with[3 * i] < 0.6 * with[3 * i + 1] && with[3 * i + 2] < 0.6 * with[3 * i + 1];
+  }
+  std::printf("frame %zu of circle: the path to come changes %d pixels, %d of them green\n", k, changed, green);
+  EXPECT_GT(green, 400);
+  EXPECT_GT(green, changed / 2);
+  // A hover frame: the fixed target, no path to come.
+  const Flight h = fly("hover.yaml");
+  EXPECT_FALSE(h.view.reference);
+  const FrameContent hc = frame_content(h.scene, "test", h.view, h.frames, 15, h.target);
+  EXPECT_TRUE(hc.reference_ahead.empty());
+  EXPECT_EQ(*hc.target, h.target);
+}
+
+// If this fails, a finite reference's path to come does not run to its end, or is drawn after it.
+TEST(Frames, FinitePathToComeEndsWithTheReference) {
+  ReferenceSpec spec;
+  spec.kind = ReferenceSpec::Kind::kWaypoints;
+  spec.times = {0, 2, 4};
+  spec.points = {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(1, 0, -1.5), Eigen::Vector3d(1, 1, -1)};
+  const auto ref = make_reference(spec);
+  const std::vector<Eigen::Vector3d> ahead = reference_ahead(*ref, spec.end_time(), 3.0);
+  ASSERT_EQ(ahead.size(), 51u);  // 1 s at 0.02 s.
+  EXPECT_LT((ahead.back() - Eigen::Vector3d(1, 1, -1)).norm(), 1e-9);
+  EXPECT_LT((ahead.front() - ref->at(3.0).o).norm(), 1e-12);
+  EXPECT_TRUE(reference_ahead(*ref, spec.end_time(), 4.0).empty());
+  // A long span is thinned to kMaxPathPoints.
+  EXPECT_EQ(reference_points(*ref, 0, 1e4).size(), kMaxPathPoints);
+}
+
 }  // namespace
 }  // namespace hummingbird

@@ -1,5 +1,5 @@
-// How the vehicle is drawn, shared by the model (which makes its decorations) and the movie's legend:
-// colours by role, and the rotor discs' shade by spin rate. Plain data, no Simbody and no OpenGL.
+// How the vehicle is drawn, shared by the model (which makes its decorations), the renderer and the
+// movie's legend: colours by role (and the target's), and the rotor discs' shade by spin rate. Plain data, no Simbody and no OpenGL.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,6 +15,8 @@ inline const Eigen::Vector3d kFrontArm(1.0, 0.78, 0.0);
 inline const Eigen::Vector3d kCcw(0.15, 0.45, 1.0);
 inline const Eigen::Vector3d kCw(1.0, 0.5, 0.05);
 inline const Eigen::Vector3d kRotorLabel(0.1, 0.1, 0.15);
+// The target (the desired point) and, for a moving reference, the path to come.
+inline const Eigen::Vector3d kTarget(0.1, 0.7, 0.2);
 constexpr double kRotorDiscRadius = 0.1;  // m: the Hummingbird's 8-inch propellers.
 // The body axes' length as a share of the longest arm: well past the hub, short of the discs.
 constexpr double kBodyAxesShare = 0.8;

@@ -4,7 +4,9 @@
 //   distance that makes it kFollowVehicleShare of the frame high; the log-distance is smoothed by a
 //   running minimum then a running mean of the same width, which never exceeds the distance asked
 //   for, so the zoom is smooth and the vehicle never smaller than planned; a few rounds correct
-//   what perspective makes differ from the 1/distance estimate.
+//   what perspective makes differ from the 1/distance estimate;
+// 3 a moving reference's path over the whole flight (and the kReferenceAhead after it) is framed
+//   and gridded with the flight.
 #include "render/movie_view.h"
 
 #include <algorithm>
@@ -127,23 +129,55 @@ double vehicle_pixel_height(const Camera& camera, int width, int height,
   return hi > lo ? hi - lo : 0;
 }
 
+std::vector<Eigen::Vector3d> reference_points(const Reference& reference, double t0, double t1) {
+  const double span = std::max(0.0, t1 - t0);
+  const long n = std::min(static_cast<long>(kMaxPathPoints) - 1,
+                          std::max(1L, static_cast<long>(std::ceil(span / kReferenceStep - 1e-9))));
+  std::vector<Eigen::Vector3d> pts;
+  for (long i = 0; i <= n; ++i) pts.push_back(reference.at(t0 + span * i / n).o);
+  return pts;
+}
+
+std::vector<Eigen::Vector3d> reference_ahead(const Reference& reference, double end, double t) {
+  if (t >= end) return {};
+  return reference_points(reference, t, std::isfinite(end) ? end : t + kReferenceAhead);
+}
+
+namespace {
+
+// What the fixed camera frames and the grid spans: the target, every position flown and, for a
+// moving reference, its path over the flight and the kReferenceAhead after it.
+std::vector<Eigen::Vector3d> framed_points(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                                           const Eigen::Vector3d& target, const Reference* reference) {
+  std::vector<Eigen::Vector3d> points{target};
+  for (const auto& f : frames) points.push_back(f.x.segment<3>(kO));
+  if (reference) {
+    const double last = frames.empty() ? 0 : frames.back().t;
+    for (const Eigen::Vector3d& o :
+         reference_points(*reference, 0, std::min(last + kReferenceAhead, scene.reference.end_time())))
+      points.push_back(o);
+  }
+  return points;
+}
+
+}  // namespace
+
 MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
                      const Eigen::Vector3d& target) {
   MovieView view;
   const int W = scene.output.width, H = scene.output.height;
   const double aspect = double(W) / H;
+  if (scene.reference.moving()) view.reference = make_reference(scene.reference);
+  const std::vector<Eigen::Vector3d> points = framed_points(scene, frames, target, view.reference.get());
   // The grid lies on the scene's ground when it has one, else on the plane of the lowest point of
   // the flight (largest z), a little below it; it spans the flight's extent in x and y with a metre
   // to spare.
   double z_floor = target.z();
   Eigen::Vector3d lo = target, hi = target;
-  std::vector<Eigen::Vector3d> points{target};
-  for (const auto& f : frames) {
-    const Eigen::Vector3d o = f.x.segment<3>(kO);
+  for (const Eigen::Vector3d& o : points) {
     z_floor = std::max(z_floor, o.z());
     lo = lo.cwiseMin(o);
     hi = hi.cwiseMax(o);
-    points.push_back(o);
   }
   Grid& grid = view.grid;
   grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2,
@@ -215,6 +249,10 @@ FrameContent frame_content(const Scene& scene, const std::string& controller, co
   const FrameRecorder::Frame& f = frames[k];
   c.primitives = f.decorations;
   c.target = target;
+  if (view.reference) {  // The desired point at the frame's time, and the path to come.
+    c.target = view.reference->at(f.t).o;
+    c.reference_ahead = reference_ahead(*view.reference, scene.reference.end_time(), f.t);
+  }
   c.antialias = scene.output.antialias;
   // The path so far: every point while few, else evenly thinned to at most kMaxPathPoints.
   const size_t stride = (k + 1 + kMaxPathPoints - 1) / kMaxPathPoints;
@@ -227,6 +265,12 @@ FrameContent frame_content(const Scene& scene, const std::string& controller, co
   c.overlay.push_back(line);
   std::snprintf(line, sizeof line, "o = (%+.3f, %+.3f, %+.3f) m", f.x(kO), f.x(kO + 1), f.x(kO + 2));
   c.overlay.push_back(line);
+  if (view.reference) {
+    const Eigen::Vector3d& d = *c.target;
+    std::snprintf(line, sizeof line, "o_des = (%+.3f, %+.3f, %+.3f) m, off by %.3f m", d.x(), d.y(), d.z(),
+                  (f.x.segment<3>(kO) - d).norm());
+    c.overlay.push_back(line);
+  }
   const double deg = 180 / M_PI;
   std::snprintf(line, sizeof line, "theta = (%+.1f, %+.1f, %+.1f) deg",
                 f.x(kTheta) * deg, f.x(kTheta + 1) * deg, f.x(kTheta + 2) * deg);
@@ -245,6 +289,7 @@ FrameContent frame_content(const Scene& scene, const std::string& controller, co
     list += (list.empty() ? "" : ",") + std::to_string(i + 1);
   }
   c.legend = {{"CCW " + ccw, look::kCcw}, {"CW " + cw, look::kCw}, {"front: rotor 1", look::kFrontArm}};
+  if (view.reference) c.legend.push_back({"reference", look::kTarget});
   return c;
 }
 

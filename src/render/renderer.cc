@@ -20,6 +20,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/vehicle_look.h"
 #include "render/overlay.h"
 #include "render/unit_meshes.h"
 
@@ -31,12 +32,13 @@ constexpr int kMaxSupersampled = 8192;  // Largest supersampled buffer side (pix
 const Eigen::Vector3d kBackground(0.96, 0.97, 0.99);
 const Eigen::Vector3d kGridColor(0.74, 0.76, 0.8);
 const Eigen::Vector3d kPathColor(0.35, 0.35, 0.42);
-const Eigen::Vector3d kTargetColor(0.1, 0.7, 0.2);
+const Eigen::Vector3d kTargetColor = look::kTarget;
 const Eigen::Vector3d kAxisLabelColor(0.12, 0.12, 0.16);
 // Toward the key light, in frame 0 (z down, so -z is up): high above, a little behind-left of the
 // default camera, so lit faces face the viewer and the shadow falls below the vehicle on screen.
 const Eigen::Vector3d kToKeyLight = Eigen::Vector3d(-0.3, -0.2, -1.0).normalized();
-constexpr double kShadowDarkening = 0.28;  // The share of the ground's light the shadow takes.
+constexpr double kShadowDarkening = 0.28;
+constexpr double kAheadDepthShift = 3e-5;  // See draw_world_marks.  // The share of the ground's light the shadow takes.
 
 void load(const Eigen::Matrix4d& M) {
   GLdouble m[16];
@@ -191,7 +193,8 @@ void draw_ground(const Impl& m, const FrameContent& content, const Grid& g, int 
 }
 
 // The world axes at the origin of frame 0 (x red, y green, z blue, pointing down), the path, the
-// target as a small cross with its drop line to the ground.
+// reference's path to come (green, dashed: 8 pixels on, 8 off), the target as a small cross with its drop
+// line to the ground.
 void draw_world_marks(const FrameContent& content, const Grid& g, int s) {
   if (g.axes_length > 0) {
     glLineWidth(static_cast<float>(2.5 * s));
@@ -212,6 +215,20 @@ void draw_world_marks(const FrameContent& content, const Grid& g, int s) {
     glBegin(GL_LINE_STRIP);
     for (const auto& p : content.path) vertex(p);
     glEnd();
+  }
+  if (content.reference_ahead.size() > 1) {
+    // Over the path flown where the two coincide (a circle flown again): its depth is drawn a
+    // little nearer (kAheadDepthShift of the depth range: millimetres at the camera's distances).
+    glLineWidth(static_cast<float>(3 * s));
+    glLineStipple(s, 0x00FF);
+    glEnable(GL_LINE_STIPPLE);
+    glDepthRange(0, 1 - kAheadDepthShift);
+    color(kTargetColor);
+    glBegin(GL_LINE_STRIP);
+    for (const auto& p : content.reference_ahead) vertex(p);
+    glEnd();
+    glDepthRange(0, 1);
+    glDisable(GL_LINE_STIPPLE);
   }
   if (content.target) {
     const Eigen::Vector3d& t = *content.target;

@@ -1,7 +1,7 @@
 // Offscreen rendering with OSMesa (Mesa's software rasterizer, llvmpipe): no display, no GPU, so it
 // works in CI. Draws Primitives (whatever the model carries; text primitives become screen labels),
 // the ground grid of the z-down frame 0 with a world-axes triad at its origin, the vehicle's shadow
-// on the ground, the hover target, the path flown so far and an overlay panel (text, gauges, a
+// on the ground, the target, a moving reference's path to come, the path flown so far and an overlay panel (text, gauges, a
 // colour legend), lit by a key light and ambient, supersampled 2 x 2 for anti-aliasing.
 // The camera's up is -z, so "up" in frame 0 looks up on screen.
 #pragma once
@@ -36,7 +36,8 @@ struct Gauge {
 struct FrameContent {
   std::vector<Primitive> primitives;      // The model's decorations in frame 0.
   std::vector<Eigen::Vector3d> path;      // Positions flown so far.
-  std::optional<Eigen::Vector3d> target;  // The hover target, drawn as a small marker.
+  std::optional<Eigen::Vector3d> target;  // The target (the desired point at t), a small marker.
+  std::vector<Eigen::Vector3d> reference_ahead;  // A moving reference's path to come, dashed.
   std::vector<std::string> overlay;       // Text lines, top left, on a translucent panel.
   std::vector<Gauge> gauges;              // Bars on the panel, below the text.
   std::vector<std::pair<std::string, Eigen::Vector3d>> legend;  // Colour swatches on the panel.
