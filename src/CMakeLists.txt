@@ -165,7 +165,7 @@ target_compile_options(hb_output PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_output PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 
 # Every figure: the gnuplot runner, a run's six plots, the comparator's error plot, a sweep's maps.
-add_library(hb_figures STATIC figures/gnuplot.cc figures/plots.cc figures/sweep_plots.cc)
+add_library(hb_figures STATIC figures/gnuplot.cc figures/plots.cc figures/sweep_plots.cc figures/sweep_axes.cc)
 target_link_libraries(hb_figures PUBLIC hb_sweep hb_output PRIVATE hb_platform)
 target_compile_options(hb_figures PRIVATE ${HB_WARNINGS})
 

@@ -13,9 +13,9 @@
 #include <set>
 #include <sstream>
 
+#include "figures/sweep_axes.h"
 #include "output/picture_files.h"
 #include "output/writers.h"
-#include "core/euler_ode.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -28,6 +28,7 @@ struct Flight {
   bool success = false;
   std::string verdict;      // flight_verdict() (sweep.h).
   double settle_time = -1;  // < 0: not settled.
+  double tracking_rms = NAN;  // m; a tracking sweep's only (NaN: none).
 };
 
 // A file name part: letters, digits, '_', '-', '.'; anything else '_'.
@@ -106,68 +107,6 @@ long verdict_count(const std::vector<Flight>& fl, const std::string& verdict) {
   return std::count_if(fl.begin(), fl.end(), [&](const Flight& f) { return f.verdict == verdict; });
 }
 
-// The base scene's value of an axis key, when the key is one of the common ones.
-bool base_value(const Sweep& s, const std::string& key, double* out) {
-  const Scene& b = s.base;
-  struct Vec {
-    const char* name;
-    int offset;
-    double factor;
-  };
-  const double deg = 180.0 / 3.14159265358979323846;
-  for (const Vec& v : {Vec{"initial_state.o", kO, 1}, Vec{"initial_state.v", kV, 1},
-                       Vec{"initial_state.w", kW, 1}, Vec{"initial_state.theta", kTheta, 1},
-                       Vec{"initial_state.theta_deg", kTheta, deg}}) {
-    const std::string p = std::string(v.name) + "[";
-    if (key.size() == p.size() + 2 && key.compare(0, p.size(), p) == 0 && key.back() == ']' &&
-        key[p.size()] >= '0' && key[p.size()] <= '2') {
-      *out = b.x0[v.offset + (key[p.size()] - '0')] * v.factor;
-      return true;
-    }
-  }
-  const auto vehicle = [&](const std::string& name, double* o) {
-    if (name == "mass") *o = b.vehicle.m;
-    else if (name == "kF") *o = b.vehicle.kF;
-    else if (name == "kM") *o = b.vehicle.kM;
-    else if (name == "gravity") *o = b.vehicle.g;
-    else if (name == "sigma_max") *o = b.vehicle.sigma_max;
-    else return false;
-    return true;
-  };
-  if (key.rfind("vehicle.", 0) == 0) return vehicle(key.substr(8), out);
-  if (key.rfind("plant.vehicle.", 0) == 0) {
-    const std::string name = key.substr(14);
-    for (const auto& [k, text] : s.plant_vehicle)  // The sweep's fixed plant error, if it sets this key.
-      if (k == name) {
-        char* end = nullptr;
-        *out = std::strtod(text.c_str(), &end);
-        return end && *end == '\0' && std::isfinite(*out);
-      }
-    if (name == "mass_scale" || name == "kF_scale" || name == "kM_scale") {
-      *out = 1;
-      return true;
-    }
-    return vehicle(name, out);
-  }
-  return false;
-}
-
-std::string unit_of(const std::string& key) {
-  std::string last = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
-  last = last.substr(0, last.find('['));
-  static const std::vector<std::pair<std::string, std::string>> units = {
-      {"theta_deg", "deg"}, {"theta", "rad"}, {"o", "m"}, {"v", "m/s"}, {"w", "rad/s"},
-      {"mass", "kg"}, {"gravity", "m/s^2"}, {"kF", "N/(rad/s)^2"}, {"kM", "N m/(rad/s)^2"},
-      {"sigma_max", "rad/s"}, {"arm_length", "m"}, {"inertia", "kg m^2"}, {"duration", "s"},
-      {"dt", "s"}, {"time_limit", "s"}, {"position", "m"}, {"speed", "m/s"}, {"angular_speed", "rad/s"},
-      {"o_des", "m"}, {"yaw", "rad"}};
-  // limits.position and friends are the only keys named position/speed.
-  for (const auto& [name, unit] : units)
-    if (last == name) return unit;
-  if (last.size() > 6 && last.compare(last.size() - 6, 6, "_scale") == 0) return "x nominal";
-  return "";
-}
-
 struct Range {
   double lo = 0, hi = 0;
 };
@@ -199,42 +138,6 @@ const char* const kTerminal = "set terminal pngcairo size 900,700 enhanced font 
 
 }  // namespace
 
-std::string sweep_axis_label(const std::string& key) {
-  const std::string unit = unit_of(key);
-  return unit.empty() ? key : key + " (" + unit + ")";
-}
-
-double sweep_influence(const std::vector<double>& x, const std::vector<bool>& success) {
-  const auto r = [&](const std::vector<double>& a) {
-    double n = 0, ma = 0, ms = 0;
-    for (size_t i = 0; i < a.size(); ++i)
-      if (std::isfinite(a[i])) {
-        n += 1;
-        ma += a[i];
-        ms += success[i];
-      }
-    if (n < 2) return 0.0;
-    ma /= n;
-    ms /= n;
-    double sab = 0, saa = 0, sbb = 0;
-    for (size_t i = 0; i < a.size(); ++i)
-      if (std::isfinite(a[i])) {
-        const double da = a[i] - ma, db = success[i] - ms;
-        sab += da * db;
-        saa += da * da;
-        sbb += db * db;
-      }
-    return saa > 0 && sbb > 0 ? std::fabs(sab / std::sqrt(saa * sbb)) : 0.0;
-  };
-  double mean = 0, n = 0;
-  for (double v : x)
-    if (std::isfinite(v)) mean += v, n += 1;
-  if (n) mean /= n;
-  std::vector<double> folded(x.size());
-  for (size_t i = 0; i < x.size(); ++i) folded[i] = std::fabs(x[i] - mean);
-  return std::max(r(x), r(folded));
-}
-
 std::vector<std::string> sweep_plot_files(const Sweep& sweep, const std::vector<std::string>& controllers) {
   const size_t n = sweep.axes.size();
   std::string kind;
@@ -256,12 +159,16 @@ struct Picture {
   long lo, hi;        // Its rows: lo <= index < hi.
   std::string title;  // Sweep, controller, how many succeed.
   long ok;            // Successes.
-  double tmin, tmax;  // Their settle times' range.
+  double tmin, tmax;  // The range of their colour measure: settle time, or tracking RMS.
   // gnuplot's columns (1-based) as expressions ("($3)": gnuplot takes a bare "$3" in a using spec for
   // an error): axis i, success, settle time; is(v): the row's verdict is v.
   std::string col(size_t i) const { return "($" + std::to_string(3 + i) + ")"; }
   std::string S() const { return "$" + std::to_string(sweep.axes.size() + 5); }
   std::string T() const { return "$" + std::to_string(sweep.axes.size() + 6); }
+  // The successes' colour measure: the tracking RMS (results.csv's column after saturation_fraction)
+  // when the sweep tracks, else the settle time; its name on the colour box and axes.
+  std::string M() const { return sweep.tracks ? "$" + std::to_string(sweep.axes.size() + 12) : T(); }
+  const char* measure() const { return sweep.tracks ? "tracking RMS (m)" : "settle time (s)"; }
   std::string is(const std::string& v) const {
     return "strcol(" + std::to_string(sweep.axes.size() + 4) + ") eq '" + v + "'";
   }
@@ -293,27 +200,40 @@ void roa_script(const Picture& p, std::ostream& gp) {
      << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
      << "set yrange [" << num(ry.lo - hy) << ":" << num(ry.hi + hy) << "]\n"
      << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
-     << "set cblabel 'settle time (s) of a success'\n"
+     << "set cblabel '" << p.measure() << " of a success'\n"
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
      << "set key outside below center horizontal maxcols 2\nset bmargin 8\nset tics out\n"
      << "set grid front lc rgb 'gray30' lw 0.5\n";
-  if (unit_of(ax.key) == unit_of(ay.key) && !unit_of(ax.key).empty()) gp << "set size square\n";
+  if (sweep_axis_unit(ax.key) == sweep_axis_unit(ay.key) && !sweep_axis_unit(ax.key).empty())
+    gp << "set size square\n";
+  else
+    gp << "set rmargin 14\n";  // Room for the colour box's label beside a map filling the width.
   const std::string cell = ":" + p.col(1) + ":(" + num(hx) + "):(" + num(hy) + ")";
   std::vector<std::string> parts;
   for (const VerdictStyle& v : kVerdictStyles) {
     const long count = verdict_count(p.fl, v.verdict);
     if (!count) continue;
     const bool success = std::string(v.verdict) == "success";
-    parts.push_back(p.rows(p.is(v.verdict), p.col(0)) + cell + (success ? ":(" + p.T() + ")" : "") +
+    parts.push_back(p.rows(p.is(v.verdict), p.col(0)) + cell + (success ? ":(" + p.M() + ")" : "") +
                     " with boxxyerror fs solid 1.0 noborder lc " +
                     (success ? std::string("palette") : "rgb '" + std::string(v.colour) + "'") + " title " +
                     verdict_title(v, count));
   }
-  if (p.ok < static_cast<long>(p.fl.size()))
+  // A small tracking map writes every completed flight's tracking RMS (cm) on a white box in its
+  // cell, so a map without a success says how far each flight was; the boxes take the crosses' place.
+  const bool labelled = p.sweep.tracks && static_cast<long>(p.fl.size()) <= kMaxLabelledCells;
+  if (p.ok < static_cast<long>(p.fl.size()) && !labelled)
     parts.push_back(p.rows("!(" + p.is("success") + ")", p.col(0)) + ":" + p.col(1) +
                     " with points pt 2 ps " + cross + " lc rgb 'black' notitle");
+  if (labelled) {
+    const std::string rms = std::to_string(p.sweep.axes.size() + 12);
+    gp << "set style textbox opaque noborder margins 1, 1\n";
+    parts.push_back(p.rows("strcol(" + rms + ") ne ''", p.col(0)) + ":" + p.col(1) + ":(sprintf('%.1f', 100 * $" +
+                    rms + ")) with labels boxed font ',9' tc rgb 'black' title " +
+                    quoted("tracking RMS (cm) of each completed flight"));
+  }
   double bx, by;
-  if (base_value(p.sweep, ax.key, &bx) && base_value(p.sweep, ay.key, &by)) {
+  if (sweep_base_value(p.sweep, ax.key, &bx) && sweep_base_value(p.sweep, ay.key, &by)) {
     gp << "$base << EOD\n" << num(bx) << "," << num(by) << "\nEOD\n";  // The separator is ','.
     parts.push_back("$base using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'red' title " +
                     quoted("base scene (" + rounded(bx) + ", " + rounded(by) + ")") + " noenhanced");
@@ -347,9 +267,9 @@ void one_axis_script(const Picture& p, std::ostream& gp) {
                       "' title " + verdict_title(v, count));
   }
   if (parts.empty()) parts.push_back("-10 notitle");
-  gp << joined_plot(parts) << "unset key\nset ylabel 'settle time (s)'\nset ytics autofreq\n";
+  gp << joined_plot(parts) << "unset key\nset ylabel '" << p.measure() << "'\nset ytics autofreq\n";
   if (p.ok) {
-    gp << "set yrange [0:*]\nplot " << p.rows(p.S() + " == 1", p.col(0)) << ":(" << p.T() << ") with "
+    gp << "set yrange [0:*]\nplot " << p.rows(p.S() + " == 1", p.col(0)) << ":(" << p.M() << ") with "
        << (p.sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.8 lw 2") << " lc rgb '#d62728'\n";
   } else {
     gp << "set yrange [0:1]\nset label 1 'no flight succeeded' at graph 0.5, 0.5 center\nplot -1\n"
@@ -387,7 +307,7 @@ void scatter_script(const Picture& p, std::ostream& gp) {
      << "set xrange [" << num(rx.lo - mx) << ":" << num(rx.hi + mx) << "]\n"
      << "set yrange [" << num(ry.lo - my) << ":" << num(ry.hi + my) << "]\n"
      << "set key outside below center horizontal maxcols 2\nset grid\n";
-  if (unit_of(kx) == unit_of(ky) && !unit_of(kx).empty()) gp << "set size square\n";
+  if (sweep_axis_unit(kx) == sweep_axis_unit(ky) && !sweep_axis_unit(kx).empty()) gp << "set size square\n";
   std::vector<std::string> parts;
   for (const VerdictStyle& v : kVerdictStyles) {
     const long count = verdict_count(p.fl, v.verdict);
@@ -403,13 +323,15 @@ void scatter_script(const Picture& p, std::ostream& gp) {
 
 // results.csv's rows (index, controller, the axes, status, verdict, success, settle_time, ...), per
 // controller; false when its header is not one of this sweep.
-bool read_flights(const std::string& dir, size_t n, long points, std::vector<std::vector<Flight>>* flights) {
+bool read_flights(const std::string& dir, size_t n, long points, bool tracks,
+                  std::vector<std::vector<Flight>>* flights) {
   std::ifstream in(dir + "/results.csv");
   std::string line;
-  if (!in || !std::getline(in, line) || split_csv_row(line).size() != n + 12) return false;
+  const size_t fields = n + (tracks ? 13 : 12);  // A tracking sweep's tracking_rms, before integrator_steps.
+  if (!in || !std::getline(in, line) || split_csv_row(line).size() != fields) return false;
   while (std::getline(in, line)) {
     const auto f = split_csv_row(line);
-    if (f.size() != n + 12) continue;
+    if (f.size() != fields) continue;
     const long index = std::strtol(f[0].c_str(), nullptr, 10);
     const long c = index / points;
     if (index < 0 || c >= static_cast<long>(flights->size())) continue;
@@ -418,6 +340,7 @@ bool read_flights(const std::string& dir, size_t n, long points, std::vector<std
     fl.verdict = f[n + 3];
     fl.success = f[n + 4] == "1";
     fl.settle_time = f[n + 5].empty() ? -1 : std::strtod(f[n + 5].c_str(), nullptr);
+    if (tracks && !f[n + 11].empty()) fl.tracking_rms = std::strtod(f[n + 11].c_str(), nullptr);
     (*flights)[c].push_back(fl);
   }
   return true;
@@ -425,18 +348,13 @@ bool read_flights(const std::string& dir, size_t n, long points, std::vector<std
 
 }  // namespace
 
-PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
-                             const std::string& dir) {
-  PlotResult result;
+std::string sweep_plots_script(const Sweep& sweep, const std::vector<std::string>& controllers,
+                               const std::string& dir) {
   const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
-  if (files.empty()) return result;
   const size_t n = sweep.axes.size();
   const long points = sweep.points();
   std::vector<std::vector<Flight>> flights(controllers.size());
-  if (!read_flights(dir, n, points, &flights)) {
-    result.warnings.push_back("cannot read results.csv back; no plots");
-    return result;
-  }
+  if (files.empty() || !read_flights(dir, n, points, sweep.tracks, &flights)) return "";
   std::ostringstream gp;
   gp << kTerminal;
   for (size_t c = 0; c < controllers.size(); ++c) {
@@ -445,9 +363,10 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
               INFINITY, -INFINITY};
     for (const Flight& f : fl) {
       p.ok += f.success;
-      if (f.success && f.settle_time >= 0) {
-        p.tmin = std::min(p.tmin, f.settle_time);
-        p.tmax = std::max(p.tmax, f.settle_time);
+      const double m = sweep.tracks ? f.tracking_rms : f.settle_time;
+      if (f.success && m >= 0) {
+        p.tmin = std::min(p.tmin, m);
+        p.tmax = std::max(p.tmax, m);
       }
     }
     p.title = sweep.name + ": " + controllers[c] + "\n" + std::to_string(p.ok) + " of " +
@@ -466,7 +385,20 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       scatter_script(p, gp);
     gp << "unset output\n";
   }
-  result = run_gnuplot(dir, gp.str(), "sweep plots", files);
+  return gp.str();
+}
+
+PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
+                             const std::string& dir) {
+  PlotResult result;
+  const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
+  if (files.empty()) return result;
+  const std::string script = sweep_plots_script(sweep, controllers, dir);
+  if (script.empty()) {
+    result.warnings.push_back("cannot read results.csv back; no plots");
+    return result;
+  }
+  result = run_gnuplot(dir, script, "sweep plots", files);
   // run_gnuplot checks the pictures only when gnuplot succeeded: a failed or stopped one may leave an
   // empty or cut picture, which must not pass for a map.
   if (!result.warnings.empty() || result.stop_signal)
@@ -475,15 +407,6 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       if (fs::exists(dir + "/" + f, ec) && !png_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
     }
   return result;
-}
-
-std::vector<std::string> split_csv_row(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
 }
 
 }  // namespace hummingbird

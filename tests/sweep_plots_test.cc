@@ -1,0 +1,125 @@
+// A sweep's maps from a results.csv written here (no flights): a tracking sweep colours its successes
+// by tracking RMS (m), with the colour box saying so, and writes each completed flight's RMS (cm) in
+// its cell; a sweep that does not track keeps the settle time. Checked on the script and on the
+// pixels of the map (the palette's ends and middle at the cells of the lowest, highest and middle RMS).
+#include "figures/sweep_plots.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb_image.h>
+
+namespace hummingbird {
+namespace {
+namespace fs = std::filesystem;
+
+// A 2 x 2 grid over the period and the wind of scenes/circle_windy.yaml's circle, one controller.
+Sweep tracking_sweep() {
+  return parse_sweep(
+      "name: t\nscene: ../scenes/circle_windy.yaml\nvary:\n"
+      "  - key: reference.circle.period\n    grid: {from: 4, to: 8, count: 2}\n"
+      "  - key: \"wind.velocity[0]\"\n    grid: {from: 0, to: 2, count: 2}\n"
+      "success: {tracking_rms: 0.05, from: 2.0}\n",
+      std::string(HB_SOURCE_DIR) + "/sweeps/t.yaml");
+}
+
+// RMS 1 cm and 4 cm at the palette's ends, 2.5 cm in its middle; one near miss at 8 cm.
+const char* kTrackingResults =
+    "index,controller,reference.circle.period,wind.velocity[0],status,verdict,success,settle_time,"
+    "final_position_error,final_angle_error,max_tilt,peak_sigma,saturation_fraction,tracking_rms,"
+    "integrator_steps\n"
+    "0,se3_tracking,4,0,completed,success,1,,0.01,0.01,0.1,400,0,0.01,100\n"
+    "1,se3_tracking,4,2,completed,near_miss,0,,0.09,0.01,0.1,400,0,0.08,100\n"
+    "2,se3_tracking,8,0,completed,success,1,,0.01,0.01,0.1,400,0,0.04,100\n"
+    "3,se3_tracking,8,2,completed,success,1,,0.01,0.01,0.1,400,0,0.025,100\n";
+
+std::string temp_dir(const std::string& what) {
+  const fs::path d = fs::temp_directory_path() / ("hb_sweep_plots_" + what + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+// Pixels within 14 of colour rgb (0xRRGGBB) on every channel.
+long pixels_near(const std::string& png, unsigned rgb) {
+  int w = 0, h = 0, n = 0;
+  unsigned char* data = stbi_load(png.c_str(), &w, &h, &n, 3);
+  if (!data) return -1;
+  const int c[3] = {int(rgb >> 16), int((rgb >> 8) & 0xff), int(rgb & 0xff)};
+  long count = 0;
+  for (long i = 0; i < long(w) * h; ++i)
+    count += std::abs(data[3 * i] - c[0]) <= 14 && std::abs(data[3 * i + 1] - c[1]) <= 14 &&
+             std::abs(data[3 * i + 2] - c[2]) <= 14;
+  stbi_image_free(data);
+  return count;
+}
+
+// If this fails, a tracking sweep's map colours its successes by something other than the tracking
+// RMS (results.csv's column 14 here), its colour box does not say so or spans other values, or the
+// RMS numbers are not written in the cells.
+TEST(SweepPlots, TrackingSweepColoursSuccessesByTrackingRms) {
+  const Sweep sweep = tracking_sweep();
+  ASSERT_TRUE(sweep.tracks);
+  const std::string dir = temp_dir("tracking");
+  std::ofstream(dir + "/results.csv") << kTrackingResults;
+  const std::string gp = sweep_plots_script(sweep, {"se3_tracking"}, dir);
+  ASSERT_FALSE(gp.empty());
+  EXPECT_NE(gp.find("set cblabel 'tracking RMS (m) of a success'"), std::string::npos);
+  EXPECT_EQ(gp.find("settle time"), std::string::npos);
+  EXPECT_NE(gp.find("set cbrange [0.01:0.04]"), std::string::npos);
+  EXPECT_NE(gp.find(":($14) with boxxyerror fs solid 1.0 noborder lc palette"), std::string::npos);
+  EXPECT_NE(gp.find("sprintf('%.1f', 100 * $14)) with labels boxed"), std::string::npos);
+  EXPECT_NE(gp.find("set xlabel \"reference.circle.period (s)\""), std::string::npos);
+  EXPECT_NE(gp.find("set ylabel \"wind.velocity[0] (m/s)\""), std::string::npos);
+
+  const PlotResult r = write_sweep_plots(sweep, {"se3_tracking"}, dir);
+  ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
+  const std::string png = dir + "/plots/roa_se3_tracking.png";
+  // A cell is about a quarter of the plot area (some 60 000 pixels); the colour box's ends are
+  // under 2 000.
+  const long low = pixels_near(png, 0x440154), high = pixels_near(png, 0xfde725),
+             middle = pixels_near(png, 0x21918c), grey = pixels_near(png, 0xc8c8c8);
+  std::printf("map pixels: RMS 1 cm %ld, 4 cm %ld, 2.5 cm %ld, near miss %ld\n", low, high, middle, grey);
+  EXPECT_GT(low, 20000);
+  EXPECT_GT(high, 20000);
+  EXPECT_GT(middle, 20000);
+  EXPECT_GT(grey, 20000);
+  fs::remove_all(dir);
+}
+
+// If this fails, a sweep that does not track lost its settle-time colouring (the same rows without
+// tracking_rms, on the hover scene: no cell is in the palette's colours but the colour box).
+TEST(SweepPlots, SweepWithoutTrackingKeepsTheSettleTime) {
+  const Sweep sweep = parse_sweep(
+      "name: h\nscene: ../scenes/hover.yaml\nvary:\n"
+      "  - key: initial_state.theta_deg[2]\n    grid: {from: 0, to: 10, count: 2}\n"
+      "  - key: initial_state.theta_deg[1]\n    grid: {from: 0, to: 10, count: 2}\n",
+      std::string(HB_SOURCE_DIR) + "/sweeps/h.yaml");
+  ASSERT_FALSE(sweep.tracks);
+  const std::string dir = temp_dir("hover");
+  std::ofstream(dir + "/results.csv")
+      << "index,controller,initial_state.theta_deg[2],initial_state.theta_deg[1],status,verdict,success,"
+         "settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,saturation_fraction,"
+         "integrator_steps\n"
+         "0,lqr_hover,0,0,completed,success,1,1.5,0,0,0.1,400,0,100\n"
+         "1,lqr_hover,0,10,completed,success,1,2.5,0,0,0.1,400,0,100\n"
+         "2,lqr_hover,10,0,completed,success,1,2,0,0,0.1,400,0,100\n"
+         "3,lqr_hover,10,10,completed,near_miss,0,,0.05,0,0.1,400,0,100\n";
+  const std::string gp = sweep_plots_script(sweep, {"lqr_hover"}, dir);
+  ASSERT_FALSE(gp.empty());
+  EXPECT_NE(gp.find("set cblabel 'settle time (s) of a success'"), std::string::npos);
+  EXPECT_NE(gp.find("set cbrange [1.5:2.5]"), std::string::npos);
+  EXPECT_NE(gp.find(":($8) with boxxyerror fs solid 1.0 noborder lc palette"), std::string::npos);
+  EXPECT_EQ(gp.find("tracking RMS"), std::string::npos);
+  EXPECT_EQ(gp.find("with labels"), std::string::npos);
+  // The tracking sweep's results read as this sweep's: refused (one column too many).
+  std::ofstream(dir + "/results.csv") << kTrackingResults;
+  EXPECT_TRUE(sweep_plots_script(sweep, {"lqr_hover"}, dir).empty());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hummingbird
