@@ -67,7 +67,8 @@ target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
 add_library(hb_scene STATIC scene/scene.cc scene/scene_sections.cc scene/vehicle_reader.cc
   scene/scene_reader.cc scene/scene_error.cc scene/yaml_reader.cc scene/yaml_document.cc
-  scene/reference_reader.cc scene/reference_csv.cc)
+  scene/reference_reader.cc scene/reference_csv.cc scene/scene_keys.cc scene/scene_overrides.cc
+  scene/scene_schema.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
 target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
@@ -131,7 +132,7 @@ target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
 # Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
 # the metrics of a flight and the thread pool. Writes no files; hb_sweep_job does.
-add_library(hb_sweep STATIC sweep/sweep.cc sweep/sweep_file.cc sweep/scene_keys.cc sweep/flight_scenes.cc
+add_library(hb_sweep STATIC sweep/sweep.cc sweep/sweep_file.cc sweep/flight_scenes.cc
   sweep/flight_metrics.cc sweep/runner.cc)
 add_library(hummingbird::sweep ALIAS hb_sweep)
 target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVATE nlohmann_json::nlohmann_json

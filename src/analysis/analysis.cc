@@ -4,6 +4,7 @@
 
 #include "output/writers.h"
 #include "scene/scene_error.h"
+#include "scene/scene_overrides.h"
 
 namespace hummingbird {
 namespace {
@@ -61,6 +62,8 @@ nlohmann::json analysis_json(const Analysis& a) {
   nlohmann::json j;
   j["vehicle"] = vehicle_json(a.scene.vehicle);
   j["dt"] = a.scene.simulation.dt;
+  // What --set changed (only then: the JSON of a scene as filed is as before overrides existed).
+  if (!a.scene.overrides.empty()) j["overrides"] = overrides_json(a.scene.overrides);
   j["discretization"] = to_string(a.settings.discretization);
   j["W"] = rows(a.W);
   j["det_W"] = a.det_W;

@@ -1,7 +1,8 @@
-// The API's scenes: a scene file read once, edited key by key with the sweep's key syntax, checked
-// again after every edit; and the shipped files found from the library's own folder.
+// The API's scenes: a scene file read once, edited key by key with the sweep's key syntax (any YAML
+// value, as --set takes it; each edit kept in Scene::overrides), checked again after every edit; and the shipped files found from the library's own folder.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -42,14 +43,25 @@ SceneFile SceneFile::parse(const std::string& yaml_text, const std::string& path
 
 void SceneFile::set(const std::string& key, const std::string& yaml_value) {
   YAML::Node doc = YAML::Load(text_);
+  std::string canonical;
   try {
-    set_scene_key(doc, key, yaml_value);
+    canonical = canonical_key(key);
+    set_scene_value(doc, key, yaml_value);
   } catch (const std::invalid_argument& e) {
     throw InputError(path_, key, 0, 0, e.what());
   }
   YAML::Emitter out;
   out << doc;
   SceneFile edited = parse(out.c_str(), path_);  // Throws InputError; *this is unchanged then.
+  // The edits so far, as summary.json records them: a later edit of a value replaces the earlier one.
+  std::vector<SceneOverride>& done = edited.scene_.overrides;
+  done = scene_.overrides;
+  done.erase(std::remove_if(done.begin(), done.end(),
+                            [&](const SceneOverride& o) {
+                              return o.canonical == canonical || key_inside(canonical, o.canonical);
+                            }),
+             done.end());
+  done.push_back({key, yaml_value, canonical});
   *this = std::move(edited);
 }
 

@@ -15,6 +15,7 @@
 #include "flight/flight.h"
 #include "flight/stop.h"
 #include "scene/scene.h"
+#include "scene/scene_overrides.h"
 
 namespace hummingbird {
 namespace {
@@ -123,7 +124,7 @@ void print_problems3_4(const Analysis& a) {
 int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir) {
   Analysis a;
   try {
-    a = analyze_scene(load_scene(find_scene(args.scene, exe_dir)));
+    a = analyze_scene(load_scene(find_scene(args.scene, exe_dir), parse_overrides(args.set)));
   } catch (const InputError& e) {
     if (stop_signal()) return stopped("while reading the scene");  // A read cut short is no bad input.
     std::cerr << "hummingbird analyze: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace hummingbird {
 
@@ -20,6 +21,7 @@ struct RunArgs {
   bool frames = true, movie = true, plots = true;
   bool progress = true;
   bool force = false;  // Write beside files an earlier run did not write (they are left untouched).
+  std::vector<std::string> set;    // --set KEY=VALUE overrides of scene values (scene/scene_overrides.h).
 };
 int cmd_run(const RunArgs& args, const std::string& exe_dir);
 
@@ -29,6 +31,7 @@ int cmd_plugins(const std::string& exe_dir, bool skipped = false);
 struct AnalyzeArgs {
   std::string scene;
   bool json = false;
+  std::vector<std::string> set;    // --set KEY=VALUE overrides of scene values (scene/scene_overrides.h).
 };
 int cmd_analyze(const AnalyzeArgs& args, const std::string& exe_dir);
 
@@ -40,6 +43,7 @@ struct CompareArgs {
   std::string controller;
   bool plots = true;
   bool force = false;
+  std::vector<std::string> set;    // --set KEY=VALUE overrides of scene values (scene/scene_overrides.h).
 };
 int cmd_compare(const CompareArgs& args, const std::string& exe_dir);
 
@@ -51,6 +55,7 @@ struct SweepArgs {
   std::string keep = "failures";  // failures | all | none: which flights get flights/<index>/.
   bool progress = true;
   bool force = false;
+  std::vector<std::string> set;  // --set overrides of the base scene.
 };
 int cmd_sweep(const SweepArgs& args, const std::string& exe_dir);
 

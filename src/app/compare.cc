@@ -154,7 +154,8 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir) {
                  "-compare-" + args.mode,  // Each mode its own folder: neither replaces the other.
                  args.force,
                  false,
-                 {"compare.csv", "compare.json", "plots/"}};
+                 {"compare.csv", "compare.json", "plots/"},
+                 args.set};
   if (const int code = prepare(pa, exe_dir, &prep)) return code;
   return CompareCommand(args, prep).execute();
 }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "output/writers.h"
@@ -16,6 +17,7 @@
 #include "cluster/cluster.h"
 #include "flight/stop.h"
 #include "host/home.h"
+#include "scene/scene_schema.h"
 
 
 namespace {
@@ -60,6 +62,15 @@ const CLI::Validator job_count(
     },
     "JOBS");
 
+// --set KEY=VALUE, repeatable, one KEY=VALUE per --set (so it never takes the scene argument).
+constexpr const char* kSetHelp =
+    "set a scene value, as if the file said so (repeatable): KEY in a sweep axis's syntax "
+    "(simulation.duration, initial_state.theta_deg[1], controller.config.Q), VALUE a YAML flow value "
+    "(2, pd_hover, [1, 2, 3])";
+void add_set(CLI::App* sub, std::vector<std::string>* set, const char* help = kSetHelp) {
+  sub->add_option("--set", *set, help)->type_name("KEY=VALUE")->allow_extra_args(false);
+}
+
 // Every subcommand's arguments, as CLI11 fills them.
 struct Options {
   hummingbird::RunArgs run;
@@ -71,7 +82,7 @@ struct Options {
   bool show_skipped = false;
   hummingbird::SweepArgs sweep;
   bool sweep_quiet = false;
-  CLI::App *r = nullptr, *a = nullptr, *c = nullptr, *sw = nullptr;
+  CLI::App *r = nullptr, *a = nullptr, *c = nullptr, *sw = nullptr, *keys = nullptr;
   CLI::Option* dur = nullptr;
 };
 
@@ -85,6 +96,7 @@ void add_run(CLI::App& app, Options& o) {
   r->add_flag("--no-frames", o.no_frames, "do not write frames/ (the movie is still made unless --no-movie)");
   r->add_flag("--no-movie", o.no_movie, "do not encode movie.mp4");
   r->add_flag("--no-plots", o.no_plots, "do not draw the six plots");
+  add_set(r, &o.run.set);
   r->add_flag("--quiet", o.quiet, "no progress bar");
   r->add_flag("--force", o.run.force,
               "write into a folder that holds other files (they are left untouched; only an earlier run's "
@@ -95,6 +107,7 @@ void add_analyze_compare(CLI::App& app, Options& o) {
   auto* a = o.a = app.add_subcommand("analyze", "walk through homework problems 1, 3 and 4 for a scene");
   a->add_option("scene", o.analyze.scene, "scene file (YAML)")->required();
   a->add_flag("--json", o.analyze.json, "print one JSON object instead of the walk-through");
+  add_set(a, &o.analyze.set);
 
   auto* c = o.c = app.add_subcommand("compare", "check Simbody's flight against the hand-derived Euler-angle ODEs");
   c->add_option("scene", o.compare.scene, "scene file (YAML)")->required();
@@ -105,11 +118,14 @@ void add_analyze_compare(CLI::App& app, Options& o) {
   c->add_option("--out", o.compare.out, "output folder (default output/<scene name>-compare-<mode>)")
       ->check(folder_name);
   c->add_option("--controller", o.compare.controller, "controller plugin name or path (overrides the scene)");
+  add_set(c, &o.compare.set);
   c->add_flag("--no-plots", o.compare_no_plots, "do not draw the error plot");
   c->add_flag("--force", o.compare.force, "write into a folder that holds other files (left untouched)");
 }
 
 void add_plugins_sweep(CLI::App& app, Options& o) {
+  // Hidden (no group): the scene's key paths, one a line, for the shell completion (cmake/cli_docs.py).
+  o.keys = app.add_subcommand("completion-keys", "print the scene's key paths for --set, one a line")->group("");
   auto* pl = app.add_subcommand("plugins", "list the controller plugins found, and where");
   pl->add_flag("--skipped", o.show_skipped, "also list the .so files that are not plugins, and why");
 
@@ -121,6 +137,9 @@ void add_plugins_sweep(CLI::App& app, Options& o) {
   sw->add_flag("--resume", o.sweep.resume, "keep the finished flights of the folder's results; fly the rest");
   sw->add_option("--keep", o.sweep.keep, "which flights get flights/<index>/ (default failures)")
       ->check(CLI::IsMember({"failures", "all", "none"}));
+  add_set(sw, &o.sweep.set,
+          "set a value of the base scene (repeatable; refused for a value an axis varies): KEY=VALUE as "
+          "for run");
   sw->add_flag("--quiet", o.sweep_quiet, "no progress line");
   sw->add_flag("--force", o.sweep.force, "write into a folder that holds other files (left untouched)");
 }
@@ -147,6 +166,10 @@ int dispatch(Options& o, const std::string& dir, std::string& who) {
     who += " sweep";
     o.sweep.progress = !o.sweep_quiet;
     return checked_stdout(cmd_sweep(o.sweep, dir), who.c_str());
+  }
+  if (o.keys->parsed()) {
+    for (const std::string& k : scene_key_paths()) std::printf("%s\n", k.c_str());
+    return checked_stdout(kExitOk, "hummingbird completion-keys");
   }
   who += " plugins";
   return checked_stdout(cmd_plugins(dir, o.show_skipped), who.c_str());

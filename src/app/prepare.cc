@@ -1,5 +1,6 @@
-// What `run` and `compare` do before they fly (app/prepare.h): the scene, the command line's
-// overrides, the plugin and its create() held to its time limit, the output folder.
+// What `run` and `compare` do before they fly (app/prepare.h): the scene with --set applied (by the
+// library, scene/scene_overrides.h), the command line's other overrides, the plugin and its create()
+// held to its time limit, the output folder.
 #include "app/commands.h"
 
 #include <unistd.h>
@@ -22,6 +23,7 @@
 #include "flight/stop.h"
 #include "host/plugin_fault.h"
 #include "provenance/provenance.h"
+#include "scene/scene_overrides.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -112,11 +114,14 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   // Where a plugin problem is blamed: the option that named it, or the scene's key.
   std::string plugin_key;
   try {
-    p->scene = load_scene(args.scene);
+    p->scene = load_scene(args.scene, parse_overrides(args.set));
     Scene& scene = p->scene;
     for (const auto& w : scene.warnings) std::cerr << who << "warning: " << w << "\n";
     const std::string scene_plugin = scene.controller.plugin;
-    plugin_key = args.controller.empty() ? scene.path + ": controller.plugin: " : "--controller: ";
+    const bool set_plugin = overlapping(scene.overrides, "controller.plugin") != nullptr;
+    plugin_key = !args.controller.empty() ? "--controller: "
+                 : set_plugin             ? std::string(kSetOption) + ": controller.plugin: "
+                                          : scene.path + ": controller.plugin: ";
     if (!args.controller.empty()) scene.controller.plugin = args.controller;
     if (args.duration) apply_duration(&scene, *args.duration);
     if (args.frames) check_frame_count(scene, args.duration.has_value());

@@ -34,6 +34,7 @@ struct PrepareArgs {
   bool force = false;               // Write beside files this command did not write.
   bool frames = false;              // Frames will be rendered: the frame count is capped.
   std::vector<std::string> writes;  // Top-level names the command writes (see OutputFolder).
+  std::vector<std::string> set;     // --set KEY=VALUE overrides, applied to the scene file's text.
 };
 
 // Returns 0 when everything is ready, else the exit status after printing the message: 2 for bad

@@ -284,7 +284,8 @@ int cmd_run(const RunArgs& args, const std::string& exe_dir) {
                  "",
                  args.force,
                  args.frames || args.movie,
-                 {"state.csv", "measured.csv", "summary.json", "movie.mp4", "frames/", "plots/"}};
+                 {"state.csv", "measured.csv", "summary.json", "movie.mp4", "frames/", "plots/"},
+                 args.set};
   if (const int code = prepare(pa, exe_dir, &prep)) return code;
   return RunCommand(args, prep).execute();
 }

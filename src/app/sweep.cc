@@ -77,6 +77,7 @@ int cmd_sweep(const SweepArgs& args, const std::string& exe_dir) {
   request.resume = args.resume;
   request.keep = args.keep;
   request.force = args.force;
+  request.set = args.set;
   request.plugin_dir = exe_dir;
   request.data_dir = installed_data_dir(exe_dir);
   request.announce_size = args.progress;

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scene/scene_overrides.h"
+
 namespace hummingbird {
 namespace fs = std::filesystem;
 
@@ -236,6 +238,7 @@ nlohmann::json scene_json(const Scene& s) {
                   {"delay_samples", s.sensors.delay_samples},
                   {"seed", s.sensors.seed}};
   j["ground"] = s.ground.on ? nlohmann::json{{"height", s.ground.height}} : nlohmann::json();
+  j["overrides"] = overrides_json(s.overrides);  // What --set changed from the file, in order.
   return j;
 }
 

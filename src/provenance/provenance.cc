@@ -108,8 +108,19 @@ std::string short_hash(const std::string& h) { return h.empty() ? "unreadable" :
 void compare_files(const std::vector<FileStamp>& a, const std::vector<FileStamp>& b, const char* kind,
                    const std::string& a_label, const std::string& b_label, std::vector<std::string>* out) {
   if (a.size() != b.size()) {
-    out->push_back(std::string("the number of ") + kind + " files differs: " + std::to_string(a.size()) +
-                   " " + a_label + ", " + std::to_string(b.size()) + " " + b_label);
+    // Name what only one side has (the --set overrides of a sweep, say).
+    const auto only = [](const std::vector<FileStamp>& x, const std::vector<FileStamp>& y) {
+      std::string names;
+      for (const FileStamp& f : x)
+        if (std::none_of(y.begin(), y.end(), [&](const FileStamp& g) { return g.what == f.what; }))
+          names += (names.empty() ? "" : ", ") + f.what;
+      return names;
+    };
+    std::string what = std::string("the number of ") + kind + " files differs: " + std::to_string(a.size()) +
+                       " " + a_label + ", " + std::to_string(b.size()) + " " + b_label;
+    if (const std::string x = only(a, b); !x.empty()) what += " (" + x + " only " + a_label + ")";
+    if (const std::string y = only(b, a); !y.empty()) what += " (" + y + " only " + b_label + ")";
+    out->push_back(what);
     return;
   }
   for (size_t i = 0; i < a.size(); ++i) {

@@ -1,6 +1,7 @@
 #include "reference/compare_files.h"
 
 #include "output/writers.h"
+#include "scene/scene_overrides.h"
 
 namespace hummingbird {
 
@@ -8,6 +9,7 @@ nlohmann::json compare_json(const CompareResult& c, const Scene& scene, const st
   nlohmann::json j = {{"version", version()}, {"mode", c.mode},           {"tolerance", c.tolerance},
                       {"passed", c.passed()}, {"status", c.status},       {"message", c.message},
                       {"scene", scene.path},  {"controller", controller}, {"samples", c.rows.size()}};
+  j["overrides"] = overrides_json(scene.overrides);  // What --set changed from the scene file.
   if (c.status == "interrupted") j["stage"] = c.stage;
   for (int k = 0; k < kMeasures; ++k) {
     j[std::string("max_") + kMeasureNames[k] + "_error"] = c.max_error[k];

@@ -6,6 +6,7 @@
 // z_des), moved into the reference with a warning.
 #include <nlohmann/json.hpp>
 
+#include "scene/scene_schema.h"
 #include "scene/scene_sections.h"
 
 namespace hummingbird {
@@ -48,7 +49,7 @@ double period(const SceneReader& r, const YAML::Node& n, const std::string& key)
 }
 
 void read_waypoints(const SceneReader& r, const YAML::Node& n, const std::string& k, ReferenceSpec* s) {
-  r.map(n, k, {"points", "times"});
+  r.map(n, k, scene_keys("reference.waypoints"));
   const YAML::Node points = required(r, n, k, "points", "a list of [o1, o2, o3] (m, frame 0)");
   const YAML::Node times = required(r, n, k, "times", "a list of times (s), one per point");
   if (!points.IsSequence() || points.size() < 2 || points.size() > static_cast<size_t>(kMaxReferencePoints))
@@ -75,11 +76,11 @@ void read_kind(const SceneReader& r, const YAML::Node& n, const std::string& kin
   using K = ReferenceSpec::Kind;
   if (kind == "hover") {
     s->kind = K::kHover;
-    r.map(n, k, {"o"});
+    r.map(n, k, scene_keys("reference.hover"));
     s->center = position(r, required(r, n, k, "o", "the position [o1, o2, o3] (m, frame 0)"), k + ".o");
   } else if (kind == "circle") {
     s->kind = K::kCircle;
-    r.map(n, k, {"center", "radius", "period", "phase"});
+    r.map(n, k, scene_keys("reference.circle"));
     s->center =
         position(r, required(r, n, k, "center", "the centre [o1, o2, o3] (m, frame 0)"), k + ".center");
     s->radius = length(r, required(r, n, k, "radius", "the radius (m)"), k + ".radius");
@@ -87,7 +88,7 @@ void read_kind(const SceneReader& r, const YAML::Node& n, const std::string& kin
     if (n["phase"]) s->phase = bounded(r, n["phase"], k + ".phase", kMaxReferenceAngle, "a phase (rad)");
   } else if (kind == "lemniscate") {
     s->kind = K::kLemniscate;
-    r.map(n, k, {"center", "size", "period"});
+    r.map(n, k, scene_keys("reference.lemniscate"));
     s->center =
         position(r, required(r, n, k, "center", "the centre [o1, o2, o3] (m, frame 0)"), k + ".center");
     s->size = length(r, required(r, n, k, "size", "the half-width along o1 (m)"), k + ".size");
@@ -106,9 +107,7 @@ void read_kind(const SceneReader& r, const YAML::Node& n, const std::string& kin
 
 ReferenceSpec read_reference(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "reference";
-  std::vector<std::string> allowed = kKinds;
-  allowed.push_back("yaw");
-  r.map(n, k, allowed);
+  r.map(n, k, scene_keys(k));
   std::vector<std::string> given;
   for (const std::string& kind : kKinds)
     if (n[kind]) given.push_back(kind);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "scene/scene_schema.h"
 #include "scene/scene_sections.h"
 #include "scene/yaml_document.h"
 
@@ -90,9 +91,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   const YAML::Node root = load_yaml_document(text, path, "scene file");  // Const: a look-up adds no key.
   if (root.IsNull()) throw InputError(path, "", 0, 0, "the scene is empty; see scenes/hover.yaml");
   try {
-    r.map(root, "",
-          {"name", "vehicle", "initial_state", "simulation", "controller", "limits", "output", "analysis",
-           "compare", "motors", "aero", "wind", "sensors", "ground", "reference"});
+    r.map(root, "", scene_keys(""));
     Scene s;
     s.path = path;
     if (root["name"]) {

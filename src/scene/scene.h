@@ -150,6 +150,13 @@ struct CompareSettings {
   double singular_cos_theta2 = 1e-3;   // Stop the comparison where |cos theta2| falls below this.
 };
 
+// One override of a scene value from the command line (`--set KEY=VALUE`, scene_overrides.h).
+struct SceneOverride {
+  std::string key;        // As given, in the sweep's key syntax (initial_state.theta_deg[1]).
+  std::string value;      // The YAML flow value as given (8, pd_hover, [1, 2, 3]).
+  std::string canonical;  // canonical_key(key): the one spelling of the value it sets.
+};
+
 struct Scene {
   std::string path;  // The file it came from.
   std::string name;
@@ -172,6 +179,8 @@ struct Scene {
   // from the deprecated controller.config keys (lqr_hover's o_des and yaw, pd_hover's z_des), which
   // are then removed from controller.config_json. file: is resolved relative to the scene file.
   ReferenceSpec reference;
+  // The overrides applied to the file's text before it was parsed (summary.json's overrides).
+  std::vector<SceneOverride> overrides;
 };
 
 // Reads and checks a scene file. Throws InputError naming the file, key, line and column and what was

@@ -3,6 +3,7 @@
 // aero, wind, sensors). Each checks its keys with SceneReader and fills in the defaults of what is
 // not given; parse_scene (scene.cc) calls them in the file's order of sections. Also the warnings
 // for keys that have no effect without another.
+#include "scene/scene_schema.h"
 #include "scene/scene_sections.h"
 
 #include <cmath>
@@ -11,7 +12,7 @@ namespace hummingbird {
 
 State12 read_initial_state(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "initial_state";
-  r.map(n, k, {"o", "theta", "theta_deg", "v", "w"});
+  r.map(n, k, scene_keys(k));
   State12 x = State12::Zero();
   if (n["o"]) x.segment<3>(kO) = r.vec3(n["o"], k + ".o");
   if (n["theta"] && n["theta_deg"])
@@ -25,7 +26,7 @@ State12 read_initial_state(const SceneReader& r, const YAML::Node& n) {
 
 SimulationSettings read_simulation(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "simulation";
-  r.map(n, k, {"duration", "dt", "integrator", "accuracy"});
+  r.map(n, k, scene_keys(k));
   SimulationSettings s;
   r.positive_if_given(n, k, "duration", &s.duration);
   if (n["duration"]) s.duration_line = n["duration"].Mark().line + 1;
@@ -45,7 +46,7 @@ SimulationSettings read_simulation(const SceneReader& r, const YAML::Node& n) {
 
 ControllerSettings read_controller(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "controller";
-  r.map(n, k, {"plugin", "config", "time_limit"});
+  r.map(n, k, scene_keys(k));
   ControllerSettings c;
   if (n["plugin"]) c.plugin = r.string(n["plugin"], k + ".plugin");
   if (const YAML::Node cfg = n["config"]) {
@@ -65,7 +66,7 @@ ControllerSettings read_controller(const SceneReader& r, const YAML::Node& n) {
 
 DivergenceLimits read_limits(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "limits";
-  r.map(n, k, {"position", "speed", "angular_speed"});
+  r.map(n, k, scene_keys(k));
   DivergenceLimits l;
   r.positive_if_given(n, k, "position", &l.position);
   r.positive_if_given(n, k, "speed", &l.speed);
@@ -75,7 +76,7 @@ DivergenceLimits read_limits(const SceneReader& r, const YAML::Node& n) {
 
 Ground read_ground(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "ground";
-  r.map(n, k, {"height"});
+  r.map(n, k, scene_keys(k));
   if (!n["height"]) r.fail(n, k + ".height", "missing; expected the ground's o3 (m, frame 0, z down)");
   return {true, r.number(n["height"], k + ".height")};
 }
@@ -95,7 +96,7 @@ void check_start_above_ground(const SceneReader& r, const YAML::Node& n, const S
 
 OutputSettings read_output(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "output";
-  r.map(n, k, {"fps", "width", "height", "camera", "antialias"});
+  r.map(n, k, scene_keys(k));
   OutputSettings o;
   r.positive_if_given(n, k, "fps", &o.fps);
   if (n["fps"]) o.fps_line = n["fps"].Mark().line + 1;
@@ -113,7 +114,7 @@ OutputSettings read_output(const SceneReader& r, const YAML::Node& n) {
     if (cam.IsScalar() && cam.Scalar() == "follow") {
       o.camera_follow = true;
     } else {
-      r.map(cam, ck, {"position", "target", "follow"});
+      r.map(cam, ck, scene_keys("output.camera"));
       if (cam["position"]) o.camera_position = r.vec3(cam["position"], ck + ".position");
       if (cam["target"]) o.camera_target = r.vec3(cam["target"], ck + ".target");
       if (cam["follow"]) o.camera_follow = r.boolean(cam["follow"], ck + ".follow");
@@ -126,7 +127,7 @@ OutputSettings read_output(const SceneReader& r, const YAML::Node& n) {
 
 AnalysisSettings read_analysis(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "analysis";
-  r.map(n, k, {"discretization", "bounding_examples"});
+  r.map(n, k, scene_keys(k));
   AnalysisSettings a;
   a.bounding_examples = {Eigen::Vector4d(0, 0, 0, 5), Eigen::Vector4d(0.50, -0.50, 0.05, 5)};
   if (n["discretization"])
@@ -146,7 +147,7 @@ AnalysisSettings read_analysis(const SceneReader& r, const YAML::Node& n) {
 
 CompareSettings read_compare(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "compare";
-  r.map(n, k, {"reference_accuracy", "simulation_accuracy", "singular_cos_theta2"});
+  r.map(n, k, scene_keys(k));
   CompareSettings c;
   if (n["reference_accuracy"])
     c.reference_accuracy = r.in_range(n["reference_accuracy"], k + ".reference_accuracy", kMinAccuracy, 1,
@@ -173,7 +174,7 @@ uint64_t read_seed(const SceneReader& r, const YAML::Node& n, const std::string&
 
 MotorModel read_motors(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "motors";
-  r.map(n, k, {"time_constant"});
+  r.map(n, k, scene_keys(k));
   MotorModel m;
   if (const YAML::Node tau = n["time_constant"]) {
     m.time_constant = r.non_negative(tau, k + ".time_constant");
@@ -188,7 +189,7 @@ MotorModel read_motors(const SceneReader& r, const YAML::Node& n) {
 
 AeroModel read_aero(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "aero";
-  r.map(n, k, {"rotor_drag", "body_drag"});
+  r.map(n, k, scene_keys(k));
   AeroModel a;
   if (const YAML::Node kd = n["rotor_drag"])
     a.rotor_drag =
@@ -218,13 +219,13 @@ Eigen::Vector3d bounded_vec3(const SceneReader& r, const YAML::Node& n, const st
 
 WindModel read_wind(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "wind";
-  r.map(n, k, {"velocity", "gusts"});
+  r.map(n, k, scene_keys(k));
   WindModel w;
   if (n["velocity"])
     w.velocity = bounded_vec3(r, n["velocity"], k + ".velocity", kMaxWindSpeed, false, "a wind speed (m/s)");
   if (const YAML::Node g = n["gusts"]) {
     const std::string gk = k + ".gusts";
-    r.map(g, gk, {"std", "correlation_time", "seed"});
+    r.map(g, gk, scene_keys(gk));
     if (g["std"])
       w.gusts.std = bounded_vec3(r, g["std"], gk + ".std", kMaxWindSpeed, true, "a standard deviation (m/s)");
     if (g["correlation_time"])
@@ -238,11 +239,11 @@ WindModel read_wind(const SceneReader& r, const YAML::Node& n) {
 
 SensorModel read_sensors(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "sensors";
-  r.map(n, k, {"noise_std", "delay_samples", "seed"});
+  r.map(n, k, scene_keys(k));
   SensorModel m;
   if (const YAML::Node sd = n["noise_std"]) {
     const std::string sk = k + ".noise_std";
-    r.map(sd, sk, {"o", "theta", "v", "w"});
+    r.map(sd, sk, scene_keys(sk));
     const auto read = [&](const char* name, double max, const char* what, double* out) {
       if (const YAML::Node x = sd[name]) *out = r.in_range(x, sk + "." + name, 0, max, false, what);
     };

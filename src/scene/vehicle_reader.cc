@@ -8,6 +8,7 @@
 
 #include "core/linearize.h"
 #include "core/mixer.h"
+#include "scene/scene_schema.h"
 #include "scene/scene_sections.h"
 
 namespace hummingbird {
@@ -52,7 +53,7 @@ Eigen::Matrix3d read_inertia(const SceneReader& r, const YAML::Node& J) {
 
 // vehicle.rotors[i]: position, axis (a direction: normalized) and spin.
 Rotor read_rotor(const SceneReader& r, const YAML::Node& rn, const std::string& rk) {
-  r.map(rn, rk, {"position", "axis", "spin"});
+  r.map(rn, rk, scene_keys("vehicle.rotors[]"));
   for (const char* req : {"position", "axis", "spin"})
     if (!rn[req]) r.fail(rn, rk, std::string("missing key '") + req + "'");
   Rotor rot;
@@ -111,7 +112,7 @@ void check_hover(const SceneReader& r, const YAML::Node& n, const Vehicle& v) {
 
 Vehicle read_vehicle(const SceneReader& r, const YAML::Node& n) {
   const std::string k = "vehicle";
-  r.map(n, k, {"mass", "gravity", "inertia", "kF", "kM", "sigma_max", "rotors", "arm_length"});
+  r.map(n, k, scene_keys(k));
   Vehicle v;
   // A positive vehicle number, within the vehicle magnitude caps.
   const auto positive = [&](const char* name, double* out) {

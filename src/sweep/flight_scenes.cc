@@ -62,9 +62,10 @@ void set_plant_key(YAML::Node doc, const Vehicle& nv, const std::string& name, c
 
 void build_scenes(const Sweep& sweep, int controller, const std::vector<double>& values, Scene* nominal,
                   Scene* plant) {
-  YAML::Node doc = YAML::Load(sweep.scene_text);
+  YAML::Node doc = YAML::Load(sweep.scene_flown);
   set_nominal_keys(doc, sweep, controller, values);
   *nominal = parse_scene(emit(doc), sweep.scene_path);
+  nominal->overrides = sweep.overrides;
   if (sweep.controllers[controller].plugin.empty()) nominal->controller.plugin = sweep.base.controller.plugin;
   // The plant: explicit vehicle keys, then scales of the nominal mass, kF and kM.
   std::vector<std::pair<std::string, std::string>> keys = sweep.plant_vehicle;
@@ -88,6 +89,7 @@ void build_scenes(const Sweep& sweep, int controller, const std::vector<double>&
     }
   }
   *plant = parse_scene(emit(doc), sweep.scene_path + " (with the sweep's plant error)");
+  plant->overrides = sweep.overrides;
 }
 
 FlightScenes make_flight(const Sweep& sweep, long index) {

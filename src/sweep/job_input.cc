@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "flight/stop.h"
+#include "scene/scene_overrides.h"
 #include "sweep/job.h"
 
 namespace hummingbird {
@@ -112,7 +113,7 @@ void load_controller(SweepJob& job, size_t c, std::string* stage) {
 // The sweep file, its scene and every controller. *stage: what it was doing, for a stop's message.
 void read_input(SweepJob& job, std::string* stage) {
   *stage = "while reading the sweep file and its scene";
-  job.sweep = load_sweep(job.req.sweep, job.req.data_dir);
+  job.sweep = load_sweep(job.req.sweep, job.req.data_dir, parse_overrides(job.req.set));
   if (job.root)
     for (const auto* list : {&job.sweep.base.warnings, &job.sweep.warnings})
       for (const auto& w : *list) job.warn(w);
@@ -154,8 +155,11 @@ std::string check_ranks(SweepJob& job) {
 Provenance sweep_provenance(const Sweep& s, const std::vector<std::unique_ptr<ControllerPlugin>>& plugins) {
   std::vector<NamedFile> files;
   for (const auto& p : plugins) files.push_back({p->name(), p->path()});
-  return collect_provenance(files,
-                            {{"sweep file", s.path, &s.text}, {"base scene", s.scene_path, &s.scene_text}});
+  std::vector<NamedFile> inputs = {{"sweep file", s.path, &s.text}, {"base scene", s.scene_path, &s.scene_text}};
+  // The --set overrides as an input of their own (only when given: a sweep without is as before), so a
+  // --resume with other overrides is refused as one with another scene is.
+  if (!s.overrides.empty()) inputs.push_back({"--set overrides", kSetOption, &s.overrides_text});
+  return collect_provenance(files, inputs);
 }
 
 }  // namespace

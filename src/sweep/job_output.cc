@@ -8,6 +8,7 @@
 
 #include "figures/sweep_plots.h"
 #include "flight/stop.h"
+#include "scene/scene_overrides.h"
 #include "sweep/job.h"
 
 namespace hummingbird {
@@ -216,6 +217,7 @@ nlohmann::json sweep_summary(SweepJob& job, const std::string& status, const std
   j["version"] = version();
   j["sweep"] = resolved_sweep(job.sweep, job.plugins);
   j["fingerprint"] = fingerprint(job.sweep);
+  j["overrides"] = overrides_json(job.sweep.overrides);
   j["provenance"] = to_json(job.provenance);
   j["status"] = status;
   if (!message.empty()) j["message"] = message;

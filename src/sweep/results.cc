@@ -16,11 +16,15 @@ namespace hummingbird {
 namespace fs = std::filesystem;
 
 std::string fingerprint(const Sweep& s) {
-  uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sweep file and the base scene.
-  for (const std::string* text : {&s.text, &s.scene_text}) {
-    for (unsigned char c : *text) h = (h ^ c) * 1099511628211ULL;
+  // FNV-1a over the sweep file, the base scene and, when there are any, the --set overrides.
+  uint64_t h = 1469598103934665603ULL;
+  const auto add = [&h](const std::string& text) {
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
     h = (h ^ 0xff) * 1099511628211ULL;
-  }
+  };
+  add(s.text);
+  add(s.scene_text);
+  for (const SceneOverride& o : s.overrides) add("--set " + o.key + "=" + o.value);
   char buf[20];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;

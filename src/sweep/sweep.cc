@@ -1,22 +1,15 @@
 // A sweep's points and the value of each axis at each: the grid's values (the shortest decimal near
 // each), or counter-based random numbers that are a pure function of (seed, point, axis), so a flight
 // index gets the same numbers on any machine, thread or rank. The sweep file is read in
-// sweep_file.cc, key paths set in scene_keys.cc, each flight's scenes built in flight_scenes.cc.
+// sweep_file.cc, key paths set in scene/scene_keys.cc, each flight's scenes built in flight_scenes.cc.
 #include "sweep/sweep.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace hummingbird {
-
-std::string shortest(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
 
 double shortest_near(double x) {
   if (!std::isfinite(x) || x == 0) return x;

@@ -16,6 +16,7 @@
 #include "flight/flight.h"
 #include "flight/target.h"
 #include "scene/scene.h"
+#include "scene/scene_keys.h"
 
 namespace hummingbird {
 
@@ -61,6 +62,11 @@ struct Sweep {
   std::string name;                          // Names the output folder output/<name>.
   std::string scene_path;                    // The base scene, resolved relative to the sweep file.
   std::string scene_text;                    // Its text (read once, so every flight sees the same scene).
+  // The command line's --set on the base scene (scene/scene_overrides.h), and the base scene's text with
+  // them applied: what every flight's scenes are built from (scene_text itself without overrides).
+  std::vector<SceneOverride> overrides;
+  std::string overrides_text;  // "KEY=VALUE\n" each, in order: their provenance (--resume compares it).
+  std::string scene_flown;
   Scene base;                                // The base scene as parsed.
   std::vector<SweepController> controllers;  // At least one.
   std::vector<SweepAxis> axes;
@@ -95,8 +101,12 @@ struct Sweep {
 // applied at its ends to the base scene and parsed). Throws InputError. Does not load plugins.
 // A relative scene: beside the sweep file, else (when installed_dir is given and the file is not
 // there) installed_dir/<scene>, as `run` falls back to the installed scenes.
-Sweep load_sweep(const std::string& path, const std::string& installed_dir = "");
-Sweep parse_sweep(const std::string& text, const std::string& path, const std::string& installed_dir = "");
+// overrides: set in the base scene (refused when an axis varies one of their values, or when the sweep
+// lists controllers and one sets controller.plugin).
+Sweep load_sweep(const std::string& path, const std::string& installed_dir = "",
+                 const std::vector<SceneOverride>& overrides = {});
+Sweep parse_sweep(const std::string& text, const std::string& path, const std::string& installed_dir = "",
+                  const std::vector<SceneOverride>& overrides = {});
 
 // The grid value k of count from `from` to `to`: from + k (to - from) / (count - 1) as the shortest
 // decimal within an ulp of it (0.02, not 0.019999999999999997); k = 0 and k = count - 1 give `from`
@@ -120,21 +130,6 @@ struct FlightScenes {
 // Throws InputError (naming the base scene) when the scene schema refuses the values of this flight,
 // e.g. a normal sample that gives a negative mass.
 FlightScenes make_flight(const Sweep& sweep, long index);
-
-// Sets one scalar key path (name(.name|[i])*) in a scene document to `value` (YAML text). Varying an
-// element of initial_state.theta_deg on a document that gives theta (rad) turns theta into theta_deg
-// first (and the other way round); a missing initial_state list starts as zeros. Throws
-// std::invalid_argument saying why the key cannot be set.
-void set_scene_key(YAML::Node root, const std::string& key, const std::string& value);
-
-// The one spelling of the scene value a key sets: list indices without leading zeros (o[00] is o[0]),
-// initial_state.theta_deg[i] as initial_state.theta[i], plant.vehicle.<q>_scale as plant.vehicle.<q>
-// (q: mass, kF, kM). Two keys set one value exactly when their canonical keys are equal. Throws
-// std::invalid_argument when the key is not a key path.
-std::string canonical_key(const std::string& key);
-
-// Shortest text that reads back to the same double.
-std::string shortest(double x);
 
 // What one flight measured (results.csv's columns after status).
 struct FlightMetrics {

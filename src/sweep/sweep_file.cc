@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "scene/scene_overrides.h"
 #include "scene/yaml_document.h"
 #include "scene/yaml_reader.h"
 #include "sweep/flight_scenes.h"
@@ -105,10 +106,33 @@ void read_scene(const SweepReader& r, const YAML::Node& root, const std::string&
   try {
     s->scene_text = read_yaml_file(s->scene_path, "scene file");
     s->base = parse_scene(s->scene_text, s->scene_path);
-    s->base.controller.plugin = plugin_relative_to(s->base.controller.plugin, s->scene_path);
   } catch (const InputError& e) {
     r.fail(root["scene"], "scene", "the base scene is refused: " + std::string(e.what()));
   }
+  // The overrides' own refusals name --set: they are the command line's, not the sweep file's.
+  s->scene_flown = apply_overrides(s->scene_text, s->scene_path, s->overrides);
+  if (!s->overrides.empty()) s->base = parse_scene(s->scene_flown, s->scene_path);
+  s->base.overrides = s->overrides;
+  s->base.controller.plugin = plugin_relative_to(s->base.controller.plugin, s->scene_path);
+}
+
+// --set against the sweep file: a value an axis varies is set in one place only, and a sweep that
+// lists its controllers takes none from the base scene.
+void check_overrides(const SweepReader& r, const YAML::Node& root, const YAML::Node& vary, const Sweep& s) {
+  for (size_t i = 0; i < s.axes.size(); ++i) {
+    const SweepAxis& a = s.axes[i];
+    if (a.plant()) continue;  // The plant's error, not the nominal value --set gives.
+    if (const SceneOverride* o = overlapping(s.overrides, a.canonical))
+      r.fail(vary[i]["key"], "vary[" + std::to_string(i) + "].key",
+             "'" + a.key + "' varies the scene value " + kSetOption + " " + o->key + "=" + o->value +
+                 " sets; give it in one place (drop the " + kSetOption + " or the axis)");
+  }
+  if (root["controllers"])
+    if (const SceneOverride* o = overlapping(s.overrides, "controller.plugin"))
+      throw InputError(kSetOption, o->key, 0, 0,
+                       "the sweep file " + s.path + " lists its controllers (controllers:, line " +
+                           std::to_string(root["controllers"].Mark().line + 1) +
+                           "), which replace the base scene's controller.plugin; list it there instead");
 }
 
 // controllers: plugin names or paths, each once; none given: the base scene's controller.
@@ -392,7 +416,8 @@ class SceneChecks {
 
 }  // namespace
 
-Sweep parse_sweep(const std::string& text, const std::string& path, const std::string& installed_dir) {
+Sweep parse_sweep(const std::string& text, const std::string& path, const std::string& installed_dir,
+                  const std::vector<SceneOverride>& overrides) {
   const SweepReader r(path);
   const YAML::Node root = load_yaml_document(text, path, "sweep file");
   if (root.IsNull()) throw InputError(path, "", 0, 0, "the sweep file is empty; see sweeps/roa_tilt.yaml");
@@ -400,12 +425,15 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const std::s
   Sweep s;
   s.path = path;
   s.text = text;
+  s.overrides = overrides;
+  for (const SceneOverride& o : overrides) s.overrides_text += o.key + "=" + o.value + "\n";
   read_name(r, root, &s);
   read_scene(r, root, installed_dir, &s);
   read_controllers(r, root, &s);
   const YAML::Node vary = read_vary(r, root, &s);
   read_plant(r, root, &s);
   read_success(r, root, &s);
+  check_overrides(r, root, vary, s);
   SceneChecks(r, root, vary, s).run();
   s.tracks = s.base.reference.moving() || s.success.on_tracking() ||
              std::any_of(s.axes.begin(), s.axes.end(),
@@ -413,8 +441,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const std::s
   return s;
 }
 
-Sweep load_sweep(const std::string& path, const std::string& installed_dir) {
-  return parse_sweep(read_yaml_file(path, "sweep file"), path, installed_dir);
+Sweep load_sweep(const std::string& path, const std::string& installed_dir,
+                 const std::vector<SceneOverride>& overrides) {
+  return parse_sweep(read_yaml_file(path, "sweep file"), path, installed_dir, overrides);
 }
 
 }  // namespace hummingbird

@@ -23,6 +23,9 @@ struct SweepRequest {
   bool force = false;             // Write beside files an earlier sweep did not write.
   std::string plugin_dir;         // Where plugins are looked for first (the CLI: its executable's folder).
   std::string data_dir;           // Installed scenes, for a scene: that is not there; "" for none.
+  // --set KEY=VALUE overrides of the base scene (scene/scene_overrides.h); part of the fingerprint a
+  // --resume must match, and of sweep.json.
+  std::vector<std::string> set;
   bool announce_size = true;      // A note before the flights: how much flights/ may take.
   // Fly in a child process this one watches, so a plugin that ends the process (exit, abort, a fatal
   // signal, SIGKILL) only costs its flight. Forks: only for a caller that ends when run_sweep returns

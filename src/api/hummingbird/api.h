@@ -31,6 +31,7 @@
 #include "render/media.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
+#include "scene/scene_overrides.h"
 #include "sweep/sweep_job.h"
 
 namespace hummingbird::api {
@@ -49,9 +50,11 @@ class SceneFile {
   static SceneFile load(const std::string& path);
   // The same from YAML text; path names it in messages and anchors a relative controller.plugin.
   static SceneFile parse(const std::string& yaml_text, const std::string& path);
-  // Sets one scalar key with the sweep file's key syntax (simulation.duration, initial_state.o[2],
-  // initial_state.theta_deg[1], controller.config.Q_diag[0], vehicle.m) to a YAML value, then checks
-  // the whole scene again. Throws InputError naming the file and the key; the scene is then unchanged.
+  // Sets one key with the sweep file's key syntax (simulation.duration, initial_state.o[2],
+  // initial_state.theta_deg[1], controller.config.Q_diag[0], vehicle.m) to a YAML value (a scalar, or
+  // a flow list or mapping that replaces the key's value: controller.config.Q=[1, 2, 3]), as the
+  // command line's --set does, then checks the whole scene again. scene().overrides records the edits.
+  // Throws InputError naming the file and the key; the scene is then unchanged.
   void set(const std::string& key, const std::string& yaml_value);
   void set(const std::string& key, double value);
   const Scene& scene() const { return scene_; }

@@ -1,15 +1,21 @@
-// Scene key paths, the sweep's way of naming one scene value (initial_state.theta_deg[1],
-// vehicle.inertia[2], plant.vehicle.mass_scale): parsing a path, its one canonical spelling, and
-// setting it in a scene document (set_scene_key), which the flights' scenes are built with.
-#include <yaml-cpp/yaml.h>
+// Scene key paths (scene_keys.h), the sweeps' and `--set`'s way of naming one scene value
+// (initial_state.theta_deg[1], vehicle.inertia[2], plant.vehicle.mass_scale): parsing a path, its one
+// canonical spelling, and setting it in a scene document (set_scene_key for a sweep's numbers,
+// set_scene_value for any YAML value), which the flights' and the overridden scenes are built with.
+#include "scene/scene_keys.h"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
-#include "sweep/sweep.h"
-
 namespace hummingbird {
+
+std::string shortest(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
 
 namespace {
 
@@ -95,11 +101,21 @@ bool is_theta_element(const std::vector<Segment>& segs) {
          (segs[1].name == "theta" || segs[1].name == "theta_deg") && segs[2].is_index;
 }
 
+bool is_whole_theta(const std::vector<Segment>& segs) {
+  return segs.size() == 2 && !segs[0].is_index && segs[0].name == "initial_state" && !segs[1].is_index &&
+         (segs[1].name == "theta" || segs[1].name == "theta_deg");
+}
+
 }  // namespace
+
+bool key_inside(const std::string& whole, const std::string& part) {
+  return part.size() > whole.size() && part.compare(0, whole.size(), whole) == 0 &&
+         (part[whole.size()] == '.' || part[whole.size()] == '[');
+}
 
 std::string canonical_key(const std::string& key) {
   std::vector<Segment> segs = parse_key(key);
-  if (is_theta_element(segs)) segs[1].name = "theta";
+  if (is_theta_element(segs) || is_whole_theta(segs)) segs[1].name = "theta";
   if (segs.size() == 3 && segs[0].name == "plant" && segs[1].name == "vehicle" && !segs[2].is_index)
     for (const char* q : {"mass", "kF", "kM"})
       if (segs[2].name == std::string(q) + "_scale") segs[2].name = q;
@@ -165,23 +181,25 @@ YAML::Node parent_of_leaf(YAML::Node root, const std::vector<Segment>& segs) {
 
 // The text an element of initial_state.theta / theta_deg is set to, as radians: the base's theta_deg
 // is turned into theta first, and a degree value into radians (segs then name theta).
-std::string theta_text(YAML::Node root, std::vector<Segment>& segs, const std::string& key,
-                       const std::string& value) {
+std::string theta_text(YAML::Node root, std::vector<Segment>& segs, const std::string& value) {
   theta_to_radians(root);
   if (segs[1].name != "theta_deg") return value;
   double deg;
   if (!YAML::convert<double>::decode(YAML::Node(value), deg))
-    throw std::invalid_argument(key + ": expected a number, got '" + value + "'");
+    throw std::invalid_argument("expected a number of degrees, got '" + value + "'");
   segs[1].name = "theta";
   return shortest(deg * (M_PI / 180));
 }
 
 }  // namespace
 
-void set_scene_key(YAML::Node root, const std::string& key, const std::string& value) {
-  std::vector<Segment> segs = parse_key(key);
+namespace {
+
+// Sets the key's last segment to `value` in the document (a scalar: text, already in radians for an
+// element of theta). scalar_only: a list or mapping there is refused (a sweep varies numbers).
+void set_leaf(YAML::Node root, std::vector<Segment>& segs, const std::string& key, const YAML::Node& value,
+              bool scalar_only) {
   if (!root.IsMap()) throw std::invalid_argument("the base scene is not a mapping");
-  const std::string text = is_theta_element(segs) ? theta_text(root, segs, key, value) : value;
   YAML::Node cur = parent_of_leaf(root, segs);
   const Segment& last = segs.back();
   const YAML::Node& ccur = cur;
@@ -189,14 +207,47 @@ void set_scene_key(YAML::Node root, const std::string& key, const std::string& v
     throw std::invalid_argument(join_path(segs, segs.size() - 1) + " is not a mapping");
   if (last.is_index) check_element(cur, segs, segs.size() - 1);
   const YAML::Node existing = last.is_index ? ccur[static_cast<size_t>(last.index)] : ccur[last.name];
-  if (existing.IsDefined() && (existing.IsMap() || existing.IsSequence()))
+  if (scalar_only && existing.IsDefined() && (existing.IsMap() || existing.IsSequence()))
     throw std::invalid_argument(
         key + " is a " + (existing.IsMap() ? "mapping" : "list") + ", not a number; vary one of its " +
         (existing.IsMap() ? "keys" : "elements") + (existing.IsSequence() ? " (" + key + "[0], ...)" : ""));
   if (!last.is_index)
-    cur[last.name] = text;
+    cur[last.name] = value;
   else
-    cur[static_cast<size_t>(last.index)] = text;
+    cur[static_cast<size_t>(last.index)] = value;
+}
+
+}  // namespace
+
+void set_scene_key(YAML::Node root, const std::string& key, const std::string& value) {
+  std::vector<Segment> segs = parse_key(key);
+  if (!root.IsMap()) throw std::invalid_argument("the base scene is not a mapping");
+  const std::string text = is_theta_element(segs) ? theta_text(root, segs, value) : value;
+  set_leaf(root, segs, key, YAML::Node(text), true);
+}
+
+void set_scene_value(YAML::Node root, const std::string& key, const std::string& yaml_value) {
+  std::vector<Segment> segs = parse_key(key);
+  if (!root.IsMap()) throw std::invalid_argument("the base scene is not a mapping");
+  YAML::Node value;
+  try {
+    value = YAML::Load(yaml_value);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("'" + yaml_value + "' is not a YAML value (" + e.msg +
+                                "); expected a number, a word, or a flow list or mapping such as [1, 2, 3]");
+  }
+  if (value.IsNull() && yaml_value.find_first_not_of(" \t") == std::string::npos)
+    throw std::invalid_argument("no value after '='; expected KEY=VALUE, e.g. simulation.duration=2");
+  if (value.IsScalar() || value.IsNull()) {
+    if (is_theta_element(segs)) value = YAML::Node(theta_text(root, segs, yaml_value));
+    set_leaf(root, segs, key, value, false);
+    return;
+  }
+  if (is_whole_theta(segs)) {  // theta and theta_deg are one value: the one given replaces the other.
+    YAML::Node init = root["initial_state"];
+    if (init.IsMap()) init.remove(segs[1].name == "theta" ? "theta_deg" : "theta");
+  }
+  set_leaf(root, segs, key, value, false);
 }
 
 }  // namespace hummingbird
