@@ -236,6 +236,16 @@ target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
 set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The man page and the bash completion, made from the program's own help text and scene schema
+# (`hummingbird --help`, each subcommand's --help, `hummingbird completion-keys`) by cmake/cli_docs.py.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hummingbird.1 ${PROJECT_BINARY_DIR}/hummingbird.bash
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cmake/cli_docs.py $<TARGET_FILE:hummingbird> ${PROJECT_BINARY_DIR}
+  DEPENDS hummingbird ${PROJECT_SOURCE_DIR}/cmake/cli_docs.py
+  COMMENT "Generating hummingbird.1 and the bash completion from the help text" VERBATIM)
+add_custom_target(hummingbird_cli_docs ALL DEPENDS ${PROJECT_BINARY_DIR}/hummingbird.1 ${PROJECT_BINARY_DIR}/hummingbird.bash)
+install(FILES ${PROJECT_BINARY_DIR}/hummingbird.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${PROJECT_BINARY_DIR}/hummingbird.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME hummingbird)
 # The shipped scenes: `hummingbird run scenes/hover.yaml` finds them from any folder (see find_scene).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/hummingbird)
 # The shipped sweeps: their scene: ../scenes/... finds the installed scenes beside them.

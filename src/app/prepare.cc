@@ -132,7 +132,12 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
       p->controller = guarded_create(*p->plugin, scene, args.command);
     } catch (const PluginLoadError& e) {
       if (const int code = stopped()) return code;
-      // create() refuses only its config: blame controller.config, at its line.
+      // create() refuses only its config: blame controller.config, at its line (or the --set of it,
+      // whose lines would be those of the edited text).
+      if (const SceneOverride* o = overlapping(scene.overrides, "controller.config")) {
+        std::cerr << who << kSetOption << ": " << o->key << ": " << e.what() << "\n";
+        return kExitBadInput;
+      }
       std::cerr << who << scene.path;
       if (scene.controller.config_line > 0) std::cerr << ":" << scene.controller.config_line;
       std::cerr << ": controller.config: " << e.what() << "\n";
