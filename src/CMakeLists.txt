@@ -67,7 +67,8 @@ target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING
 # Scene files: YAML -> validated Scene, with file/key/line in every error.
 add_library(hb_scene STATIC scene/scene.cc scene/scene_sections.cc scene/vehicle_reader.cc
   scene/scene_reader.cc scene/scene_error.cc scene/yaml_reader.cc scene/yaml_document.cc
-  scene/reference_reader.cc scene/reference_csv.cc)
+  scene/reference_reader.cc scene/reference_csv.cc scene/scene_keys.cc scene/scene_overrides.cc
+  scene/scene_schema.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
 target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
@@ -131,7 +132,7 @@ target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})
 
 # Sweeps: the sweep file, each flight's scenes (a pure function of the sweep and the flight index),
 # the metrics of a flight and the thread pool. Writes no files; hb_sweep_job does.
-add_library(hb_sweep STATIC sweep/sweep.cc sweep/sweep_file.cc sweep/scene_keys.cc sweep/flight_scenes.cc
+add_library(hb_sweep STATIC sweep/sweep.cc sweep/sweep_file.cc sweep/flight_scenes.cc
   sweep/flight_metrics.cc sweep/runner.cc)
 add_library(hummingbird::sweep ALIAS hb_sweep)
 target_link_libraries(hb_sweep PUBLIC hb_flight hb_scene hb_host yaml-cpp PRIVATE nlohmann_json::nlohmann_json
@@ -236,6 +237,16 @@ target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
 set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The man page and the bash completion, made from the program's own help text and scene schema
+# (`hummingbird --help`, each subcommand's --help, `hummingbird completion-keys`) by cmake/cli_docs.py.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hummingbird.1 ${PROJECT_BINARY_DIR}/hummingbird.bash
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cmake/cli_docs.py $<TARGET_FILE:hummingbird> ${PROJECT_BINARY_DIR}
+  DEPENDS hummingbird ${PROJECT_SOURCE_DIR}/cmake/cli_docs.py
+  COMMENT "Generating hummingbird.1 and the bash completion from the help text" VERBATIM)
+add_custom_target(hummingbird_cli_docs ALL DEPENDS ${PROJECT_BINARY_DIR}/hummingbird.1 ${PROJECT_BINARY_DIR}/hummingbird.bash)
+install(FILES ${PROJECT_BINARY_DIR}/hummingbird.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${PROJECT_BINARY_DIR}/hummingbird.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME hummingbird)
 # The shipped scenes: `hummingbird run scenes/hover.yaml` finds them from any folder (see find_scene).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/hummingbird)
 # The shipped sweeps: their scene: ../scenes/... finds the installed scenes beside them.
