@@ -79,7 +79,8 @@ py::object sweep(const py::object& sweep_in, int jobs, bool progress, const std:
   if (!controller.is_none())
     throw py::value_error("sweep(controller=...): a sweep flies controller plugins on threads of its own, so a "
                           "Python controller cannot be swept; loop over hummingbird.fly(scene.copy() with set(...)) "
-                          "instead (one flight at a time), or build the controller as a plugin (docs/plugins.md)");
+                          "instead (one flight at a time), or build the controller as a plugin "
+                          "(docs/controllers.md, \"Writing a controller\")");
   SweepRequest request;
   std::string temp;
   request.sweep = py::isinstance<py::dict>(sweep_in)
