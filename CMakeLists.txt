@@ -24,10 +24,16 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG: Simbody 3.7 ABI)" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
 set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
-# The other side of the same rule: against a Simbody built as Release (scripts/setup.sh
-# --release-simbody), whose StateImpl has the NDEBUG layout, every file is compiled with NDEBUG.
-option(HB_SIMBODY_NDEBUG "Simbody was built with NDEBUG (a Release build): compile with NDEBUG too" OFF)
-if(HB_SIMBODY_NDEBUG)
+# Which Simbody: the Release build (-O3, NDEBUG) that scripts/setup.sh makes once per machine in the
+# user's cache, when it is there, else Debian's package (built without NDEBUG), with a notice.
+# HB_SIMBODY=release insists on the first, =debian chooses the second on purpose.
+set(HB_SIMBODY auto CACHE STRING "Simbody to build against: auto, release (the cache's) or debian")
+set_property(CACHE HB_SIMBODY PROPERTY STRINGS auto release debian)
+include(cmake/simbody_choice.cmake)
+hb_choose_simbody()
+# The other side of the NDEBUG rule: against a Release Simbody, whose StateImpl has the NDEBUG
+# layout, every file is compiled with NDEBUG.
+if(HB_SIMBODY_IS_RELEASE)
   add_compile_definitions(NDEBUG)
 endif()
 
@@ -46,7 +52,7 @@ if(HB_SANITIZE)
   add_link_options(-fsanitize=${HB_SANITIZERS})
 endif()
 
-find_package(Simbody REQUIRED)
+find_package(Simbody REQUIRED PATHS "${HB_SIMBODY_CONFIG_DIR}" NO_DEFAULT_PATH)
 # Simbody's imported targets name the shared libblas.so and liblapack.so as their link interface.
 # Dropped here, so that nothing on a link line defines a BLAS or LAPACK routine before the static
 # reference archives do (see hb_simbody in src/); libSimTKmath.so still names liblapack.so.3 itself,
@@ -109,6 +115,11 @@ endif()
 
 # Warnings as errors on our own targets only.
 set(HB_WARNINGS -Wall -Wextra -Werror -Wno-unused-parameter)
+# Under -fsanitize GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s own std::regex and
+# std::function (false positives GCC documents for sanitizer builds): kept as warnings there.
+if(HB_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND HB_WARNINGS -Wno-error=maybe-uninitialized)
+endif()
 # Debian's hardening (what dpkg-buildflags gives every package) on everything built here: stack
 # protector, fortified libc calls (they need optimization: not in a Debug build), control-flow
 # protection, full RELRO with immediate binding. Not with the sanitizers or the fuzzer, whose

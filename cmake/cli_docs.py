@@ -14,7 +14,7 @@ import sys
 # CLI11 prints names and descriptions in two columns; a name too long for the first puts its
 # description on the next line, indented.
 OPTION = re.compile(r"^  (-\S+(?:,-\S+)*)(?: (\S+(?: \.\.\.)?))?(?:\s{2,}(.*))?$")
-POSITIONAL = re.compile(r"^  (\w+)(?: (\S+))?(?: (REQUIRED))?\s{2,}(.*)$")
+POSITIONAL = re.compile(r"^  (\w+)(?: (\S+(?: \.\.\.)?))?(?: (REQUIRED))?\s{2,}(.*)$")
 SUBCOMMAND = re.compile(r"^  (\S+)\s{2,}(.*)$")
 CONTINUED = re.compile(r"^\s{3,}(\S.*)$")
 
@@ -139,6 +139,8 @@ def completion_case(name, c):
     file_kind = "-f -X '!*.@(yaml|yml)'" if c["positionals"] else ""
     rest = ('mapfile -t COMPREPLY < <(compgen %s -- "$cur"; compgen -d -- "$cur")' % file_kind
             if file_kind else ":")
+    if c["positionals"] and all(p["kind"].startswith("DIR") for p in c["positionals"]):
+        rest = 'mapfile -t COMPREPLY < <(compgen -d -- "$cur")'  # Folders only (plot's).
     return ("    %s)\n      case $prev in\n%s\n      esac\n"
             '      if [[ $cur == -* ]]; then mapfile -t COMPREPLY < <(compgen -W "%s" -- "$cur"); else %s; fi ;;'
             % (name, "\n".join(arms) if arms else "        '') ;;", flags, rest))

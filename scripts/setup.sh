@@ -1,27 +1,34 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages Hummingbird builds and runs with, if any is missing.
-# Idempotent and quiet when everything is present; needs root (or sudo) only when it installs.
-# Each package and why it is here is listed in docs/dependencies.md.
+# Installs the Debian 12 packages Hummingbird builds and runs with, if any is missing, and builds
+# Simbody 3.7 as Release once per machine. Idempotent and quiet when everything is present; needs
+# root (or sudo) only when it installs. Each package and why it is here is listed in
+# docs/dependencies.md.
 #
-# scripts/setup.sh --release-simbody additionally builds Simbody 3.7 from Debian's own source package
-# (apt-get source simbody, with Debian's patches) as an optimized Release build (-O3, NDEBUG) into
-# .deps/simbody-3.7-release, for large sweeps; `scripts/build.sh --release-simbody` then builds the
-# project against it in build-fast/. The default build stays on Debian's libsimbody-dev.
-#
-# scripts/setup.sh --test also installs what only the tests need: OpenBLAS (libopenblas0), so that
-# tests/blas_test.sh can fly under both the reference BLAS/LAPACK and OpenBLAS and compare the bytes.
-# Debian then selects OpenBLAS for libblas.so.3 and liblapack.so.3 (as installing octave does), so
-# the rest of the suite runs under it too; Hummingbird's results do not depend on the choice. It also
-# installs SciPy and pytest for the Python module's example and test suite, and octave-control for the
-# Octave example. (liboctave-dev, installed always, brings octave and OpenBLAS with it.)
+# Simbody: Debian's libsimbody-dev is built without NDEBUG (its checks compiled in), which makes
+# every flight about twice as slow. This script therefore builds the same Simbody 3.7 from Debian's
+# own source package (apt-get source, Debian's patches applied) as Release (-O3, NDEBUG) into a
+# cache outside the clone, shared by every clone on the machine:
+#   ${HB_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/hummingbird}/simbody-<package version>-<compiler>
+# keyed by libsimbody-dev's version and the compiler, so a new clone (CI's too) reuses it and a new
+# compiler or Simbody gets its own. A plain `cmake -S . -B build` finds it there by itself (and
+# compiles with NDEBUG to match it); without it CMake uses Debian's package and says so.
+#   scripts/setup.sh --debian-simbody   skips that build, on purpose (Debian's package is then used).
+#   scripts/setup.sh --test             also installs what only the tests need: OpenBLAS (libopenblas0),
+#     so that tests/blas_test.sh can fly under both the reference BLAS/LAPACK and OpenBLAS and compare
+#     the bytes. Debian then selects OpenBLAS for libblas.so.3 and liblapack.so.3 (as installing octave
+#     does), so the rest of the suite runs under it too; Hummingbird's results do not depend on the
+#     choice. It also installs SciPy and pytest for the Python module's example and test suite, and
+#     octave-control for the Octave example. (liboctave-dev, installed always, brings octave and
+#     OpenBLAS with it.)
 set -euo pipefail
-release_simbody=0
+release_simbody=1
 test_packages=0
 for arg in "$@"; do
   case "$arg" in
-    --release-simbody) release_simbody=1 ;;
+    --release-simbody) ;;  # the default now; accepted so older instructions still work
+    --debian-simbody) release_simbody=0 ;;
     --test) test_packages=1 ;;
-    *) echo "setup: unknown option '$arg' (expected --release-simbody or --test)" >&2; exit 2 ;;
+    *) echo "setup: unknown option '$arg' (expected --test or --debian-simbody)" >&2; exit 2 ;;
   esac
 done
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -68,18 +75,26 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 [ "$release_simbody" -eq 1 ] || exit 0
 
-# --- Simbody 3.7 Release from Debian's source package ----------------------------------------------
-prefix="$root/.deps/simbody-3.7-release"
-if [ -f "$prefix/lib/cmake/simbody/SimbodyConfig.cmake" ] || [ -f "$prefix/lib/x86_64-linux-gnu/cmake/simbody/SimbodyConfig.cmake" ]; then
-  echo "setup: Simbody 3.7 Release is in $prefix" >&2
-  exit 0
-fi
+
+# --- Simbody 3.7 Release from Debian's source package, into the user's cache --------------------
+version=$(dpkg-query -W -f='${Version}' libsimbody-dev)
+cxx=${CXX:-c++}
+if "$cxx" --version 2>/dev/null | grep -qi clang; then compiler="clang-$("$cxx" -dumpversion)"
+else compiler="gcc-$("$cxx" -dumpfullversion)"; fi
+cache=${HB_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/hummingbird}
+prefix="$cache/simbody-$version-$compiler"
+[ -f "$prefix/hummingbird-build.txt" ] && exit 0
+mkdir -p "$cache"
+# One build at a time per cache (two clones set up at once): the second waits, then finds it done.
+exec 9>"$cache/.lock"
+flock 9
+[ -f "$prefix/hummingbird-build.txt" ] && exit 0
 start=$(date +%s)
-src="$root/.deps/src"
-mkdir -p "$src"
+work="$cache/build-simbody-$version-$compiler"
+rm -rf "$work" "$prefix"
+mkdir -p "$work/src"
 # apt-get source needs a deb-src entry for Debian's main archive; add one when none answers.
-if ! (cd "$src" && apt-get source --print-uris simbody >/dev/null 2>&1) ||
-   [ -z "$(cd "$src" && apt-get source --print-uris simbody 2>/dev/null | grep -m1 "simbody_")" ]; then
+if [ -z "$(cd "$work/src" && apt-get source --print-uris "simbody=$version" 2>/dev/null | grep -m1 "simbody_")" ]; then
   echo "setup: adding a deb-src entry for Debian's sources (/etc/apt/sources.list.d/hummingbird-deb-src.sources)" >&2
   codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
   printf 'Types: deb-src\nURIs: http://deb.debian.org/debian\nSuites: %s\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
@@ -88,21 +103,24 @@ if ! (cd "$src" && apt-get source --print-uris simbody >/dev/null 2>&1) ||
 fi
 dpkg-query -W -f='${Status}' dpkg-dev 2>/dev/null | grep -q "install ok installed" ||
   $SUDO apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends dpkg-dev >/dev/null
-if ! ls -d "$src"/simbody-3.7* >/dev/null 2>&1; then
-  echo "setup: fetching Debian's simbody source package (apt-get source simbody)" >&2
-  (cd "$src" && apt-get source -qq simbody >/dev/null 2>&1)
-fi
-tree=$(ls -d "$src"/simbody-3.7*/ | head -1)
-echo "setup: building Simbody 3.7 Release (-O3, NDEBUG) from $tree into $prefix; about 25 minutes on 2 cores" >&2
-log="$root/.deps/simbody-build.log"
-if ! { cmake -S "$tree" -B "$root/.deps/simbody-build" -DCMAKE_BUILD_TYPE=Release \
+echo "setup: fetching Debian's simbody $version source package (apt-get source simbody=$version)" >&2
+(cd "$work/src" && apt-get source -qq "simbody=$version" >/dev/null 2>&1)
+tree=$(ls -d "$work"/src/simbody-3.7*/ | head -1)
+echo "setup: building Simbody 3.7 Release (-O3, NDEBUG) once for this machine, into $prefix (about 4 minutes on 2 quiet cores)" >&2
+log="$cache/simbody-$version-$compiler.log"
+# hummingbird-build.txt is written last, and CMake and this script take the folder only with it:
+# an interrupted build is never taken for a finished one.
+if ! { cmake -S "$tree" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
          -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib -DBUILD_TESTING=OFF \
          -DBUILD_EXAMPLES=OFF -DBUILD_VISUALIZER=OFF -DINSTALL_DOCS=OFF \
          -DSIMBODY_VISUALIZER_INSTALL_DIR="$prefix/libexec/simbody" &&
-       cmake --build "$root/.deps/simbody-build" -j"$(nproc)" &&
-       cmake --install "$root/.deps/simbody-build"; } >"$log" 2>&1; then
+       cmake --build "$work/build" -j"$(nproc)" &&
+       cmake --install "$work/build"; } >"$log" 2>&1; then
   tail -40 "$log" >&2
-  echo "setup: the Simbody build failed; all of it is in $log" >&2
+  echo "setup: the Simbody build failed; all of it is in $log. scripts/setup.sh --debian-simbody skips it (slower flights)" >&2
   exit 1
 fi
-echo "setup: Simbody 3.7 Release installed in $prefix in $(( ($(date +%s) - start) / 60 )) min" >&2
+printf 'Simbody 3.7 Release (-O3, NDEBUG) from Debian source package simbody %s, compiler %s, built %s in %d s by scripts/setup.sh\n' \
+  "$version" "$compiler" "$(date -u +%FT%TZ)" $(( $(date +%s) - start )) >"$prefix/hummingbird-build.txt"
+rm -rf "$work"
+echo "setup: Simbody 3.7 Release installed in $prefix in $(( ($(date +%s) - start) / 60 )) min $(( ($(date +%s) - start) % 60 )) s" >&2

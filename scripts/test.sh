@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Set up, build, and run the whole test suite; exits non-zero when any test fails.
-#   1 the CTest suite on the Release build (build/)
-#   2 the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/),
+#   1 the CTest suite on the Release build (build/), against the Release Simbody that
+#     scripts/setup.sh builds once per machine into the user's cache (the default every user gets)
+#   2 the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/), against
+#     Debian's Simbody (the fallback, with Simbody's own checks compiled in),
 #     less the valgrind tests (valgrind and ASan do not mix) and the whole-sweep byte checks (blas,
 #     shipped_sweeps: minutes of flights that the Release stage has already compared), and crash_cli
 #     (its plugins crash on purpose, which UBSan reports and stops first, and its LD_PRELOAD disk-full
@@ -34,7 +36,7 @@ if [ "${1:-}" = "--quick" ]; then
 fi
 
 stage_start "sanitizers: build and tests under AddressSanitizer + UndefinedBehaviorSanitizer"
-cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Release -DHB_SANITIZE=ON >/dev/null
+cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Release -DHB_SANITIZE=ON -DHB_SIMBODY=debian >/dev/null
 cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
 (cd "$root/build-asan" &&
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \

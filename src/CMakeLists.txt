@@ -59,7 +59,7 @@ endif()
 add_library(hb_provenance STATIC provenance/provenance.cc provenance/sha256.cc)
 add_library(hummingbird::provenance ALIAS hb_provenance)
 target_include_directories(hb_provenance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE hb_simbody ${CMAKE_DL_LIBS})
+target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE hb_simbody hb_blas_threads ${CMAKE_DL_LIBS})
 target_compile_options(hb_provenance PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING}"
   HB_DESIGNS_LINKAGE="${HB_DESIGNS_LINKAGE}")
@@ -68,7 +68,7 @@ target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING
 add_library(hb_scene STATIC scene/scene.cc scene/scene_sections.cc scene/vehicle_reader.cc
   scene/scene_reader.cc scene/scene_error.cc scene/yaml_reader.cc scene/yaml_document.cc
   scene/reference_reader.cc scene/reference_csv.cc scene/scene_keys.cc scene/scene_overrides.cc
-  scene/scene_schema.cc)
+  scene/scene_schema.cc scene/scene_quantities.cc)
 add_library(hummingbird::scene ALIAS hb_scene)
 target_link_libraries(hb_scene PUBLIC hb_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(hb_scene PRIVATE ${HB_WARNINGS})
@@ -149,12 +149,19 @@ if(MPI_C_FOUND)
   target_compile_definitions(hb_cluster PRIVATE HB_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 endif()
 
+# BLAS on one thread (platform/blas_threads.h): the executable's pre-init environment, and a guard a
+# sweep holds in processes whose main() is not ours (Python, Octave).
+add_library(hb_blas_threads STATIC platform/blas_threads.cc)
+target_include_directories(hb_blas_threads PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(hb_blas_threads PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(hb_blas_threads PRIVATE ${HB_WARNINGS})
+
 # Processes and descriptors: child processes without a shell (ffmpeg, gnuplot), a fork-watched child
 # for a run or a sweep flight, descriptors 0-2. Used by the CLI, and by figures and media for their
 # child programs; never by a room that flies.
 add_library(hb_platform STATIC platform/child_process.cc platform/progress_bar.cc platform/signals.cc
   platform/std_streams.cc platform/supervise.cc)
-target_link_libraries(hb_platform PUBLIC hb_flight)
+target_link_libraries(hb_platform PUBLIC hb_flight hb_blas_threads)
 target_compile_options(hb_platform PRIVATE ${HB_WARNINGS})
 
 # The output folder (transaction, lock, manifest) and the files written into it: state.csv,
@@ -166,8 +173,10 @@ target_compile_options(hb_output PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_output PRIVATE HB_VERSION="${HB_VERSION_STRING}")
 
 # Every figure: the gnuplot runner, a run's six plots, the comparator's error plot, a sweep's maps.
-add_library(hb_figures STATIC figures/gnuplot.cc figures/plots.cc figures/sweep_plots.cc figures/sweep_axes.cc)
-target_link_libraries(hb_figures PUBLIC hb_sweep hb_output PRIVATE hb_platform)
+add_library(hb_figures STATIC figures/gnuplot.cc figures/plots.cc figures/sweep_plots.cc figures/sweep_axes.cc
+  figures/sweep_sets.cc figures/sweep_maps.cc figures/sweep_curves.cc figures/sweep_overlay.cc
+  figures/overlay_plots.cc)
+target_link_libraries(hb_figures PUBLIC hb_sweep hb_output PRIVATE hb_platform Threads::Threads)
 target_compile_options(hb_figures PRIVATE ${HB_WARNINGS})
 
 # Frames and movie: the recorded frame states drawn by the render module, PNG-encoded on a worker
@@ -194,6 +203,7 @@ add_library(hb_sweep_job STATIC
   sweep/job_input.cc
   sweep/job_output.cc
   sweep/results.cc
+  sweep/flight_tape.cc
   sweep/pool.cc
   sweep/dispatcher.cc
   sweep/outbox.cc
@@ -205,7 +215,7 @@ target_compile_options(hb_sweep_job PRIVATE ${HB_WARNINGS})
 
 # libhummingbird's C++ API (api/hummingbird/api.h): what the command line, Python and Octave share.
 add_library(hb_api STATIC api/scene_file.cc api/fly.cc api/write.cc api/analyze_compare.cc api/sweep.cc
-  api/read_flight.cc)
+  api/read_flight.cc api/plot.cc)
 add_library(hummingbird::api ALIAS hb_api)
 target_include_directories(hb_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/api>)
 target_link_libraries(hb_api PUBLIC hb_flight hb_sweep hb_analysis hb_comparator hb_media hb_figures hb_output
@@ -213,12 +223,13 @@ target_link_libraries(hb_api PUBLIC hb_flight hb_sweep hb_analysis hb_comparator
 target_compile_options(hb_api PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_api PRIVATE HB_BUILD_DIR="${PROJECT_BINARY_DIR}" HB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The application: run / analyze / compare / plugins / sweep.
+# The application: run / analyze / compare / plugins / sweep / plot.
 add_library(hb_app STATIC
   app/analyze.cc
   app/compare.cc
   app/plugins.cc
   app/prepare.cc
+  app/plot.cc
   app/run.cc
   app/sweep.cc)
 add_library(hummingbird::app ALIAS hb_app)

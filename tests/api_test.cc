@@ -47,7 +47,7 @@ TEST(Api, HoverFlightWritesTheCommandLinesBytes) {
   ASSERT_TRUE(flight.result.ok()) << flight.result.message;
   EXPECT_EQ(flight.controller, "lqr_hover");
   EXPECT_EQ(static_cast<long>(flight.result.trajectory.size()), file.scene().simulation.samples());
-  EXPECT_TRUE(flight.target.reached);
+  EXPECT_TRUE(flight.report.target.reached);
   TempDir dir;
   const api::Written w = api::write_flight(flight, dir.path.string());
   EXPECT_EQ(w.frames, 0);
@@ -105,6 +105,32 @@ TEST(Api, ReadFlightIsTheWrittenFlightToTheBit) {
   EXPECT_EQ(f.sigma, arrays.sigma());
   EXPECT_EQ(f.summary["status"], "completed");
   EXPECT_EQ(f.summary["controller"], "lqr_hover");
+}
+
+// state.csv's columns after ubar4 come back by name: a circle's reference (o_des, v_des, yaw_des), as
+// `hummingbird plot` draws its dashed desired path from them; hover has none.
+TEST(Api, ReadFlightGivesTheColumnsAfterUbarByName) {
+  api::SceneFile file = api::SceneFile::load(api::shipped("scenes/circle.yaml"));
+  file.set("simulation.duration", 0.5);
+  TempDir dir;
+  api::write_flight(api::fly(file.scene()), dir.path.string());
+  const api::FlightFiles f = api::read_flight(dir.path.string());
+  EXPECT_EQ(f.extra_columns, (std::vector<std::string>{"o_des1", "o_des2", "o_des3", "v_des1", "v_des2", "v_des3",
+                                                       "yaw_des"}));
+  ASSERT_EQ(f.extra.rows(), f.t.size());
+  ASSERT_EQ(f.extra.cols(), 7);
+  // At t = 0.25 s (row 25) the circle is at (cos phi, sin phi, -1), phi = 2 pi 0.25 / 6.
+  const double phi = 2 * M_PI * 0.25 / 6;
+  EXPECT_NEAR(f.extra(25, 0), std::cos(phi), 1e-12);
+  EXPECT_NEAR(f.extra(25, 1), std::sin(phi), 1e-12);
+  EXPECT_EQ(f.extra(25, 2), -1);
+  TempDir hover;
+  file = api::SceneFile::load(hover_path());
+  file.set("simulation.duration", 0.1);
+  api::write_flight(api::fly(file.scene()), hover.path.string());
+  const api::FlightFiles h = api::read_flight(hover.path.string());
+  EXPECT_TRUE(h.extra_columns.empty());
+  EXPECT_EQ(h.extra.cols(), 0);
 }
 
 // A folder Hummingbird did not write is refused, naming the file and line.
@@ -165,10 +191,10 @@ TEST(Api, FlightWithoutSamplesKeepsNoneAndReportsTheSameTarget) {
   EXPECT_EQ(lean.result.saturation_fraction, kept.result.saturation_fraction);
   const TargetReport from_all = target_report(file.scene(), kept.result);
   ASSERT_TRUE(from_all.reached);
-  EXPECT_EQ(lean.target.settle_time, from_all.settle_time);
-  EXPECT_EQ(kept.target.settle_time, from_all.settle_time);
-  EXPECT_EQ(lean.target.final_position_error, from_all.final_position_error);
-  EXPECT_EQ(lean.target.final_attitude_error, from_all.final_attitude_error);
+  EXPECT_EQ(lean.report.target.settle_time, from_all.settle_time);
+  EXPECT_EQ(kept.report.target.settle_time, from_all.settle_time);
+  EXPECT_EQ(lean.report.target.final_position_error, from_all.final_position_error);
+  EXPECT_EQ(lean.report.target.final_attitude_error, from_all.final_attitude_error);
   EXPECT_EQ(arrays.x().row(1000).transpose(), kept.result.trajectory.back().x);
   TempDir dir;
   EXPECT_THROW(api::write_flight(lean, dir.path.string()), OutputError);
@@ -182,8 +208,8 @@ TEST(Api, TargetTrackerMatchesTheTrajectoryScan) {
     file.set("initial_state.theta_deg[1]", tilt);
     const api::Flight f = api::fly(file.scene());
     const TargetReport scan = target_report(file.scene(), f.result);
-    EXPECT_EQ(f.target.settle_time, scan.settle_time) << tilt;
-    EXPECT_EQ(f.target.reached, scan.reached) << tilt;
+    EXPECT_EQ(f.report.target.settle_time, scan.settle_time) << tilt;
+    EXPECT_EQ(f.report.target.reached, scan.reached) << tilt;
   }
 }
 

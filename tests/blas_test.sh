@@ -11,12 +11,8 @@ build=$(cd "$1" && pwd); src=$(cd "$2" && pwd)
 hb=$build/hummingbird
 tmp=$(mktemp -d); trap '[ -n "${HB_KEEP_TMP:-}" ] || rm -rf "$tmp"' EXIT
 . "$src/tests/cli_lib.sh"
-lib=/usr/lib/$(gcc -print-multiarch)
-declare -A dirs=([reference]="$lib/blas:$lib/lapack" [openblas]="$lib/openblas-pthread")
-for d in "$lib/blas" "$lib/lapack" "$lib/openblas-pthread"; do
-  [ -e "$d/libblas.so.3" ] || [ -e "$d/liblapack.so.3" ] ||
-    { echo "FAIL: $d has no libblas.so.3 or liblapack.so.3 (scripts/setup.sh --test installs libopenblas0)"; exit 1; }
-done
+lib=$blas_lib
+blas_dirs_present || exit 1
 
 # A sweep of 8 short flights over tilt and mass, so the plant changes and the design does not.
 cat >"$tmp/small.yaml" <<YAML
@@ -32,7 +28,7 @@ YAML
 
 fly() {  # NAME: every flight of the test with that BLAS forced, into $tmp/NAME
   local name=$1 out=$tmp/$1
-  export LD_LIBRARY_PATH=${dirs[$name]}
+  export LD_LIBRARY_PATH=$(blas_path "$name")
   expect_status 0 "$name hover" -- "$hb" run "$src/scenes/hover.yaml" --out "$out/hover" --no-frames --no-movie --no-plots --quiet
   expect_status 0 "$name windy" -- "$hb" run "$src/scenes/windy.yaml" --out "$out/windy" --no-frames --no-movie --no-plots --quiet
   expect_status 0 "$name sweep" -- "$hb" sweep "$tmp/small.yaml" --jobs 2 --out "$out/sweep" --keep none --quiet

@@ -26,3 +26,16 @@ whole_rows() {
   awk -F, 'NR==1{n=NF} NF!=n{exit 1}' "$2" && [ "$(tail -c1 "$2" | od -An -c | tr -d ' ')" = '\n' ] \
     && ok || fail "$1: $2 has a partial row"
 }
+
+# The BLAS/LAPACK folders of Debian's two choices, to force one with LD_LIBRARY_PATH (blas, cores).
+blas_lib=/usr/lib/$(gcc -print-multiarch)
+# blas_path reference|openblas: the LD_LIBRARY_PATH that makes the loader take that BLAS and LAPACK.
+blas_path() { case $1 in reference) echo "$blas_lib/blas:$blas_lib/lapack" ;; openblas) echo "$blas_lib/openblas-pthread" ;; esac; }
+# blas_dirs_present: both are installed, or a FAIL line saying what installs them.
+blas_dirs_present() {
+  local d
+  for d in "$blas_lib/blas" "$blas_lib/lapack" "$blas_lib/openblas-pthread"; do
+    [ -e "$d/libblas.so.3" ] || [ -e "$d/liblapack.so.3" ] ||
+      { echo "FAIL: $d has no libblas.so.3 or liblapack.so.3 (scripts/setup.sh --test installs libopenblas0)"; return 1; }
+  done
+}

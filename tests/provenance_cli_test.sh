@@ -86,7 +86,7 @@ expect_eq "compare: plugin sha256" "$(json "$c" 'd["provenance"]["plugins"][0]["
 expect_eq "compare: BLAS" "$(json "$c" 'd["provenance"]["numeric_environment"]["blas"]')" "$blas_now"
 
 # --- A sweep records its inputs and plugins; each kept flight its own plugin -------------------------
-printf 'name: base\nsimulation: {duration: 1, dt: 0.01}\n' >"$tmp/base.yaml"
+printf 'name: base\nsimulation: {duration: 8, dt: 0.01}\n' >"$tmp/base.yaml"
 cat >"$tmp/grid.yaml" <<'YAML'
 name: grid
 scene: base.yaml
@@ -177,7 +177,7 @@ if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
   chmod +x "$tmp/rank.sh"
   sed 's/count: 4}/count: 3}/' "$tmp/grid.yaml" >"$tmp/grid2.yaml"
   mkdir -p "$tmp/b"; cp "$tmp/grid.yaml" "$tmp/b/grid.yaml"
-  printf 'name: base\nsimulation: {duration: 1.5, dt: 0.01}\n' >"$tmp/b/base.yaml"
+  printf 'name: base\nsimulation: {duration: 8.5, dt: 0.01}\n' >"$tmp/b/base.yaml"
   # ranks NAME MESSAGE -- RANK1-COMMAND...: rank 0 flies grid.yaml, rank 1 the command; each rank exits 2
   # (mpirun told not to end the job at the first non-zero exit, so every rank's own status is seen).
   ranks() {

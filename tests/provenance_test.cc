@@ -100,6 +100,10 @@ TEST(NumericEnvironment, NamesTheLoadedLibrariesByTheirRealFiles) {
 #else
   EXPECT_FALSE(n.simbody.program_ndebug);
 #endif
+  // The NDEBUG pitfall, as CMake's choice of Simbody must keep it: NDEBUG exactly against a Release
+  // Simbody (and its origin says which one was loaded).
+  EXPECT_EQ(n.simbody.build == "release", n.simbody.program_ndebug) << n.simbody.library;
+  EXPECT_EQ(n.simbody.origin == "Release build by scripts/setup.sh", n.simbody.program_ndebug) << n.simbody.library;
 }
 
 Provenance sample() {

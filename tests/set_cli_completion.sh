@@ -17,7 +17,11 @@ expect_completions() {
 bash -c '. "$1"; complete -p hummingbird' _ "$completion" | grep -qx 'complete -F _hummingbird hummingbird' && ok \
   || fail "complete -p hummingbird: $(bash -c '. "$1"; complete -p hummingbird' _ "$completion" 2>&1)"
 expect_completions command "run" hummingbird r
-expect_completions commands "--help --version analyze compare plugins run sweep" hummingbird ''
+expect_completions commands "--help --version analyze compare plot plugins run sweep" hummingbird ''
+expect_completions plot_options "--force --help --labels --out" hummingbird plot out/a --
+# plot's folders: folders only (no scene files).
+mkdir -p "$tmp/comp/run_a" && touch "$tmp/comp/run_b.yaml"
+expect_completions plot_folders "$tmp/comp/run_a" hummingbird plot "$tmp/comp/run_"
 expect_completions set_keys "initial_state initial_state.o initial_state.theta initial_state.theta_deg initial_state.v initial_state.w" \
   hummingbird run scenes/hover.yaml --set initial_st
 expect_completions sweep_set "reference.circle reference.circle.center reference.circle.period reference.circle.phase reference.circle.radius" \
@@ -47,7 +51,7 @@ else
   sed -e 's/\\-/-/g' -e 's/\\f[BIR]//g' "$page" >"$tmp/man.txt"
 fi
 subs=$("$hb" --help | awk '/^Subcommands:/ {on = 1; next} on && NF {print $1}')
-[ "$(echo "$subs" | wc -l)" -eq 5 ] && ok || fail "hummingbird --help lists: $subs"
+[ "$(echo "$subs" | wc -l)" -eq 6 ] && ok || fail "hummingbird --help lists: $subs"
 for sub in $subs; do
   grep -qE "^ +$sub\$" "$tmp/man.txt" && ok || fail "the man page has no section for $sub"
   for opt in $("$hb" "$sub" --help | grep -oE '^  (-[a-z],)?--[a-z-]+' | sed 's/.*,//'); do

@@ -56,7 +56,7 @@ printf 'simulation: {duration: 5000}\n' >"$tmp/long.yaml"
 printf 'simulation: {duration: 60}\noutput: {width: 640, height: 360}\n' >"$tmp/frames.yaml"
 printf 'name: two\nscene: %s\nvary:\n  - key: initial_state.theta_deg[2]\n    grid: {from: -10, to: 10, count: 2}\n' \
   "$hover" >"$tmp/two.yaml"
-printf 'name: many\nscene: %s\nvary:\n  - key: initial_state.theta_deg[2]\n    grid: {from: -10, to: 10, count: 40}\n' \
+printf 'name: many\nscene: %s\nvary:\n  - key: initial_state.theta_deg[2]\n    grid: {from: -10, to: 10, count: 120}\n' \
   "$hover" >"$tmp/many.yaml"
 
 # --- 1. Closed standard descriptors --------------------------------------------------------------------
@@ -173,8 +173,8 @@ if wait_for "nohup sweep" "rows_at_least nohup journal.csv 4"; then
 fi
 wait $pid; got=$?
 [ $got -eq 0 ] && ok || fail "nohup sweep after SIGHUP: exit $got: $(cat "$tmp/nohup_err")"
-[ "${done_at_hup:-40}" -lt 40 ] && ok || fail "nohup sweep: SIGHUP came after the last flight"
-grep -q '"status": "completed"' "$tmp/nohup/sweep.json" && [ "$(wc -l <"$tmp/nohup/results.csv")" -eq 41 ] && ok \
+[ "${done_at_hup:-120}" -lt 120 ] && ok || fail "nohup sweep: SIGHUP came after the last flight"
+grep -q '"status": "completed"' "$tmp/nohup/sweep.json" && [ "$(wc -l <"$tmp/nohup/results.csv")" -eq 121 ] && ok \
   || fail "nohup sweep after SIGHUP: not completed"
 # SigIgn bit 0 is SIGHUP.
 [ -f "$HB_FAKE_IGN" ] && [ $((0x$(awk '{print $2}' "$HB_FAKE_IGN") & 1)) -eq 1 ] && ok \
@@ -245,7 +245,7 @@ for sig in INT TERM HUP; do
   for d in flight render encode plot; do
     grep -q '"status": "interrupted"' "$tmp/s_$d$sig/summary.json" && ok || fail "stop $d (SIG$sig): summary.json not interrupted"
   done
-  stop_at "sweep, flights" $sig "after [0-9]+ of 40 flights" "rows_at_least s_sweep$sig journal.csv 4" \
+  stop_at "sweep, flights" $sig "after [0-9]+ of 120 flights" "rows_at_least s_sweep$sig journal.csv 4" \
     "$hb" sweep "$tmp/many.yaml" --out "$tmp/s_sweep$sig" --jobs 1 --quiet
   grep -q '"status": "interrupted"' "$tmp/s_sweep$sig/sweep.json" && ok || fail "stop sweep (SIG$sig): sweep.json not interrupted"
   stop_at "sweep, plotting" $sig "while plotting" '[ -s "$HB_FAKE_PIDS" ]' \
@@ -282,7 +282,7 @@ if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
         || fail "mpirun $name, SIG$sig: the message does not say mpirun's SIGTERM and /$stage/: $(cat "$tmp/mpi_err")"
       grep -q "SIGINT)\|SIGHUP)" "$tmp/mpi_err" && fail "mpirun $name, SIG$sig: names a signal the ranks never got" || ok
     }
-    mpi_stop "sweep, flights" "after [0-9]+ of 40 flights" "rows_at_least m_sweep$sig journal.csv 4" \
+    mpi_stop "sweep, flights" "after [0-9]+ of 120 flights" "rows_at_least m_sweep$sig journal.csv 4" \
       "$hb" sweep "$tmp/many.yaml" --out "$tmp/m_sweep$sig" --jobs 1 --quiet
     grep -q '"status": "interrupted"' "$tmp/m_sweep$sig/sweep.json" && ok || fail "mpirun SIG$sig: sweep.json not interrupted"
     whole_rows "mpirun SIG$sig" "$tmp/m_sweep$sig/results.csv"

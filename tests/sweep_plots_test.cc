@@ -9,6 +9,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <set>
+
+#include "output/picture_files.h"
 
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb_image.h>
@@ -57,6 +61,15 @@ long pixels_near(const std::string& png, unsigned rgb) {
   return count;
 }
 
+// Every cbrange of a script, in order.
+std::vector<std::string> cbranges(const std::string& gp) {
+  std::vector<std::string> out;
+  const std::regex re("set cbrange \\[([^\\]]*)\\]");
+  for (auto it = std::sregex_iterator(gp.begin(), gp.end(), re); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
 // If this fails, a tracking sweep's map colours its successes by something other than the tracking
 // RMS (results.csv's column 14 here), its colour box does not say so or spans other values, or the
 // RMS numbers are not written in the cells.
@@ -72,8 +85,8 @@ TEST(SweepPlots, TrackingSweepColoursSuccessesByTrackingRms) {
   EXPECT_NE(gp.find("set cbrange [0.01:0.04]"), std::string::npos);
   EXPECT_NE(gp.find(":($14) with boxxyerror fs solid 1.0 noborder lc palette"), std::string::npos);
   EXPECT_NE(gp.find("sprintf('%.1f', 100 * $14)) with labels boxed"), std::string::npos);
-  EXPECT_NE(gp.find("set xlabel \"reference.circle.period (s)\""), std::string::npos);
-  EXPECT_NE(gp.find("set ylabel \"wind.velocity[0] (m/s)\""), std::string::npos);
+  EXPECT_NE(gp.find("set xlabel 'circle period T (s)'"), std::string::npos);
+  EXPECT_NE(gp.find("set ylabel 'wind v_{1} (m/s)'"), std::string::npos);
 
   const PlotResult r = write_sweep_plots(sweep, {"se3_tracking"}, dir);
   ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
@@ -118,6 +131,139 @@ TEST(SweepPlots, SweepWithoutTrackingKeepsTheSettleTime) {
   // The tracking sweep's results read as this sweep's: refused (one column too many).
   std::ofstream(dir + "/results.csv") << kTrackingResults;
   EXPECT_TRUE(sweep_plots_script(sweep, {"lqr_hover"}, dir).empty());
+  fs::remove_all(dir);
+}
+
+// Two controllers of a 2 x 2 grid of initial roll and pitch: lqr_hover settles in 1.5 to 2.5 s, pd_hover
+// in 3 to 8 s (and diverges once, crashes once).
+Sweep two_controller_sweep() {
+  return parse_sweep(
+      "name: two\nscene: ../scenes/hover.yaml\ncontrollers: [lqr_hover, pd_hover]\nvary:\n"
+      "  - key: initial_state.theta_deg[2]\n    grid: {from: 0, to: 10, count: 2}\n"
+      "  - key: initial_state.theta_deg[1]\n    grid: {from: 0, to: 10, count: 2}\n",
+      std::string(HB_SOURCE_DIR) + "/sweeps/two.yaml");
+}
+const char* kTwoResults =
+    "index,controller,initial_state.theta_deg[2],initial_state.theta_deg[1],status,verdict,success,"
+    "settle_time,final_position_error,final_angle_error,max_tilt,peak_sigma,saturation_fraction,"
+    "integrator_steps\n"
+    "0,lqr_hover,0,0,completed,success,1,1.5,0,0,0.1,400,0,100\n"
+    "1,lqr_hover,0,10,completed,success,1,2.5,0,0,0.1,400,0,100\n"
+    "2,lqr_hover,10,0,completed,success,1,2,0,0,0.1,400,0,100\n"
+    "3,lqr_hover,10,10,completed,near_miss,0,,0.05,0,0.1,400,0,100\n"
+    "4,pd_hover,0,0,completed,success,1,3,0,0,0.1,400,0,100\n"
+    "5,pd_hover,0,10,completed,success,1,8,0,0,0.1,400,0,100\n"
+    "6,pd_hover,10,0,diverged,diverged,0,,,,,,,\n"
+    "7,pd_hover,10,10,crashed,crashed,0,,,,,,,\n";
+
+// If this fails, the controllers' maps of one sweep are drawn on scales of their own (lqr_hover's
+// 1.5 to 2.5 s against pd_hover's 3 to 8 s), so two maps side by side cannot be compared.
+TEST(SweepPlots, EveryControllersMapHasTheSameColourScale) {
+  const Sweep sweep = two_controller_sweep();
+  const std::string dir = temp_dir("scale");
+  std::ofstream(dir + "/results.csv") << kTwoResults;
+  const std::string gp = sweep_plots_script(sweep, {"lqr_hover", "pd_hover"}, dir);
+  ASSERT_FALSE(gp.empty());
+  const std::vector<std::string> ranges = cbranges(gp);
+  // Each controller's map as PNG and PDF, then the two side by side (a panel each), twice.
+  ASSERT_EQ(ranges.size(), 8u) << gp;
+  EXPECT_EQ(std::set<std::string>(ranges.begin(), ranges.end()), std::set<std::string>{"1.5:8"});
+  // The comparison can fail: one controller's own range is not the shared one.
+  EXPECT_EQ(cbranges(sweep_plots_script(sweep, {"lqr_hover"}, dir)).front(), "1.5:2.5");
+  fs::remove_all(dir);
+}
+
+// If this fails, a picture of the sweep is missing as PNG or as PDF (each controller's map and the
+// side-by-side roa.png), or one is not whole.
+TEST(SweepPlots, EveryMapIsWrittenAsPngAndPdf) {
+  const Sweep sweep = two_controller_sweep();
+  const std::vector<std::string> files = sweep_plot_files(sweep, {"lqr_hover", "pd_hover"});
+  EXPECT_EQ(files, (std::vector<std::string>{"plots/roa_lqr_hover.png", "plots/roa_lqr_hover.pdf",
+                                             "plots/roa_pd_hover.png", "plots/roa_pd_hover.pdf", "plots/roa.png",
+                                             "plots/roa.pdf"}));
+  const std::string dir = temp_dir("files");
+  std::ofstream(dir + "/results.csv") << kTwoResults;
+  const PlotResult r = write_sweep_plots(sweep, {"lqr_hover", "pd_hover"}, dir);
+  ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
+  for (const std::string& f : files) EXPECT_TRUE(picture_complete(dir + "/" + f)) << f;
+  fs::remove_all(dir);
+}
+
+// If this fails, sharing the pictures out among two gnuplot processes drawing at once (a sweep at
+// --jobs 2 or more) gives other pictures than one process does, or leaves one out.
+TEST(SweepPlots, TwoProcessesDrawTheSamePictures) {
+  const Sweep sweep = two_controller_sweep();
+  const std::vector<std::string> files = sweep_plot_files(sweep, {"lqr_hover", "pd_hover"});
+  std::string dirs[2];
+  for (int k = 0; k < 2; ++k) {
+    dirs[k] = temp_dir(k ? "two" : "one");
+    std::ofstream(dirs[k] + "/results.csv") << kTwoResults;
+    const PlotResult r = write_sweep_plots(sweep, {"lqr_hover", "pd_hover"}, dirs[k], k + 1);
+    ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
+  }
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const std::string& f : files) {
+    EXPECT_TRUE(picture_complete(dirs[1] + "/" + f)) << f;
+    // The PNGs carry no date, so they are the same bytes; a PDF records when it was made.
+    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".png") == 0) {
+      EXPECT_EQ(bytes(dirs[0] + "/" + f), bytes(dirs[1] + "/" + f)) << f;
+    }
+  }
+  for (const std::string& d : dirs) fs::remove_all(d);
+}
+
+// If this fails, an axis is labelled with its raw key rather than its quantity's name, symbol and
+// unit, or a legend does not say what a failure's shade means.
+TEST(SweepPlots, AxesCarryNamesSymbolsAndUnitsAndTheLegendSaysWhatEachShadeMeans) {
+  const Sweep sweep = two_controller_sweep();
+  const std::string dir = temp_dir("labels");
+  std::ofstream(dir + "/results.csv") << kTwoResults;
+  const std::string gp = sweep_plots_script(sweep, {"lqr_hover", "pd_hover"}, dir);
+  EXPECT_NE(gp.find("set xlabel 'initial roll θ_{3} (deg)'"), std::string::npos);
+  EXPECT_NE(gp.find("set ylabel 'initial pitch θ_{2} (deg)'"), std::string::npos);
+  EXPECT_EQ(gp.find("initial_state.theta_deg[2] (deg)"), std::string::npos);
+  for (const char* meaning : {"diverged: beyond the limits of |o|, |v| or |w|", "crashed: hit the ground",
+                              "near miss: missed the criterion by < 10×", "a cross: not a success"})
+    EXPECT_NE(gp.find(meaning), std::string::npos) << meaning;
+  EXPECT_NE(gp.find("set cblabel 'settle time (s) of a success'"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// If this fails, the one-axis figure's panels do not share their left and right edges (each set's
+// verdict strip and the measure panel below at fixed screen margins), so their x axes do not line up.
+TEST(SweepPlots, OneAxisPanelsLineUp) {
+  const Sweep sweep = parse_sweep(
+      "name: one\nscene: ../scenes/hover.yaml\ncontrollers: [lqr_hover, pd_hover]\nvary:\n"
+      "  - key: motors.time_constant\n    grid: {from: 0, to: 0.1, count: 2}\n",
+      std::string(HB_SOURCE_DIR) + "/sweeps/one.yaml");
+  const std::string dir = temp_dir("one");
+  std::ofstream(dir + "/results.csv")
+      << "index,controller,motors.time_constant,status,verdict,success,settle_time,final_position_error,"
+         "final_angle_error,max_tilt,peak_sigma,saturation_fraction,integrator_steps\n"
+         "0,lqr_hover,0,completed,success,1,1.5,0,0,0.1,400,0,100\n"
+         "1,lqr_hover,0.1,completed,far,0,,5,0,0.1,400,0,100\n"
+         "2,pd_hover,0,completed,success,1,2.5,0,0,0.1,400,0,100\n"
+         "3,pd_hover,0.1,diverged,diverged,0,,,,,,,\n";
+  const std::string gp = sweep_plots_script(sweep, {"lqr_hover", "pd_hover"}, dir);
+  EXPECT_NE(gp.find("set xlabel 'motor time constant τ (s)'"), std::string::npos);
+  for (const char* side : {"lmargin", "rmargin"}) {
+    std::set<std::string> at;
+    size_t panels = 0;
+    const std::regex re(std::string("set ") + side + " at screen ([0-9.]+)");
+    for (auto it = std::sregex_iterator(gp.begin(), gp.end(), re); it != std::sregex_iterator(); ++it, ++panels)
+      at.insert((*it)[1]);
+    // Two controllers' figures of 2 panels and the figure of both (3), each as PNG and PDF.
+    EXPECT_EQ(panels, 2u * (2 + 2 + 3)) << side;
+    EXPECT_EQ(at.size(), 1u) << side;
+  }
+  const PlotResult r = write_sweep_plots(sweep, {"lqr_hover", "pd_hover"}, dir);
+  ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
+  for (const std::string& f : sweep_plot_files(sweep, {"lqr_hover", "pd_hover"}))
+    EXPECT_TRUE(picture_complete(dir + "/" + f)) << f;
+  EXPECT_TRUE(fs::exists(dir + "/plots/sweep.pdf"));
   fs::remove_all(dir);
 }
 

@@ -13,12 +13,10 @@ namespace {
 // Hands every sample to each observer in turn, then reports progress.
 class Fanout : public RunObserver {
  public:
-  Fanout(const FlyOptions& options, FrameRecorder* frames, TargetTracker* target, TrackingTracker* tracking,
-         long total)
-      : options_(options), frames_(frames), target_(target), tracking_(tracking), total_(total) {}
+  Fanout(const FlyOptions& options, FrameRecorder* frames, SamplesTracker* samples, long total)
+      : options_(options), frames_(frames), samples_(samples), total_(total) {}
   void on_sample(const Sample& s) override {
-    target_->on_sample(s);
-    tracking_->on_sample(s);
+    samples_->on_sample(s);
     for (RunObserver* o : options_.observers) o->on_sample(s);
     ++done_;
     if (options_.progress) options_.progress(s.t, done_, total_);
@@ -32,8 +30,7 @@ class Fanout : public RunObserver {
  private:
   const FlyOptions& options_;
   FrameRecorder* frames_;
-  TargetTracker* target_;
-  TrackingTracker* tracking_;
+  SamplesTracker* samples_;
   long total_, done_ = 0;
 };
 
@@ -104,18 +101,18 @@ Flight fly(const Scene& scene, Controller& controller, const std::string& contro
   f.scene = scene;
   f.controller = controller_name;
   FrameRecorder recorder;
-  TargetTracker target(scene);
-  TrackingTracker tracking(scene.simulation.duration / 2);
-  Fanout fanout(options, options.frames ? &recorder : nullptr, &target, &tracking, scene.simulation.samples());
+  SamplesTracker samples(scene);
+  Fanout fanout(options, options.frames ? &recorder : nullptr, &samples, scene.simulation.samples());
   FlightOptions flight;
   flight.observer = &fanout;
   if (options.frames) flight.observe_times = FrameRecorder::frame_times(scene.simulation.duration, scene.output.fps);
   flight.stop = options.stop;
-  flight.on_stuck = options.on_stuck;
+  // The flight's thread is stuck inside the controller (or ending): the tracker is not changing.
+  if (options.on_stuck)
+    flight.on_stuck = [&](const RunResult& so_far) { options.on_stuck(so_far, samples.report(so_far)); };
   flight.keep_trajectory = options.keep_samples;
   f.result = simulate(scene, controller, flight);
-  f.target = target.report(f.result);
-  f.tracking = tracking.report();
+  f.report = samples.report(f.result);
   f.frames = recorder.frames();
   return f;
 }
@@ -128,9 +125,7 @@ Flight fly(const Scene& scene, const FlyOptions& options) {
 }
 
 nlohmann::json Flight::summary() const {
-  nlohmann::json j = summary_json(scene, controller, result);
-  j["target"] = target_json(target);
-  j["tracking"] = tracking_json(tracking);
+  nlohmann::json j = summary_json(scene, controller, result, report);
   std::vector<NamedFile> plugins;
   if (!plugin_path.empty()) plugins.push_back({controller, plugin_path});
   j["provenance"] = to_json(collect_provenance(plugins));

@@ -80,6 +80,17 @@ Eigen::MatrixXd block(const std::vector<std::vector<double>>& rows, int first, i
   return m;
 }
 
+// The names of state.csv's columns after ubar4 (its header was checked by rows_of).
+std::vector<std::string> extra_names(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::stringstream ss(header);
+  for (std::string name; std::getline(ss, name, ',');) names.push_back(name);
+  return names.size() > 25 ? std::vector<std::string>(names.begin() + 25, names.end()) : std::vector<std::string>{};
+}
+
 }  // namespace
 
 FlightFiles read_flight(const std::string& folder) {
@@ -95,6 +106,8 @@ FlightFiles read_flight(const std::string& folder) {
   f.u = block(rows, 13, 4);
   f.sigma = block(rows, 17, 4);
   f.ubar = block(rows, 21, 4);
+  f.extra_columns = extra_names(dir / "state.csv");
+  f.extra = block(rows, 25, static_cast<int>(f.extra_columns.size()));
   return f;
 }
 

@@ -59,4 +59,13 @@ struct SweepArgs {
 };
 int cmd_sweep(const SweepArgs& args, const std::string& exe_dir);
 
+struct PlotArgs {
+  std::vector<std::string> folders;  // Run folders, or sweep folders.
+  std::string out;                   // Default output/plot.
+  std::vector<std::string> labels;   // One per folder; default the folders' names.
+  bool force = false;
+};
+// `hummingbird plot`: api::plot (api/hummingbird/plot.h) and what it says printed.
+int cmd_plot(const PlotArgs& args);
+
 }  // namespace hummingbird

@@ -1,5 +1,5 @@
 // The `hummingbird` command: run a scene, analyze its hover LQR, compare Simbody with the hand-derived
-// ODE, sweep many flights, list plugins. Only wiring lives here; each subcommand is in its own file.
+// ODE, sweep many flights, draw output folders together, list plugins. Only wiring lives here; each subcommand is in its own file.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +12,7 @@
 
 #include "app/commands.h"
 #include "output/writers.h"
+#include "platform/blas_threads.h"
 #include "platform/signals.h"
 #include "platform/std_streams.h"
 #include "cluster/cluster.h"
@@ -82,7 +83,8 @@ struct Options {
   bool show_skipped = false;
   hummingbird::SweepArgs sweep;
   bool sweep_quiet = false;
-  CLI::App *r = nullptr, *a = nullptr, *c = nullptr, *sw = nullptr, *keys = nullptr;
+  hummingbird::PlotArgs plot;
+  CLI::App *r = nullptr, *a = nullptr, *c = nullptr, *sw = nullptr, *keys = nullptr, *pt = nullptr;
   CLI::Option* dur = nullptr;
 };
 
@@ -144,6 +146,19 @@ void add_plugins_sweep(CLI::App& app, Options& o) {
   sw->add_flag("--force", o.sweep.force, "write into a folder that holds other files (left untouched)");
 }
 
+void add_plot(CLI::App& app, Options& o) {
+  auto* pt = o.pt = app.add_subcommand(
+      "plot", "draw run folders' flights together, or sweep folders' curves and maps (PNG and PDF)");
+  pt->add_option("folders", o.plot.folders, "output folders of `run` (flights), or of `sweep`; all of one kind")
+      ->required()
+      ->type_name("DIR");
+  pt->add_option("--out", o.plot.out, "output folder (default output/plot)")->check(folder_name);
+  pt->add_option("--labels", o.plot.labels, "legend names, one per folder in order (default the folders' names)")
+      ->delimiter(',')
+      ->type_name("A,B,...");
+  pt->add_flag("--force", o.plot.force, "write into a folder that holds other files (left untouched)");
+}
+
 // The parsed subcommand, run; its exit status.
 int dispatch(Options& o, const std::string& dir, std::string& who) {
   using namespace hummingbird;
@@ -167,6 +182,7 @@ int dispatch(Options& o, const std::string& dir, std::string& who) {
     o.sweep.progress = !o.sweep_quiet;
     return checked_stdout(cmd_sweep(o.sweep, dir), who.c_str());
   }
+  if (o.pt->parsed()) return checked_stdout(cmd_plot(o.plot), "hummingbird plot");
   if (o.keys->parsed()) {
     for (const std::string& k : scene_key_paths()) std::printf("%s\n", k.c_str());
     return checked_stdout(kExitOk, "hummingbird completion-keys");
@@ -184,9 +200,9 @@ int main(int argc, char** argv) {
   // Stop requests are recorded from the first moment (unless inherited ignored); SIGPIPE never
   // kills the program.
   install_stop_handlers();
-  // BLAS inside the program stays single-threaded: an OpenBLAS worker spinning on another core halves
-  // a sweep's scaling (a user's explicit setting wins).
-  ::setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  // BLAS inside the program stays on one thread: a worker spinning on the other core takes it from a
+  // sweep's flights (a user's explicit OPENBLAS_NUM_THREADS wins).
+  single_threaded_blas();
   CLI::App app{"Hummingbird: a Simbody quadrotor simulator for AE483 Homework 2"};
   const std::string mpi = Cluster::library();
   app.set_version_flag("--version", std::string("hummingbird ") + version() +
@@ -196,6 +212,7 @@ int main(int argc, char** argv) {
   add_run(app, o);
   add_analyze_compare(app, o);
   add_plugins_sweep(app, o);
+  add_plot(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

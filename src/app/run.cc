@@ -76,7 +76,7 @@ class RunCommand {
   bool open_files();
   bool finish(nlohmann::json summary);
   int died_unseen(const ChildEnd& end);
-  [[noreturn]] void stuck(const RunResult& so_far);
+  [[noreturn]] void stuck(const RunResult& so_far, const SamplesReport& samples);
   void render_stage(const api::Flight& flight, AfterFlight* after);
   void plot_stage(AfterFlight* after);
   int report(const api::Flight& flight, AfterFlight& after);
@@ -155,8 +155,8 @@ int RunCommand::died_unseen(const ChildEnd& end) {
 // A controller stuck in update() (past its time limit, or after a stop request), or a plugin that
 // ends the process (host/plugin_fault.h): the summary is written from the watchdog's (or the
 // flight's) thread, the folder put in place, then the process ends.
-void RunCommand::stuck(const RunResult& so_far) {
-  nlohmann::json summary = summary_json(scene_, name_, so_far);
+void RunCommand::stuck(const RunResult& so_far, const SamplesReport& samples) {
+  nlohmann::json summary = summary_json(scene_, name_, so_far, samples);
   summary["stage"] = "flight";
   summary["message"] = so_far.signal ? so_far.message
                        : ended_the_process(so_far.message) ? "controller '" + name_ + "' " + so_far.message
@@ -208,10 +208,9 @@ int RunCommand::report(const api::Flight& flight, AfterFlight& after) {
   const std::string message = folder_.display(after.message);
   for (std::string& w : after.warnings) w = folder_.display(w);
   final_result.message = message;
-  nlohmann::json summary = summary_json(scene_, name_, final_result);
-  // The target as the flight left it: a failure to render or plot afterwards does not undo it.
-  summary["target"] = target_json(flight.target);
-  summary["tracking"] = tracking_json(flight.tracking);
+  // The target as the flight left it (flight.report): a failure to render or plot afterwards does
+  // not undo it.
+  nlohmann::json summary = summary_json(scene_, name_, final_result, flight.report);
   if (!after.stage.empty()) summary["stage"] = after.stage;
   summary["frames"] = after.media.frames_written;
   summary["movie"] = after.media.movie_written;
@@ -221,8 +220,9 @@ int RunCommand::report(const api::Flight& flight, AfterFlight& after) {
   if (!final_result.ok()) std::fprintf(stderr, "hummingbird run: %s\n", message.c_str());
   if (!finish(summary)) return kExitRunFailed;
 
-  std::printf("%s: %s with %s, %s; %zu samples in %.3f s wall\n", scene_.name.c_str(), to_string(after.outcome),
-              name_.c_str(), target_line(flight.target).c_str(), result.trajectory.size(), result.wall_time_s);
+  std::printf("%s: %s with %s, %s; %ld samples in %.3f s wall\n", scene_.name.c_str(),
+              to_string(after.outcome), name_.c_str(), target_line(flight.report.target).c_str(),
+              result.samples, result.wall_time_s);
   const char* s = shown_.c_str();
   std::printf("outputs: %s/state.csv, %s/summary.json", s, s);
   if (after.media.frames_written) std::printf(", %s/frames/ (%d frames)", s, after.media.frames_written);
@@ -251,7 +251,13 @@ int RunCommand::execute() {
   options.observers = {csv_.get()};
   if (measured_) options.observers.push_back(measured_.get());
   options.frames = render();
-  options.on_stuck = [this](const RunResult& so_far) { stuck(so_far); };
+  // Nothing is kept of the samples but what the outputs need: state.csv (and measured.csv) are
+  // written as they come, the plots read state.csv back, frames are taken at frame times and the
+  // summary's figures are flight.report's. Memory is flat in the flight's length.
+  options.keep_samples = false;
+  options.on_stuck = [this](const RunResult& so_far, const SamplesReport& samples) {
+    stuck(so_far, samples);
+  };
   const api::Flight flight = api::fly(scene_, controller_, name_, options);
   csv_.reset();
   measured_.reset();
@@ -265,7 +271,7 @@ int RunCommand::execute() {
   render_stage(flight, &after);
   plot_stage(&after);
   // A stop before the first sample was flown: nothing to show, so the previous results stay.
-  if (after.outcome == Outcome::kInterrupted && result.trajectory.empty()) {
+  if (after.outcome == Outcome::kInterrupted && result.samples == 0) {
     std::fprintf(stderr, "hummingbird run: %s; nothing was put in place\n", after.message.c_str());
     return 128 + after.signal;
   }

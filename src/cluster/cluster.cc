@@ -1,5 +1,6 @@
 #include "cluster/cluster.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -21,6 +22,22 @@ bool launched_as_rank() {
 #ifdef HB_WITH_MPI
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+// Every wait in this file: Open MPI's blocking calls (MPI_Send of a large message, MPI_Bcast,
+// MPI_Gather, the barrier inside MPI_Finalize) poll on their core until the other side arrives,
+// which takes a core from this machine's flights while a rank waits for the slowest. Here the
+// request is tested, then slept on, the sleeps growing from 50 us to 10 ms: an idle rank wakes at
+// most 100 times a second, well under 1 % of a core (tests/mpi_idle_test.sh), and a message that
+// arrives at once is seen within microseconds.
+void wait_sleeping(MPI_Request* request, const char* what) {
+  auto nap = std::chrono::microseconds(50);
+  for (int done = 0;;) {
+    check(MPI_Test(request, &done, MPI_STATUS_IGNORE), what);
+    if (done) return;
+    std::this_thread::sleep_for(nap);
+    nap = std::min(nap * 2, std::chrono::microseconds(10000));
+  }
 }
 #endif
 }  // namespace
@@ -45,6 +62,15 @@ void Cluster::finalize() {
 #ifdef HB_WITH_MPI
   if (initialized_) {
     initialized_ = false;
+    // Arrive together first, sleeping (MPI_Finalize's own barrier would poll a core while the
+    // slowest rank finishes its flights). Best effort: finalize goes on if the barrier fails.
+    MPI_Request request;
+    if (MPI_Ibarrier(MPI_COMM_WORLD, &request) == MPI_SUCCESS) {
+      try {
+        wait_sleeping(&request, "MPI_Ibarrier");
+      } catch (const std::runtime_error&) {
+      }
+    }
     MPI_Finalize();
   }
 #endif
@@ -68,16 +94,10 @@ std::string Cluster::library() {
 void Cluster::send(int to, int tag, const std::string& bytes) {
 #ifdef HB_WITH_MPI
   if (bytes.size() > static_cast<size_t>(INT32_MAX)) throw std::runtime_error("MPI: message over 2 GiB");
-  // Non-blocking, then tested with short sleeps: a blocking MPI_Send of a large message spins on
-  // its core until the receiver polls, which would take the core from this rank's flights.
   MPI_Request request;
   check(MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD, &request),
         "MPI_Isend");
-  for (int done = 0;;) {
-    check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "MPI_Test");
-    if (done) break;
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
+  wait_sleeping(&request, "MPI_Isend");
 #else
   (void)to, (void)tag, (void)bytes;
   throw std::logic_error("Cluster::send without MPI");
@@ -110,10 +130,13 @@ void Cluster::broadcast(std::string& bytes, int root) {
 #ifdef HB_WITH_MPI
   if (!initialized_) return;
   long long n = static_cast<long long>(bytes.size());
-  check(MPI_Bcast(&n, 1, MPI_LONG_LONG, root, MPI_COMM_WORLD), "MPI_Bcast");
+  MPI_Request request;
+  check(MPI_Ibcast(&n, 1, MPI_LONG_LONG, root, MPI_COMM_WORLD, &request), "MPI_Ibcast");
+  wait_sleeping(&request, "MPI_Ibcast");
   if (n > INT32_MAX) throw std::runtime_error("MPI: broadcast over 2 GiB");
   bytes.resize(static_cast<size_t>(n));
-  check(MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_CHAR, root, MPI_COMM_WORLD), "MPI_Bcast");
+  check(MPI_Ibcast(bytes.data(), static_cast<int>(n), MPI_CHAR, root, MPI_COMM_WORLD, &request), "MPI_Ibcast");
+  wait_sleeping(&request, "MPI_Ibcast");
 #else
   (void)bytes, (void)root;
 #endif
@@ -124,7 +147,9 @@ std::vector<std::string> Cluster::gather(const std::string& text, int root) {
   if (initialized_) {
     const int n = static_cast<int>(text.size());
     std::vector<int> sizes(static_cast<size_t>(size_)), offsets(static_cast<size_t>(size_));
-    check(MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, root, MPI_COMM_WORLD), "MPI_Gather");
+    MPI_Request request;
+    check(MPI_Igather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, root, MPI_COMM_WORLD, &request), "MPI_Igather");
+    wait_sleeping(&request, "MPI_Igather");
     std::string all;
     if (rank_ == root) {
       long total = 0;
@@ -134,9 +159,10 @@ std::vector<std::string> Cluster::gather(const std::string& text, int root) {
       }
       all.resize(static_cast<size_t>(total));
     }
-    check(MPI_Gatherv(text.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, root,
-                      MPI_COMM_WORLD),
-          "MPI_Gatherv");
+    check(MPI_Igatherv(text.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, root,
+                       MPI_COMM_WORLD, &request),
+          "MPI_Igatherv");
+    wait_sleeping(&request, "MPI_Igatherv");
     std::vector<std::string> out;
     if (rank_ == root)
       for (int r = 0; r < size_; ++r) out.push_back(all.substr(offsets[r], sizes[r]));

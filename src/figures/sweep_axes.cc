@@ -55,28 +55,6 @@ bool sweep_base_value(const Sweep& s, const std::string& key, double* out) {
   return false;
 }
 
-std::string sweep_axis_unit(const std::string& key) {
-  std::string last = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
-  last = last.substr(0, last.find('['));
-  static const std::vector<std::pair<std::string, std::string>> units = {
-      {"theta_deg", "deg"}, {"theta", "rad"}, {"o", "m"}, {"v", "m/s"}, {"w", "rad/s"},
-      {"mass", "kg"}, {"gravity", "m/s^2"}, {"kF", "N/(rad/s)^2"}, {"kM", "N m/(rad/s)^2"},
-      {"sigma_max", "rad/s"}, {"arm_length", "m"}, {"inertia", "kg m^2"}, {"duration", "s"},
-      {"dt", "s"}, {"time_limit", "s"}, {"position", "m"}, {"speed", "m/s"}, {"angular_speed", "rad/s"},
-      {"o_des", "m"}, {"yaw", "rad"}, {"period", "s"}, {"radius", "m"}, {"size", "m"}, {"phase", "rad"},
-      {"velocity", "m/s"}};
-  // limits.position and friends are the only keys named position/speed.
-  for (const auto& [name, unit] : units)
-    if (last == name) return unit;
-  if (last.size() > 6 && last.compare(last.size() - 6, 6, "_scale") == 0) return "x nominal";
-  return "";
-}
-
-std::string sweep_axis_label(const std::string& key) {
-  const std::string unit = sweep_axis_unit(key);
-  return unit.empty() ? key : key + " (" + unit + ")";
-}
-
 double sweep_influence(const std::vector<double>& x, const std::vector<bool>& success) {
   const auto r = [&](const std::vector<double>& a) {
     double n = 0, ma = 0, ms = 0;

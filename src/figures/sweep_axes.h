@@ -1,5 +1,6 @@
-// What the sweep's pictures say about a sweep's axes: their labels with units, the base scene's own
-// value of a key, how strongly success depends on an axis; and results.csv's rows split into fields.
+// What the sweep's pictures say about a sweep's axes: the base scene's own value of a key, how strongly
+// success depends on an axis; and results.csv's rows split into fields. (An axis' label and unit are
+// its key's quantity, scene/scene_quantities.h.)
 #pragma once
 
 #include <string>
@@ -8,13 +9,6 @@
 #include "sweep/sweep.h"
 
 namespace hummingbird {
-
-// An axis' unit from its key's last name ("deg", "m", "x nominal" for a *_scale), "" when unknown.
-std::string sweep_axis_unit(const std::string& key);
-
-// An axis label: the key and, when known from its last name, its unit ("initial_state.theta_deg[2]
-// (deg)", "plant.vehicle.mass (kg)", "plant.vehicle.kF_scale (x nominal)"; unknown keys get none).
-std::string sweep_axis_label(const std::string& key);
 
 // How strongly success (0/1) depends on the values x of one axis: the larger of |r(x, success)| and
 // |r(|x - mean x|, success)| (Pearson r), so an axis whose both ends fail (a symmetric region, as

@@ -1,35 +1,26 @@
-// The sweep's pictures: results.csv is read here once (counts, ranges, the scatter's two keys), and
-// gnuplot draws every picture from results.csv itself, selecting one controller's rows by their index
-// range (index = controller * points + point), so no name from the sweep reaches gnuplot's parser
-// except as a quoted title or label.
+// The sweep's pictures: results.csv is read here once (counts, ranges, the scatter's two keys) into one
+// set per controller (figures/sweep_sets.h), and gnuplot draws every picture from results.csv itself,
+// selecting one controller's rows by their index range (index = controller * points + point), so no
+// name from the sweep reaches gnuplot's parser except as a quoted title or label. Each picture is
+// drawn twice from one text, as PNG and as PDF.
 #include "figures/sweep_plots.h"
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
+#include <thread>
 
-#include "figures/sweep_axes.h"
+#include "figures/sweep_sets.h"
 #include "output/picture_files.h"
-#include "output/writers.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
 
 namespace {
-
-// One row of results.csv, as far as the pictures need it.
-struct Flight {
-  std::vector<double> values;  // Of each axis.
-  bool success = false;
-  std::string verdict;      // flight_verdict() (sweep.h).
-  double settle_time = -1;  // < 0: not settled.
-  double tracking_rms = NAN;  // m; a tracking sweep's only (NaN: none).
-};
 
 // A file name part: letters, digits, '_', '-', '.'; anything else '_'.
 std::string safe_name(const std::string& s) {
@@ -52,359 +43,174 @@ std::vector<std::string> controller_stems(const std::vector<std::string>& contro
   return out;
 }
 
-// A gnuplot double-quoted string (shown with noenhanced): '\' and '"' escaped, newlines as \n,
-// other control characters dropped.
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '\\' || c == '"') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (static_cast<unsigned char>(c) >= 0x20) {
-      out += c;
-    }
+enum class Kind { kNone, kMap, kOneAxis, kScatter };
+Kind kind_of(const Sweep& sweep) {
+  const size_t n = sweep.axes.size();
+  if (n == 1) return Kind::kOneAxis;
+  if (n == 2 && !sweep.random) return Kind::kMap;
+  if (n >= 2 && sweep.random) return Kind::kScatter;
+  return Kind::kNone;
+}
+
+// The sweep's maps are 900 x 700 pixels (9 x 7 in).
+constexpr int kMapW = 900, kMapH = 700;
+
+// Where each picture's script begins: every one starts from a reset, so each stands alone.
+constexpr const char* kPictureStart = "reset\nset datafile separator ','\n";
+
+// The same picture as PNG and as PDF: the terminal, the output, the body.
+void both(std::ostream& gp, const std::string& stem, int w, int h, const std::function<void(std::ostream&)>& body) {
+  for (const bool pdf : {false, true}) {
+    gp << kPictureStart << (pdf ? pdf_terminal(w, h) : png_terminal(w, h))
+       << "set output '" << stem << (pdf ? ".pdf" : ".png") << "'\n";
+    body(gp);
+    gp << "unset output\n";
   }
-  return out + "\"";
 }
-
-std::string num(double x) { return format_double(x); }
-// For a legend: 6 significant digits (15 rather than 14.999999999999977).
-std::string rounded(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
-std::string percent(long part, long whole) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f %%", whole ? 100.0 * part / whole : 0.0);
-  return buf;
-}
-
-// How the pictures show each verdict (kVerdicts' order): its legend text and colour.
-struct VerdictStyle {
-  const char* verdict;
-  const char* label;  // On an axis.
-  const char* title;  // In the legend.
-  const char* colour;
-};
-const VerdictStyle kVerdictStyles[] = {
-    {"success", "success", "success", "#1a9850"},
-    {"near_miss", "near miss", "near miss: ended within 10x the criterion", "#c8c8c8"},
-    {"far", "far", "far: ended beyond 10x the criterion", "#f4a582"},
-    {"crashed", "crashed", "crashed into the ground", "#8c510a"},
-    {"diverged", "diverged", "diverged", "#5a5a5a"},
-    {"error", "error", "error: controller error or rejected", "#9e0142"},
-};
-
-// The legend entry of a verdict: its text and how many of fl have it.
-std::string verdict_title(const VerdictStyle& v, long count) {
-  return quoted(std::string(v.title) + " (" + std::to_string(count) + ")");
-}
-long verdict_count(const std::vector<Flight>& fl, const std::string& verdict) {
-  return std::count_if(fl.begin(), fl.end(), [&](const Flight& f) { return f.verdict == verdict; });
-}
-
-struct Range {
-  double lo = 0, hi = 0;
-};
-Range range_of(const std::vector<Flight>& flights, size_t axis) {
-  Range r{INFINITY, -INFINITY};
-  for (const Flight& f : flights)
-    if (std::isfinite(f.values[axis])) {
-      r.lo = std::min(r.lo, f.values[axis]);
-      r.hi = std::max(r.hi, f.values[axis]);
-    }
-  if (!(r.lo <= r.hi)) r = {0, 1};
-  return r;
-}
-
-// Half the width of a grid axis' cell (a one-value axis: 5 % of its value, or 0.5).
-double half_cell(const SweepAxis& a) {
-  if (a.count > 1) return std::fabs(a.b - a.a) / (a.count - 1) / 2;
-  return a.a != 0 ? std::fabs(a.a) * 0.05 : 0.5;
-}
-
-// gnuplot's selection of controller c's rows: lo <= index < hi, with more conditions.
-std::string sel(long lo, long hi, const std::string& more = "") {
-  return "($1 >= " + std::to_string(lo) + " && $1 < " + std::to_string(hi) + (more.empty() ? "" : " && " + more) +
-         ")";
-}
-
-// The terminal of the sweep's pictures (the six plots' font; a taller picture for the maps).
-const char* const kTerminal = "set terminal pngcairo size 900,700 enhanced font 'sans,11'\n";
 
 }  // namespace
 
 std::vector<std::string> sweep_plot_files(const Sweep& sweep, const std::vector<std::string>& controllers) {
-  const size_t n = sweep.axes.size();
-  std::string kind;
-  if (n == 1) kind = "sweep_";
-  else if (n == 2 && !sweep.random) kind = "roa_";
-  else if (n >= 2 && sweep.random) kind = "scatter_";
-  else return {};
+  const Kind kind = kind_of(sweep);
+  if (kind == Kind::kNone) return {};
+  const std::string prefix = kind == Kind::kMap ? "roa" : kind == Kind::kOneAxis ? "sweep" : "scatter";
+  std::vector<std::string> stems;
+  for (const std::string& stem : controller_stems(controllers)) stems.push_back("plots/" + prefix + "_" + stem);
+  // Every controller on one page (safe_name never makes an empty stem, so "roa" is no controller's).
+  if (controllers.size() >= 2 && kind != Kind::kScatter) stems.push_back("plots/" + prefix);
   std::vector<std::string> files;
-  for (const std::string& stem : controller_stems(controllers)) files.push_back("plots/" + kind + stem + ".png");
+  for (const std::string& s : stems)
+    for (const char* ext : {".png", ".pdf"}) files.push_back(s + ext);
   return files;
 }
-
-namespace {
-
-// What the script of one controller's picture needs.
-struct Picture {
-  const Sweep& sweep;
-  const std::vector<Flight>& fl;
-  long lo, hi;        // Its rows: lo <= index < hi.
-  std::string title;  // Sweep, controller, how many succeed.
-  long ok;            // Successes.
-  double tmin, tmax;  // The range of their colour measure: settle time, or tracking RMS.
-  // gnuplot's columns (1-based) as expressions ("($3)": gnuplot takes a bare "$3" in a using spec for
-  // an error): axis i, success, settle time; is(v): the row's verdict is v.
-  std::string col(size_t i) const { return "($" + std::to_string(3 + i) + ")"; }
-  std::string S() const { return "$" + std::to_string(sweep.axes.size() + 5); }
-  std::string T() const { return "$" + std::to_string(sweep.axes.size() + 6); }
-  // The successes' colour measure: the tracking RMS (results.csv's column after saturation_fraction)
-  // when the sweep tracks, else the settle time; its name on the colour box and axes.
-  std::string M() const { return sweep.tracks ? "$" + std::to_string(sweep.axes.size() + 12) : T(); }
-  const char* measure() const { return sweep.tracks ? "tracking RMS (m)" : "settle time (s)"; }
-  std::string is(const std::string& v) const {
-    return "strcol(" + std::to_string(sweep.axes.size() + 4) + ") eq '" + v + "'";
-  }
-  // gnuplot's "using" of this controller's rows that pass `when`, else 1/0 (skipped).
-  std::string rows(const std::string& when, const std::string& x) const {
-    return "'results.csv' skip 1 using (" + sel(lo, hi, when) + " ? " + x + " : 1/0)";
-  }
-};
-
-std::string joined_plot(const std::vector<std::string>& parts) {
-  std::string out = "plot ";
-  for (size_t k = 0; k < parts.size(); ++k) out += (k ? ", \\\n     " : "") + parts[k];
-  return out + "\n";
-}
-
-// The region-of-attraction map: one cell per flight, a success coloured by its settle time, every
-// other verdict in its own colour and crossed.
-void roa_script(const Picture& p, std::ostream& gp) {
-  const SweepAxis &ax = p.sweep.axes[0], &ay = p.sweep.axes[1];
-  const double hx = half_cell(ax), hy = half_cell(ay);
-  // The failed cells' crosses: about half a cell (0.6 for 33 cells a side).
-  const std::string cross = rounded(std::clamp(20.0 / std::max(ax.count, ay.count), 0.6, 3.0));
-  const Range rx = range_of(p.fl, 0), ry = range_of(p.fl, 1);
-  double tmin = p.tmin, tmax = p.tmax;
-  if (tmin > tmax) tmin = 0, tmax = 1;
-  if (tmin == tmax) tmin -= 0.5, tmax += 0.5;
-  gp << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
-     << "set ylabel " << quoted(sweep_axis_label(ay.key)) << " noenhanced\n"
-     << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
-     << "set yrange [" << num(ry.lo - hy) << ":" << num(ry.hi + hy) << "]\n"
-     << "set cbrange [" << num(tmin) << ":" << num(tmax) << "]\n"
-     << "set cblabel '" << p.measure() << " of a success'\n"
-     << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-     << "set key outside below center horizontal maxcols 2\nset bmargin 8\nset tics out\n"
-     << "set grid front lc rgb 'gray30' lw 0.5\n";
-  if (sweep_axis_unit(ax.key) == sweep_axis_unit(ay.key) && !sweep_axis_unit(ax.key).empty())
-    gp << "set size square\n";
-  else
-    gp << "set rmargin 14\n";  // Room for the colour box's label beside a map filling the width.
-  const std::string cell = ":" + p.col(1) + ":(" + num(hx) + "):(" + num(hy) + ")";
-  std::vector<std::string> parts;
-  for (const VerdictStyle& v : kVerdictStyles) {
-    const long count = verdict_count(p.fl, v.verdict);
-    if (!count) continue;
-    const bool success = std::string(v.verdict) == "success";
-    parts.push_back(p.rows(p.is(v.verdict), p.col(0)) + cell + (success ? ":(" + p.M() + ")" : "") +
-                    " with boxxyerror fs solid 1.0 noborder lc " +
-                    (success ? std::string("palette") : "rgb '" + std::string(v.colour) + "'") + " title " +
-                    verdict_title(v, count));
-  }
-  // A small tracking map writes every completed flight's tracking RMS (cm) on a white box in its
-  // cell, so a map without a success says how far each flight was; the boxes take the crosses' place.
-  const bool labelled = p.sweep.tracks && static_cast<long>(p.fl.size()) <= kMaxLabelledCells;
-  if (p.ok < static_cast<long>(p.fl.size()) && !labelled)
-    parts.push_back(p.rows("!(" + p.is("success") + ")", p.col(0)) + ":" + p.col(1) +
-                    " with points pt 2 ps " + cross + " lc rgb 'black' notitle");
-  if (labelled) {
-    const std::string rms = std::to_string(p.sweep.axes.size() + 12);
-    gp << "set style textbox opaque noborder margins 1, 1\n";
-    parts.push_back(p.rows("strcol(" + rms + ") ne ''", p.col(0)) + ":" + p.col(1) + ":(sprintf('%.1f', 100 * $" +
-                    rms + ")) with labels boxed font ',9' tc rgb 'black' title " +
-                    quoted("tracking RMS (cm) of each completed flight"));
-  }
-  double bx, by;
-  if (sweep_base_value(p.sweep, ax.key, &bx) && sweep_base_value(p.sweep, ay.key, &by)) {
-    gp << "$base << EOD\n" << num(bx) << "," << num(by) << "\nEOD\n";  // The separator is ','.
-    parts.push_back("$base using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'red' title " +
-                    quoted("base scene (" + rounded(bx) + ", " + rounded(by) + ")") + " noenhanced");
-  }
-  gp << joined_plot(parts);
-}
-
-// One axis: each flight's verdict above (one row of points per verdict, in its colour), the settle
-// time of the successes below.
-void one_axis_script(const Picture& p, std::ostream& gp) {
-  const SweepAxis& ax = p.sweep.axes[0];
-  const Range rx = range_of(p.fl, 0);
-  const double hx = p.sweep.random ? (rx.hi - rx.lo) * 0.02 + 1e-12 : half_cell(ax);
-  const int levels = static_cast<int>(std::size(kVerdictStyles));
-  std::string tics;
-  for (int k = 0; k < levels; ++k)
-    tics +=
-        std::string(k ? ", " : "") + "'" + kVerdictStyles[k].label + "' " + std::to_string(levels - 1 - k);
-  gp << "set xrange [" << num(rx.lo - hx) << ":" << num(rx.hi + hx) << "]\n"
-     << "set xlabel " << quoted(sweep_axis_label(ax.key)) << " noenhanced\n"
-     << "set multiplot layout 2,1 title " << quoted(p.title) << " noenhanced\nunset title\n"
-     << "set ylabel 'verdict'\nset yrange [-0.5:" << levels - 0.5 << "]\nset ytics (" << tics << ")\n"
-     << "set key outside top center horizontal maxcols 2 noenhanced\nset grid ytics\n";
-  std::vector<std::string> parts;
-  for (int k = 0; k < levels; ++k) {
-    const VerdictStyle& v = kVerdictStyles[k];
-    const long count = verdict_count(p.fl, v.verdict);
-    if (count)
-      parts.push_back(p.rows(p.is(v.verdict), p.col(0)) + ":(" + std::to_string(levels - 1 - k) +
-                      ") with points " + (k ? "pt 2 ps 1 lw 1.5" : "pt 7 ps 0.8") + " lc rgb '" + v.colour +
-                      "' title " + verdict_title(v, count));
-  }
-  if (parts.empty()) parts.push_back("-10 notitle");
-  gp << joined_plot(parts) << "unset key\nset ylabel '" << p.measure() << "'\nset ytics autofreq\n";
-  if (p.ok) {
-    gp << "set yrange [0:*]\nplot " << p.rows(p.S() + " == 1", p.col(0)) << ":(" << p.M() << ") with "
-       << (p.sweep.random ? "points pt 7 ps 0.5" : "linespoints pt 7 ps 0.8 lw 2") << " lc rgb '#d62728'\n";
-  } else {
-    gp << "set yrange [0:1]\nset label 1 'no flight succeeded' at graph 0.5, 0.5 center\nplot -1\n"
-          "unset label 1\n";
-  }
-  gp << "unset multiplot\n";
-}
-
-// Random samples of two or more axes: the two keys most related to success, each flight a point in
-// its verdict's colour.
-void scatter_script(const Picture& p, std::ostream& gp) {
-  const size_t n = p.sweep.axes.size();
-  std::vector<bool> success;
-  for (const Flight& f : p.fl) success.push_back(f.success);
-  std::vector<std::pair<double, size_t>> influence;
-  for (size_t i = 0; i < n; ++i) {
-    std::vector<double> x;
-    for (const Flight& f : p.fl) x.push_back(f.values[i]);
-    influence.emplace_back(sweep_influence(x, success), i);
-  }
-  std::stable_sort(influence.begin(), influence.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
-  size_t ix = influence[0].second, iy = influence[1].second;
-  double fx = influence[0].first, fy = influence[1].first;
-  if (ix > iy) std::swap(ix, iy), std::swap(fx, fy);  // The sweep file's order on the axes.
-  char sub[160];
-  std::snprintf(sub, sizeof sub,
-                "\nx, y: the 2 of %zu varied keys most related to success (influence %.2f, %.2f)", n, fx, fy);
-  const Range rx = range_of(p.fl, ix), ry = range_of(p.fl, iy);
-  const double mx = (rx.hi - rx.lo) * 0.02 + 1e-12, my = (ry.hi - ry.lo) * 0.02 + 1e-12;
-  const std::string &kx = p.sweep.axes[ix].key, &ky = p.sweep.axes[iy].key;
-  gp << "set title " << quoted(p.title + sub) << " noenhanced\n"
-     << "set xlabel " << quoted(sweep_axis_label(kx)) << " noenhanced\n"
-     << "set ylabel " << quoted(sweep_axis_label(ky)) << " noenhanced\n"
-     << "set xrange [" << num(rx.lo - mx) << ":" << num(rx.hi + mx) << "]\n"
-     << "set yrange [" << num(ry.lo - my) << ":" << num(ry.hi + my) << "]\n"
-     << "set key outside below center horizontal maxcols 2\nset grid\n";
-  if (sweep_axis_unit(kx) == sweep_axis_unit(ky) && !sweep_axis_unit(kx).empty()) gp << "set size square\n";
-  std::vector<std::string> parts;
-  for (const VerdictStyle& v : kVerdictStyles) {
-    const long count = verdict_count(p.fl, v.verdict);
-    const bool success = std::string(v.verdict) == "success";
-    if (count)
-      parts.push_back(p.rows(p.is(v.verdict), p.col(ix)) + ":" + p.col(iy) + " with points " +
-                      (success ? "pt 7 ps 0.8" : "pt 2 ps 0.8 lw 1.5") + " lc rgb '" + v.colour + "' title " +
-                      verdict_title(v, count));
-  }
-  if (parts.empty()) parts.push_back("-1e300 notitle");
-  gp << joined_plot(parts);
-}
-
-// results.csv's rows (index, controller, the axes, status, verdict, success, settle_time, ...), per
-// controller; false when its header is not one of this sweep.
-bool read_flights(const std::string& dir, size_t n, long points, bool tracks,
-                  std::vector<std::vector<Flight>>* flights) {
-  std::ifstream in(dir + "/results.csv");
-  std::string line;
-  const size_t fields = n + (tracks ? 13 : 12);  // A tracking sweep's tracking_rms, before integrator_steps.
-  if (!in || !std::getline(in, line) || split_csv_row(line).size() != fields) return false;
-  while (std::getline(in, line)) {
-    const auto f = split_csv_row(line);
-    if (f.size() != fields) continue;
-    const long index = std::strtol(f[0].c_str(), nullptr, 10);
-    const long c = index / points;
-    if (index < 0 || c >= static_cast<long>(flights->size())) continue;
-    Flight fl;
-    for (size_t i = 0; i < n; ++i) fl.values.push_back(std::strtod(f[2 + i].c_str(), nullptr));
-    fl.verdict = f[n + 3];
-    fl.success = f[n + 4] == "1";
-    fl.settle_time = f[n + 5].empty() ? -1 : std::strtod(f[n + 5].c_str(), nullptr);
-    if (tracks && !f[n + 11].empty()) fl.tracking_rms = std::strtod(f[n + 11].c_str(), nullptr);
-    (*flights)[c].push_back(fl);
-  }
-  return true;
-}
-
-}  // namespace
 
 std::string sweep_plots_script(const Sweep& sweep, const std::vector<std::string>& controllers,
                                const std::string& dir) {
   const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
-  const size_t n = sweep.axes.size();
-  const long points = sweep.points();
-  std::vector<std::vector<Flight>> flights(controllers.size());
-  if (files.empty() || !read_flights(dir, n, points, sweep.tracks, &flights)) return "";
+  std::vector<SweepSet> sets;
+  std::ifstream in(dir + "/results.csv");
+  if (files.empty() || !read_sweep_sets(in, sweep, controllers, "'results.csv'", &sets)) return "";
+  std::vector<const SweepSet*> all;
+  for (const SweepSet& s : sets) all.push_back(&s);
+  const ColourScale scale = shared_scale(all);  // One scale for every controller's map.
+  const Kind kind = kind_of(sweep);
   std::ostringstream gp;
-  gp << kTerminal;
-  for (size_t c = 0; c < controllers.size(); ++c) {
-    const std::vector<Flight>& fl = flights[c];
-    Picture p{sweep,    fl,       static_cast<long>(c) * points, static_cast<long>(c + 1) * points, "", 0,
-              INFINITY, -INFINITY};
-    for (const Flight& f : fl) {
-      p.ok += f.success;
-      const double m = sweep.tracks ? f.tracking_rms : f.settle_time;
-      if (f.success && m >= 0) {
-        p.tmin = std::min(p.tmin, m);
-        p.tmax = std::max(p.tmax, m);
-      }
+  for (size_t c = 0; c < sets.size(); ++c) {
+    const SweepSet& s = sets[c];
+    const std::string stem = files[2 * c].substr(0, files[2 * c].size() - 4);
+    if (kind == Kind::kMap) {
+      both(gp, stem, kMapW, kMapH, [&](std::ostream& o) { map_script(o, s, scale); });
+    } else if (kind == Kind::kOneAxis) {
+      int w = 0, h = 0;
+      one_axis_page_size(1, &w, &h);
+      both(gp, stem, w, h, [&](std::ostream& o) { one_axis_script(o, {&s}, s.title()); });
+    } else {
+      both(gp, stem, kMapW, kMapH, [&](std::ostream& o) { scatter_script(o, s); });
     }
-    p.title = sweep.name + ": " + controllers[c] + "\n" + std::to_string(p.ok) + " of " +
-              std::to_string(fl.size()) + " flights succeed (" + percent(p.ok, static_cast<long>(fl.size())) +
-              ")";
-    // Through a const reference: on a non-const std::string, ADL would pick std::quoted's reading
-    // overload, which keeps the newline raw.
-    const std::string& title = p.title;
-    gp << "reset\nset datafile separator ','\nset output '" << files[c] << "'\n"
-       << "set title " << quoted(title) << " noenhanced\n";
-    if (n == 2 && !sweep.random)
-      roa_script(p, gp);
-    else if (n == 1)
-      one_axis_script(p, gp);
-    else
-      scatter_script(p, gp);
-    gp << "unset output\n";
+  }
+  if (files.size() > 2 * sets.size()) {
+    const std::string stem = files.back().substr(0, files.back().size() - 4);
+    const std::string title = sweep.name + ": " + std::to_string(sets.size()) + " controllers";
+    int w = 0, h = 0;
+    if (kind == Kind::kMap) {
+      map_page_size(all.size(), &w, &h);
+      both(gp, stem, w, h, [&](std::ostream& o) { maps_script(o, all, scale, title + ", one colour scale"); });
+    } else {
+      one_axis_page_size(all.size(), &w, &h);
+      both(gp, stem, w, h, [&](std::ostream& o) { one_axis_script(o, all, title); });
+    }
   }
   return gp.str();
 }
 
+namespace {
+
+// One picture's script and the file it draws.
+struct Picture {
+  std::string script, file;
+};
+
+// The script cut at each picture's start; the file is the one its `set output` names.
+std::vector<Picture> pictures_of(const std::string& script) {
+  std::vector<Picture> out;
+  const std::string start = kPictureStart;
+  for (size_t at = script.find(start); at != std::string::npos;) {
+    const size_t next = script.find(start, at + start.size());
+    Picture p{script.substr(at, next == std::string::npos ? std::string::npos : next - at), ""};
+    const size_t o = p.script.find("set output '");
+    if (o != std::string::npos) {
+      const size_t b = o + 12;
+      p.file = p.script.substr(b, p.script.find('\'', b) - b);
+    }
+    out.push_back(std::move(p));
+    at = next;
+  }
+  return out;
+}
+
+// The pictures shared out among n gnuplot processes: the largest scripts first, each to the process
+// with the least so far.
+std::vector<std::vector<const Picture*>> share_out(const std::vector<Picture>& pictures, size_t n) {
+  std::vector<const Picture*> order;
+  for (const Picture& p : pictures) order.push_back(&p);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Picture* a, const Picture* b) { return a->script.size() > b->script.size(); });
+  std::vector<std::vector<const Picture*>> groups(std::max<size_t>(1, std::min(n, pictures.size())));
+  std::vector<size_t> load(groups.size(), 0);
+  for (const Picture* p : order) {
+    const size_t g = std::min_element(load.begin(), load.end()) - load.begin();
+    groups[g].push_back(p);
+    load[g] += p->script.size();
+  }
+  return groups;
+}
+
+// b's findings after a's, once each (every process reads the same results.csv: a warning may come twice).
+void merge(PlotResult& a, const PlotResult& b) {
+  for (const std::string& w : b.warnings)
+    if (std::find(a.warnings.begin(), a.warnings.end(), w) == a.warnings.end()) a.warnings.push_back(w);
+  if (a.error.empty()) a.error = b.error;
+  if (!a.stop_signal) a.stop_signal = b.stop_signal;
+}
+
+}  // namespace
+
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
-                             const std::string& dir) {
-  PlotResult result;
+                             const std::string& dir, int processes) {
   const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
-  if (files.empty()) return result;
+  if (files.empty()) return {};
+  PlotResult result;
   const std::string script = sweep_plots_script(sweep, controllers, dir);
   if (script.empty()) {
     result.warnings.push_back("cannot read results.csv back; no plots");
     return result;
   }
-  result = run_gnuplot(dir, script, "sweep plots", files);
+  const std::vector<Picture> pictures = pictures_of(script);
+  // No more processes than cores (a --jobs beyond them would only queue gnuplots).
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const auto groups = share_out(pictures, static_cast<size_t>(std::clamp(processes, 1, cores)));
+  std::vector<PlotResult> results(groups.size());
+  const auto draw = [&](size_t g) {
+    std::string text;
+    std::vector<std::string> drawn;
+    for (const Picture* p : groups[g]) {
+      text += p->script;
+      drawn.push_back(p->file);
+    }
+    results[g] = run_gnuplot(dir, text, "sweep plots", drawn);
+  };
+  std::vector<std::thread> others;
+  for (size_t g = 1; g < groups.size(); ++g) others.emplace_back(draw, g);
+  draw(0);
+  for (std::thread& t : others) t.join();
+  result = results[0];
+  for (size_t g = 1; g < results.size(); ++g) merge(result, results[g]);
   // run_gnuplot checks the pictures only when gnuplot succeeded: a failed or stopped one may leave an
   // empty or cut picture, which must not pass for a map.
   if (!result.warnings.empty() || result.stop_signal)
     for (const std::string& f : files) {
       std::error_code ec;
-      if (fs::exists(dir + "/" + f, ec) && !png_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
+      if (fs::exists(dir + "/" + f, ec) && !picture_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
     }
   return result;
 }

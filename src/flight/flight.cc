@@ -1,5 +1,7 @@
 // The sample-and-hold loop. Its cost is one controller call, one mixer bound and one Simbody stepTo
 // per period; nothing here allocates per sample except the trajectory's growth (none without it).
+// Against a bare Simbody loop on the same flight (tests/bench/overhead_bench.cc) it costs 0.6-0.8 %
+// more instructions (docs/performance.md, "Our share of a flight").
 #include "flight/flight.h"
 
 #include <atomic>
@@ -39,25 +41,24 @@ const char* to_string(Outcome outcome) {
 }
 
 std::string divergence(const State12& x, double t, const DivergenceLimits& limits) {
+  // Asked at every sample: the message (a stream, and its locale) is made only for a state that
+  // breaks a limit.
+  const bool finite = x.allFinite();
+  // stableNorm: |o| of 1e300 m is 1e300, not an overflowed inf.
+  const double o = finite ? x.segment<3>(kO).stableNorm() : 0, v = finite ? x.segment<3>(kV).stableNorm() : 0,
+               w = finite ? x.segment<3>(kW).stableNorm() : 0;
+  if (finite && !(o > limits.position) && !(v > limits.speed) && !(w > limits.angular_speed)) return "";
   std::ostringstream msg;
   msg.precision(6);
   msg << "diverged at t = " << t << " s: ";
-  if (!x.allFinite()) {
+  if (!finite)
     msg << "the state is not finite";
-    return msg.str();
-  }
-  // stableNorm: |o| of 1e300 m is 1e300, not an overflowed inf.
-  const double o = x.segment<3>(kO).stableNorm(), v = x.segment<3>(kV).stableNorm(),
-               w = x.segment<3>(kW).stableNorm();
-  if (o > limits.position) {
+  else if (o > limits.position)
     msg << "|o| = " << o << " m exceeds limits.position = " << limits.position << " m";
-  } else if (v > limits.speed) {
+  else if (v > limits.speed)
     msg << "|v| = " << v << " m/s exceeds limits.speed = " << limits.speed << " m/s";
-  } else if (w > limits.angular_speed) {
+  else
     msg << "|w| = " << w << " rad/s exceeds limits.angular_speed = " << limits.angular_speed << " rad/s";
-  } else {
-    return "";
-  }
   return msg.str();
 }
 
@@ -379,7 +380,9 @@ RunResult FlightLoop::run() {
   for (int k = 0; k < 4; ++k) r_.saturation_fraction[k] = clipped_[k] / n;
   r_.integrator_steps = model_.steps_taken();
   r_.wall_time_s = wall();
-  return r_;
+  // Moved, not copied: a kept trajectory is not copied again (nor its pages touched twice). The
+  // watchdog is disarmed now, so it no longer reads r_.
+  return std::move(r_);
 }
 
 }  // namespace

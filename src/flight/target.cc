@@ -107,4 +107,30 @@ TrackingReport TrackingTracker::report() const {
   return {errors(whole_), errors(second_)};
 }
 
+void SamplesTracker::on_sample(const Sample& s) {
+  target_.on_sample(s);
+  tracking_.on_sample(s);
+  ++samples_;
+  t_last_ = s.t;
+  x_last_ = s.x;
+  peak_sigma_ = std::max(peak_sigma_, s.input.sigma.maxCoeff());
+}
+
+SamplesReport SamplesTracker::report(const RunResult& flown) const {
+  SamplesReport r;
+  r.samples = samples_;
+  r.t_last = t_last_;
+  r.x_last = x_last_;
+  r.peak_sigma = peak_sigma_;
+  r.target = target_.report(flown);
+  r.tracking = tracking_.report();
+  return r;
+}
+
+SamplesReport samples_report(const Scene& scene, const RunResult& r) {
+  SamplesTracker tracker(scene);
+  for (const Sample& s : r.trajectory) tracker.on_sample(s);
+  return tracker.report(r);
+}
+
 }  // namespace hummingbird

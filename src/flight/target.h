@@ -109,4 +109,36 @@ class TrackingTracker : public RunObserver {
 // The yaw error theta1 - yaw_des of x, wrapped to (-pi, pi] (rad).
 double yaw_error(const State12& x, const FlatOutputs& ref);
 
+// All that summary.json says of a flight's samples: how many were flown, the last one's time and
+// state (final_state), the largest held sigma_i (peak_sigma), the target and the tracking blocks.
+struct SamplesReport {
+  long samples = 0;
+  double t_last = 0;                  // With samples > 0.
+  State12 x_last = State12::Zero();   // With samples > 0.
+  double peak_sigma = 0;
+  TargetReport target;
+  TrackingReport tracking;
+};
+
+// The same report taken sample by sample: an observer, so a flight that keeps no trajectory (`run`,
+// a sweep's kept flight) has its summary with memory flat in the flight's length.
+class SamplesTracker : public RunObserver {
+ public:
+  explicit SamplesTracker(const Scene& scene) : target_(scene), tracking_(scene.simulation.duration / 2) {}
+  void on_sample(const Sample& s) override;
+  // flown: the flight's own outcome (as TargetTracker::report takes it).
+  SamplesReport report(const RunResult& flown) const;
+
+ private:
+  TargetTracker target_;
+  TrackingTracker tracking_;
+  long samples_ = 0;
+  double t_last_ = 0, peak_sigma_ = 0;
+  State12 x_last_ = State12::Zero();
+};
+
+// The report of a flight that kept its trajectory (FlightOptions::keep_trajectory): its samples
+// replayed through a SamplesTracker.
+SamplesReport samples_report(const Scene& scene, const RunResult& r);
+
 }  // namespace hummingbird

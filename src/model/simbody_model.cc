@@ -9,6 +9,8 @@
 
 #include <Simbody.h>
 
+#include "model/simbody_parts.h"
+
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
@@ -383,5 +385,10 @@ std::vector<Primitive> SimbodyModel::Impl::decorations_of(const SimTK::State& st
 }
 
 long SimbodyModel::steps_taken() const { return impl_->integ->getNumStepsTaken() - impl_->steps_at_init; }
+
+SimbodyParts simbody_parts(SimbodyModel& model) {
+  SimbodyModel::Impl& m = *model.impl_;
+  return {m.system, m.body, *m.integ, m.sigma};
+}
 
 }  // namespace hummingbird

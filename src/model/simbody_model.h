@@ -22,6 +22,8 @@
 
 namespace hummingbird {
 
+struct SimbodyParts;
+
 class SimbodyModel {
  public:
   // integrator: one of kIntegrators' names; accuracy: its relative accuracy.
@@ -75,6 +77,7 @@ class SimbodyModel {
   long steps_taken() const;
 
  private:
+  friend SimbodyParts simbody_parts(SimbodyModel& model);  // model/simbody_parts.h
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

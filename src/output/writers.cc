@@ -242,32 +242,33 @@ nlohmann::json scene_json(const Scene& s) {
   return j;
 }
 
-nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r) {
+nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r,
+                            const SamplesReport& samples) {
   nlohmann::json j = scene_json(scene);
   j["version"] = version();
   j["controller"] = controller;
   j["status"] = to_string(r.outcome);
   j["message"] = r.message;
-  j["samples"] = r.trajectory.size();
+  j["samples"] = samples.samples;
   j["saturation_fraction"] = r.saturation_fraction;
   j["integrator_steps"] = r.integrator_steps;
   j["wall_time_s"] = r.wall_time_s;
-  if (!r.trajectory.empty()) {
-    const Sample& last = r.trajectory.back();
-    double peak_sigma = 0;
-    for (const Sample& s : r.trajectory) peak_sigma = std::max(peak_sigma, s.input.sigma.maxCoeff());
-    j["final_state"] = {{"t", last.t},
-                        {"o", vec(last.x.segment<3>(kO))},
-                        {"theta", vec(last.x.segment<3>(kTheta))},
-                        {"v", vec(last.x.segment<3>(kV))},
-                        {"w", vec(last.x.segment<3>(kW))}};
-    j["peak_sigma"] = peak_sigma;
+  if (samples.samples > 0) {
+    const State12& x = samples.x_last;
+    j["final_state"] = {{"t", samples.t_last},
+                        {"o", vec(x.segment<3>(kO))},
+                        {"theta", vec(x.segment<3>(kTheta))},
+                        {"v", vec(x.segment<3>(kV))},
+                        {"w", vec(x.segment<3>(kW))}};
+    j["peak_sigma"] = samples.peak_sigma;
   }
-  j["target"] = target_json(target_report(scene, r));
-  TrackingTracker tracking(scene.simulation.duration / 2);
-  for (const Sample& s : r.trajectory) tracking.on_sample(s);
-  j["tracking"] = tracking_json(tracking.report());
+  j["target"] = target_json(samples.target);
+  j["tracking"] = tracking_json(samples.tracking);
   return j;
+}
+
+nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r) {
+  return summary_json(scene, controller, r, samples_report(scene, r));
 }
 
 nlohmann::json tracking_json(const TrackingReport& t) {

@@ -94,8 +94,13 @@ class ReservedFile {
 
 nlohmann::json vehicle_json(const Vehicle& v);
 nlohmann::json scene_json(const Scene& scene);  // Everything, defaults filled in.
-// Its "target" block is target_report(scene, r): `run` replaces it with the flight's own when a
-// later stage (rendering, plotting) changed r's outcome.
+// summary.json: the scene, r's outcome and counts, and what the samples gave (samples, final_state,
+// peak_sigma, the target and tracking blocks) as a SamplesTracker took them during the flight. The
+// target block judges the flight's own outcome, so a later stage (rendering, plotting) that changes
+// r's outcome does not undo it.
+nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r,
+                            const SamplesReport& samples);
+// The same for a flight that kept its trajectory (or flew no sample): samples_report(scene, r).
 nlohmann::json summary_json(const Scene& scene, const std::string& controller, const RunResult& r);
 // summary.json's target block: o, yaw, reached, settle_time, final_position_error,
 // final_attitude_error (null when unknown).

@@ -12,6 +12,8 @@
 
 #include <algorithm>
 
+#include "platform/blas_threads.h"
+
 // Declared in simbody/internal/common.h (not included: it pulls in all of SimTKcommon).
 extern "C" void SimTK_version_simbody(int* major, int* minor, int* build);
 extern "C" void SimTK_about_simbody(const char* key, int maxlen, char* value);
@@ -75,9 +77,10 @@ SimbodyBuild simbody_build(const std::vector<std::string>& objects) {
   SimTK_about_simbody("debug", sizeof debug - 1, debug);
   b.build = debug;
   b.library = loaded_matching(objects, {"libSimTKsimbody"});
-  b.origin = b.library.find("/.deps/") != std::string::npos ? "build in .deps/"
-             : starts_with(b.library, "/usr/")              ? "Debian package"
-                                                            : "other";
+  // scripts/setup.sh's Release build sits in the user's cache as .../hummingbird/simbody-<key>/lib.
+  b.origin = b.library.find("/hummingbird/simbody-") != std::string::npos ? "Release build by scripts/setup.sh"
+             : starts_with(b.library, "/usr/")                            ? "Debian package"
+                                                                          : "other";
 #ifdef NDEBUG
   b.program_ndebug = true;
 #endif
@@ -160,6 +163,7 @@ NumericEnvironment numeric_environment() {
   n.designs = HB_DESIGNS_LINKAGE;
   n.lapack_calls = calls_bound_to("dgetrf_");
   n.blas_calls = calls_bound_to("dgemm_");
+  n.blas_threads = blas_threads();
   n.simbody = simbody_build(objects);
   return n;
 }
@@ -180,6 +184,7 @@ nlohmann::json to_json(const NumericEnvironment& n) {
           {"designs", n.designs},
           {"lapack_calls", n.lapack_calls},
           {"blas_calls", n.blas_calls},
+          {"blas_threads", n.blas_threads},
           {"simbody",
            {{"version", s.version},
             {"library", s.library},
@@ -205,6 +210,7 @@ Provenance provenance_from_json(const nlohmann::json& j) {
   p.numerics.designs = n.value("designs", "");
   p.numerics.lapack_calls = n.value("lapack_calls", "");
   p.numerics.blas_calls = n.value("blas_calls", "");
+  p.numerics.blas_threads = n.value("blas_threads", 0);
   const nlohmann::json s = n.value("simbody", nlohmann::json::object());
   p.numerics.simbody = {s.value("version", ""), s.value("library", ""), s.value("build", ""),
                         s.value("origin", ""), s.value("program_ndebug", false)};

@@ -24,7 +24,8 @@ struct SimbodyBuild {
   std::string version;          // "3.7.0": SimTK_version_simbody() of the loaded library.
   std::string library;          // Real path of the loaded libSimTKsimbody.
   std::string build;            // SimTK_about_simbody("debug"): "debug" (asserts on, Debian's) or "release".
-  std::string origin;           // "Debian package" (under /usr/), "build in .deps/", or "other".
+  std::string origin;           // "Debian package" (under /usr/), "Release build by scripts/setup.sh"
+                                // (in the user's cache), or "other".
   bool program_ndebug = false;  // This program was compiled with NDEBUG (to match a Release Simbody).
 };
 
@@ -39,6 +40,9 @@ struct NumericEnvironment {
   // reference copies), else that object's real path. This, not `blas`/`lapack`, decides the bits.
   std::string lapack_calls;
   std::string blas_calls;
+  // The threads of the threaded BLAS loaded (OpenBLAS's own count), 0 when none: 1 unless the user
+  // set OPENBLAS_NUM_THREADS (platform/blas_threads.h).
+  int blas_threads = 0;
   SimbodyBuild simbody;
 };
 

@@ -4,6 +4,7 @@
 // and flights/<index>/ files they send, and passes a stop on. It returns once every rank has reported
 // and its own pool is over, or the wait after a stop is over (a rank that never reports, because it
 // died, leaves its unfinished flights missing). Without MPI it only waits for the pool.
+#include <algorithm>
 #include <sstream>
 
 #include "flight/stop.h"
@@ -50,11 +51,14 @@ void take_done(SweepJob& job, int from, const std::string& bytes) {
   }
 }
 
-// Mutex held (released while sending): the messages waiting from the other ranks.
-void take_messages(SweepJob& job, std::unique_lock<std::mutex>& lock, bool stop_sent) {
+// Mutex held (released while sending): the messages waiting from the other ranks; true when there
+// was one.
+bool take_messages(SweepJob& job, std::unique_lock<std::mutex>& lock, bool stop_sent) {
   int from = 0, tag = 0;
   std::string bytes;
+  bool any = false;
   while (job.cluster.poll(&from, &tag, &bytes)) {
+    any = true;
     if (tag == kRowsTag) {
       std::istringstream in(bytes);
       for (std::string line; std::getline(in, line);)
@@ -76,6 +80,7 @@ void take_messages(SweepJob& job, std::unique_lock<std::mutex>& lock, bool stop_
       take_done(job, from, bytes);
     }
   }
+  return any;
 }
 
 }  // namespace
@@ -86,12 +91,17 @@ void dispatch(SweepJob& job) {
   job.left = job.ranks - 1;
   bool stop_sent = false;
   std::chrono::steady_clock::time_point deadline{};
+  // The wait between looks at the other ranks: 1 ms after a message (a rank asking for flights is
+  // answered before its last one ends), doubling to 20 ms while none comes (an idle rank 0 costs
+  // nothing).
+  auto nap = std::chrono::microseconds(1000);
   for (;;) {
     std::unique_lock<std::mutex> lock(job.mutex);
-    job.wake.wait_for(lock, std::chrono::milliseconds(20));
+    job.wake.wait_for(lock, nap);
     if (job.caller_stopped()) job.halt = true;
     const bool own_over = !job.flying || !job.stuck.empty();
-    take_messages(job, lock, stop_sent);
+    nap = take_messages(job, lock, stop_sent) ? std::chrono::microseconds(1000)
+                                              : std::min(nap * 2, std::chrono::microseconds(20000));
     if (job.cluster.distributed() && !stop_sent &&
         (stop_signal() || job.halt || !job.stuck.empty() || job.remote_stuck)) {
       stop_sent = true;

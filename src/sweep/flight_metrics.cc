@@ -8,41 +8,53 @@
 
 namespace hummingbird {
 
-FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& c, double g) {
+MetricsTracker::MetricsTracker(const SuccessCriterion& c, double g)
+    : c_(c), g_(g), window_(c.on_tracking() ? c.from : c.by) {}
+
+void MetricsTracker::on_sample(const Sample& s) {
+  const double ct = std::cos(s.x(kTheta + 1)) * std::cos(s.x(kTheta + 2));
+  max_tilt_ = std::max(max_tilt_, std::acos(std::clamp(ct, -1.0, 1.0)));
+  peak_sigma_ = std::max(peak_sigma_, s.input.sigma.maxCoeff());
+  target_last_ = target_at(s.ref, g_);
+  if (!within(s.x, target_last_, Tolerance{c_.position, c_.angle})) {
+    last_out_ = s.t;
+    settle_ = -1;
+  } else if (settle_ < 0) {
+    settle_ = s.t;
+  }
+  if (s.t >= window_ - 1e-12) {
+    const double e = (s.x.segment<3>(kO) - s.ref.o).norm();
+    sum2_ += e * e;
+    ++in_window_;
+  }
+  ++samples_;
+  t_last_ = s.t;
+  x_last_ = s.x;
+}
+
+FlightMetrics MetricsTracker::metrics(const RunResult& r) const {
   FlightMetrics m;
-  const auto& traj = r.trajectory;
   m.integrator_steps = r.integrator_steps;
   for (double f : r.saturation_fraction) m.saturation_fraction = std::max(m.saturation_fraction, f);
-  if (traj.empty()) return m;
-  const Tolerance tol{c.position, c.angle};
-  const double window = c.on_tracking() ? c.from : c.by;
-  double sum2 = 0;
-  long in_window = 0;
-  long last_out = -1;
-  for (size_t i = 0; i < traj.size(); ++i) {
-    const Sample& s = traj[i];
-    const double ct = std::cos(s.x(kTheta + 1)) * std::cos(s.x(kTheta + 2));
-    m.max_tilt = std::max(m.max_tilt, std::acos(std::clamp(ct, -1.0, 1.0)));
-    m.peak_sigma = std::max(m.peak_sigma, s.input.sigma.maxCoeff());
-    if (!within(s.x, target_at(s.ref, g), tol)) last_out = static_cast<long>(i);
-    if (s.t >= window - 1e-12) {
-      const double e = (s.x.segment<3>(kO) - s.ref.o).norm();
-      sum2 += e * e;
-      ++in_window;
-    }
-  }
-  m.tracking_rms = in_window ? std::sqrt(sum2 / in_window) : std::nan("");
-  const Target target = target_at(traj.back().ref, g);
-  m.final_position_error = position_error(traj.back().x, target);
-  m.final_angle_error = attitude_error(traj.back().x, target);
-  if (r.ok() && last_out + 1 < static_cast<long>(traj.size())) m.settle_time = traj[last_out + 1].t;
+  if (samples_ == 0) return m;
+  m.max_tilt = max_tilt_;
+  m.peak_sigma = peak_sigma_;
+  m.tracking_rms = in_window_ ? std::sqrt(sum2_ / in_window_) : std::nan("");
+  m.final_position_error = position_error(x_last_, target_last_);
+  m.final_angle_error = attitude_error(x_last_, target_last_);
+  if (r.ok() && settle_ >= 0) m.settle_time = settle_;
   // A flight that ends before `by` (`from`) has no window to judge: not a success.
-  if (c.on_tracking())
-    m.success = r.ok() && traj.back().t >= c.from - 1e-12 && m.tracking_rms <= c.tracking_rms;
+  if (c_.on_tracking())
+    m.success = r.ok() && t_last_ >= c_.from - 1e-12 && m.tracking_rms <= c_.tracking_rms;
   else
-    m.success =
-        r.ok() && !traj.empty() && traj.back().t >= c.by - 1e-12 && (last_out < 0 || traj[last_out].t < c.by);
+    m.success = r.ok() && t_last_ >= c_.by - 1e-12 && (last_out_ < 0 || last_out_ < c_.by);
   return m;
+}
+
+FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& c, double g) {
+  MetricsTracker tracker(c, g);
+  for (const Sample& s : r.trajectory) tracker.on_sample(s);
+  return tracker.metrics(r);
 }
 
 const std::vector<std::string> kVerdicts = {"success", "near_miss", "far", "crashed", "diverged", "error"};

@@ -253,7 +253,7 @@ bool keep_journal(SweepJob& job, const std::string& why) {
 std::string write_maps(SweepJob& job) {
   std::vector<std::string> names;
   for (const auto& p : job.plugins) names.push_back(p->name());
-  const PlotResult p = write_sweep_plots(job.sweep, names, job.folder->staging());
+  const PlotResult p = write_sweep_plots(job.sweep, names, job.folder->staging(), job.jobs);
   if (!p.error.empty()) return job.folder->display(p.error);
   for (const auto& w : p.warnings) job.warnings.push_back(job.folder->display(w));
   if (p.stop_signal) {

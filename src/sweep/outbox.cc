@@ -99,7 +99,14 @@ SweepReport serve_rank(SweepJob& job) {
   auto last_send = std::chrono::steady_clock::now();
   for (;;) {
     std::unique_lock<std::mutex> lock(job.mutex);
-    job.wake.wait_for(lock, std::chrono::milliseconds(20));
+    // 1 ms while an ask for flights is unanswered (the reply must come before the flights in hand
+    // end), else 20 ms.
+    bool asked = false;
+    {
+      std::lock_guard<std::mutex> wl(job.work_mutex);  // After job.mutex, as ask_for_work takes them.
+      asked = job.work_asked;
+    }
+    job.wake.wait_for(lock, std::chrono::milliseconds(asked ? 1 : 20));
     const bool own_over = !job.flying || !job.stuck.empty();
     take_messages(job);
     ask_for_work(job, lock);

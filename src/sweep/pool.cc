@@ -12,22 +12,28 @@ namespace hummingbird {
 namespace fs = std::filesystem;
 namespace {
 
+// Where flights/<index>/ is made: rank 0's staging folder, another rank's scratch folder.
+fs::path kept_flights_dir(const SweepJob& job) {
+  return job.root ? fs::path(job.folder->staging()) / "flights" : fs::path(job.scratch);
+}
+
 bool keeps(const SweepJob& job, const Row& row) {
   return job.req.keep == "all" || (job.req.keep == "failures" && row.failure());
 }
 
 // Mutex held: flights/<index>/ of a kept flight, on rank 0 in the staging folder, on another rank in
 // its scratch folder and then its outbox. A record that cannot be written whole is not left half there.
-void keep_flight(SweepJob& job, const FlightRecord& rec, const FlightScenes& f, const RunResult& r) {
+void keep_flight(SweepJob& job, const FlightRecord& rec, const FlightScenes& f, const RunResult& r,
+                 FlightTape* tape) {
   const std::string name = std::to_string(rec.index);
-  const fs::path flights = job.root ? fs::path(job.folder->staging()) / "flights" : fs::path(job.scratch);
+  const fs::path flights = kept_flights_dir(job);
   const fs::path dir = flights / name;
   try {
     std::error_code ec;
     if (job.root && !job.flights_dir) fs::create_directory(flights, ec);
     job.flights_dir = true;
     if (!job.root && job.scratch.empty()) throw OutputError("cannot make a scratch folder for kept flights");
-    write_flight_record(dir, f, job.name_of(rec.controller), r, job.flight_provenance[rec.controller]);
+    write_flight_record(dir, f, job.name_of(rec.controller), r, job.flight_provenance[rec.controller], tape);
     if (!job.root)
       for (const char* file : {"state.csv", "summary.json"})
         job.outbox_files.push_back(name + "\n" + file + "\n" + read_whole(dir / file));
@@ -40,13 +46,12 @@ void keep_flight(SweepJob& job, const FlightRecord& rec, const FlightScenes& f, 
   if (!job.root || !job.output_error.empty()) fs::remove_all(dir, ec);
 }
 
-// Mutex held: a finished flight of this rank.
-void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
+// Mutex held: a finished flight of this rank; tape: its samples (pool's observer), when it may be kept.
+void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const RunResult* r,
+            RunObserver* tape) {
   Row row = make_row(rec, job.row_names[rec.controller], job.sweep.tracks);
-  if (f && r && keeps(job, row) &&
-      make_room(job, rec.index,
-                job.root ? fs::path(job.folder->staging()) / "flights" : fs::path(job.scratch)))
-    keep_flight(job, rec, *f, *r);
+  if (f && r && keeps(job, row) && make_room(job, rec.index, kept_flights_dir(job)))
+    keep_flight(job, rec, *f, *r, static_cast<FlightTape*>(tape));
   if (job.root) {
     add_row(job, rec.index, std::move(row));
   } else {
@@ -72,7 +77,7 @@ void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const
 // A controller call that hangs, or a plugin that ended the process: the first one's message for the
 // main thread, which ends the sweep; this thread never returns.
 [[noreturn]] void hung(SweepJob& job, const FlightRecord& rec, const FlightScenes& f, const RunResult& so_far,
-                       int signal) {
+                       int signal, RunObserver* tape) {
   if (!signal && job.note.fd >= 0 && ended_the_process(so_far.message)) child_fault(job, rec, so_far);
   {
     std::lock_guard<std::mutex> lock(job.mutex);
@@ -80,12 +85,12 @@ void record(SweepJob& job, const FlightRecord& rec, const FlightScenes* f, const
     if (signal) {
       message += so_far.message;
     } else if (ended_the_process(so_far.message)) {
-      record(job, rec, &f, &so_far);
+      record(job, rec, &f, &so_far, tape);
       message +=
           "controller '" + job.name_of(rec.controller) + "' " + so_far.message +
           "; recorded as controller_error and the sweep stops here: --resume flies the remaining flights";
     } else {
-      record(job, rec, &f, &so_far);
+      record(job, rec, &f, &so_far, tape);
       message +=
           "controller '" + job.name_of(rec.controller) + "': " + so_far.message +
           "; the sweep stops here (the stuck call cannot be ended): --resume flies the remaining flights";
@@ -152,14 +157,21 @@ void set_up_pool(SweepJob& job) {
     };
   else
     opts.next = [&job](long* index) { return next_handed_out(job, index); };
-  opts.on_done = [&job](const FlightRecord& rec, const FlightScenes* f, const RunResult* r) {
+  // A flight that may be kept tapes its samples beside the folder its record would go to: whether it
+  // is kept is known only at its end, and it keeps no trajectory in memory. Every observer made here
+  // is a FlightTape.
+  if (job.req.keep != "none")
+    opts.observer = [&job](const FlightScenes& f) -> std::unique_ptr<RunObserver> {
+      return std::make_unique<FlightTape>(job.root ? job.folder->staging() : job.scratch, f.plant);
+    };
+  opts.on_done = [&job](const FlightRecord& rec, const FlightScenes* f, const RunResult* r,
+                        RunObserver* tape) {
     std::lock_guard<std::mutex> lock(job.mutex);
-    record(job, rec, f, r);
+    record(job, rec, f, r, tape);
     job.wake.notify_one();
   };
-  opts.on_hung = [&job](const FlightRecord& rec, const FlightScenes& f, const RunResult& so_far, int signal) {
-    hung(job, rec, f, so_far, signal);
-  };
+  opts.on_hung = [&job](const FlightRecord& rec, const FlightScenes& f, const RunResult& so_far, int signal,
+                        RunObserver* tape) { hung(job, rec, f, so_far, signal, tape); };
   // A plugin that ends the process: its flight's row goes into the journal first (a dup of the
   // journal's descriptor, so it stays valid even if the journal is closed after an error).
   opts.fault_fd = job.root && job.journal ? ::dup(job.journal->fd()) : -1;

@@ -101,16 +101,20 @@ std::optional<Row> parse_row(const std::string& line, const Sweep& sweep,
 
 // flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all.
 void write_flight_record(const fs::path& dir, const FlightScenes& f, const std::string& controller,
-                         const RunResult& r, const nlohmann::json& provenance) {
+                         const RunResult& r, const nlohmann::json& provenance, FlightTape* tape) {
   std::error_code ec;
   fs::create_directory(dir, ec);
   if (ec) throw OutputError("cannot create '" + dir.string() + "': " + ec.message());
-  {
-    CsvWriter csv(dir.string() + "/state.csv", false, f.plant.reference.moving());
+  const std::string csv_path = dir.string() + "/state.csv";
+  if (tape) {
+    tape->write_csv(csv_path);
+  } else {
+    CsvWriter csv(csv_path, false, f.plant.reference.moving());
     for (const Sample& s : r.trajectory) csv.on_sample(s);
   }
   ReservedFile summary(dir.string(), "summary.json");
-  nlohmann::json j = summary_json(f.plant, controller, r);
+  nlohmann::json j = tape ? summary_json(f.plant, controller, r, tape->report(r))
+                          : summary_json(f.plant, controller, r);
   j["provenance"] = provenance;
   summary.write(j);
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/plugin_host.h"
+#include "sweep/flight_tape.h"
 #include "sweep/runner.h"
 #include "sweep/sweep.h"
 
@@ -65,10 +66,12 @@ class KeptFailures {
   std::set<long> kept_, dropped_;
 };
 
-// flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all. Throws
+// flights/<index>/ of one flight: its state.csv and summary.json, whole or not at all, from the
+// flight's tape (null: from r.trajectory, which is empty for a flight that never flew). Throws
 // OutputError.
 void write_flight_record(const std::filesystem::path& dir, const FlightScenes& f,
-                         const std::string& controller, const RunResult& r, const nlohmann::json& provenance);
+                         const std::string& controller, const RunResult& r, const nlohmann::json& provenance,
+                         FlightTape* tape);
 // A file's bytes; throws OutputError.
 std::string read_whole(const std::filesystem::path& path);
 

@@ -12,7 +12,8 @@
 
 namespace hummingbird {
 
-FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r) {
+FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r,
+                           const FlightMetrics& metrics) {
   FlightRecord rec;
   rec.index = f.index;
   rec.controller = f.controller;
@@ -20,10 +21,32 @@ FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunR
   rec.status = to_string(r.outcome);
   rec.message = r.message;
   rec.flown = true;
-  rec.metrics = flight_metrics(r, sweep.success, f.nominal.vehicle.g);
+  rec.metrics = metrics;
   rec.verdict = flight_verdict(rec.status, rec.metrics, sweep.success);
   return rec;
 }
+
+FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r) {
+  return flight_record(sweep, f, r, flight_metrics(r, sweep.success, f.nominal.vehicle.g));
+}
+
+namespace {
+
+// A flight's observers: its metrics, then the caller's (when it made one).
+class FlightObservers : public RunObserver {
+ public:
+  FlightObservers(MetricsTracker* metrics, RunObserver* caller) : metrics_(metrics), caller_(caller) {}
+  void on_sample(const Sample& s) override {
+    metrics_->on_sample(s);
+    if (caller_) caller_->on_sample(s);
+  }
+
+ private:
+  MetricsTracker* metrics_;
+  RunObserver* caller_;
+};
+
+}  // namespace
 
 namespace {
 
@@ -77,7 +100,7 @@ FlightRecord Pool::rejected_record(long index) const {
 
 void Pool::reject(FlightRecord record, const std::string& why) {
   record.message = why;
-  options_.on_done(record, nullptr, nullptr);
+  options_.on_done(record, nullptr, nullptr, nullptr);
   ++done_;
 }
 
@@ -92,7 +115,7 @@ std::unique_ptr<ControllerPlugin::Instance> Pool::create(const FlightScenes& f) 
         so_far.outcome = signal ? Outcome::kInterrupted : Outcome::kControllerError;
         so_far.signal = signal;
         so_far.message = message;
-        options_.on_hung(flight_record(sweep_, f, so_far), f, so_far, signal);
+        options_.on_hung(flight_record(sweep_, f, so_far), f, so_far, signal, nullptr);
       },
       "create()");
   watchdog.arm(0);
@@ -112,20 +135,28 @@ void Pool::fly(const FlightScenes& f, FlightRecord& crashed) {
     reject(rejected_record(f.index), e.what());
     return;
   }
+  // Only the metrics are kept of the samples (and what the caller's observer takes).
+  MetricsTracker metrics(sweep_.success, f.nominal.vehicle.g);
+  const std::unique_ptr<RunObserver> caller = options_.observer ? options_.observer(f) : nullptr;
+  FlightObservers observers(&metrics, caller.get());
   FlightOptions flight;
+  flight.observer = &observers;
+  flight.keep_trajectory = false;
+  // The flight's thread is stuck inside the controller (or ending): the observers are not changing.
   flight.on_stuck = [&](const RunResult& so_far) {
     if (ended_the_process(so_far.message)) {  // The same row as the journal's: not flown.
       crashed.message = so_far.message;
-      options_.on_hung(crashed, f, so_far, 0);
+      options_.on_hung(crashed, f, so_far, 0, caller.get());
     }
-    options_.on_hung(flight_record(sweep_, f, so_far), f, so_far, so_far.signal);
+    options_.on_hung(flight_record(sweep_, f, so_far, metrics.metrics(so_far)), f, so_far, so_far.signal,
+                     caller.get());
   };
   // The mixer onboard is the nominal vehicle's, as the controller is: the error is all the plant's.
   flight.onboard = &f.nominal.vehicle;
   flight.stop = options_.stop;  // The caller's stop flag ends a running flight too.
   const RunResult r = simulate(f.plant, *controller, flight);
   if (r.outcome == Outcome::kInterrupted) return;  // Not done: --resume flies it again.
-  options_.on_done(flight_record(sweep_, f, r), &f, &r);
+  options_.on_done(flight_record(sweep_, f, r, metrics.metrics(r)), &f, &r, caller.get());
   ++done_;
 }
 
@@ -147,7 +178,7 @@ void Pool::one(long index) {
     so_far.outcome = Outcome::kControllerError;
     so_far.message = fault.what();
     crashed.message = so_far.message;
-    options_.on_hung(crashed, f, so_far, 0);
+    options_.on_hung(crashed, f, so_far, 0, nullptr);
   };
   const PluginFaultScope fault_scope(options_.fault_fd, options_.fault_row ? options_.fault_row(crashed) : "",
                                      ended, "flight " + std::to_string(index));

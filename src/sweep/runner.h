@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,13 +40,21 @@ struct RunnerOptions {
   // When set, the flights come from here instead of `indices`: the next index, or false when there
   // are no more (it may wait for one). Called on the worker threads, concurrently.
   std::function<bool(long* index)> next;
+  // When set, made for each flight before it flies (on its worker thread): an observer that sees
+  // every sample besides the flight's metrics, handed back to on_done and on_hung (the caller's
+  // record of a flight it may keep; a flight keeps no trajectory). May return null.
+  std::function<std::unique_ptr<RunObserver>(const FlightScenes&)> observer;
   // Called on the worker threads, concurrently, once per finished flight (not for one interrupted by
-  // a stop request: it is not done). scenes and result are null for a rejected flight.
-  std::function<void(const FlightRecord&, const FlightScenes* scenes, const RunResult* result)> on_done;
+  // a stop request: it is not done). scenes and result are null for a rejected flight; observer is
+  // the flight's own (null when none was made).
+  std::function<void(const FlightRecord&, const FlightScenes* scenes, const RunResult* result,
+                     RunObserver* observer)>
+      on_done;
   // Called on a watchdog thread when a controller call hangs (past controller.time_limit: status
   // controller_error; or not returning within kStopGrace after a stop request: signal != 0). The
   // stuck thread cannot be given back, so this must end the process (after writing what is done).
-  std::function<void(const FlightRecord&, const FlightScenes& scenes, const RunResult& so_far, int signal)>
+  std::function<void(const FlightRecord&, const FlightScenes& scenes, const RunResult& so_far, int signal,
+                     RunObserver* observer)>
       on_hung;
   // A plugin that ends the process during a flight (host/plugin_fault.h): before anything else,
   // fault_row(the flight's record as controller_error, not flown) is written to fault_fd with one
@@ -67,7 +76,10 @@ struct RunnerSummary {
 RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
                           const std::vector<long>& indices, const RunnerOptions& options);
 
-// The record of a flown flight.
+// The record of a flown flight, with its metrics (a MetricsTracker's); without them from
+// r.trajectory (flight_metrics).
+FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r,
+                           const FlightMetrics& metrics);
 FlightRecord flight_record(const Sweep& sweep, const FlightScenes& f, const RunResult& r);
 
 }  // namespace hummingbird

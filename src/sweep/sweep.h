@@ -147,7 +147,28 @@ struct FlightMetrics {
 // a completed flight); success: the flight completed (r.ok()) and every sample with t >= by is within.
 // Distances to the target (the reference at each sample's time, g the vehicle's gravity) as
 // flight/target.h defines them.
+// The metrics of a flight that kept its trajectory: its samples replayed through a MetricsTracker.
 FlightMetrics flight_metrics(const RunResult& r, const SuccessCriterion& criterion, double g);
+
+// The same metrics taken sample by sample: an observer, so a sweep flight keeps only its metrics
+// and memory is flat in the flight's length.
+class MetricsTracker : public RunObserver {
+ public:
+  MetricsTracker(const SuccessCriterion& criterion, double g);
+  void on_sample(const Sample& s) override;
+  // r: the flight's outcome and counts (saturation, integrator steps).
+  FlightMetrics metrics(const RunResult& r) const;
+
+ private:
+  SuccessCriterion c_;
+  double g_, window_;  // window_: tracking_rms is taken over t >= window_.
+  long samples_ = 0, in_window_ = 0;
+  double max_tilt_ = 0, peak_sigma_ = 0, sum2_ = 0, t_last_ = 0;
+  double last_out_ = -1;  // The time of the last sample outside the criterion's tolerance (< 0: none).
+  double settle_ = -1;    // The first sample after it (< 0: none yet, or the last sample is outside).
+  State12 x_last_ = State12::Zero();
+  Target target_last_;  // The last sample's target.
+};
 
 // results.csv's verdict of a flight with this status (to_string(Outcome), or "rejected"):
 // "success"; "near_miss" (completed, not a success, final errors within kFarFactor x the criterion);

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "flight/stop.h"
+#include "platform/blas_threads.h"
 #include "sweep/job.h"
 
 namespace hummingbird {
@@ -128,6 +129,8 @@ SweepReport fly(std::unique_ptr<SweepJob> owned) {
 }  // namespace
 
 SweepReport run_sweep(const SweepRequest& request, const SweepCallbacks& callbacks) {
+  // Flights on --jobs threads, BLAS on none of its own (a no-op in the CLI, whose BLAS started with one).
+  const SingleThreadedBlas one_blas_thread;
   auto job = std::make_unique<SweepJob>(request, callbacks);
   if (auto stopped = check_input(*job)) return *stopped;
   if (auto stopped = open_output(*job)) return *stopped;

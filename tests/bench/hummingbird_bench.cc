@@ -5,6 +5,7 @@
 // 4 one movie frame rendered with and without anti-aliasing; with PNG encoding; the whole pipeline
 // 5 sweeps: one flight of sweeps/roa_tilt.yaml whole and its set-up alone (the per-flight overhead),
 //   and the thread pool with 1 and 2 threads (flights per second: the scaling)
+// 6 our overhead against a bare Simbody loop on the same hover flight (overhead_bench.cc)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -202,8 +203,10 @@ void BM_SweepPool(benchmark::State& st) {
   for (long i = 14 * 33; i < 19 * 33; ++i) indices.push_back(i);
   RunnerOptions opts;
   opts.jobs = static_cast<int>(st.range(0));
-  opts.on_done = [](const FlightRecord&, const FlightScenes*, const RunResult*) {};
-  opts.on_hung = [](const FlightRecord&, const FlightScenes&, const RunResult&, int) { std::abort(); };
+  opts.on_done = [](const FlightRecord&, const FlightScenes*, const RunResult*, RunObserver*) {};
+  opts.on_hung = [](const FlightRecord&, const FlightScenes&, const RunResult&, int, RunObserver*) {
+    std::abort();
+  };
   long flights = 0;
   for (auto _ : st) flights += run_flights(sweep, {&plugin}, indices, opts).done;
   st.counters["flights_per_s"] = benchmark::Counter(static_cast<double>(flights), benchmark::Counter::kIsRate);
@@ -211,6 +214,18 @@ void BM_SweepPool(benchmark::State& st) {
 BENCHMARK(BM_SweepPool)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->MinTime(10);
 
 }  // namespace
+
+int fly_hover_once(const std::string& which);  // overhead_bench.cc
+
 }  // namespace hummingbird
 
-BENCHMARK_MAIN();
+// `hummingbird_bench --once bare|lean|run|simulate`: one hover flight of overhead_bench.cc and
+// nothing else, for callgrind (docs/performance.md); otherwise the benchmarks.
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--once") return hummingbird::fly_hover_once(argv[2]);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,45 +1,72 @@
 #!/usr/bin/env bash
-# The sweep's scaling on this machine, as docs/sweeps.md states it: the same sweep with --jobs 1, --jobs 2
-# and (when built with MPI) mpirun -n 2 --jobs 1, each run REPEATS times in turn (1, 2, mpi, 1, 2,
-# mpi, ...), the median wall time of each, and the ratios of flights per second against --jobs 1.
+# The sweep's scaling on this machine, as docs/sweeps.md states it, in paired runs:
+#   threads: a 96-flight sweep (roa_tilt's two controllers over 8 x 6 tilts within +-35 deg, 10 s
+#            flights), --jobs 2 against --jobs 1;
+#   MPI:     a 288-flight sweep (12 x 12 tilts), `mpirun -n 2 --jobs 1` against --jobs 1.
+# Each pair runs one after the other (A B A B ...), so a drift in the machine's speed moves both;
+# the ratio is taken pair by pair and its median printed, with the median wall of each command.
+# Also printed: the serial part of a run, the process's wall less the flights' (sweep.json's
+# wall_time_s covers input to results; the rest is start-up, the maps and the end), and the load.
 # Not a test: run it by hand on a quiet machine.
-#   tests/bench/sweep_scaling.sh [SWEEP.yaml] [REPEATS]   (default sweeps/tiny.yaml scaled up, 3)
+#   tests/bench/sweep_scaling.sh [--blas system|reference|openblas] [PAIRS]   (default system, 5)
+# --blas forces that BLAS/LAPACK with LD_LIBRARY_PATH (Debian's folders), as tests/blas_test.sh does.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 hb="$root/build/hummingbird"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-sweep=${1:-}
-if [ -z "$sweep" ]; then
-  # 2 x 64 flights of 10 s from tilts inside the LQR's region, both controllers: every flight whole.
-  sed -e 's/from: -80, to: 80, count: 33/from: -35, to: 35, count: 8/' "$root/sweeps/roa_tilt.yaml" |
-    sed -e "s|scene: ../scenes/hover.yaml|scene: $root/scenes/hover.yaml|" >"$tmp/scaling.yaml"
-  sweep="$tmp/scaling.yaml"
-fi
-repeats=${2:-3}
-flights=
-declare -A times
-kinds=("jobs1" "jobs2")
-"$hb" --version | grep -q MPI && command -v mpirun >/dev/null && kinds+=("mpi2")
-for ((r = 0; r < repeats; r++)); do
-  for k in "${kinds[@]}"; do
-    case $k in
-      jobs1) cmd=("$hb" sweep "$sweep" --jobs 1) ;;
-      jobs2) cmd=("$hb" sweep "$sweep" --jobs 2) ;;
-      mpi2) cmd=(mpirun --allow-run-as-root --oversubscribe -n 2 "$hb" sweep "$sweep" --jobs 1) ;;
+lib=/usr/lib/$(gcc -print-multiarch)
+blas=system
+if [ "${1:-}" = "--blas" ]; then blas=$2; shift 2; fi
+case $blas in
+  system) ;;
+  reference) export LD_LIBRARY_PATH="$lib/blas:$lib/lapack" ;;
+  openblas) export LD_LIBRARY_PATH="$lib/openblas-pthread" ;;
+  *) echo "sweep_scaling: --blas $blas: expected system, reference or openblas" >&2; exit 2 ;;
+esac
+pairs=${1:-5}
+# tilts N: roa_tilt with N x M tilts within +-35 deg (every flight whole, both controllers).
+tilts() {
+  sed -e "0,/count: 33/s//count: $1/" -e "s/count: 33/count: $2/" -e 's/from: -80, to: 80/from: -35, to: 35/' \
+    -e "s|scene: ../scenes/hover.yaml|scene: $root/scenes/hover.yaml|" "$root/sweeps/roa_tilt.yaml"
+}
+tilts 8 6 >"$tmp/s96.yaml"
+tilts 12 12 >"$tmp/s288.yaml"
+mpi=(mpirun --allow-run-as-root --oversubscribe -n 2)
+
+# run NAME SWEEP JOBS [LAUNCHER...]: one run; appends its wall and its serial part to $tmp/NAME.
+run() {
+  local name=$1 sweep=$2 jobs=$3; shift 3
+  local out="$tmp/out-$name" start end
+  rm -rf "$out"
+  start=$(date +%s.%N)
+  "$@" "$hb" sweep "$sweep" --jobs "$jobs" --out "$out" --quiet --keep none >/dev/null
+  end=$(date +%s.%N)
+  /usr/bin/python3 -c 'import json,sys; w=float(sys.argv[2])-float(sys.argv[1]); f=json.load(open(sys.argv[3]))["wall_time_s"]; print(f"{w:.3f} {w-f:.3f}")' \
+    "$start" "$end" "$out/sweep.json" >>"$tmp/$name"
+}
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+# pair A B SWEEP: PAIRS runs of each in turn, then the line for A against B.
+pair() {
+  local a=$1 b=$2 sweep=$3
+  : >"$tmp/$a"; : >"$tmp/$b"
+  for ((r = 0; r < pairs; r++)); do
+    run "$b" "$sweep" 1
+    case $a in
+      jobs2) run "$a" "$sweep" 2 ;;
+      mpi2) run "$a" "$sweep" 1 "${mpi[@]}" ;;
     esac
-    start=$(date +%s.%N)
-    "${cmd[@]}" --out "$tmp/$k" --quiet --keep none >/dev/null
-    end=$(date +%s.%N)
-    times[$k]+="$(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.3f", b - a}') "
-    flights=$(($(wc -l <"$tmp/$k/results.csv") - 1))
   done
-done
-median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
-echo "sweep: $sweep, $flights flights, $repeats runs each, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
-base=$(echo "${times[jobs1]}" | median)
-for k in "${kinds[@]}"; do
-  m=$(echo "${times[$k]}" | median)
-  printf '%-6s median %7.2f s wall (runs: %s) %7.2f flights/s  %.2fx jobs1\n' "$k" "$m" "${times[$k]% }" \
-    "$(awk -v f="$flights" -v m="$m" 'BEGIN {print f / m}')" "$(awk -v b="$base" -v m="$m" 'BEGIN {print b / m}')"
-done
+  local ratio wa wb sa sb
+  ratio=$(paste -d' ' "$tmp/$b" "$tmp/$a" | awk '{print $1 / $3}' | median)
+  wa=$(cut -d' ' -f1 "$tmp/$a" | median); wb=$(cut -d' ' -f1 "$tmp/$b" | median)
+  sa=$(cut -d' ' -f2 "$tmp/$a" | median); sb=$(cut -d' ' -f2 "$tmp/$b" | median)
+  printf '%-5s %3d flights: %.2fx --jobs 1 (median of %d paired ratios); wall %.2f s against %.2f s; serial part %.2f s against %.2f s\n' \
+    "$a" "$(($(wc -l <"$tmp/out-$a/results.csv") - 1))" "$ratio" "$pairs" "$wa" "$wb" "$sa" "$sb"
+}
+echo "sweep_scaling: BLAS $blas, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg) at the start"
+pair jobs2 jobs1 "$tmp/s96.yaml"
+if "$hb" --version | grep -q MPI && command -v mpirun >/dev/null; then
+  pair mpi2 jobs1 "$tmp/s288.yaml"
+fi
+echo "sweep_scaling: load $(cut -d' ' -f1-3 /proc/loadavg) at the end"

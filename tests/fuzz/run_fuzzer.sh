@@ -8,7 +8,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-60}
 cmake -S "$root" -B "$root/build-fuzz" -DHB_FUZZ=ON -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 >/dev/null
+  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHB_SIMBODY=debian >/dev/null
 cmake --build "$root/build-fuzz" --target scene_fuzzer sweep_fuzzer -j"${HB_BUILD_JOBS:-$(nproc)}" -- --no-print-directory >/dev/null
 corpus=$(mktemp -d)
 trap 'rm -rf "$corpus"' EXIT

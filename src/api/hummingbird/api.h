@@ -108,13 +108,14 @@ struct FlyOptions {
   std::vector<RunObserver*> observers;  // Each sees every sample, in order.
   bool frames = false;                  // Record the state at t = k / output.fps for write_flight.
   // Keep every sample in Flight::result.trajectory (write_flight's CSV and plots need them). Without
-  // it memory is flat in the flight's length: the target report and your observers see every sample.
+  // it memory is flat in the flight's length: Flight::report and your observers see every sample.
   bool keep_samples = true;
   const std::atomic<bool>* stop = nullptr;
   FlightProgress progress;
   // For a command that owns its process only (flight/flight.h): holds every controller call to
-  // controller.time_limit and is called when one is stuck, or when the plugin ends the process.
-  StuckHandler on_stuck;
+  // controller.time_limit and is called when one is stuck, or when the plugin ends the process, with
+  // the flight so far and the report of its samples so far.
+  std::function<void(const RunResult& so_far, const SamplesReport& report)> on_stuck;
 };
 
 // A flight and what it is judged by.
@@ -123,8 +124,9 @@ struct Flight {
   std::string controller;   // Its name, as summary.json has it.
   std::string plugin_path;  // The plugin file flown ("" for a caller's own controller).
   RunResult result;
-  TargetReport target;
-  TrackingReport tracking;  // How closely it followed the reference (summary.json's tracking).
+  // What summary.json says of the samples, taken as they came: their number, the last one, the peak
+  // sigma, the target block and how closely it followed the reference (the tracking block).
+  SamplesReport report;
   std::vector<FrameRecorder::Frame> frames;  // With FlyOptions::frames.
   // summary.json's content: the scene with defaults filled in, the outcome, the target block, the
   // provenance of the numbers.
@@ -161,6 +163,10 @@ struct FlightFiles {
   Eigen::VectorXd t;                  // N.
   Eigen::MatrixXd x, u, sigma, ubar;  // N x 12; N x 4: u held, the rotors' sigma at t, ubar asked.
   nlohmann::json summary;             // summary.json; its status, message and controller are strings.
+  // state.csv's columns after ubar4 as its header names them (sigma_cmd1.. with motor lag, o_des1..
+  // with a moving reference, ...), and their numbers (N x extra_columns.size()).
+  std::vector<std::string> extra_columns;
+  Eigen::MatrixXd extra;
 };
 FlightFiles read_flight(const std::string& folder);
 
