@@ -204,7 +204,9 @@ stop_at() {
   echo "stop $name (SIG$sig): ended $took s after the signal"
 }
 # A gnuplot and an ffmpeg that each start a long-lived process of their own, record both, and hang.
-fake gnuplot 'sleep 300 & echo "$$ $!" >>"$HB_FAKE_PIDS"; cat >/dev/null; sleep 300'
+# The gnuplot says when its script has ended ($HB_FAKE_PIDS.fed): a sweep starts its gnuplots as the
+# flights begin, so the maps are being drawn only once one is fed.
+fake gnuplot 'sleep 300 & echo "$$ $!" >>"$HB_FAKE_PIDS"; cat >/dev/null; echo >"$HB_FAKE_PIDS.fed"; sleep 300'
 # This ffmpeg takes one read of the first frame (so the run is encoding), then reads no more.
 fake ffmpeg 'sleep 300 & echo "$$ $!" >>"$HB_FAKE_PIDS"; head -c 1 >/dev/null; echo >"$HB_FAKE_PIDS.read"; sleep 300'
 mkfifo "$tmp/fifo"
@@ -248,7 +250,8 @@ for sig in INT TERM HUP; do
   stop_at "sweep, flights" $sig "after [0-9]+ of 120 flights" "rows_at_least s_sweep$sig journal.csv 4" \
     "$hb" sweep "$tmp/many.yaml" --out "$tmp/s_sweep$sig" --jobs 1 --quiet
   grep -q '"status": "interrupted"' "$tmp/s_sweep$sig/sweep.json" && ok || fail "stop sweep (SIG$sig): sweep.json not interrupted"
-  stop_at "sweep, plotting" $sig "while plotting" '[ -s "$HB_FAKE_PIDS" ]' \
+  rm -f "$HB_FAKE_PIDS.fed"
+  stop_at "sweep, plotting" $sig "while plotting" '[ -e "$HB_FAKE_PIDS.fed" ]' \
     "$hb" sweep "$tmp/two.yaml" --out "$tmp/s_splot$sig" --jobs 1 --quiet
   stop_at "compare, plotting" $sig "while plotting" '[ -s "$HB_FAKE_PIDS" ]' \
     "$hb" compare "$hover" --out "$tmp/s_cplot$sig"

@@ -190,29 +190,60 @@ TEST(SweepPlots, EveryMapIsWrittenAsPngAndPdf) {
 }
 
 // If this fails, sharing the pictures out among two gnuplot processes drawing at once (a sweep at
-// --jobs 2 or more) gives other pictures than one process does, or leaves one out.
-TEST(SweepPlots, TwoProcessesDrawTheSamePictures) {
+// --jobs 2 or more), or feeding gnuplots started ahead of the maps (as a sweep does while its flights
+// fly), gives other pictures than one fresh process does, or leaves one out.
+TEST(SweepPlots, TwoProcessesAndStartedOnesDrawTheSamePictures) {
   const Sweep sweep = two_controller_sweep();
   const std::vector<std::string> files = sweep_plot_files(sweep, {"lqr_hover", "pd_hover"});
-  std::string dirs[2];
-  for (int k = 0; k < 2; ++k) {
-    dirs[k] = temp_dir(k ? "two" : "one");
+  std::string dirs[3];
+  for (int k = 0; k < 3; ++k) {
+    dirs[k] = temp_dir(k == 0 ? "one" : k == 1 ? "two" : "started");
     std::ofstream(dirs[k] + "/results.csv") << kTwoResults;
-    const PlotResult r = write_sweep_plots(sweep, {"lqr_hover", "pd_hover"}, dirs[k], k + 1);
+    std::vector<StartedGnuplot> started;
+    if (k == 2)
+      for (int g = 0; g < 2; ++g) started.emplace_back(dirs[k]);
+    const PlotResult r =
+        write_sweep_plots(sweep, {"lqr_hover", "pd_hover"}, dirs[k], k ? 2 : 1, k == 2 ? &started : nullptr);
     ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
   }
   const auto bytes = [](const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
-  for (const std::string& f : files) {
-    EXPECT_TRUE(picture_complete(dirs[1] + "/" + f)) << f;
-    // The PNGs carry no date, so they are the same bytes; a PDF records when it was made.
-    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".png") == 0) {
-      EXPECT_EQ(bytes(dirs[0] + "/" + f), bytes(dirs[1] + "/" + f)) << f;
+  for (const std::string& f : files)
+    for (int k = 1; k < 3; ++k) {
+      EXPECT_TRUE(picture_complete(dirs[k] + "/" + f)) << f;
+      // The PNGs carry no date, so they are the same bytes; a PDF records when it was made.
+      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".png") == 0) {
+        EXPECT_EQ(bytes(dirs[0] + "/" + f), bytes(dirs[k] + "/" + f)) << dirs[k] << "/" << f;
+      }
     }
-  }
   for (const std::string& d : dirs) fs::remove_all(d);
+}
+
+// This process's children that run `name` (read off /proc).
+static int children_running(const std::string& name) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    std::ifstream stat(e.path() / "stat");
+    std::string pid, comm, state;
+    long ppid = 0;
+    if (stat >> pid >> comm >> state >> ppid && ppid == ::getpid() && comm == "(" + name + ")") ++n;
+  }
+  return n;
+}
+
+// If this fails, a gnuplot started ahead of the maps of a sweep that draws none (it failed, or was
+// stopped) is left running, or one is not started at all.
+TEST(SweepPlots, AStartedGnuplotLeftUnfedEndsWithItsOwner) {
+  const std::string dir = temp_dir("unfed");
+  {
+    std::vector<StartedGnuplot> started;
+    for (int g = 0; g < 2; ++g) started.emplace_back(dir);
+    EXPECT_EQ(children_running("gnuplot"), 2);
+  }
+  EXPECT_EQ(children_running("gnuplot"), 0);
+  fs::remove_all(dir);
 }
 
 // If this fails, an axis is labelled with its raw key rather than its quantity's name, symbol and

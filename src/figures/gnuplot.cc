@@ -12,8 +12,33 @@
 namespace hummingbird {
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr const char* kTerminal = "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n";
+constexpr const char* kLook =
+    "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n";
+// A started gnuplot's first picture, a letter on 64 x 48 pixels to /dev/null: it loads the fonts and
+// the cairo terminal's code (about 12 ms of a later picture, for 2 ms), then starts afresh.
+constexpr const char* kWarmUp =
+    "set terminal pngcairo size 64,48 enhanced font 'sans,11'\nset output '/dev/null'\n"
+    "unset border\nunset tics\nunset key\nset yrange [0:1]\nset label 1 'x' at graph 0.5, 0.5\n"
+    "plot 0 notitle\nunset output\nreset\n";
+
+}  // namespace
+
+StartedGnuplot::StartedGnuplot(const std::string& dir) : dir_(dir) {
+  if (!on_path("gnuplot")) return;
+  try {
+    gp_ = std::make_unique<ChildProcess>(std::vector<std::string>{"gnuplot"}, dir);
+    const std::string start = std::string(kWarmUp) + kTerminal + kLook;
+    if (gp_->write(start.data(), start.size()) != ChildProcess::Result::kOk) gp_.reset();
+  } catch (const std::exception&) {
+    gp_.reset();
+  }
+}
+
 PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
-                       const std::vector<std::string>& files) {
+                       const std::vector<std::string>& files, StartedGnuplot* started) {
   PlotResult r;
   if (!on_path("gnuplot")) {
     r.warnings.push_back("gnuplot is not on PATH; no " + what);
@@ -21,20 +46,21 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
   }
   std::error_code ec;
   fs::create_directories(dir + "/plots", ec);
-  const std::string script =
-      "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n"
-      "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n" +
-      body;
   try {
-    ChildProcess gp({"gnuplot"}, dir);
-    ChildProcess::Result res = gp.write(script.data(), script.size());
-    if (res == ChildProcess::Result::kOk) res = gp.finish();
+    std::unique_ptr<ChildProcess> gp = started && started->dir() == dir ? started->take() : nullptr;
+    std::string script = body;
+    if (!gp) {
+      gp = std::make_unique<ChildProcess>(std::vector<std::string>{"gnuplot"}, dir);
+      script = kTerminal + (kLook + body);
+    }
+    ChildProcess::Result res = gp->write(script.data(), script.size());
+    if (res == ChildProcess::Result::kOk) res = gp->finish();
     if (res == ChildProcess::Result::kStopped) {
       r.stop_signal = stop_signal();
     } else if (res == ChildProcess::Result::kFailed) {
-      gp.finish();
-      r.warnings.push_back("gnuplot failed (" + gp.how_it_ended() + ")" +
-                           (gp.output().empty() ? "" : ": " + gp.output()) + "; the " + what +
+      gp->finish();
+      r.warnings.push_back("gnuplot failed (" + gp->how_it_ended() + ")" +
+                           (gp->output().empty() ? "" : ": " + gp->output()) + "; the " + what +
                            " may be incomplete");
     }
   } catch (const std::exception& e) {

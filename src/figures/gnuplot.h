@@ -3,8 +3,11 @@
 // maps; both go through run_gnuplot.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "platform/child_process.h"
 
 namespace hummingbird {
 
@@ -13,14 +16,32 @@ struct PlotResult {
   int stop_signal = 0;  // A stop request ended gnuplot.
   std::string error;    // A picture could not be written (a full disk): the run fails.
 };
+// A gnuplot started before its script is known, in DIR: while a sweep's flights fly, it loads its
+// libraries and fonts (about 35 ms of each gnuplot's 100 to 200, then off the sweep's serial end)
+// and reads the shared look. It waits on its stdin, costing nothing, until run_gnuplot feeds it; unused, it
+// is ended with its owner. Never throws: one that cannot start is simply not there, and
+// run_gnuplot starts its own (saying why, as ever).
+class StartedGnuplot {
+ public:
+  explicit StartedGnuplot(const std::string& dir);
+  const std::string& dir() const { return dir_; }
+  // The running gnuplot, given away once; nullptr when it did not start or was taken.
+  std::unique_ptr<ChildProcess> take() { return std::move(gp_); }
+
+ private:
+  std::string dir_;
+  std::unique_ptr<ChildProcess> gp_;
+};
+
 // Runs gnuplot in DIR with the look every plot shares (pngcairo 1000x600, sans 11, key outside right,
 // grid, x label 'time t (s)'; body may set others), then body. The script must name files only
 // relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
 // parser; DIR/plots is created. what names the output in the warnings (gnuplot missing or failing:
 // the rest goes on). Every file of files must be a whole PNG (or PDF, by its extension) afterwards:
-// a cut one is removed, and is an error when the disk is full, else a warning.
+// a cut one is removed, and is an error when the disk is full, else a warning. started: a gnuplot
+// started ahead in DIR, fed body alone (it has read the look); else one is started here.
 PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
-                       const std::vector<std::string>& files);
+                       const std::vector<std::string>& files, StartedGnuplot* started = nullptr);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
 

@@ -148,19 +148,25 @@ std::vector<Picture> pictures_of(const std::string& script) {
   return out;
 }
 
-// The pictures shared out among n gnuplot processes: the largest scripts first, each to the process
-// with the least so far.
+// What a picture costs gnuplot, in script bytes: a PNG twice its script (cairo rasterizes it and zlib
+// packs it; measured on roa_tilt's maps, the PNGs 0.15 s, the same pictures as PDF 0.07 s).
+size_t cost(const Picture& p) {
+  const bool png = p.file.size() >= 4 && p.file.compare(p.file.size() - 4, 4, ".png") == 0;
+  return p.script.size() * (png ? 2 : 1);
+}
+
+// The pictures shared out among n gnuplot processes: the costliest first, each to the process with
+// the least so far.
 std::vector<std::vector<const Picture*>> share_out(const std::vector<Picture>& pictures, size_t n) {
   std::vector<const Picture*> order;
   for (const Picture& p : pictures) order.push_back(&p);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Picture* a, const Picture* b) { return a->script.size() > b->script.size(); });
+  std::stable_sort(order.begin(), order.end(), [](const Picture* a, const Picture* b) { return cost(*a) > cost(*b); });
   std::vector<std::vector<const Picture*>> groups(std::max<size_t>(1, std::min(n, pictures.size())));
   std::vector<size_t> load(groups.size(), 0);
   for (const Picture* p : order) {
     const size_t g = std::min_element(load.begin(), load.end()) - load.begin();
     groups[g].push_back(p);
-    load[g] += p->script.size();
+    load[g] += cost(*p);
   }
   return groups;
 }
@@ -175,8 +181,15 @@ void merge(PlotResult& a, const PlotResult& b) {
 
 }  // namespace
 
+int sweep_plot_processes(const Sweep& sweep, const std::vector<std::string>& controllers, int processes) {
+  // No more processes than cores (more would only queue gnuplots), nor than pictures.
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int pictures = static_cast<int>(sweep_plot_files(sweep, controllers).size());
+  return std::min(std::clamp(processes, 1, cores), std::max(pictures, 1));
+}
+
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
-                             const std::string& dir, int processes) {
+                             const std::string& dir, int processes, std::vector<StartedGnuplot>* started) {
   const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
   if (files.empty()) return {};
   PlotResult result;
@@ -186,9 +199,7 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
     return result;
   }
   const std::vector<Picture> pictures = pictures_of(script);
-  // No more processes than cores (a --jobs beyond them would only queue gnuplots).
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const auto groups = share_out(pictures, static_cast<size_t>(std::clamp(processes, 1, cores)));
+  const auto groups = share_out(pictures, static_cast<size_t>(sweep_plot_processes(sweep, controllers, processes)));
   std::vector<PlotResult> results(groups.size());
   const auto draw = [&](size_t g) {
     std::string text;
@@ -197,7 +208,8 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
       text += p->script;
       drawn.push_back(p->file);
     }
-    results[g] = run_gnuplot(dir, text, "sweep plots", drawn);
+    StartedGnuplot* ahead = started && g < started->size() ? &(*started)[g] : nullptr;
+    results[g] = run_gnuplot(dir, text, "sweep plots", drawn, ahead);
   };
   std::vector<std::thread> others;
   for (size_t g = 1; g < groups.size(); ++g) others.emplace_back(draw, g);

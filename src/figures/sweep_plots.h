@@ -43,12 +43,18 @@ constexpr long kMaxLabelledCells = 200;
 std::string sweep_plots_script(const Sweep& sweep, const std::vector<std::string>& controllers,
                                const std::string& dir);
 
+// How many gnuplot processes write_sweep_plots draws this sweep's pictures with, asked for processes:
+// at most the cores and the pictures, at least 1.
+int sweep_plot_processes(const Sweep& sweep, const std::vector<std::string>& controllers, int processes);
+
 // Reads DIR/results.csv (as run_sweep, sweep/sweep_job.h, writes it) and draws sweep_plot_files into DIR/plots.
-// Never throws: a results.csv that cannot be read is a warning. With processes >= 2 (a sweep's --jobs)
-// the pictures are shared out among that many gnuplot processes drawing at once (balanced by the
-// size of their scripts): the maps are the serial end of a sweep, 0.2 s of a 2 s sweep at --jobs 2.
+// Never throws: a results.csv that cannot be read is a warning. With processes >= 2 (a sweep's --jobs
+// times its ranks) the pictures are shared out among sweep_plot_processes gnuplots drawing at once
+// (balanced by their scripts' sizes, a PNG counting twice): the maps are the serial end of a sweep.
+// started: gnuplots started ahead in DIR (StartedGnuplot), the k-th drawing the k-th share.
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
-                             const std::string& dir, int processes = 1);
+                             const std::string& dir, int processes = 1,
+                             std::vector<StartedGnuplot>* started = nullptr);
 
 // One sweep's output folder for `hummingbird plot`: its sweep as its sweep.json resolved it (name, axes,
 // random, whether it tracks; its base scene is not known), its controllers in order and results.csv's

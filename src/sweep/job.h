@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cluster/cluster.h"
+#include "figures/gnuplot.h"
 #include "output/output_folder.h"
 #include "platform/supervise.h"
 #include "provenance/provenance.h"
@@ -77,6 +78,7 @@ struct SweepJob {
   std::vector<std::string> plugin_faults;  // The flights whose plugin ended the (child) process.
   int plot_signal = 0;                     // A stop request ended gnuplot (the flights are all written).
   std::vector<std::string> plots_written;
+  std::vector<StartedGnuplot> map_gnuplots;  // Started as the flights begin (start_map_gnuplots).
 
   // The flights. mutex guards rows, the counters, flights/, the outbox and the progress callbacks.
   std::mutex mutex;
@@ -136,6 +138,9 @@ std::optional<SweepReport> open_output(SweepJob& job);
 // Rank 0, mutex held: writes results.csv, the maps and sweep.json and puts the folder in place;
 // false (said, journal kept) when it cannot.
 bool finish(SweepJob& job, const std::string& status, const std::string& message);
+// Rank 0, as the flights begin: the gnuplots that will draw the maps, started now so that their
+// start-up is not at the end (none when the sweep draws no maps).
+void start_map_gnuplots(SweepJob& job);
 // Rank 0: the folders kept by --resume count against the cap; the note of what flights/ may take.
 void salvage_kept(SweepJob& job);
 // Rank 0, mutex held: whether flight `index` (to keep) gets its folder; removes one it pushes out.

@@ -210,6 +210,12 @@ void salvage_kept(SweepJob& job) {
 
 namespace {
 
+std::vector<std::string> controller_names(const SweepJob& job) {
+  std::vector<std::string> names;
+  for (const auto& p : job.plugins) names.push_back(p->name());
+  return names;
+}
+
 // sweep.json, but for its plots and warnings.
 nlohmann::json sweep_summary(SweepJob& job, const std::string& status, const std::string& message,
                              double wall) {
@@ -227,9 +233,7 @@ nlohmann::json sweep_summary(SweepJob& job, const std::string& status, const std
   j["flown"] = job.finished;
   std::vector<const Row*> rows;
   for (const auto& [i, r] : job.rows) rows.push_back(&r);
-  std::vector<std::string> names;
-  for (const auto& p : job.plugins) names.push_back(p->name());
-  add_tallies(j, rows, names);
+  add_tallies(j, rows, controller_names(job));
   j["wall_time_s"] = wall;
   j["flights_per_second"] = wall > 0 ? job.finished / wall : 0.0;
   j["jobs"] = job.jobs;
@@ -249,11 +253,18 @@ bool keep_journal(SweepJob& job, const std::string& why) {
   return false;
 }
 
+// The gnuplots the maps are drawn with: one per flight thread of every rank (all of them idle by
+// then), at most the cores and the pictures (sweep_plot_processes).
+int map_processes(const SweepJob& job) {
+  return sweep_plot_processes(job.sweep, controller_names(job), job.jobs * std::max(1, job.ranks));
+}
+
 // The maps, from the results.csv just written (only for a whole sweep); an error, or "".
 std::string write_maps(SweepJob& job) {
-  std::vector<std::string> names;
-  for (const auto& p : job.plugins) names.push_back(p->name());
-  const PlotResult p = write_sweep_plots(job.sweep, names, job.folder->staging(), job.jobs);
+  const std::vector<std::string> names = controller_names(job);
+  const PlotResult p =
+      write_sweep_plots(job.sweep, names, job.folder->staging(), map_processes(job), &job.map_gnuplots);
+  job.map_gnuplots.clear();  // Any left unfed end now.
   if (!p.error.empty()) return job.folder->display(p.error);
   for (const auto& w : p.warnings) job.warnings.push_back(job.folder->display(w));
   if (p.stop_signal) {
@@ -266,6 +277,13 @@ std::string write_maps(SweepJob& job) {
 }
 
 }  // namespace
+
+void start_map_gnuplots(SweepJob& job) {
+  if (sweep_plot_files(job.sweep, controller_names(job)).empty()) return;
+  const int n = map_processes(job);
+  job.map_gnuplots.reserve(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) job.map_gnuplots.emplace_back(job.folder->staging());
+}
 
 bool finish(SweepJob& job, const std::string& status, const std::string& message) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();

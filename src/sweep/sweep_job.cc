@@ -107,6 +107,7 @@ SweepReport fly(std::unique_ptr<SweepJob> owned) {
   make_scratch(job);
   set_up_pool(job);
   if (auto ended = supervise_flights(job)) return *ended;
+  if (job.root) start_map_gnuplots(job);  // In the process that draws them, after any fork.
   start_pool(job);
   if (!job.root) {
     SweepReport report = serve_rank(job);
