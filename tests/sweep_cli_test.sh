@@ -113,6 +113,11 @@ if command -v mpirun >/dev/null && "$hb" --version | grep -q "MPI"; then
   [ "$(ls "$tmp/m2/flights" | wc -l)" -eq 16 ] && ok || fail "mpirun: flights/ lacks some flights"
   expect_status 0 "mpirun -n 2 jobs 2" -- "${mpi[@]}" "$hb" sweep "$tmp/grid.yaml" --jobs 2 --out "$tmp/m22" --quiet
   cmp -s "$tmp/j1/results.csv" "$tmp/m22/results.csv" && ok || fail "results.csv differs for mpirun -n 2 --jobs 2"
+  # Hummingbird asks Open MPI for its ob1 messaging layer, yet a user's choice stands: this machine
+  # has none of the cm layer's transports, so `--mca pml cm` makes MPI_Init fail, as Open MPI says.
+  "${mpi[@]}" --mca pml cm "$hb" sweep "$tmp/grid.yaml" --jobs 1 --out "$tmp/mcm" --quiet >"$tmp/out" 2>&1
+  [ $? -ne 0 ] && grep -q "PML cm cannot be selected" "$tmp/out" && [ ! -e "$tmp/mcm" ] && ok \
+    || fail "mpirun --mca pml cm: the user's messaging layer was not the one taken: $(tail -3 "$tmp/out")"
   # Bad input: every rank refuses it, one message, exit 2, no folder.
   printf 'name: bad\nscene: base.yaml\nvary:\n  - {key: initial_state.nope, grid: {from: 0, to: 1, count: 2}}\n' >"$tmp/mpibad.yaml"
   expect_status 2 "mpirun bad sweep" -- "${mpi[@]}" "$hb" sweep "$tmp/mpibad.yaml" --out "$tmp/mpibad" --quiet

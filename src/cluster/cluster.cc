@@ -46,6 +46,13 @@ Cluster& Cluster::init() {
   static Cluster cluster;
 #ifdef HB_WITH_MPI
   if (!cluster.initialized_ && launched_as_rank()) {
+#ifdef OPEN_MPI
+    // Open MPI's own choice of messaging layer first probes the cm layer's transports: 0.2 s of
+    // MPI_Init on a machine without them, on every rank of every sweep. A sweep sends a few hundred
+    // bytes per flight, which the ob1 layer carries as well (shared memory, TCP, InfiniBand through
+    // its transports). A choice of the user's (OMPI_MCA_pml, which mpirun --mca pml also sets) stands.
+    ::setenv("OMPI_MCA_pml", "ob1", 0);
+#endif
     int provided = 0;
     check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
     cluster.initialized_ = true;
