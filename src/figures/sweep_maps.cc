@@ -74,13 +74,16 @@ void map_layers(std::ostream& gp, const SweepSet& s, const ColourScale& scale, b
     const long count = verdict_count(s, v.verdict);
     if (!count) continue;
     const bool success = std::string(v.verdict) == "success";
+    const std::string title = " title " + quoted(std::string(v.meaning) +
+                                                 (success ? ", coloured by its " + std::string(s.measure()) : "") +
+                                                 " (" + std::to_string(count) + ")");
     parts.push_back(s.rows_where(s.is(v.verdict), s.col(0)) + cell + (success ? ":(" + s.M() + ")" : "") +
                     " with boxxyerror fs solid 1.0 noborder lc " +
                     (success ? std::string("palette") : "rgb '" + std::string(v.colour) + "'") +
-                    (with_titles ? " title " + quoted(std::string(v.meaning) +
-                                                      (success ? ", coloured by its " + std::string(s.measure()) : "") +
-                                                      " (" + std::to_string(count) + ")")
-                                 : " notitle"));
+                    (with_titles && !success ? title : " notitle"));
+    // A palette layer's own key sample takes the palette's top colour: the success entry shows its
+    // middle, as the side-by-side figure's legend does.
+    if (with_titles && success) parts.push_back("keyentry with boxes fs solid 1.0 noborder fc palette frac 0.5" + title);
   }
   if (s.successes() < static_cast<long>(s.rows.size()) && !labelled(s))
     parts.push_back(s.rows_where("!(" + s.is("success") + ")", s.col(0)) + ":" + s.col(1) + " with points pt 2 ps " +
