@@ -38,8 +38,12 @@ fi
 stage_start "sanitizers: build and tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Release -DHB_SANITIZE=ON -DHB_SIMBODY=debian >/dev/null
 cmake --build "$root/build-asan" -j"$jobs" -- --no-print-directory >/dev/null
+# intercept_tls_get_addr=0: GCC 12's (and LLVM 14's) sanitizer runtime takes a dynamic TLS block that
+# happens to start 16 bytes into a page for a pre-2.25 glibc header and reads garbage as its bounds;
+# LeakSanitizer's exit check then dies ("Tracer caught signal 11"), now and then, in processes that
+# dlopen (OSMesa, plugins). Without the interceptor those blocks are scanned as the heap blocks they are.
 (cd "$root/build-asan" &&
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:intercept_tls_get_addr=0 \
   LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest -j"$jobs" --output-on-failure --timeout 900 -E 'simbody_valgrind|shipped_sweeps|^blas$|^crash_cli$|^elf$' | tee "$root/build-asan/ctest.log")

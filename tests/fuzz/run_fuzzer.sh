@@ -17,10 +17,11 @@ cp "$root"/scenes/*.yaml "$root"/tests/fuzz/regressions/* "$corpus/scene/"
 cp "$root"/sweeps/*.yaml "$corpus/sweep/"
 cp "$root"/tests/fuzz/sweep_regressions/* "$corpus/sweep/" 2>/dev/null || true
 cd "$root/build-fuzz"
+# intercept_tls_get_addr=0: as in scripts/test.sh's sanitizer stage.
 # -max_len: scene and sweep files are small; -timeout: a single input taking 5 s is a hang.
 for target in scene sweep; do
   echo "-- ${target}_fuzzer, $seconds s"
-  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0 \
     ./tests/fuzz/${target}_fuzzer -max_total_time="$seconds" -max_len=4096 -timeout=5 -print_final_stats=1 \
     "$corpus/$target" 2>&1 | tail -12
 done
