@@ -125,7 +125,7 @@ install(TARGETS hb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hum
 # One flight: the sample-and-hold loop, its outcomes, the controller watchdog and stop requests.
 # Writes no files; `run`, `compare` and sweeps all stand on it.
 add_library(hb_flight STATIC flight/flight.cc flight/sensors.cc flight/stop.cc flight/target.cc
-  flight/stepper.cc)
+  flight/stepper.cc flight/watchdog.cc)
 add_library(hummingbird::flight ALIAS hb_flight)
 target_link_libraries(hb_flight PUBLIC hb_scene hb_model hb_host PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(hb_flight PRIVATE ${HB_WARNINGS})

@@ -51,6 +51,7 @@ add_dependencies(sweep_api_test lqr_hover)
 hb_test(provenance_test hb_provenance)
 add_dependencies(provenance_test lqr_hover)
 hb_test(host_test hb_host)
+hb_test(watchdog_test hb_flight)
 add_dependencies(host_test lqr_hover pd_hover hover_feedforward abi_mismatch wrong_size no_entry
   create_fails update_error)
 add_dependencies(host_test wrong_render_version hb_render_module)

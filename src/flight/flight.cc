@@ -7,12 +7,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <csignal>
-#include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "core/linearize.h"
 #include "flight/sensors.h"
@@ -93,79 +90,6 @@ std::string stop_message(int signal, const std::string& where) {
   if (!signal) return "";
   return "interrupted by " + signal_description(signal) + " " + where;
 }
-
-struct ControllerWatchdog::Impl {
-  using Clock = std::chrono::steady_clock;
-  Clock::duration limit, poll;
-  Handler on_stuck;
-  double time_limit_s;
-  std::string call;
-  std::atomic<Clock::rep> armed_at{0};
-  std::atomic<double> armed_t{0};
-  std::mutex mutex;
-  std::condition_variable wake;
-  bool stop = false;
-  std::thread thread;
-
-  void watch() {
-    std::unique_lock<std::mutex> lock(mutex);
-    Clock::rep stop_seen_at = 0;
-    while (!wake.wait_for(lock, poll, [&] { return stop; })) {
-      const auto since = armed_at.load(std::memory_order_acquire);
-      if (since == 0) {
-        stop_seen_at = 0;
-        continue;
-      }
-      const auto now = Clock::now().time_since_epoch().count();
-      std::ostringstream msg;
-      msg.precision(6);
-      if (now - since > limit.count()) {
-        msg << "controller " << call << " did not return within controller.time_limit = " << time_limit_s
-            << " s at t = " << armed_t.load() << " s";
-        on_stuck(msg.str(), 0);
-        return;
-      }
-      if (const int sig = stop_signal()) {
-        if (!stop_seen_at) stop_seen_at = now;
-        const auto grace =
-            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kStopGrace));
-        if (now - stop_seen_at > grace.count()) {
-          msg << "at t = " << armed_t.load() << " s, inside the controller's " << call;
-          on_stuck(stop_message(sig, msg.str()), sig);
-          return;
-        }
-      }
-    }
-  }
-};
-
-ControllerWatchdog::ControllerWatchdog(double time_limit_s, Handler on_stuck, const char* call)
-    : impl_(std::make_unique<Impl>()) {
-  using Clock = Impl::Clock;
-  impl_->call = call;
-  // The scene caps time_limit far below what a nanosecond count can hold; clamp all the same.
-  const double limit = std::min(std::max(time_limit_s, 1e-6), 1e7);
-  impl_->time_limit_s = time_limit_s;
-  impl_->limit = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
-  impl_->poll = std::min(impl_->limit / 10, Clock::duration(std::chrono::milliseconds(20)));
-  impl_->on_stuck = std::move(on_stuck);
-  impl_->thread = std::thread([this] { impl_->watch(); });
-}
-
-ControllerWatchdog::~ControllerWatchdog() {
-  {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    impl_->stop = true;
-  }
-  impl_->wake.notify_one();
-  impl_->thread.join();
-}
-
-void ControllerWatchdog::arm(double t) {
-  impl_->armed_t.store(t);
-  impl_->armed_at.store(Impl::Clock::now().time_since_epoch().count(), std::memory_order_release);
-}
-void ControllerWatchdog::disarm() { impl_->armed_at.store(0, std::memory_order_release); }
 
 Eigen::Vector4d initial_sigma(const Scene& scene) {
   if (!scene.effects.motors.on()) return Eigen::Vector4d::Zero();

@@ -14,6 +14,7 @@
 
 #include "core/mixer.h"
 #include "core/primitive.h"
+#include "flight/watchdog.h"
 #include "host/plugin_host.h"
 #include "scene/scene.h"
 
@@ -74,28 +75,6 @@ struct RunResult {
 // (exit, abort, a fatal signal: host/plugin_fault.h); then outcome is kControllerError, the message
 // is PluginFault::what() and the handler runs in signal or exit context (best effort).
 using StuckHandler = std::function<void(const RunResult& so_far)>;
-// How long a controller call may go on after a stop request before the watchdog ends the run.
-constexpr double kStopGrace = 0.5;
-
-// Watches one controller call at a time: arm(t) before update(), disarm() after. When a call
-// outlives time_limit, or a stop request arrives while armed and the call does not return within
-// kStopGrace, on_stuck runs on the watchdog's thread with the message and whether it was a stop
-// (then signal is the signal number). Arming costs two atomic stores.
-class ControllerWatchdog {
- public:
-  using Handler = std::function<void(const std::string& message, int signal)>;
-  // call names the guarded function in messages ("update()", "create()").
-  ControllerWatchdog(double time_limit_s, Handler on_stuck, const char* call = "update()");
-  ~ControllerWatchdog();
-  ControllerWatchdog(const ControllerWatchdog&) = delete;
-  ControllerWatchdog& operator=(const ControllerWatchdog&) = delete;
-  void arm(double t);
-  void disarm();
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
 
 // What a flight is given besides its scene and controller.
 struct FlightOptions {

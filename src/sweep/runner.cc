@@ -195,6 +195,8 @@ void Pool::work() {
 RunnerSummary run_flights(const Sweep& sweep, const std::vector<const ControllerPlugin*>& plugins,
                           const std::vector<long>& indices, const RunnerOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // One watching thread for every flight's watchdogs, kept from the first flight to the last.
+  const ControllerWatchdog::KeepWatching keep;
   Pool pool(sweep, plugins, indices, options);
   const int jobs = options.next ? std::max(1, options.jobs)
                                 : std::max(1, std::min<int>(options.jobs,
