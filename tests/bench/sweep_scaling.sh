@@ -15,13 +15,12 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 hb="$root/build/hummingbird"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-lib=/usr/lib/$(gcc -print-multiarch)
+. "$root/tests/cli_lib.sh"  # blas_path: the folders that force one BLAS, as the tests force them
 blas=system
 if [ "${1:-}" = "--blas" ]; then blas=$2; shift 2; fi
 case $blas in
   system) ;;
-  reference) export LD_LIBRARY_PATH="$lib/blas:$lib/lapack" ;;
-  openblas) export LD_LIBRARY_PATH="$lib/openblas-pthread" ;;
+  reference | openblas) LD_LIBRARY_PATH=$(blas_path "$blas"); export LD_LIBRARY_PATH ;;
   *) echo "sweep_scaling: --blas $blas: expected system, reference or openblas" >&2; exit 2 ;;
 esac
 pairs=${1:-5}
