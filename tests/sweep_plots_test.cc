@@ -1,5 +1,5 @@
 // A sweep's maps from a results.csv written here (no flights): a tracking sweep colours its successes
-// by tracking RMS (m), with the colour box saying so, and writes each completed flight's RMS (cm) in
+// by tracking RMS in cm, with the colour box saying so, and writes each completed flight's RMS (cm) in
 // its cell; a sweep that does not track keeps the settle time. Checked on the script and on the
 // pixels of the map (the palette's ends and middle at the cells of the lowest, highest and middle RMS).
 #include "figures/sweep_plots.h"
@@ -80,10 +80,10 @@ TEST(SweepPlots, TrackingSweepColoursSuccessesByTrackingRms) {
   std::ofstream(dir + "/results.csv") << kTrackingResults;
   const std::string gp = sweep_plots_script(sweep, {"se3_tracking"}, dir);
   ASSERT_FALSE(gp.empty());
-  EXPECT_NE(gp.find("set cblabel 'tracking RMS (m) of a success'"), std::string::npos);
+  EXPECT_NE(gp.find("set cblabel 'tracking RMS (cm) of a success'"), std::string::npos);
   EXPECT_EQ(gp.find("settle time"), std::string::npos);
-  EXPECT_NE(gp.find("set cbrange [0.01:0.04]"), std::string::npos);
-  EXPECT_NE(gp.find(":($14) with boxxyerror fs solid 1.0 noborder lc palette"), std::string::npos);
+  EXPECT_NE(gp.find("set cbrange [1:4]"), std::string::npos);
+  EXPECT_NE(gp.find(":(100 * $14) with boxxyerror fs solid 1.0 noborder lc palette"), std::string::npos);
   EXPECT_NE(gp.find("sprintf('%.1f', 100 * $14)) with labels boxed"), std::string::npos);
   EXPECT_NE(gp.find("set xlabel 'circle period T (s)'"), std::string::npos);
   EXPECT_NE(gp.find("set ylabel 'wind v_{1} (m/s)'"), std::string::npos);

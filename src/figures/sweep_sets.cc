@@ -27,9 +27,11 @@ std::string SweepSet::title() const {
 // ("($3)": gnuplot takes a bare "$3" in a using spec for an error.)
 std::string SweepSet::col(size_t i) const { return "($" + std::to_string(3 + i) + ")"; }
 std::string SweepSet::S() const { return "$" + std::to_string(sweep->axes.size() + 5); }
-// The tracking RMS is results.csv's column after saturation_fraction; the settle time follows success.
+// The tracking RMS is results.csv's column after saturation_fraction (m, drawn in cm, the unit the
+// cells' numbers are written in); the settle time follows success.
 std::string SweepSet::M() const {
-  return "$" + std::to_string(sweep->axes.size() + (sweep->tracks ? 12 : 6));
+  if (sweep->tracks) return "100 * $" + std::to_string(sweep->axes.size() + 12);
+  return "$" + std::to_string(sweep->axes.size() + 6);
 }
 std::string SweepSet::is(const std::string& v) const {
   return "strcol(" + std::to_string(sweep->axes.size() + 4) + ") eq '" + v + "'";
@@ -38,13 +40,13 @@ std::string SweepSet::rows_where(const std::string& when, const std::string& x) 
   return source + " skip 1 using (($1 >= " + std::to_string(lo) + " && $1 < " + std::to_string(hi) +
          (when.empty() ? "" : " && " + when) + ") ? " + x + " : 1/0)";
 }
-const char* SweepSet::measure() const { return sweep->tracks ? "tracking RMS (m)" : "settle time (s)"; }
+const char* SweepSet::measure() const { return sweep->tracks ? "tracking RMS (cm)" : "settle time (s)"; }
 
 ColourScale shared_scale(const std::vector<const SweepSet*>& sets) {
   double lo = INFINITY, hi = -INFINITY;
   for (const SweepSet* s : sets)
     for (const SweepRow& r : s->rows) {
-      const double m = s->sweep->tracks ? r.tracking_rms : r.settle_time;
+      const double m = s->sweep->tracks ? 100 * r.tracking_rms : r.settle_time;  // As M() draws it.
       if (r.success && m >= 0) lo = std::min(lo, m), hi = std::max(hi, m);
     }
   if (lo > hi) return {0, 1};

@@ -35,15 +35,15 @@ struct SweepSet {
   long successes() const;
   // The title of its picture: sweep, name, how many succeed.
   std::string title() const;
-  // gnuplot's columns (1-based) as expressions: axis i, success, the colour measure (settle time, or
-  // tracking RMS when the sweep tracks), and is(v): the row's verdict is v.
+  // gnuplot's columns (1-based) as expressions: axis i, success, the colour measure (settle time in
+  // s, or tracking RMS in cm when the sweep tracks), and is(v): the row's verdict is v.
   std::string col(size_t i) const;
   std::string S() const;
   std::string M() const;
   std::string is(const std::string& verdict) const;
   // gnuplot's `using` of this set's rows that pass `when`, else 1/0 (skipped).
   std::string rows_where(const std::string& when, const std::string& x) const;
-  const char* measure() const;  // "settle time (s)" or "tracking RMS (m)".
+  const char* measure() const;  // "settle time (s)" or "tracking RMS (cm)".
 };
 
 // The range of the successes' colour measure over every set: the one scale all their maps share.
