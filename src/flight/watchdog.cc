@@ -38,29 +38,32 @@ struct ControllerWatchdog::Impl {
   unsigned long fork_generation = 0;
 
   // Whether the armed call is stuck at time now; then the message and the stop's signal (0: the
-  // time limit).
+  // time limit). Allocates only then: the watching thread is never inside malloc when the process
+  // forks (prepare holds its mutex), which a sanitizer's allocator would not survive in the child.
   bool stuck(Clock::rep now, std::string* message, int* signal) {
     const auto since = armed_at.load(std::memory_order_acquire);
     if (since == 0) {
       stop_seen_at = 0;
       return false;
     }
+    const bool over_time = now - since > limit.count();
+    const int sig = over_time ? 0 : stop_signal();
+    if (!over_time) {
+      if (!sig) return false;
+      if (!stop_seen_at) stop_seen_at = now;
+      const auto grace = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kStopGrace));
+      if (now - stop_seen_at <= grace.count()) return false;
+    }
     std::ostringstream msg;
     msg.precision(6);
-    if (now - since > limit.count()) {
+    if (over_time) {
       msg << "controller " << call << " did not return within controller.time_limit = " << time_limit_s
           << " s at t = " << armed_t.load() << " s";
       *message = msg.str();
-      *signal = 0;
-      return true;
+    } else {
+      msg << "at t = " << armed_t.load() << " s, inside the controller's " << call;
+      *message = stop_message(sig, msg.str());
     }
-    const int sig = stop_signal();
-    if (!sig) return false;
-    if (!stop_seen_at) stop_seen_at = now;
-    const auto grace = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kStopGrace));
-    if (now - stop_seen_at <= grace.count()) return false;
-    msg << "at t = " << armed_t.load() << " s, inside the controller's " << call;
-    *message = stop_message(sig, msg.str());
     *signal = sig;
     return true;
   }
