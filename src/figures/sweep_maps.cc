@@ -92,7 +92,7 @@ void map_layers(std::ostream& gp, const SweepSet& s, const ColourScale& scale, b
     const std::string rms = std::to_string(s.sweep->axes.size() + 12);
     gp << "set style textbox opaque noborder margins 1, 1\n";
     parts.push_back(s.rows_where("strcol(" + rms + ") ne ''", s.col(0)) + ":" + s.col(1) +
-                    ":(sprintf('%.1f', 100 * $" + rms + ")) with labels boxed font ',9' tc rgb 'black' " +
+                    ":(sprintf('%.1f', " + s.M() + ")) with labels boxed font ',9' tc rgb 'black' " +
                     (with_titles ? "title " + quoted("tracking RMS (cm) of each completed flight") : "notitle"));
   }
   double bx, by;
