@@ -7,14 +7,12 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
-#include <thread>
 #include <vector>
 
 #include "flight/flight.h"
@@ -158,7 +156,8 @@ class Watcher {
     running_ = true;
   }
 
-  // Nothing to watch and nobody keeping the thread: it ends, and this thread waits for it.
+  // Nothing to watch and nobody keeping the thread: it ends, and this thread waits for it. (Never
+  // the watching thread itself: while it runs an on_stuck, that watchdog is still in the list.)
   void stop_if_idle(std::unique_lock<std::mutex>& lock) {
     if (!entries_.empty() || keeps_ > 0 || !running_) return;
     ++run_;
@@ -166,11 +165,7 @@ class Watcher {
     const pthread_t ending = thread_;
     lock.unlock();
     wake_.notify_all();
-    if (::pthread_equal(ending, ::pthread_self())) {
-      ::pthread_detach(ending);  // An on_stuck that ended the last watchdog itself.
-    } else {
-      ::pthread_join(ending, nullptr);
-    }
+    ::pthread_join(ending, nullptr);
   }
 
   void watch(unsigned long run) {
