@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Nothing spins: a sweep at --jobs 1 uses one core, whichever BLAS Debian selects. The sweep (two
-# controllers, 4 x 4 tilts, 10 s flights, its maps drawn) runs under /usr/bin/time with the reference
+# Nothing spins: a sweep at --jobs 1 uses one core, whichever BLAS Debian selects. The sweep (the
+# issue's: two controllers, 8 x 6 tilts, 10 s flights, its maps drawn; about 3 s, so that a fixed
+# 35 ms of the maps' gnuplot loading beside the flights and /usr/bin/time's 10 ms steps weigh 1 %,
+# not 3 % as on the 1 s sweep of 4 x 4 tilts) runs under /usr/bin/time with the reference
 # BLAS forced by LD_LIBRARY_PATH and with OpenBLAS forced, and (user + system) / wall must be at
 # most 1.05 for each. The control shows the measure can fail: the same sweep at --jobs 2 (a second
 # thread busy, as a spinning BLAS worker would be) must measure above 1.05 cores, or, on a machine
@@ -20,9 +22,9 @@ scene: $src/scenes/hover.yaml
 controllers: [lqr_hover, pd_hover]
 vary:
   - key: initial_state.theta_deg[2]
-    grid: {from: -20, to: 20, count: 4}
+    grid: {from: -35, to: 35, count: 8}
   - key: initial_state.theta_deg[1]
-    grid: {from: -30, to: 30, count: 4}
+    grid: {from: -35, to: 35, count: 6}
 success: {position: 0.05, angle: 0.05, by: 3.0}
 YAML
 
