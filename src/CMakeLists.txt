@@ -248,6 +248,18 @@ target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
 set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Against the cache's Release Simbody, the installed program must not need the cache: it may be
+# cleared, and an install made by root would point every user at root's ~/.cache, which they cannot
+# read. Its three libraries are installed beside the rendering module, where the program looks first
+# ($ORIGIN-relative, so any prefix works; in the build tree the entry names the clone's lib/
+# folder, which is not there, and the cache's entry that follows is used). tests/elf_test.sh checks
+# that the installed program loads them from the prefix.
+if(HB_SIMBODY_IS_RELEASE)
+  foreach(lib SimTKcommon SimTKmath SimTKsimbody)
+    install(FILES $<TARGET_FILE:${lib}> DESTINATION ${CMAKE_INSTALL_LIBDIR}/hummingbird)
+  endforeach()
+  set_property(TARGET hummingbird PROPERTY INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/hummingbird")
+endif()
 # The man page and the bash completion, made from the program's own help text and scene schema
 # (`hummingbird --help`, each subcommand's --help, `hummingbird completion-keys`) by cmake/cli_docs.py.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hummingbird.1 ${PROJECT_BINARY_DIR}/hummingbird.bash

@@ -57,6 +57,22 @@ cc -shared -fPIC -o "$tmp/mark.so" "$tmp/mark.c"
 env -C "$tmp/wd" LD_PRELOAD="$tmp/mark.so" "$build/hummingbird" --version >/dev/null 2>&1
 [ -e "$tmp/marker" ] && ok || fail "the working folder's marker library cannot leave its mark"
 
+# Against the cache's Release Simbody (the build's RUNPATH names it), the installed program and Octave
+# library load the copy installed in the prefix, so they run once the cache is gone (or unreadable,
+# as root's is to the users of a root install); ldd says which file each name resolves to.
+if readelf -d "$build/hummingbird" | grep -q '/hummingbird/simbody-'; then
+  for f in "$tmp/prefix/bin/hummingbird" "$tmp/prefix/lib/hummingbird/octave/libhummingbird_octave.so"; do
+    [ -f "$f" ] || continue
+    got=$(ldd "$f" | awk '/libSimTK/ {print $3}')
+    [ "$(printf '%s\n' "$got" | grep -c "^$tmp/prefix/")" -eq 3 ] && ok \
+      || fail "$f: Simbody's libraries are not the prefix's: $(printf '%s ' $got)"
+  done
+  "$tmp/prefix/bin/hummingbird" run "$src/scenes/hover.yaml" --out "$tmp/installed_run" --duration 0.2 \
+    --no-frames --no-movie --no-plots --quiet >/dev/null 2>&1 &&
+    grep -q '"origin": "Release build by scripts/setup.sh, installed"' "$tmp/installed_run/summary.json" && ok \
+    || fail "the installed program does not fly with the installed Simbody (summary.json's origin)"
+fi
+
 # Full RELRO: a GNU_RELRO segment and immediate binding (BIND_NOW, or NOW in FLAGS/FLAGS_1).
 full_relro() {
   readelf -lW "$1" 2>/dev/null | grep -q GNU_RELRO &&
@@ -67,7 +83,12 @@ cc -shared -fPIC -o "$tmp/lazy.so" "$tmp/f.c" -Wl,-z,lazy -Wl,-z,norelro &&
 # A symbol the dynamic symbol table imports.
 imports() { readelf --dyn-syms -W "$1" 2>/dev/null | awk '$7 == "UND" { print $8 }' | grep -qE "$2"; }
 if [ "$hardened" = 1 ]; then
-  for f in "${files[@]}"; do full_relro "$f" && ok || fail "$f: not full RELRO (no GNU_RELRO or BIND_NOW)"; done
+  # Less the Release Simbody's libraries installed with the program: scripts/setup.sh builds them with
+  # Simbody's own flags (their RUNPATH is checked above).
+  for f in "${files[@]}"; do
+    case $(basename "$f") in libSimTK*) continue ;; esac
+    full_relro "$f" && ok || fail "$f: not full RELRO (no GNU_RELRO or BIND_NOW)"
+  done
   for f in "$build/hummingbird" "$build/hummingbird_render.so" "$build/plugins/lqr_hover.so"; do
     imports "$f" '^__stack_chk_fail(@|$)' && ok || fail "$f: no stack protector (__stack_chk_fail)"
   done

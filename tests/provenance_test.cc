@@ -103,7 +103,22 @@ TEST(NumericEnvironment, NamesTheLoadedLibrariesByTheirRealFiles) {
   // The NDEBUG pitfall, as CMake's choice of Simbody must keep it: NDEBUG exactly against a Release
   // Simbody (and its origin says which one was loaded).
   EXPECT_EQ(n.simbody.build == "release", n.simbody.program_ndebug) << n.simbody.library;
-  EXPECT_EQ(n.simbody.origin == "Release build by scripts/setup.sh", n.simbody.program_ndebug) << n.simbody.library;
+  EXPECT_EQ(n.simbody.origin.rfind("Release build by scripts/setup.sh", 0) == 0, n.simbody.program_ndebug)
+      << n.simbody.library;
+}
+
+// If this fails, summary.json's numeric_environment.simbody.origin misnames where the loaded Simbody
+// came from: an installed copy under /usr/local passing for Debian's package, say.
+TEST(Provenance, SimbodyOriginNamesCacheInstalledCopyDebianAndOther) {
+  EXPECT_EQ(simbody_origin("/home/ann/.cache/hummingbird/simbody-3.7+dfsg-3-gcc-12.2.0/lib/libSimTKsimbody.so.3.7"),
+            "Release build by scripts/setup.sh");
+  EXPECT_EQ(simbody_origin("/usr/local/lib/hummingbird/libSimTKsimbody.so.3.7"),
+            "Release build by scripts/setup.sh, installed");
+  EXPECT_EQ(simbody_origin("/opt/hb/lib/hummingbird/libSimTKsimbody.so.3.7"),
+            "Release build by scripts/setup.sh, installed");
+  EXPECT_EQ(simbody_origin("/usr/lib/x86_64-linux-gnu/libSimTKsimbody.so.3.7"), "Debian package");
+  EXPECT_EQ(simbody_origin("/opt/simbody/lib/libSimTKsimbody.so.3.7"), "other");
+  EXPECT_EQ(simbody_origin(""), "other");
 }
 
 Provenance sample() {

@@ -77,10 +77,7 @@ SimbodyBuild simbody_build(const std::vector<std::string>& objects) {
   SimTK_about_simbody("debug", sizeof debug - 1, debug);
   b.build = debug;
   b.library = loaded_matching(objects, {"libSimTKsimbody"});
-  // scripts/setup.sh's Release build sits in the user's cache as .../hummingbird/simbody-<key>/lib.
-  b.origin = b.library.find("/hummingbird/simbody-") != std::string::npos ? "Release build by scripts/setup.sh"
-             : starts_with(b.library, "/usr/")                            ? "Debian package"
-                                                                          : "other";
+  b.origin = simbody_origin(b.library);
 #ifdef NDEBUG
   b.program_ndebug = true;
 #endif
@@ -154,6 +151,14 @@ std::string calls_bound_to(const char* symbol) {
 }
 
 }  // namespace
+
+std::string simbody_origin(const std::string& library) {
+  if (library.find("/hummingbird/simbody-") != std::string::npos) return "Release build by scripts/setup.sh";
+  // Installed beside the rendering module: only a Release build is ever copied there (src/CMakeLists.txt).
+  if (library.find("/hummingbird/libSimTKsimbody") != std::string::npos)
+    return "Release build by scripts/setup.sh, installed";
+  return starts_with(library, "/usr/") ? "Debian package" : "other";
+}
 
 NumericEnvironment numeric_environment() {
   const std::vector<std::string> objects = loaded_objects();

@@ -24,8 +24,7 @@ struct SimbodyBuild {
   std::string version;          // "3.7.0": SimTK_version_simbody() of the loaded library.
   std::string library;          // Real path of the loaded libSimTKsimbody.
   std::string build;            // SimTK_about_simbody("debug"): "debug" (asserts on, Debian's) or "release".
-  std::string origin;           // "Debian package" (under /usr/), "Release build by scripts/setup.sh"
-                                // (in the user's cache), or "other".
+  std::string origin;           // simbody_origin(library).
   bool program_ndebug = false;  // This program was compiled with NDEBUG (to match a Release Simbody).
 };
 
@@ -64,6 +63,11 @@ struct NamedFile {
 Provenance collect_provenance(const std::vector<NamedFile>& plugins,
                               const std::vector<NamedFile>& inputs = {});
 NumericEnvironment numeric_environment();
+// Where a libSimTKsimbody (its real path) comes from: "Release build by scripts/setup.sh" (in the
+// user's cache, .../hummingbird/simbody-<key>/lib), "Release build by scripts/setup.sh, installed"
+// (the copy `cmake --install` puts in <prefix>/lib/hummingbird), "Debian package" (elsewhere under
+// /usr/), or "other".
+std::string simbody_origin(const std::string& library);
 
 // JSON as the result files hold it, and back (missing keys read as empty).
 nlohmann::json to_json(const Provenance& p);
