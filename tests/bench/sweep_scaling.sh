@@ -5,8 +5,9 @@
 #   MPI:     a 288-flight sweep (12 x 12 tilts), `mpirun -n 2 --jobs 1` against --jobs 1.
 # Each pair runs one after the other (A B A B ...), so a drift in the machine's speed moves both;
 # the ratio is taken pair by pair and its median printed, with the median wall of each command.
-# Also printed: the serial part of a run, the process's wall less the flights' (sweep.json's
-# wall_time_s covers input to results; the rest is start-up, the maps and the end), and the load.
+# Also printed: each core's speed at the start and the end (cores, below); the serial part of a run,
+# the process's wall less the flights' (sweep.json's wall_time_s covers input to results; the rest is
+# start-up, the maps and the end); and the load.
 # Not a test: run it by hand on a quiet machine.
 #   tests/bench/sweep_scaling.sh [--blas system|reference|openblas] [PAIRS]   (default system, 5)
 # --blas forces that BLAS/LAPACK with LD_LIBRARY_PATH (Debian's folders), as tests/blas_test.sh does.
@@ -63,9 +64,27 @@ pair() {
   printf '%-5s %3d flights: %.2fx --jobs 1 (median of %d paired ratios); wall %.2f s against %.2f s; serial part %.2f s against %.2f s\n' \
     "$a" "$(($(wc -l <"$tmp/out-$a/results.csv") - 1))" "$ratio" "$pairs" "$wa" "$wb" "$sa" "$sb"
 }
+# cores: the 96-flight --jobs 1 pinned to each core in turn (taskset). On a virtual machine a core can
+# be slower than the others for a while (its host core shared with a busy neighbour: here one core
+# took 5.1 s against 3.2 s for an hour); --jobs 2 then cannot reach 2x whatever the program does, so
+# the line says so rather than leave the ratio to be read as the program's.
+cores() {
+  local line="" k w slow=0 fast=0
+  for ((k = 0; k < $(nproc); k++)); do
+    rm -rf "$tmp/out-core"
+    w=$( { /usr/bin/time -f %e taskset -c $k "$hb" sweep "$tmp/s96.yaml" --jobs 1 --out "$tmp/out-core" --quiet \
+      --keep none >/dev/null; } 2>&1 | tail -1)
+    line+=" core $k ${w} s;"
+    slow=$(awk -v a="$slow" -v b="$w" 'BEGIN { print (b > a) ? b : a }')
+    fast=$(awk -v a="$fast" -v b="$w" 'BEGIN { print (a == 0 || b < a) ? b : a }')
+  done
+  printf 'cores (%s, --jobs 1 pinned):%s slowest/fastest %.2f\n' "$1" "$line" "$(awk -v a="$slow" -v b="$fast" 'BEGIN { print a / b }')"
+}
 echo "sweep_scaling: BLAS $blas, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg) at the start"
+command -v taskset >/dev/null && cores "at the start"
 pair jobs2 jobs1 "$tmp/s96.yaml"
 if "$hb" --version | grep -q MPI && command -v mpirun >/dev/null; then
   pair mpi2 jobs1 "$tmp/s288.yaml"
 fi
+command -v taskset >/dev/null && cores "at the end"
 echo "sweep_scaling: load $(cut -d' ' -f1-3 /proc/loadavg) at the end"
