@@ -46,6 +46,38 @@ set_target_properties(hb_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hummingbir
 add_library(hb_simbody INTERFACE)
 target_link_libraries(hb_simbody INTERFACE ${Simbody_LIBRARIES} ${HB_LAPACK_STATIC} ${HB_BLAS_STATIC} gfortran)
 
+# Against the cache's Release Simbody, an installed program or library must not need the cache: it
+# may be cleared, and an install made by root would point every user at root's ~/.cache, which they
+# cannot read. Simbody's three libraries are installed beside the rendering module (once), and
+# hb_install_beside_simbody(FILE) gives the installed FILE (relative to the prefix) a RUNPATH that
+# names them ($ORIGIN-relative, so any prefix works) and Open MPI's folders, in place of the build's.
+# The build tree keeps its own (the cache): an $ORIGIN entry there would name a folder beside the
+# build folder, which may be anyone's (a build in /tmp/build), and it would be searched for every
+# library. The new RUNPATH is shorter than the build's, so it is written in place (file(RPATH_SET)):
+# CMake's own install-time rewrite pads the build's RUNPATH with an empty entry, the working folder.
+# tests/elf_test.sh checks the installed files load the prefix's copies, and the RUNPATHs.
+if(HB_SIMBODY_IS_RELEASE)
+  foreach(lib SimTKcommon SimTKmath SimTKsimbody)
+    install(FILES $<TARGET_FILE:${lib}> DESTINATION ${CMAKE_INSTALL_LIBDIR}/hummingbird)
+  endforeach()
+endif()
+function(hb_install_beside_simbody file)
+  if(NOT HB_SIMBODY_IS_RELEASE)
+    return()
+  endif()
+  get_filename_component(dir "/${file}" DIRECTORY)
+  file(RELATIVE_PATH rel "${dir}" "/${CMAKE_INSTALL_LIBDIR}/hummingbird")
+  set(rpath "$ORIGIN/${rel}")
+  foreach(l ${MPI_C_LIBRARIES})
+    get_filename_component(d "${l}" DIRECTORY)
+    if(d AND NOT rpath MATCHES ":${d}(:|$)" AND NOT d MATCHES "^/(usr/)?lib(64)?(/${CMAKE_LIBRARY_ARCHITECTURE})?$")
+      string(APPEND rpath ":${d}")
+    endif()
+  endforeach()
+  string(REPLACE "$" "\\$" escaped "${rpath}")
+  install(CODE "file(RPATH_SET FILE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${file}\" NEW_RPATH \"${escaped}\")")
+endfunction()
+
 # Provenance: the program's version, the BLAS, LAPACK and Simbody this process loaded, and the sha256
 # of input and plugin files, as every result file records it. Beside model (it asks the loaded Simbody
 # for its version); no other module of ours. HB_DESIGNS_LINKAGE says whether hb_core's dlqr carries
@@ -248,18 +280,7 @@ target_compile_options(hummingbird PRIVATE ${HB_WARNINGS})
 set_target_properties(hummingbird PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 install(TARGETS hummingbird RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# Against the cache's Release Simbody, the installed program must not need the cache: it may be
-# cleared, and an install made by root would point every user at root's ~/.cache, which they cannot
-# read. Its three libraries are installed beside the rendering module, where the program looks first
-# ($ORIGIN-relative, so any prefix works; in the build tree the entry names the clone's lib/
-# folder, which is not there, and the cache's entry that follows is used). tests/elf_test.sh checks
-# that the installed program loads them from the prefix.
-if(HB_SIMBODY_IS_RELEASE)
-  foreach(lib SimTKcommon SimTKmath SimTKsimbody)
-    install(FILES $<TARGET_FILE:${lib}> DESTINATION ${CMAKE_INSTALL_LIBDIR}/hummingbird)
-  endforeach()
-  set_property(TARGET hummingbird PROPERTY INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/hummingbird")
-endif()
+hb_install_beside_simbody(${CMAKE_INSTALL_BINDIR}/hummingbird)
 # The man page and the bash completion, made from the program's own help text and scene schema
 # (`hummingbird --help`, each subcommand's --help, `hummingbird completion-keys`) by cmake/cli_docs.py.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/hummingbird.1 ${PROJECT_BINARY_DIR}/hummingbird.bash

@@ -57,11 +57,32 @@ cc -shared -fPIC -o "$tmp/mark.so" "$tmp/mark.c"
 env -C "$tmp/wd" LD_PRELOAD="$tmp/mark.so" "$build/hummingbird" --version >/dev/null 2>&1
 [ -e "$tmp/marker" ] && ok || fail "the working folder's marker library cannot leave its mark"
 
-# Against the cache's Release Simbody (the build's RUNPATH names it), the installed program and Octave
-# library load the copy installed in the prefix, so they run once the cache is gone (or unreadable,
-# as root's is to the users of a root install); ldd says which file each name resolves to.
+# No $ORIGIN entry names a folder outside the tree of its file (the build's or the prefix's): one
+# beside the build folder may be anyone's (a build in /tmp/build). The check can fail.
+escapes() {  # escapes FILE ROOT: the $ORIGIN entries of FILE's RUNPATH that resolve outside ROOT
+  local e origin root
+  origin=$(dirname "$(realpath "$1")"); root=$(realpath "$2")
+  readelf -d "$1" 2>/dev/null | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]$/\2/p' | tr ':' '\n' |
+    while IFS= read -r e; do
+      case $e in '$ORIGIN'*) case $(realpath -m "$origin${e#\$ORIGIN}")/ in "$root"/*) ;; *) echo "$e" ;; esac ;; esac
+    done
+}
+for f in "${files[@]}"; do
+  case $f in "$tmp/prefix"/*) root=$tmp/prefix ;; *) root=$build ;; esac
+  e=$(escapes "$f" "$root")
+  [ -z "$e" ] && ok || fail "$f: RUNPATH entry $e names a folder outside $root"
+done
+cc -shared -fPIC -o "$build/escapes_probe.so" "$tmp/f.c" '-Wl,-rpath,$ORIGIN/../lib' &&
+  [ -n "$(escapes "$build/escapes_probe.so" "$build")" ] && ok || fail "an \$ORIGIN entry out of the build tree is not caught"
+rm -f "$build/escapes_probe.so"
+
+# Against the cache's Release Simbody (the build's RUNPATH names it), the installed program, Octave
+# library and Python module load the copies installed in the prefix, so they run once the cache is
+# gone (or unreadable, as root's is to the users of a root install); ldd says which file each name
+# resolves to.
 if readelf -d "$build/hummingbird" | grep -q '/hummingbird/simbody-'; then
-  for f in "$tmp/prefix/bin/hummingbird" "$tmp/prefix/lib/hummingbird/octave/libhummingbird_octave.so"; do
+  for f in "$tmp/prefix/bin/hummingbird" "$tmp/prefix/lib/hummingbird/octave/libhummingbird_octave.so" \
+    "$tmp"/prefix/lib/python3*/dist-packages/hummingbird/_hummingbird*.so; do
     [ -f "$f" ] || continue
     got=$(ldd "$f" | awk '/libSimTK/ {print $3}')
     [ "$(printf '%s\n' "$got" | grep -c "^$tmp/prefix/")" -eq 3 ] && ok \

@@ -57,12 +57,7 @@ add_custom_target(hb_octave_mex ALL DEPENDS ${HB_OCTAVE_LOADER} hb_octave)
 set(HB_OCTAVE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/hummingbird/octave CACHE STRING
   "Where `cmake --install` puts the Octave functions (under the prefix)")
 install(TARGETS hb_octave LIBRARY DESTINATION ${HB_OCTAVE_INSTALL_DIR})
-# In the default folder, the installed library takes the Release Simbody installed one folder up (see
-# the program's, src/CMakeLists.txt); in the build tree that entry names build/, which holds none.
-# Elsewhere an $ORIGIN entry could name a folder outside the build tree, so none is added.
-if(HB_SIMBODY_IS_RELEASE AND HB_OCTAVE_INSTALL_DIR STREQUAL "${CMAKE_INSTALL_LIBDIR}/hummingbird/octave")
-  set_property(TARGET hb_octave PROPERTY INSTALL_RPATH "$ORIGIN/..")
-endif()
+hb_install_beside_simbody(${HB_OCTAVE_INSTALL_DIR}/$<TARGET_FILE_NAME:hb_octave>)
 install(PROGRAMS ${HB_OCTAVE_LOADER} DESTINATION ${HB_OCTAVE_INSTALL_DIR})
 foreach(f ${HB_OCTAVE_FILES})
   install(FILES ${HB_OCTAVE_DIR}/${f} DESTINATION ${HB_OCTAVE_INSTALL_DIR})
