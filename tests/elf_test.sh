@@ -21,9 +21,11 @@ for want in "$build/hummingbird" "$build/hummingbird_render.so" "$tmp/prefix/bin
   [ -f "$want" ] && ok || fail "$want is missing (the checks below would not see it)"
 done
 
+# runpath FILE: FILE's RUNPATH/RPATH as the dynamic section holds it (":"-joined; nothing when none).
+runpath() { readelf -d "$1" 2>/dev/null | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]$/\2/p'; }
 # runpath_problem FILE: the bad RUNPATH/RPATH entries of FILE, one per line ("" when none).
 runpath_problem() {
-  readelf -d "$1" 2>/dev/null | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]$/\2/p' |
+  runpath "$1" |
     awk -F: '{ for (i = 1; i <= NF; i++) if ($i == "" || ($i !~ /^\// && $i !~ /^\$ORIGIN(\/|$)/))
                  print "entry " i " of [" $0 "] is " ($i == "" ? "empty" : "relative") }'
 }
@@ -62,7 +64,7 @@ env -C "$tmp/wd" LD_PRELOAD="$tmp/mark.so" "$build/hummingbird" --version >/dev/
 escapes() {  # escapes FILE ROOT: the $ORIGIN entries of FILE's RUNPATH that resolve outside ROOT
   local e origin root
   origin=$(dirname "$(realpath "$1")"); root=$(realpath "$2")
-  readelf -d "$1" 2>/dev/null | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]$/\2/p' | tr ':' '\n' |
+  runpath "$1" | tr ':' '\n' |
     while IFS= read -r e; do
       case $e in '$ORIGIN'*) case $(realpath -m "$origin${e#\$ORIGIN}")/ in "$root"/*) ;; *) echo "$e" ;; esac ;; esac
     done
@@ -80,7 +82,7 @@ rm -f "$build/escapes_probe.so"
 # library and Python module load the copies installed in the prefix, so they run once the cache is
 # gone (or unreadable, as root's is to the users of a root install); ldd says which file each name
 # resolves to.
-if readelf -d "$build/hummingbird" | grep -q '/hummingbird/simbody-'; then
+if runpath "$build/hummingbird" | grep -q '/hummingbird/simbody-'; then
   for f in "$tmp/prefix/bin/hummingbird" "$tmp/prefix/lib/hummingbird/octave/libhummingbird_octave.so" \
     "$tmp"/prefix/lib/python3*/dist-packages/hummingbird/_hummingbird*.so; do
     [ -f "$f" ] || continue

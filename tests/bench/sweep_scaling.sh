@@ -69,16 +69,16 @@ pair() {
 # took 5.1 s against 3.2 s for an hour); --jobs 2 then cannot reach 2x whatever the program does, so
 # the line says so rather than leave the ratio to be read as the program's.
 cores() {
-  local line="" k w slow=0 fast=0
+  local line="" walls="" k w
   for ((k = 0; k < $(nproc); k++)); do
     rm -rf "$tmp/out-core"
     w=$( { /usr/bin/time -f %e taskset -c $k "$hb" sweep "$tmp/s96.yaml" --jobs 1 --out "$tmp/out-core" --quiet \
       --keep none >/dev/null; } 2>&1 | tail -1)
     line+=" core $k ${w} s;"
-    slow=$(awk -v a="$slow" -v b="$w" 'BEGIN { print (b > a) ? b : a }')
-    fast=$(awk -v a="$fast" -v b="$w" 'BEGIN { print (a == 0 || b < a) ? b : a }')
+    walls+="$w"$'\n'
   done
-  printf 'cores (%s, --jobs 1 pinned):%s slowest/fastest %.2f\n' "$1" "$line" "$(awk -v a="$slow" -v b="$fast" 'BEGIN { print a / b }')"
+  printf 'cores (%s, --jobs 1 pinned):%s slowest/fastest %.2f\n' "$1" "$line" \
+    "$(printf '%s' "$walls" | sort -g | awk 'NR == 1 { fast = $1 } { slow = $1 } END { print slow / fast }')"
 }
 echo "sweep_scaling: BLAS $blas, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg) at the start"
 command -v taskset >/dev/null && cores "at the start"
