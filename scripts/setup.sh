@@ -41,6 +41,7 @@ packages=(
   nlohmann-json3-dev                 # summary.json, plugin config, --json output
   libcli11-dev                       # command line
   libelf-dev                         # reads a plugin's ELF symbol table before loading it (elfutils)
+  nettle-dev                         # SHA-256 of inputs and plugins for provenance (GNU Nettle)
   libboost-dev                       # Boost.Odeint for the hand-derived reference model
   libslicot-dev liblapack-dev libblas-dev gfortran   # SB02OD, the Riccati solver behind dlqr
   libgtest-dev libbenchmark-dev      # tests, benchmarks

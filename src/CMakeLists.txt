@@ -90,10 +90,13 @@ if(HB_CORE_LINKS MATCHES "slicot[^;]*\\.a(;|$)")
 else()
   set(HB_DESIGNS_LINKAGE "system LAPACK")
 endif()
+# GNU Nettle hashes the files (SHA-256 with the CPU's SHA instructions where it has them).
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET GLOBAL nettle)
 add_library(hb_provenance STATIC provenance/provenance.cc provenance/sha256.cc)
 add_library(hummingbird::provenance ALIAS hb_provenance)
 target_include_directories(hb_provenance PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE hb_simbody hb_blas_threads ${CMAKE_DL_LIBS})
+target_link_libraries(hb_provenance PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE hb_simbody hb_blas_threads PkgConfig::NETTLE ${CMAKE_DL_LIBS})
 target_compile_options(hb_provenance PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_provenance PRIVATE HB_VERSION="${HB_VERSION_STRING}"
   HB_DESIGNS_LINKAGE="${HB_DESIGNS_LINKAGE}")
