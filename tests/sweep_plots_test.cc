@@ -7,11 +7,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <regex>
 #include <set>
+#include <thread>
 
+#include "flight/stop.h"
 #include "output/picture_files.h"
 
 #define STB_IMAGE_IMPLEMENTATION
@@ -219,6 +225,119 @@ TEST(SweepPlots, TwoProcessesAndStartedOnesDrawTheSamePictures) {
       }
     }
   for (const std::string& d : dirs) fs::remove_all(d);
+}
+
+static int children_running(const std::string& name);
+
+// A small picture for run_gnuplot_pictures: plots/NAME.png, after `before` (a pause, a mistake).
+static GnuplotPicture small_picture(const std::string& name, const std::string& before = "") {
+  return {before + "set terminal pngcairo size 120,90\nset output 'plots/" + name +
+              ".png'\nplot x notitle\nunset output\n",
+          {"plots/" + name + ".png"}};
+}
+
+// If this fails, gnuplot is given a picture before it has drawn the one before (so a busy gnuplot
+// would hoard pictures another, free one could draw), or a picture is left out.
+TEST(GnuplotPictures, TheNextPictureIsGivenOnlyOnceTheLastIsDrawn) {
+  const std::string dir = temp_dir("next");
+  int given = 0;
+  std::vector<bool> drawn_before_next;
+  const PlotResult r = run_gnuplot_pictures(
+      dir,
+      [&](GnuplotPicture* p) {
+        if (given > 0) drawn_before_next.push_back(picture_complete(dir + "/plots/p" + std::to_string(given - 1) + ".png"));
+        if (given == 4) return false;
+        *p = small_picture("p" + std::to_string(given++));
+        return true;
+      },
+      "test pictures", Feed::kEachWhenDrawn);
+  ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
+  EXPECT_EQ(drawn_before_next, std::vector<bool>(4, true));
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(picture_complete(dir + "/plots/p" + std::to_string(k) + ".png")) << k;
+  fs::remove_all(dir);
+}
+
+// If this fails, two gnuplots drawing at once do not share the pictures by which is free: the one
+// held up by a slow picture (as one started late is, or one given the costliest map) takes more
+// than that picture, while the other could have drawn them.
+TEST(GnuplotPictures, TheGnuplotFreeFirstTakesTheNextPicture) {
+  const std::string dir = temp_dir("shared");
+  std::mutex m;
+  int handed = 0;
+  std::map<int, int> taken_by;  // Which of the two drew each picture.
+  const auto next_for = [&](int who) {
+    return [&, who](GnuplotPicture* p) {
+      const std::lock_guard<std::mutex> lock(m);
+      if (handed == 6) return false;
+      taken_by[handed] = who;
+      *p = small_picture("s" + std::to_string(handed), handed == 0 ? "pause 1.5\n" : "");
+      ++handed;
+      return true;
+    };
+  };
+  PlotResult r0, r1;
+  std::thread slow([&] { r0 = run_gnuplot_pictures(dir, next_for(0), "test pictures", Feed::kEachWhenDrawn); });
+  while (true) {  // The first picture, the slow one, goes to gnuplot 0.
+    const std::lock_guard<std::mutex> lock(m);
+    if (handed > 0) break;
+  }
+  r1 = run_gnuplot_pictures(dir, next_for(1), "test pictures", Feed::kEachWhenDrawn);
+  slow.join();
+  ASSERT_TRUE(r0.warnings.empty() && r1.warnings.empty());
+  EXPECT_EQ(taken_by[0], 0);
+  for (int k = 1; k < 6; ++k) EXPECT_EQ(taken_by[k], 1) << "picture " << k;
+  for (int k = 0; k < 6; ++k) EXPECT_TRUE(picture_complete(dir + "/plots/s" + std::to_string(k) + ".png")) << k;
+  fs::remove_all(dir);
+}
+
+// If this fails, a stop request does not end a gnuplot that is drawing a picture handed out one at
+// a time (the wait for its "drawn" marker), or the stop is not reported.
+TEST(GnuplotPictures, AStopEndsTheWaitForAPicture) {
+  const std::string dir = temp_dir("stop");
+  int given = 0;
+  std::thread stopper([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    request_stop(SIGTERM);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlotResult r = run_gnuplot_pictures(
+      dir,
+      [&](GnuplotPicture* p) {
+        if (given++ == 1) return false;
+        *p = small_picture("slow", "pause 60\n");
+        return true;
+      },
+      "test pictures", Feed::kEachWhenDrawn);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stopper.join();
+  clear_stop();
+  EXPECT_EQ(r.stop_signal, SIGTERM);
+  EXPECT_LT(took, 5.0);
+  EXPECT_EQ(given, 1);  // No picture after the stop.
+  EXPECT_EQ(children_running("gnuplot"), 0);
+  fs::remove_all(dir);
+}
+
+// If this fails, the warning of a gnuplot that failed on a picture handed out one at a time loses
+// what gnuplot said, or shows our own "drawn" markers among it.
+TEST(GnuplotPictures, AFailedPictureIsWarnedOfInGnuplotsWords) {
+  const std::string dir = temp_dir("fails");
+  int given = 0;
+  const PlotResult r = run_gnuplot_pictures(
+      dir,
+      [&](GnuplotPicture* p) {
+        if (given == 3) return false;
+        *p = small_picture("f" + std::to_string(given), given == 1 ? "print no_such_variable\n" : "");
+        ++given;
+        return true;
+      },
+      "test pictures", Feed::kEachWhenDrawn);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("gnuplot failed (exit status"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("no_such_variable"), std::string::npos) << r.warnings[0];
+  EXPECT_EQ(r.warnings[0].find("picture drawn"), std::string::npos) << r.warnings[0];
+  EXPECT_TRUE(picture_complete(dir + "/plots/f0.png"));
+  fs::remove_all(dir);
 }
 
 // This process's children that run `name` (read off /proc).

@@ -39,6 +39,48 @@ StartedGnuplot::StartedGnuplot(const std::string& dir) : dir_(dir) {
 
 PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
                        const std::vector<std::string>& files, StartedGnuplot* started) {
+  bool given = false;
+  return run_gnuplot_pictures(
+      dir,
+      [&](GnuplotPicture* p) {
+        if (given) return false;
+        given = true;
+        *p = {body, files};
+        return true;
+      },
+      what, Feed::kAllAtOnce, started);
+}
+
+namespace {
+
+// What gnuplot prints once it has drawn a picture given by run_gnuplot_pictures.
+constexpr const char* kDrawn = "hummingbird: picture drawn";
+
+// Feeds gnuplot (gp, or one started here) the pictures next() hands out, as `feed` says, then ends
+// its input and waits for it; the files they write are added to *files.
+ChildProcess::Result feed_pictures(std::unique_ptr<ChildProcess>& gp, const std::string& dir,
+                                   const NextPicture& next, Feed feed, std::vector<std::string>* files) {
+  const bool paced = feed == Feed::kEachWhenDrawn;
+  GnuplotPicture p;
+  ChildProcess::Result res = ChildProcess::Result::kOk;
+  while (res == ChildProcess::Result::kOk && next(&p)) {
+    std::string script = paced ? p.script + "print '" + kDrawn + "'\n" : p.script;
+    if (!gp) {
+      gp = std::make_unique<ChildProcess>(std::vector<std::string>{"gnuplot"}, dir);
+      script = kTerminal + (kLook + script);
+    }
+    files->insert(files->end(), p.files.begin(), p.files.end());
+    res = gp->write(script.data(), script.size());
+    if (res == ChildProcess::Result::kOk && paced) res = gp->wait_for(kDrawn);
+  }
+  if (res == ChildProcess::Result::kOk && gp) res = gp->finish();
+  return res;
+}
+
+}  // namespace
+
+PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next, const std::string& what,
+                                Feed feed, StartedGnuplot* started) {
   PlotResult r;
   if (!on_path("gnuplot")) {
     r.warnings.push_back("gnuplot is not on PATH; no " + what);
@@ -46,15 +88,10 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
   }
   std::error_code ec;
   fs::create_directories(dir + "/plots", ec);
+  std::vector<std::string> files;
   try {
     std::unique_ptr<ChildProcess> gp = started && started->dir() == dir ? started->take() : nullptr;
-    std::string script = body;
-    if (!gp) {
-      gp = std::make_unique<ChildProcess>(std::vector<std::string>{"gnuplot"}, dir);
-      script = kTerminal + (kLook + body);
-    }
-    ChildProcess::Result res = gp->write(script.data(), script.size());
-    if (res == ChildProcess::Result::kOk) res = gp->finish();
+    const ChildProcess::Result res = feed_pictures(gp, dir, next, feed, &files);
     if (res == ChildProcess::Result::kStopped) {
       r.stop_signal = stop_signal();
     } else if (res == ChildProcess::Result::kFailed) {

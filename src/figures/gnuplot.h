@@ -3,6 +3,7 @@
 // maps; both go through run_gnuplot.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,21 @@ class StartedGnuplot {
 // started ahead in DIR, fed body alone (it has read the look); else one is started here.
 PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
                        const std::vector<std::string>& files, StartedGnuplot* started = nullptr);
+
+// One picture for run_gnuplot_pictures: its script (after the shared look) and the files it writes.
+struct GnuplotPicture {
+  std::string script;
+  std::vector<std::string> files;
+};
+// Hands out the next picture (false when none is left). Several gnuplots drawing at once share one,
+// so whichever is free first takes the next: one started late, or given a costly picture, draws fewer.
+using NextPicture = std::function<bool(GnuplotPicture*)>;
+// How run_gnuplot_pictures feeds gnuplot: every picture at once (a gnuplot drawing alone), or each
+// once gnuplot has drawn the last (it prints a marker after each: gnuplots sharing one NextPicture).
+enum class Feed { kAllAtOnce, kEachWhenDrawn };
+// As run_gnuplot, for the pictures next() hands out; none is started when there is none to draw.
+PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next, const std::string& what,
+                                Feed feed, StartedGnuplot* started = nullptr);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
 

@@ -6,6 +6,7 @@
 #include "figures/sweep_plots.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -155,20 +156,12 @@ size_t cost(const Picture& p) {
   return p.script.size() * (png ? 2 : 1);
 }
 
-// The pictures shared out among n gnuplot processes: the costliest first, each to the process with
-// the least so far.
-std::vector<std::vector<const Picture*>> share_out(const std::vector<Picture>& pictures, size_t n) {
+// The pictures, the costliest first: handed out in this order, each to the first gnuplot free.
+std::vector<const Picture*> costliest_first(const std::vector<Picture>& pictures) {
   std::vector<const Picture*> order;
   for (const Picture& p : pictures) order.push_back(&p);
   std::stable_sort(order.begin(), order.end(), [](const Picture* a, const Picture* b) { return cost(*a) > cost(*b); });
-  std::vector<std::vector<const Picture*>> groups(std::max<size_t>(1, std::min(n, pictures.size())));
-  std::vector<size_t> load(groups.size(), 0);
-  for (const Picture* p : order) {
-    const size_t g = std::min_element(load.begin(), load.end()) - load.begin();
-    groups[g].push_back(p);
-    load[g] += cost(*p);
-  }
-  return groups;
+  return order;
 }
 
 // b's findings after a's, once each (every process reads the same results.csv: a warning may come twice).
@@ -199,20 +192,25 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
     return result;
   }
   const std::vector<Picture> pictures = pictures_of(script);
-  const auto groups = share_out(pictures, static_cast<size_t>(sweep_plot_processes(sweep, controllers, processes)));
-  std::vector<PlotResult> results(groups.size());
+  const std::vector<const Picture*> order = costliest_first(pictures);
+  std::atomic<size_t> taken{0};
+  const NextPicture next = [&](GnuplotPicture* p) {
+    const size_t k = taken++;
+    if (k >= order.size()) return false;
+    *p = {order[k]->script, {order[k]->file}};
+    return true;
+  };
+  const int processes_used = std::min(sweep_plot_processes(sweep, controllers, processes),
+                                      static_cast<int>(std::max<size_t>(pictures.size(), 1)));
+  std::vector<PlotResult> results(static_cast<size_t>(processes_used));
+  // Several gnuplots: each takes the next map once it has drawn its last (the free one first).
+  const Feed feed = results.size() > 1 ? Feed::kEachWhenDrawn : Feed::kAllAtOnce;
   const auto draw = [&](size_t g) {
-    std::string text;
-    std::vector<std::string> drawn;
-    for (const Picture* p : groups[g]) {
-      text += p->script;
-      drawn.push_back(p->file);
-    }
     StartedGnuplot* ahead = started && g < started->size() ? &(*started)[g] : nullptr;
-    results[g] = run_gnuplot(dir, text, "sweep plots", drawn, ahead);
+    results[g] = run_gnuplot_pictures(dir, next, "sweep plots", feed, ahead);
   };
   std::vector<std::thread> others;
-  for (size_t g = 1; g < groups.size(); ++g) others.emplace_back(draw, g);
+  for (size_t g = 1; g < results.size(); ++g) others.emplace_back(draw, g);
   draw(0);
   for (std::thread& t : others) t.join();
   result = results[0];

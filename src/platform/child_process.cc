@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
@@ -131,6 +132,22 @@ ChildProcess::Result ChildProcess::write(const void* data, size_t size) {
   }
   drain(0);
   return Result::kOk;
+}
+
+ChildProcess::Result ChildProcess::wait_for(const std::string& marker) {
+  for (;;) {
+    // Each marker found is dropped, so one still in output() is the one waited for.
+    const size_t at = output_.find(marker);
+    if (at != std::string::npos) {
+      output_.erase(at, marker.size() + (output_.compare(at + marker.size(), 1, "\n") == 0 ? 1 : 0));
+      return Result::kOk;
+    }
+    if (stop_signal()) {
+      end();
+      return Result::kStopped;
+    }
+    if (!drain(kPollMs)) return Result::kFailed;
+  }
 }
 
 ChildProcess::Result ChildProcess::finish() {

@@ -30,6 +30,9 @@ class ChildProcess {
 
   // Writes all of data to the child's stdin. kFailed when it stopped reading or exited.
   Result write(const void* data, size_t size);
+  // Waits until the child prints `marker` (which is then dropped from output()): kOk; kFailed when
+  // it closed its output (it exited) first; kStopped on a stop request, which ends it.
+  Result wait_for(const std::string& marker);
   // Closes stdin and waits for the child to exit; kOk only when it exited with status 0.
   Result finish();
   // What the child printed (its last kMaxOutput bytes), trimmed, and how it ended ("exit status 1",

@@ -107,8 +107,10 @@ SweepReport fly(std::unique_ptr<SweepJob> owned) {
   make_scratch(job);
   set_up_pool(job);
   if (auto ended = supervise_flights(job)) return *ended;
-  if (job.root) start_map_gnuplots(job);  // In the process that draws them, after any fork.
   start_pool(job);
+  // In the process that draws them (after any fork), once the flights fly: spawning is then off
+  // the one-core start-up.
+  if (job.root) start_map_gnuplots(job);
   if (!job.root) {
     SweepReport report = serve_rank(job);
     if (report.must_end_process) owned.release();  // Left to the stuck thread.
