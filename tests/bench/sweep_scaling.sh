@@ -5,7 +5,8 @@
 #   MPI:     a 288-flight sweep (12 x 12 tilts), `mpirun -n 2 --jobs 1` against --jobs 1.
 # Each pair runs one after the other (A B A B ...), so a drift in the machine's speed moves both;
 # the ratio is taken pair by pair and its median printed, with the median wall of each command.
-# Also printed: each core's speed at the start and the end (cores, below); the serial part of a run,
+# A pair is kept only when every core ran a short pinned flight within 5 % of the fastest just before
+# and just after it (even_cores); the line says how many were dropped. Also printed: each core's speed at the start and the end (cores, below); the serial part of a run,
 # the process's wall less the flights' (sweep.json's wall_time_s covers input to results; the rest is
 # start-up, the maps and the end); and the load.
 # Not a test: run it by hand on a quiet machine.
@@ -46,23 +47,53 @@ run() {
     "$start" "$end" "$out/sweep.json" >>"$tmp/$name"
 }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
-# pair A B SWEEP: PAIRS runs of each in turn, then the line for A against B.
+# even_cores: whether every core runs a short pinned flight (hover, no outputs; the median of 3) within
+# 5 % of the fastest. Checked before and after each pair: a pair during which a core was slowed (see
+# cores, below) measures the machine, not the program, and is flown again (up to PAIRS times more).
+even_cores() {
+  local k i s walls=""
+  for ((k = 0; k < $(nproc); k++)); do
+    for ((i = 0; i < 3; i++)); do
+      s=$(date +%s%N)
+      taskset -c $k "$hb" run "$root/scenes/hover.yaml" --out "$tmp/out-probe" --no-frames --no-movie --no-plots \
+        >/dev/null 2>&1
+      echo $(( $(date +%s%N) - s ))
+    done | median >>"$tmp/probe"
+  done
+  sort -g "$tmp/probe" | awk 'NR == 1 { fast = $1 } { slow = $1 } END { exit !(slow <= 1.05 * fast) }'
+  local even=$?
+  rm -f "$tmp/probe"
+  return $even
+}
+# pair A B SWEEP: PAIRS runs of each in turn (B, then A), then the line for A against B.
 pair() {
-  local a=$1 b=$2 sweep=$3
+  local a=$1 b=$2 sweep=$3 kept=0 dropped=0 probe=0
   : >"$tmp/$a"; : >"$tmp/$b"
-  for ((r = 0; r < pairs; r++)); do
+  command -v taskset >/dev/null && probe=1
+  while ((kept < pairs && dropped <= pairs)); do
+    if ((probe)) && ! even_cores; then dropped=$((dropped + 1)); continue; fi
     run "$b" "$sweep" 1
     case $a in
       jobs2) run "$a" "$sweep" 2 ;;
       mpi2) run "$a" "$sweep" 1 "${mpi[@]}" ;;
     esac
+    if ((probe)) && ! even_cores; then
+      sed -i '$d' "$tmp/$a" "$tmp/$b"
+      dropped=$((dropped + 1))
+      continue
+    fi
+    kept=$((kept + 1))
   done
+  if ((kept == 0)); then
+    echo "$a: no pair kept: the cores differed by more than 5 % every time ($dropped tries); no figure" >&2
+    return 0
+  fi
   local ratio wa wb sa sb
   ratio=$(paste -d' ' "$tmp/$b" "$tmp/$a" | awk '{print $1 / $3}' | median)
   wa=$(cut -d' ' -f1 "$tmp/$a" | median); wb=$(cut -d' ' -f1 "$tmp/$b" | median)
   sa=$(cut -d' ' -f2 "$tmp/$a" | median); sb=$(cut -d' ' -f2 "$tmp/$b" | median)
-  printf '%-5s %3d flights: %.2fx --jobs 1 (median of %d paired ratios); wall %.2f s against %.2f s; serial part %.2f s against %.2f s\n' \
-    "$a" "$(($(wc -l <"$tmp/out-$a/results.csv") - 1))" "$ratio" "$pairs" "$wa" "$wb" "$sa" "$sb"
+  printf '%-5s %3d flights: %.2fx --jobs 1 (median of %d paired ratios, %d pairs dropped for uneven cores); wall %.2f s against %.2f s; serial part %.2f s against %.2f s\n' \
+    "$a" "$(($(wc -l <"$tmp/out-$a/results.csv") - 1))" "$ratio" "$kept" "$dropped" "$wa" "$wb" "$sa" "$sb"
 }
 # cores: the 96-flight --jobs 1 pinned to each core in turn (taskset). On a virtual machine a core can
 # be slower than the others for a while (its host core shared with a busy neighbour: here one core
