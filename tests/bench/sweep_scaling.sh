@@ -32,6 +32,7 @@ tilts() {
     -e "s|scene: ../scenes/hover.yaml|scene: $root/scenes/hover.yaml|" "$root/sweeps/roa_tilt.yaml"
 }
 tilts 8 6 >"$tmp/s96.yaml"
+tilts 4 2 >"$tmp/s8.yaml"
 tilts 12 12 >"$tmp/s288.yaml"
 mpi=(mpirun --allow-run-as-root --oversubscribe -n 2)
 
@@ -47,28 +48,32 @@ run() {
     "$start" "$end" "$out/sweep.json" >>"$tmp/$name"
 }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
-# even_cores: whether every core runs a short pinned flight (hover, no outputs; the median of 3) within
-# 5 % of the fastest. Checked before and after each pair: a pair during which a core was slowed (see
-# cores, below) measures the machine, not the program, and is flown again (up to PAIRS times more).
+# even_cores: whether every core flies 8 of the sweep's flights (--jobs 1 pinned, no maps: no gnuplot
+# on PATH) within 5 % of the fastest: with one core a fraction f slower, --jobs 2 cannot beat
+# 1 + 1/(1 + f) (1.95x at 5 %; a slowed core here is 10-60 % slower, and this 0.3 s probe varies
+# by 1 %). A short process is no probe: a 70 ms `run` on core 1 here takes 10 % longer than on
+# core 0 while the flights take 2 % longer. Checked before and after each pair: a pair during which
+# a core was slowed (see cores, below) measures the machine, not the program, and is flown again
+# (up to PAIRS times more).
 even_cores() {
-  local k i s walls=""
+  local k s
   for ((k = 0; k < $(nproc); k++)); do
-    for ((i = 0; i < 3; i++)); do
-      s=$(date +%s%N)
-      taskset -c $k "$hb" run "$root/scenes/hover.yaml" --out "$tmp/out-probe" --no-frames --no-movie --no-plots \
-        >/dev/null 2>&1
-      echo $(( $(date +%s%N) - s ))
-    done | median >>"$tmp/probe"
+    rm -rf "$tmp/out-probe"
+    s=$(date +%s%N)
+    taskset -c $k env PATH=/nonexistent "$hb" sweep "$tmp/s8.yaml" --jobs 1 --out "$tmp/out-probe" --quiet \
+      --keep none >/dev/null 2>&1
+    echo $(( $(date +%s%N) - s )) >>"$tmp/probe"
   done
-  sort -g "$tmp/probe" | awk 'NR == 1 { fast = $1 } { slow = $1 } END { exit !(slow <= 1.05 * fast) }'
-  local even=$?
+  local spread
+  spread=$(sort -g "$tmp/probe" | awk 'NR == 1 { fast = $1 } { slow = $1 } END { print slow / fast }')
   rm -f "$tmp/probe"
-  return $even
+  awk -v s="$spread" 'BEGIN { exit !(s <= 1.05) }' || return 1
+  echo "$spread" >>"$tmp/spread"  # The checks passed, for the ceiling they allow.
 }
 # pair A B SWEEP: PAIRS runs of each in turn (B, then A), then the line for A against B.
 pair() {
   local a=$1 b=$2 sweep=$3 kept=0 dropped=0 probe=0
-  : >"$tmp/$a"; : >"$tmp/$b"
+  : >"$tmp/$a"; : >"$tmp/$b"; : >"$tmp/spread"
   command -v taskset >/dev/null && probe=1
   while ((kept < pairs && dropped <= pairs)); do
     if ((probe)) && ! even_cores; then dropped=$((dropped + 1)); continue; fi
@@ -94,6 +99,10 @@ pair() {
   sa=$(cut -d' ' -f2 "$tmp/$a" | median); sb=$(cut -d' ' -f2 "$tmp/$b" | median)
   printf '%-5s %3d flights: %.2fx --jobs 1 (median of %d paired ratios, %d pairs dropped for uneven cores); wall %.2f s against %.2f s; serial part %.2f s against %.2f s\n' \
     "$a" "$(($(wc -l <"$tmp/out-$a/results.csv") - 1))" "$ratio" "$kept" "$dropped" "$wa" "$wb" "$sa" "$sb"
+  # The most two cores allow when the slower is slower by the median spread of the checks passed.
+  [ -s "$tmp/spread" ] && printf '      cores within %.1f %% of each other (median of the checks kept): at most %.2fx on 2 cores\n' \
+    "$(median <"$tmp/spread" | awk '{print 100 * ($1 - 1)}')" "$(median <"$tmp/spread" | awk '{print 1 + 1 / $1}')"
+  return 0
 }
 # cores: the 96-flight --jobs 1 pinned to each core in turn (taskset). On a virtual machine a core can
 # be slower than the others for a while (its host core shared with a busy neighbour: here one core
