@@ -219,8 +219,15 @@ before=$(tree_sum "$d")
 printf 'controller: {time_limit: 0.5}\nsimulation: {duration: 1}\n' >"$tmp/tl.yaml"
 expect_status 2 "create past its time limit" -- timeout 20 "$hb" run "$tmp/tl.yaml" --out "$d" --controller "$build/tests/faulty_plugins/slow_create.so" "${short[@]}"
 expect_message "create past its time limit" "controller create() did not return within controller.time_limit = 0.5 s"
-"$hb" run "$hover" --out "$d" --controller "$build/tests/faulty_plugins/slow_create.so" "${short[@]}" >/dev/null 2>"$tmp/err" &
-pid=$!; sleep 1; t0=$(date +%s.%N); kill -TERM $pid; wait $pid; got=$?
+# The stop is sent once create() has begun (its marker), with a time limit far off: a fixed sleep of
+# 1 s raced the default 1 s limit on a loaded machine, and the limit's exit 2 came first.
+printf 'controller: {time_limit: 60}\nsimulation: {duration: 1}\n' >"$tmp/tl60.yaml"
+rm -f "$tmp/create_begun"
+HB_TEST_MARKER="$tmp/create_begun" "$hb" run "$tmp/tl60.yaml" --out "$d" \
+  --controller "$build/tests/faulty_plugins/slow_create.so" "${short[@]}" >/dev/null 2>"$tmp/err" &
+pid=$!
+for ((i = 0; i < 200; i++)); do [ -s "$tmp/create_begun" ] && break; sleep 0.05; done
+t0=$(date +%s.%N); kill -TERM $pid; wait $pid; got=$?
 took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
 [ "$got" -eq 143 ] && awk -v t="$took" 'BEGIN { exit !(t < 3) }' && ok || fail "stop in create(): exit $got after $took s"
 echo "stop in create(): ended $took s after SIGTERM"
