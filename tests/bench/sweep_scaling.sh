@@ -48,6 +48,19 @@ run() {
     "$start" "$end" "$out/sweep.json" >>"$tmp/$name"
 }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+# spread: the slowest of the numbers read over the fastest.
+spread() { sort -g | awk 'NR == 1 { fast = $1 } { slow = $1 } END { print slow / fast }'; }
+# pinned_wall CORE SWEEP [NAME=VALUE...]: the seconds SWEEP takes at --jobs 1 pinned to CORE
+# (taskset), with those variables set.
+pinned_wall() {
+  local core=$1 sweep=$2 s
+  shift 2
+  rm -rf "$tmp/out-pinned"
+  s=$(date +%s%N)
+  taskset -c "$core" env "$@" "$hb" sweep "$sweep" --jobs 1 --out "$tmp/out-pinned" --quiet --keep none \
+    >/dev/null 2>&1
+  awk -v ns=$(($(date +%s%N) - s)) 'BEGIN { printf "%.2f\n", ns / 1e9 }'
+}
 # even_cores: whether every core flies 8 of the sweep's flights (--jobs 1 pinned, no maps: no gnuplot
 # on PATH) within 5 % of the fastest: with one core a fraction f slower, --jobs 2 cannot beat
 # 1 + 1/(1 + f) (1.95x at 5 %; a slowed core here is 10-60 % slower, and this 0.3 s probe varies
@@ -56,19 +69,10 @@ median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2
 # a core was slowed (see cores, below) measures the machine, not the program, and is flown again
 # (up to PAIRS times more).
 even_cores() {
-  local k s
-  for ((k = 0; k < $(nproc); k++)); do
-    rm -rf "$tmp/out-probe"
-    s=$(date +%s%N)
-    taskset -c $k env PATH=/nonexistent "$hb" sweep "$tmp/s8.yaml" --jobs 1 --out "$tmp/out-probe" --quiet \
-      --keep none >/dev/null 2>&1
-    echo $(( $(date +%s%N) - s )) >>"$tmp/probe"
-  done
-  local spread
-  spread=$(sort -g "$tmp/probe" | awk 'NR == 1 { fast = $1 } { slow = $1 } END { print slow / fast }')
-  rm -f "$tmp/probe"
-  awk -v s="$spread" 'BEGIN { exit !(s <= 1.05) }' || return 1
-  echo "$spread" >>"$tmp/spread"  # The checks passed, for the ceiling they allow.
+  local k worst
+  worst=$(for ((k = 0; k < $(nproc); k++)); do pinned_wall $k "$tmp/s8.yaml" PATH=/nonexistent; done | spread)
+  awk -v s="$worst" 'BEGIN { exit !(s <= 1.05) }' || return 1
+  echo "$worst" >>"$tmp/spread"  # The checks passed, for the ceiling they allow.
 }
 # pair A B SWEEP: PAIRS runs of each in turn (B, then A), then the line for A against B.
 pair() {
@@ -100,8 +104,10 @@ pair() {
   printf '%-5s %3d flights: %.2fx --jobs 1 (median of %d paired ratios, %d pairs dropped for uneven cores); wall %.2f s against %.2f s; serial part %.2f s against %.2f s\n' \
     "$a" "$(($(wc -l <"$tmp/out-$a/results.csv") - 1))" "$ratio" "$kept" "$dropped" "$wa" "$wb" "$sa" "$sb"
   # The most two cores allow when the slower is slower by the median spread of the checks passed.
-  [ -s "$tmp/spread" ] && printf '      cores within %.1f %% of each other (median of the checks kept): at most %.2fx on 2 cores\n' \
-    "$(median <"$tmp/spread" | awk '{print 100 * ($1 - 1)}')" "$(median <"$tmp/spread" | awk '{print 1 + 1 / $1}')"
+  local f
+  [ -s "$tmp/spread" ] && f=$(median <"$tmp/spread") &&
+    printf '      cores within %.1f %% of each other (median of the checks kept): at most %.2fx on 2 cores\n' \
+      "$(awk -v f="$f" 'BEGIN { print 100 * (f - 1) }')" "$(awk -v f="$f" 'BEGIN { print 1 + 1 / f }')"
   return 0
 }
 # cores: the 96-flight --jobs 1 pinned to each core in turn (taskset). On a virtual machine a core can
@@ -111,14 +117,11 @@ pair() {
 cores() {
   local line="" walls="" k w
   for ((k = 0; k < $(nproc); k++)); do
-    rm -rf "$tmp/out-core"
-    w=$( { /usr/bin/time -f %e taskset -c $k "$hb" sweep "$tmp/s96.yaml" --jobs 1 --out "$tmp/out-core" --quiet \
-      --keep none >/dev/null; } 2>&1 | tail -1)
+    w=$(pinned_wall $k "$tmp/s96.yaml")
     line+=" core $k ${w} s;"
     walls+="$w"$'\n'
   done
-  printf 'cores (%s, --jobs 1 pinned):%s slowest/fastest %.2f\n' "$1" "$line" \
-    "$(printf '%s' "$walls" | sort -g | awk 'NR == 1 { fast = $1 } { slow = $1 } END { print slow / fast }')"
+  printf 'cores (%s, --jobs 1 pinned):%s slowest/fastest %.2f\n' "$1" "$line" "$(printf '%s' "$walls" | spread)"
 }
 echo "sweep_scaling: BLAS $blas, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg) at the start"
 command -v taskset >/dev/null && cores "at the start"
