@@ -200,9 +200,8 @@ PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>&
     *p = {order[k]->script, {order[k]->file}};
     return true;
   };
-  const int processes_used = std::min(sweep_plot_processes(sweep, controllers, processes),
-                                      static_cast<int>(std::max<size_t>(pictures.size(), 1)));
-  std::vector<PlotResult> results(static_cast<size_t>(processes_used));
+  // At most one gnuplot per picture (sweep_plot_processes counts sweep_plot_files, one per picture).
+  std::vector<PlotResult> results(static_cast<size_t>(sweep_plot_processes(sweep, controllers, processes)));
   // Several gnuplots: each takes the next map once it has drawn its last (the free one first).
   const Feed feed = results.size() > 1 ? Feed::kEachWhenDrawn : Feed::kAllAtOnce;
   const auto draw = [&](size_t g) {
