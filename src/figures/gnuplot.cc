@@ -15,8 +15,14 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kTerminal = "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n";
+// nofpe_trap: gnuplot otherwise sets and clears a SIGFPE handler, and saves the signal mask, around
+// every `using` expression of every data row, three system calls each: 108,000 of the 134,000 of a
+// `run`'s six plots (strace -c). Our expressions cannot raise SIGFPE: their one integer division is
+// the 1/0 that means "no point", which gnuplot checks itself, and x86-64 masks the floating-point
+// traps. `reset` keeps the setting (gnuplot 5.4), so every picture of a started gnuplot has it.
 constexpr const char* kLook =
-    "set datafile separator ','\nset key outside right top\nset grid\nset xlabel 'time t (s)'\n";
+    "set datafile separator ','\nset datafile nofpe_trap\nset key outside right top\nset grid\n"
+    "set xlabel 'time t (s)'\n";
 // A started gnuplot's first picture, a letter on 64 x 48 pixels to /dev/null: it loads the fonts and
 // the cairo terminal's code (about 12 ms of a later picture, for 2 ms), then starts afresh.
 constexpr const char* kWarmUp =
