@@ -126,9 +126,13 @@ TEST(ControllerWatchdog, OneThreadWatchesThemAllAndEndsWhenNothingIsLeft) {
     EXPECT_EQ(threads(), before + 1);
     Reports r;
     std::vector<std::thread> flights;
-    std::atomic<int> most{0};
+    std::atomic<int> most{0}, started{0};
     for (int j = 0; j < 4; ++j)
       flights.emplace_back([&] {
+        // All four alive at once before any flies (on a loaded machine the first could otherwise
+        // finish its 500 before the last starts, and fewer threads would be counted).
+        ++started;
+        while (started < 4) std::this_thread::yield();
         for (int i = 0; i < 500; ++i) {
           ControllerWatchdog create(1, r.handler(), "create()");
           create.arm(0);
