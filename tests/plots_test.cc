@@ -214,6 +214,35 @@ TEST_F(Plots, OverviewHasSixCells) {
   EXPECT_EQ(std::count(rows.begin(), rows.end(), 2), 3);
 }
 
+// If this fails, a picture of the plots depends on which pictures one gnuplot drew before it (a
+// setting left over), so run's plots would differ with the number of gnuplots, or the gnuplots
+// sharing them draw other bytes than one alone. Drawn from the fixture's state.csv three ways: one
+// gnuplot in plot_files' order, one in the reverse order, two at once; every PNG the same bytes as
+// the run's own.
+TEST_F(Plots, EveryPictureStandsAloneWhicheverGnuplotDrawsIt) {
+  ASSERT_EQ(status_, kExitOk);
+  const std::vector<GnuplotPicture> pictures = plots_pictures(load_scene(kHover), "lqr_hover");
+  ASSERT_EQ(pictures.size(), plot_files().size());
+  std::vector<GnuplotPicture> reversed(pictures.rbegin(), pictures.rend());
+  const struct {
+    const char* name;
+    const std::vector<GnuplotPicture>& pictures;
+    int processes;
+  } ways[] = {{"in_order", pictures, 1}, {"reversed", reversed, 1}, {"two", pictures, 2}};
+  for (const auto& way : ways) {
+    const std::string dir = out_ + "_" + way.name;
+    fs::create_directories(dir);
+    fs::copy_file(out_ + "/state.csv", dir + "/state.csv", fs::copy_options::overwrite_existing);
+    const PlotResult r = run_gnuplots(dir, way.pictures, "plots", way.processes);
+    EXPECT_TRUE(r.warnings.empty() && r.error.empty()) << way.name;
+    for (const std::string& f : plot_files()) {
+      if (f.compare(f.size() - 4, 4, ".png") != 0) continue;  // A PDF holds its creation time.
+      EXPECT_TRUE(slurp(dir + "/" + f) == slurp(out_ + "/" + f)) << way.name << ": " << f;
+    }
+    fs::remove_all(dir);
+  }
+}
+
 // If this fails, titles and legends do not render the homework's notation the same way: a title
 // is drawn as plain text (noenhanced) or a scene name with '_' would turn into a subscript.
 TEST(PlotsScript, TitlesAndLegendsBothEnhanced) {

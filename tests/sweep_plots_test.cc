@@ -352,6 +352,69 @@ static int children_running(const std::string& name) {
   return n;
 }
 
+// A "gnuplot" first on PATH for its lifetime: a shell script of one line.
+class FakeGnuplot {
+ public:
+  explicit FakeGnuplot(const std::string& body) : dir_(temp_dir("fake_bin")), path_(std::getenv("PATH")) {
+    std::ofstream(dir_ + "/gnuplot") << "#!/bin/sh\n" << body << "\n";
+    fs::permissions(dir_ + "/gnuplot", fs::perms::owner_all);
+    ::setenv("PATH", (dir_ + ":" + path_).c_str(), 1);
+  }
+  ~FakeGnuplot() {
+    ::setenv("PATH", path_.c_str(), 1);
+    fs::remove_all(dir_);
+  }
+
+ private:
+  std::string dir_, path_;
+};
+
+std::vector<GnuplotPicture> small_pictures(const std::string& prefix, int n) {
+  std::vector<GnuplotPicture> pictures;
+  for (int k = 0; k < n; ++k) pictures.push_back(small_picture(prefix + std::to_string(k)));
+  return pictures;
+}
+
+// If this fails, gnuplots sharing the pictures wait for ever on a program that never answers
+// gnuplot's `print` (here one that reads its input to its end and leaves a process holding its
+// output), so the sweep or run never ends. Each must be fed the rest at once after the handshake's
+// limit, be ended by the end of its input, and every picture it did not draw be named.
+TEST(GnuplotPictures, AProgramThatDoesNotAnswerIsFedAtOnceNotWaitedForForEver) {
+  const FakeGnuplot fake("sleep 60 & cat >/dev/null; exit 0");
+  const std::string dir = temp_dir("silent");
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlotResult r = run_gnuplots(dir, small_pictures("q", 4), "test pictures", 2);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 10.0);
+  ASSERT_EQ(r.warnings.size(), 4u);
+  for (const std::string& w : r.warnings) EXPECT_NE(w.find("gnuplot did not draw '"), std::string::npos) << w;
+  EXPECT_EQ(children_running("sleep"), 0);
+  fs::remove_all(dir);
+}
+
+// If this fails, a gnuplot that exits while a process it started still holds its output open is
+// waited for for ever (its output never ends), instead of being reported as failed.
+TEST(GnuplotPictures, AGnuplotThatExitsIsNotWaitedForWhileItsOutputStaysOpen) {
+  const FakeGnuplot fake("read line; sleep 60 & exit 3");
+  const std::string dir = temp_dir("exits");
+  const auto t0 = std::chrono::steady_clock::now();
+  int given = 0;
+  const PlotResult r = run_gnuplot_pictures(
+      dir,
+      [&](GnuplotPicture* p) {
+        if (given == 2) return false;
+        *p = small_picture("e" + std::to_string(given++));
+        return true;
+      },
+      "test pictures", Feed::kEachWhenDrawn);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 1.5);  // Under the handshake's 2 s limit: seen as exited, not as silent.
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("gnuplot failed (exit status 3)"), std::string::npos) << r.warnings[0];
+  EXPECT_EQ(children_running("sleep"), 0);
+  fs::remove_all(dir);
+}
+
 // If this fails, a gnuplot started ahead of the maps of a sweep that draws none (it failed, or was
 // stopped) is left running, or one is not started at all.
 TEST(SweepPlots, AStartedGnuplotLeftUnfedEndsWithItsOwner) {

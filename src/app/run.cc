@@ -78,6 +78,7 @@ class RunCommand {
   int died_unseen(const ChildEnd& end);
   [[noreturn]] void stuck(const RunResult& so_far, const SamplesReport& samples);
   void render_stage(const api::Flight& flight, AfterFlight* after);
+  void start_plot_gnuplots();
   void plot_stage(AfterFlight* after);
   int report(const api::Flight& flight, AfterFlight& after);
   bool render() const { return args_.frames || args_.movie; }
@@ -92,6 +93,7 @@ class RunCommand {
   std::unique_ptr<ReservedFile> summary_file_;
   std::unique_ptr<CsvWriter> csv_;
   std::unique_ptr<MeasuredCsvWriter> measured_;
+  std::vector<StartedGnuplot> gnuplots_;  // The plots', started while the flight flies.
   DoneNote note_;
 };
 
@@ -189,9 +191,18 @@ void RunCommand::render_stage(const api::Flight& flight, AfterFlight* after) {
   }
 }
 
+// One gnuplot per core (as plot_stage draws with), started now: each loads its libraries and fonts
+// (about 35 ms) while the flight flies on one core, then waits on its input at no cost.
+void RunCommand::start_plot_gnuplots() {
+  if (!args_.plots) return;
+  const int n = gnuplot_processes(plot_files(scene_.reference.moving()).size(), 0);
+  gnuplots_.reserve(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) gnuplots_.emplace_back(out_);
+}
+
 void RunCommand::plot_stage(AfterFlight* after) {
   if (!args_.plots || !after->go_on()) return;
-  const PlotResult p = write_plots(scene_, out_, name_);
+  const PlotResult p = write_plots(scene_, out_, name_, 0, &gnuplots_);
   if (p.stop_signal)
     after->stop(p.stop_signal, "plotting", stop_message(p.stop_signal, "while plotting"));
   else if (!p.error.empty())
@@ -258,6 +269,7 @@ int RunCommand::execute() {
   options.on_stuck = [this](const RunResult& so_far, const SamplesReport& samples) {
     stuck(so_far, samples);
   };
+  start_plot_gnuplots();
   const api::Flight flight = api::fly(scene_, controller_, name_, options);
   csv_.reset();
   measured_.reset();

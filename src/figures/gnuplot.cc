@@ -1,9 +1,12 @@
 // The gnuplot runner every figure goes through, and the comparator's error plot.
 #include "figures/gnuplot.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "flight/stop.h"
 #include "output/picture_files.h"
@@ -59,16 +62,35 @@ PlotResult run_gnuplot(const std::string& dir, const std::string& body, const st
 
 namespace {
 
-// What gnuplot prints once it has drawn a picture given by run_gnuplot_pictures.
+// What gnuplot prints when it has read what came before: the handshake of a gnuplot that shares the
+// pictures, then once it has drawn each one.
+constexpr const char* kReady = "hummingbird: gnuplot ready";
 constexpr const char* kDrawn = "hummingbird: picture drawn";
+// How long a gnuplot sharing the pictures may take to answer the handshake (Debian's takes about
+// 35 ms to load) before it is fed the rest at once and ended by the end of its input: a program that
+// does not answer `print` (not gnuplot, or one that prints elsewhere) is never waited for for ever.
+constexpr int kReadyLimitMs = 2000;
 
 // Feeds gnuplot (gp, or one started here) the pictures next() hands out, as `feed` says, then ends
 // its input and waits for it; the files they write are added to *files.
 ChildProcess::Result feed_pictures(std::unique_ptr<ChildProcess>& gp, const std::string& dir,
                                    const NextPicture& next, Feed feed, std::vector<std::string>* files) {
-  const bool paced = feed == Feed::kEachWhenDrawn;
-  GnuplotPicture p;
+  bool paced = feed == Feed::kEachWhenDrawn;
   ChildProcess::Result res = ChildProcess::Result::kOk;
+  if (paced) {
+    std::string hello = std::string("print '") + kReady + "'\n";
+    if (!gp) {
+      gp = std::make_unique<ChildProcess>(std::vector<std::string>{"gnuplot"}, dir);
+      hello = kTerminal + (kLook + hello);
+    }
+    res = gp->write(hello.data(), hello.size());
+    if (res == ChildProcess::Result::kOk) res = gp->wait_for(kReady, kReadyLimitMs);
+    if (res == ChildProcess::Result::kSilent) {
+      paced = false;
+      res = ChildProcess::Result::kOk;
+    }
+  }
+  GnuplotPicture p;
   while (res == ChildProcess::Result::kOk && next(&p)) {
     std::string script = paced ? p.script + "print '" + kDrawn + "'\n" : p.script;
     if (!gp) {
@@ -115,15 +137,87 @@ PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next,
   for (const std::string& f : files) {
     const std::string path = dir + "/" + f;
     if (picture_complete(path)) continue;
+    std::error_code ec;
+    const bool there = fs::exists(path, ec);
     const std::string full = disk_full_cause(path);
     std::remove(path.c_str());  // Every cut picture goes; the first one names the failure.
     if (!full.empty()) {
       if (r.error.empty()) r.error = "cannot write '" + path + "': " + full;
     } else {
-      r.warnings.push_back("gnuplot left '" + path + "' incomplete; removed it");
+      r.warnings.push_back(there ? "gnuplot left '" + path + "' incomplete; removed it"
+                                 : "gnuplot did not draw '" + path + "'");
     }
   }
   return r;
+}
+
+std::string standalone_picture_start() { return std::string("reset\n") + kTerminal + kLook; }
+
+int gnuplot_processes(size_t pictures, int asked) {
+  const size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<int>(std::max<size_t>(1, std::min({asked > 0 ? static_cast<size_t>(asked) : cores, cores, pictures})));
+}
+
+namespace {
+
+bool is_png(const GnuplotPicture& p) {
+  for (const std::string& f : p.files)
+    if (f.size() >= 4 && f.compare(f.size() - 4, 4, ".png") == 0) return true;
+  return false;
+}
+
+// The pictures, the costliest first (measured on roa_tilt's maps: the PNGs 0.15 s, the same pictures
+// as PDF 0.07 s); equal ones keep their order.
+std::vector<const GnuplotPicture*> costliest_first(const std::vector<GnuplotPicture>& pictures) {
+  std::vector<const GnuplotPicture*> order;
+  for (const GnuplotPicture& p : pictures) order.push_back(&p);
+  const auto cost = [](const GnuplotPicture* p) { return p->script.size() * (is_png(*p) ? 2 : 1); };
+  std::stable_sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return cost(a) > cost(b); });
+  return order;
+}
+
+// b's findings after a's, once each (every gnuplot reads the same data: a warning may come twice).
+void merge(PlotResult& a, const PlotResult& b) {
+  for (const std::string& w : b.warnings)
+    if (std::find(a.warnings.begin(), a.warnings.end(), w) == a.warnings.end()) a.warnings.push_back(w);
+  if (a.error.empty()) a.error = b.error;
+  if (!a.stop_signal) a.stop_signal = b.stop_signal;
+}
+
+}  // namespace
+
+PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture>& pictures,
+                        const std::string& what, int processes, std::vector<StartedGnuplot>* started) {
+  std::vector<PlotResult> results(static_cast<size_t>(gnuplot_processes(pictures.size(), processes)));
+  const Feed feed = results.size() > 1 ? Feed::kEachWhenDrawn : Feed::kAllAtOnce;
+  const std::vector<const GnuplotPicture*> order =
+      feed == Feed::kEachWhenDrawn ? costliest_first(pictures) : std::vector<const GnuplotPicture*>();
+  std::atomic<size_t> taken{0};
+  const NextPicture next = [&](GnuplotPicture* p) {
+    const size_t k = taken++;
+    if (k >= pictures.size()) return false;
+    *p = order.empty() ? pictures[k] : *order[k];
+    return true;
+  };
+  const auto draw = [&](size_t g) {
+    StartedGnuplot* ahead = started && g < started->size() ? &(*started)[g] : nullptr;
+    results[g] = run_gnuplot_pictures(dir, next, what, feed, ahead);
+  };
+  std::vector<std::thread> others;
+  for (size_t g = 1; g < results.size(); ++g) others.emplace_back(draw, g);
+  draw(0);
+  for (std::thread& t : others) t.join();
+  PlotResult result = results[0];
+  for (size_t g = 1; g < results.size(); ++g) merge(result, results[g]);
+  // run_gnuplot_pictures checks the pictures only when gnuplot succeeded: a failed or stopped one may
+  // leave an empty or cut picture, which must not pass for a whole one.
+  if (!result.warnings.empty() || result.stop_signal)
+    for (const GnuplotPicture& p : pictures)
+      for (const std::string& f : p.files) {
+        std::error_code ec;
+        if (fs::exists(dir + "/" + f, ec) && !picture_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
+      }
+  return result;
 }
 
 PlotResult write_compare_plot(const std::string& dir, double tolerance) {

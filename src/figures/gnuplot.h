@@ -1,6 +1,6 @@
 // The room of every figure: gnuplot runs here, as a child process fed a script on a pipe, with the
 // look all our plots share. figures/plots.h draws a run's six plots, figures/sweep_plots.h a sweep's
-// maps; both go through run_gnuplot.
+// maps; both go through run_gnuplots, which shares the pictures among as many gnuplots as cores.
 #pragma once
 
 #include <functional>
@@ -58,6 +58,20 @@ enum class Feed { kAllAtOnce, kEachWhenDrawn };
 // As run_gnuplot, for the pictures next() hands out; none is started when there is none to draw.
 PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next, const std::string& what,
                                 Feed feed, StartedGnuplot* started = nullptr);
+// The start of a picture that stands alone, drawn in any gnuplot after any other: every setting back
+// to gnuplot's defaults (`reset`; variables, functions and line types stay), then the shared look.
+std::string standalone_picture_start();
+// How many gnuplots draw n pictures when `asked` may (0: one per core): at most the cores (more
+// would only queue) and the pictures, at least 1.
+int gnuplot_processes(size_t pictures, int asked);
+// Draws the pictures (each standing alone) with gnuplot_processes(pictures, processes) gnuplots in
+// DIR. One gnuplot is fed them all at once, in order. Several take them the costliest first (by
+// script size, a PNG counting twice: cairo rasterizes it and zlib packs it), each gnuplot the next
+// once it has drawn its last, so the free one takes it. Their findings are merged. A picture that a
+// failed or stopped gnuplot left cut is removed, so it cannot pass for a whole one. started:
+// gnuplots started ahead in DIR, the k-th drawing with the k-th.
+PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture>& pictures,
+                        const std::string& what, int processes, std::vector<StartedGnuplot>* started = nullptr);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
 

@@ -1,7 +1,8 @@
 // 1 a Region is a part of the page (screen fractions); margins() puts the plot area at fixed
 //   fractions of it, so every figure's axes sit in the same place;
 // 2 one function per figure writes its settings and plot commands for a region (input: two panels);
-// 3 plots_script() draws each figure alone as PNG and as PDF, then all of them tiled on the overview.
+// 3 plots_pictures() draws each figure alone as PNG and as PDF, then all of them tiled on the
+//   overview, each picture standing alone so that any free gnuplot can draw it.
 // state.csv's columns (src/output/writers.cc): t, o 2-4, theta 5-7, v 8-10, w 11-13, u 14-17,
 // sigma 18-21, ubar 22-25, then sigma_cmd 26-29 with motor lag, then with a moving reference o_des,
 // v_des and yaw_des (7 columns). A moving reference adds two figures (tracking_error, path) and
@@ -221,26 +222,24 @@ std::vector<Named> figures(bool tracking) {
   return f;
 }
 
-// The overview page: two columns of figures, each cell the size of one figure alone, a title band
-// above; as PNG and as PDF.
-void overview(std::ostream& out, const std::vector<Named>& figs, const Context& c,
+// The overview page as PNG or as PDF (ext): two columns of figures, each cell the size of one figure
+// alone, a title band above.
+void overview(std::ostream& out, const std::string& ext, const std::vector<Named>& figs, const Context& c,
               const std::function<std::string(const Named&, const Region&)>& one) {
   const int rows = static_cast<int>((figs.size() + 1) / 2);
   const double page_h = double(rows) * kFigureH + kOverviewTitleH, band = kOverviewTitleH / page_h;
-  const std::string title = "set multiplot title 'Homework 4" + c.subtitle + "' font 'sans,16'\n";
   char pdf[96];
   std::snprintf(pdf, sizeof pdf, "set terminal pdfcairo size 20in,%.4gin enhanced font 'sans,11'\n", page_h / 100);
   const std::string png = "set terminal pngcairo size " + std::to_string(2 * kFigureW) + "," +
                           std::to_string(static_cast<int>(page_h)) + " enhanced font 'sans,11'\n";
-  for (const auto& [terminal, ext] : {std::pair{png, ".png"}, std::pair{std::string(pdf), ".pdf"}}) {
-    out << terminal << "set output 'plots/overview" << ext << "'\n" << title;
-    for (size_t k = 0; k < figs.size(); ++k) {
-      const int col = static_cast<int>(k % 2), row = static_cast<int>(k / 2);
-      const double h = (1 - band) / rows;
-      out << one(figs[k], {col * 0.5, (rows - 1 - row) * h, (col + 1) * 0.5, (rows - row) * h});
-    }
-    out << "unset multiplot\nunset output\n";
+  out << (ext == ".png" ? png : std::string(pdf)) << "set output 'plots/overview" << ext << "'\n"
+      << "set multiplot title 'Homework 4" + c.subtitle + "' font 'sans,16'\n";
+  for (size_t k = 0; k < figs.size(); ++k) {
+    const int col = static_cast<int>(k % 2), row = static_cast<int>(k / 2);
+    const double h = (1 - band) / rows;
+    out << one(figs[k], {col * 0.5, (rows - 1 - row) * h, (col + 1) * 0.5, (rows - row) * h});
   }
+  out << "unset multiplot\nunset output\n";
 }
 
 // state.csv's column of o_des1 for this scene; 0 when the reference does not move.
@@ -294,24 +293,25 @@ std::vector<std::string> plot_files(bool tracking) {
   return files;
 }
 
-std::string plots_script(const Scene& scene, const std::string& controller) {
+std::vector<GnuplotPicture> plots_pictures(const Scene& scene, const std::string& controller) {
   Context c;
   c.subtitle = " — " + enhanced_literal(scene.name) + ", " + enhanced_literal(controller);
   c.target = plot_target(scene, controller);
   c.col_odes = odes_column(scene);
-  std::ostringstream out;
-  out << "dt = " << num(scene.simulation.dt) << "\nsmax = " << num(scene.vehicle.sigma_max) << "\n"
-      << "wrap(d) = d - 2*pi*floor((d + pi)/(2*pi))\n"
-      << "min(a, b) = a < b ? a : b\nmax(a, b) = a > b ? a : b\n"
-      << "limit(s) = (s >= smax*(1 - 1e-9) || s <= 0)\n"
-      << "saturated(t) = limit(column(" << kColSigma << ")) || limit(column(" << kColSigma + 1
-      << ")) || limit(column(" << kColSigma + 2 << ")) || limit(column(" << kColSigma + 3 << "))\n"
-      << "first1 = 1\nfirst2 = 1\nfirst3 = 1\n"
-      // A colour-blind-safe palette (Okabe and Ito), one colour per index i of o_i, u_i, sigma_i.
-      << "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
-      << "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
-      << "ucolor1 = '#A00072B2'\nucolor2 = '#A0D55E00'\nucolor3 = '#A0009E73'\nucolor4 = '#A0CC79A7'\n"
-      << "set border lw 1.2 lc 'black'\nset grid lc rgb '#D8D8D8' lw 1 dt 1\n";
+  std::ostringstream common;
+  common << standalone_picture_start() << "dt = " << num(scene.simulation.dt)
+         << "\nsmax = " << num(scene.vehicle.sigma_max) << "\n"
+         << "wrap(d) = d - 2*pi*floor((d + pi)/(2*pi))\n"
+         << "min(a, b) = a < b ? a : b\nmax(a, b) = a > b ? a : b\n"
+         << "limit(s) = (s >= smax*(1 - 1e-9) || s <= 0)\n"
+         << "saturated(t) = limit(column(" << kColSigma << ")) || limit(column(" << kColSigma + 1
+         << ")) || limit(column(" << kColSigma + 2 << ")) || limit(column(" << kColSigma + 3 << "))\n"
+         << "first1 = 1\nfirst2 = 1\nfirst3 = 1\n"
+         // A colour-blind-safe palette (Okabe and Ito), one colour per index i of o_i, u_i, sigma_i.
+         << "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
+         << "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
+         << "ucolor1 = '#A00072B2'\nucolor2 = '#A0D55E00'\nucolor3 = '#A0009E73'\nucolor4 = '#A0CC79A7'\n"
+         << "set border lw 1.2 lc 'black'\nset grid lc rgb '#D8D8D8' lw 1 dt 1\n";
   auto one = [&](const Named& f, const Region& r) {
     std::ostringstream s;
     s << "first1 = 1; first2 = 1; first3 = 1\n";
@@ -321,16 +321,31 @@ std::string plots_script(const Scene& scene, const std::string& controller) {
   const std::vector<Named> figs = figures(c.col_odes != 0);
   const char* kPng = "set terminal pngcairo size 1000,600 enhanced font 'sans,11'\n";
   const char* kPdf = "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n";
+  std::vector<GnuplotPicture> pictures;
   for (const Named& f : figs)
-    for (const auto& [terminal, ext] : {std::pair{kPng, ".png"}, std::pair{kPdf, ".pdf"}})
-      out << terminal << "set output 'plots/" << f.file << ext << "'\nset multiplot\n"
-          << one(f, {0, 0, 1, 1}) << "unset multiplot\nunset output\n";
-  overview(out, figs, c, one);
-  return out.str();
+    for (const auto& [terminal, ext] : {std::pair{kPng, ".png"}, std::pair{kPdf, ".pdf"}}) {
+      const std::string file = std::string("plots/") + f.file + ext;
+      pictures.push_back({common.str() + terminal + "set output '" + file + "'\nset multiplot\n" +
+                              one(f, {0, 0, 1, 1}) + "unset multiplot\nunset output\n",
+                          {file}});
+    }
+  for (const char* ext : {".png", ".pdf"}) {
+    std::ostringstream out;
+    overview(out, ext, figs, c, one);
+    pictures.push_back({common.str() + out.str(), {std::string("plots/overview") + ext}});
+  }
+  return pictures;
 }
 
-PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller) {
-  return run_gnuplot(dir, plots_script(scene, controller), "plots", plot_files(scene.reference.moving()));
+std::string plots_script(const Scene& scene, const std::string& controller) {
+  std::string script;
+  for (const GnuplotPicture& p : plots_pictures(scene, controller)) script += p.script;
+  return script;
+}
+
+PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller, int processes,
+                       std::vector<StartedGnuplot>* started) {
+  return run_gnuplots(dir, plots_pictures(scene, controller), "plots", processes, started);
 }
 
 }  // namespace hummingbird

@@ -26,11 +26,17 @@ std::array<std::optional<double>, 3> plot_target(const Scene& scene, const std::
 // tracking_error and path, then plots/overview.png and plots/overview.pdf.
 std::vector<std::string> plot_files(bool tracking = false);
 
-// The gnuplot script write_plots runs (in the run's folder, reading state.csv); public for tests.
+// The pictures write_plots draws, in plot_files' order, each standing alone (in the run's folder,
+// reading state.csv); public for tests.
+std::vector<GnuplotPicture> plots_pictures(const Scene& scene, const std::string& controller);
+// Their scripts one after the other, as one gnuplot would run them; public for tests.
 std::string plots_script(const Scene& scene, const std::string& controller);
 
-// The six plots of homework problem 4 and their overview from DIR/state.csv into DIR/plots.
-PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller);
+// The six plots of homework problem 4 and their overview from DIR/state.csv into DIR/plots, drawn by
+// up to `processes` gnuplots at once (run_gnuplots; 0: one per core). By default every core: the
+// plots are all a run does then. started: gnuplots started ahead in DIR (StartedGnuplot).
+PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller,
+                       int processes = 0, std::vector<StartedGnuplot>* started = nullptr);
 
 // Text for gnuplot's enhanced mode inside a single-quoted string: the characters it would take for
 // markup (_ ^ @ & ~ { } \) are escaped and a quote is doubled, so a name is shown as written.

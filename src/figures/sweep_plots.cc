@@ -5,21 +5,15 @@
 // drawn twice from one text, as PNG and as PDF.
 #include "figures/sweep_plots.h"
 
-#include <algorithm>
-#include <atomic>
 #include <cctype>
-#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "figures/sweep_sets.h"
-#include "output/picture_files.h"
 
 namespace hummingbird {
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -126,22 +120,17 @@ std::string sweep_plots_script(const Sweep& sweep, const std::vector<std::string
 
 namespace {
 
-// One picture's script and the file it draws.
-struct Picture {
-  std::string script, file;
-};
-
 // The script cut at each picture's start; the file is the one its `set output` names.
-std::vector<Picture> pictures_of(const std::string& script) {
-  std::vector<Picture> out;
+std::vector<GnuplotPicture> pictures_of(const std::string& script) {
+  std::vector<GnuplotPicture> out;
   const std::string start = kPictureStart;
   for (size_t at = script.find(start); at != std::string::npos;) {
     const size_t next = script.find(start, at + start.size());
-    Picture p{script.substr(at, next == std::string::npos ? std::string::npos : next - at), ""};
+    GnuplotPicture p{script.substr(at, next == std::string::npos ? std::string::npos : next - at), {}};
     const size_t o = p.script.find("set output '");
     if (o != std::string::npos) {
       const size_t b = o + 12;
-      p.file = p.script.substr(b, p.script.find('\'', b) - b);
+      p.files.push_back(p.script.substr(b, p.script.find('\'', b) - b));
     }
     out.push_back(std::move(p));
     at = next;
@@ -149,79 +138,22 @@ std::vector<Picture> pictures_of(const std::string& script) {
   return out;
 }
 
-// What a picture costs gnuplot, in script bytes: a PNG twice its script (cairo rasterizes it and zlib
-// packs it; measured on roa_tilt's maps, the PNGs 0.15 s, the same pictures as PDF 0.07 s).
-size_t cost(const Picture& p) {
-  const bool png = p.file.size() >= 4 && p.file.compare(p.file.size() - 4, 4, ".png") == 0;
-  return p.script.size() * (png ? 2 : 1);
-}
-
-// The pictures, the costliest first: handed out in this order, each to the first gnuplot free.
-std::vector<const Picture*> costliest_first(const std::vector<Picture>& pictures) {
-  std::vector<const Picture*> order;
-  for (const Picture& p : pictures) order.push_back(&p);
-  std::stable_sort(order.begin(), order.end(), [](const Picture* a, const Picture* b) { return cost(*a) > cost(*b); });
-  return order;
-}
-
-// b's findings after a's, once each (every process reads the same results.csv: a warning may come twice).
-void merge(PlotResult& a, const PlotResult& b) {
-  for (const std::string& w : b.warnings)
-    if (std::find(a.warnings.begin(), a.warnings.end(), w) == a.warnings.end()) a.warnings.push_back(w);
-  if (a.error.empty()) a.error = b.error;
-  if (!a.stop_signal) a.stop_signal = b.stop_signal;
-}
-
 }  // namespace
 
 int sweep_plot_processes(const Sweep& sweep, const std::vector<std::string>& controllers, int processes) {
-  // No more processes than cores (more would only queue gnuplots), nor than pictures.
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int pictures = static_cast<int>(sweep_plot_files(sweep, controllers).size());
-  return std::min(std::clamp(processes, 1, cores), std::max(pictures, 1));
+  return gnuplot_processes(sweep_plot_files(sweep, controllers).size(), processes);
 }
 
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
                              const std::string& dir, int processes, std::vector<StartedGnuplot>* started) {
-  const std::vector<std::string> files = sweep_plot_files(sweep, controllers);
-  if (files.empty()) return {};
-  PlotResult result;
+  if (sweep_plot_files(sweep, controllers).empty()) return {};
   const std::string script = sweep_plots_script(sweep, controllers, dir);
   if (script.empty()) {
+    PlotResult result;
     result.warnings.push_back("cannot read results.csv back; no plots");
     return result;
   }
-  const std::vector<Picture> pictures = pictures_of(script);
-  const std::vector<const Picture*> order = costliest_first(pictures);
-  std::atomic<size_t> taken{0};
-  const NextPicture next = [&](GnuplotPicture* p) {
-    const size_t k = taken++;
-    if (k >= order.size()) return false;
-    *p = {order[k]->script, {order[k]->file}};
-    return true;
-  };
-  // At most one gnuplot per picture (sweep_plot_processes counts sweep_plot_files, one per picture).
-  std::vector<PlotResult> results(static_cast<size_t>(sweep_plot_processes(sweep, controllers, processes)));
-  // Several gnuplots: each takes the next map once it has drawn its last (the free one first).
-  const Feed feed = results.size() > 1 ? Feed::kEachWhenDrawn : Feed::kAllAtOnce;
-  const auto draw = [&](size_t g) {
-    StartedGnuplot* ahead = started && g < started->size() ? &(*started)[g] : nullptr;
-    results[g] = run_gnuplot_pictures(dir, next, "sweep plots", feed, ahead);
-  };
-  std::vector<std::thread> others;
-  for (size_t g = 1; g < results.size(); ++g) others.emplace_back(draw, g);
-  draw(0);
-  for (std::thread& t : others) t.join();
-  result = results[0];
-  for (size_t g = 1; g < results.size(); ++g) merge(result, results[g]);
-  // run_gnuplot checks the pictures only when gnuplot succeeded: a failed or stopped one may leave an
-  // empty or cut picture, which must not pass for a map.
-  if (!result.warnings.empty() || result.stop_signal)
-    for (const std::string& f : files) {
-      std::error_code ec;
-      if (fs::exists(dir + "/" + f, ec) && !picture_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
-    }
-  return result;
+  return run_gnuplots(dir, pictures_of(script), "sweep plots", processes, started);
 }
 
 }  // namespace hummingbird

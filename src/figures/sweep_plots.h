@@ -49,9 +49,9 @@ int sweep_plot_processes(const Sweep& sweep, const std::vector<std::string>& con
 
 // Reads DIR/results.csv (as run_sweep, sweep/sweep_job.h, writes it) and draws sweep_plot_files into DIR/plots.
 // Never throws: a results.csv that cannot be read is a warning. With processes >= 2 (a sweep's --jobs
-// times its ranks) sweep_plot_processes gnuplots draw at once, the pictures handed out costliest
-// first (by script size, a PNG counting twice), each to whichever gnuplot has drawn its last: the
-// maps are the serial end of a sweep. started: gnuplots started ahead in DIR (StartedGnuplot).
+// times its ranks) sweep_plot_processes gnuplots draw at once (run_gnuplots: the costliest picture
+// first, each to whichever gnuplot has drawn its last): the maps are the serial end of a sweep.
+// started: gnuplots started ahead in DIR (StartedGnuplot).
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
                              const std::string& dir, int processes = 1,
                              std::vector<StartedGnuplot>* started = nullptr);

@@ -12,8 +12,8 @@
 
 #include <cctype>
 #include <cerrno>
-#include <cstdlib>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -133,7 +133,22 @@ ChildProcess::Result ChildProcess::write(const void* data, size_t size) {
   return Result::kOk;
 }
 
-ChildProcess::Result ChildProcess::wait_for(const std::string& marker) {
+bool ChildProcess::exited() {
+  if (exited_) return true;
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) {
+    exited_ = true;
+    status_ = status;
+  } else if (r < 0 && errno != EINTR) {
+    exited_ = true;
+    status_ = -1;
+  }
+  return exited_;
+}
+
+ChildProcess::Result ChildProcess::wait_for(const std::string& marker, int limit_ms) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(limit_ms);
   for (;;) {
     // Each marker found is dropped, so one still in output() is the one waited for.
     const size_t at = output_.find(marker);
@@ -145,7 +160,14 @@ ChildProcess::Result ChildProcess::wait_for(const std::string& marker) {
       end();
       return Result::kStopped;
     }
-    if (!drain(kPollMs)) return Result::kFailed;
+    if (out_ < 0) return Result::kFailed;
+    if (exited()) {
+      drain(0);  // What it printed last: the marker may be in it.
+      if (output_.find(marker) != std::string::npos) continue;
+      return Result::kFailed;
+    }
+    if (limit_ms >= 0 && std::chrono::steady_clock::now() >= until) return Result::kSilent;
+    drain(kPollMs);
   }
 }
 
@@ -154,21 +176,12 @@ ChildProcess::Result ChildProcess::finish() {
     ::close(in_);
     in_ = -1;
   }
-  while (!exited_) {
+  while (!exited()) {
     if (stop_signal()) {
       end();
       return Result::kStopped;
     }
     drain(kPollMs);
-    int status = 0;
-    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      exited_ = true;
-      status_ = status;
-    } else if (r < 0 && errno != EINTR) {
-      exited_ = true;
-      status_ = -1;
-    }
   }
   drain(0);  // What it printed before it exited (a process it left running may hold the pipe open).
   const Result result = WIFEXITED(status_) && WEXITSTATUS(status_) == 0 ? Result::kOk : Result::kFailed;

@@ -17,7 +17,8 @@ namespace hummingbird {
 
 class ChildProcess {
  public:
-  enum class Result { kOk, kFailed, kStopped };
+  // kSilent: wait_for's limit passed without the marker (the child may still be working).
+  enum class Result { kOk, kFailed, kStopped, kSilent };
   static constexpr size_t kMaxOutput = 4096;
 
   // Starts argv[0], looked up on PATH, in the folder cwd. Throws std::runtime_error when it cannot.
@@ -31,8 +32,9 @@ class ChildProcess {
   // Writes all of data to the child's stdin. kFailed when it stopped reading or exited.
   Result write(const void* data, size_t size);
   // Waits until the child prints `marker` (which is then dropped from output()): kOk; kFailed when
-  // it closed its output (it exited) first; kStopped on a stop request, which ends it.
-  Result wait_for(const std::string& marker);
+  // it exited or closed its output first (a process it left running may hold the output open);
+  // kStopped on a stop request, which ends it; kSilent once limit_ms have passed (-1: no limit).
+  Result wait_for(const std::string& marker, int limit_ms = -1);
   // Closes stdin and waits for the child to exit; kOk only when it exited with status 0.
   Result finish();
   // What the child printed (its last kMaxOutput bytes), trimmed, and how it ended ("exit status 1",
@@ -43,6 +45,7 @@ class ChildProcess {
  private:
   bool drain(int timeout_ms);  // Reads what the child printed; false once it closed its output.
   bool reap_group();           // Waits for what of the group has ended; true while some of it is left.
+  bool exited();               // Whether the child itself has exited (its status then kept).
   void end();
   pid_t pid_ = -1;
   int in_ = -1, out_ = -1;
