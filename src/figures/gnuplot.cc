@@ -155,7 +155,8 @@ std::string standalone_picture_start() { return std::string("reset\n") + kTermin
 
 int gnuplot_processes(size_t pictures, int asked) {
   const size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  return static_cast<int>(std::max<size_t>(1, std::min({asked > 0 ? static_cast<size_t>(asked) : cores, cores, pictures})));
+  return static_cast<int>(
+      std::max<size_t>(1, std::min({asked > 0 ? static_cast<size_t>(asked) : cores, cores, pictures})));
 }
 
 namespace {
@@ -172,7 +173,8 @@ std::vector<const GnuplotPicture*> costliest_first(const std::vector<GnuplotPict
   std::vector<const GnuplotPicture*> order;
   for (const GnuplotPicture& p : pictures) order.push_back(&p);
   const auto cost = [](const GnuplotPicture* p) { return p->script.size() * (is_png(*p) ? 2 : 1); };
-  std::stable_sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return cost(a) > cost(b); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](const auto* a, const auto* b) { return cost(a) > cost(b); });
   return order;
 }
 

@@ -71,7 +71,8 @@ int gnuplot_processes(size_t pictures, int asked);
 // failed or stopped gnuplot left cut is removed, so it cannot pass for a whole one. started:
 // gnuplots started ahead in DIR, the k-th drawing with the k-th.
 PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture>& pictures,
-                        const std::string& what, int processes, std::vector<StartedGnuplot>* started = nullptr);
+                        const std::string& what, int processes,
+                        std::vector<StartedGnuplot>* started = nullptr);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
 

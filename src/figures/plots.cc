@@ -343,8 +343,8 @@ std::string plots_script(const Scene& scene, const std::string& controller) {
   return script;
 }
 
-PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller, int processes,
-                       std::vector<StartedGnuplot>* started) {
+PlotResult write_plots(const Scene& scene, const std::string& dir, const std::string& controller,
+                       int processes, std::vector<StartedGnuplot>* started) {
   return run_gnuplots(dir, plots_pictures(scene, controller), "plots", processes, started);
 }
 

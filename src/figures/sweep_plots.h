@@ -47,9 +47,9 @@ std::string sweep_plots_script(const Sweep& sweep, const std::vector<std::string
 // at most the cores and the pictures, at least 1.
 int sweep_plot_processes(const Sweep& sweep, const std::vector<std::string>& controllers, int processes);
 
-// Reads DIR/results.csv (as run_sweep, sweep/sweep_job.h, writes it) and draws sweep_plot_files into DIR/plots.
-// Never throws: a results.csv that cannot be read is a warning. With processes >= 2 (a sweep's --jobs
-// times its ranks) sweep_plot_processes gnuplots draw at once (run_gnuplots: the costliest picture
+// Reads DIR/results.csv (as run_sweep, sweep/sweep_job.h, writes it) and draws sweep_plot_files into
+// DIR/plots. Never throws: a results.csv that cannot be read is a warning. With processes >= 2 (a sweep's
+// --jobs times its ranks) sweep_plot_processes gnuplots draw at once (run_gnuplots: the costliest picture
 // first, each to whichever gnuplot has drawn its last): the maps are the serial end of a sweep.
 // started: gnuplots started ahead in DIR (StartedGnuplot).
 PlotResult write_sweep_plots(const Sweep& sweep, const std::vector<std::string>& controllers,
