@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -390,6 +391,23 @@ TEST(GnuplotPictures, AProgramThatDoesNotAnswerIsFedAtOnceNotWaitedForForEver) {
   for (const std::string& w : r.warnings) EXPECT_NE(w.find("gnuplot did not draw '"), std::string::npos) << w;
   EXPECT_EQ(children_running("sleep"), 0);
   fs::remove_all(dir);
+}
+
+// If this fails, a gnuplot that fails partway leaves pictures missing without a word for each: the
+// warning said only "may be incomplete", so a folder short of a picture read as a whole one. One
+// fake gnuplot reads a little of its input and exits 3 (one gnuplot, and two sharing them).
+TEST(GnuplotPictures, EveryPictureAFailedGnuplotDidNotDrawIsNamed) {
+  const FakeGnuplot fake("head -c 10 >/dev/null; exit 3");
+  for (int processes : {1, 2}) {
+    const std::string dir = temp_dir("unnamed" + std::to_string(processes));
+    const PlotResult r = run_gnuplots(dir, small_pictures("n", 3), "test pictures", processes);
+    EXPECT_NE(r.warnings.front().find("gnuplot failed (exit status 3)"), std::string::npos) << r.warnings.front();
+    for (int k = 0; k < 3; ++k) {
+      const std::string named = "gnuplot did not draw '" + dir + "/plots/n" + std::to_string(k) + ".png'";
+      EXPECT_NE(std::find(r.warnings.begin(), r.warnings.end(), named), r.warnings.end()) << named;
+    }
+    fs::remove_all(dir);
+  }
 }
 
 // If this fails, a gnuplot that exits while a process it started still holds its output open is

@@ -155,7 +155,8 @@ std::string sweeps_problem(const std::vector<SweepFolder>& s, const std::vector<
 // gnuplot into the folder's staging; the pictures written.
 PlotReport draw(OutputFolder& out, const std::string& script, const std::vector<std::string>& files) {
   PlotReport report;
-  const PlotResult r = run_gnuplot(out.staging(), script, "plots", files);
+  // One script (plot.gp beside the pictures draws them all again), so one gnuplot.
+  const PlotResult r = run_gnuplots(out.staging(), {{script, files}}, "plots", 1);
   report.error = out.display(r.error);
   for (const std::string& w : r.warnings) report.warnings.push_back(out.display(w));
   report.stop_signal = r.stop_signal;

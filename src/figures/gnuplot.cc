@@ -71,6 +71,12 @@ constexpr const char* kDrawn = "hummingbird: picture drawn";
 // does not answer `print` (not gnuplot, or one that prints elsewhere) is never waited for for ever.
 constexpr int kReadyLimitMs = 2000;
 
+PlotResult no_gnuplot(const std::string& what) {
+  PlotResult r;
+  r.warnings.push_back("gnuplot is not on PATH; no " + what);
+  return r;
+}
+
 // Feeds gnuplot (gp, or one started here) the pictures next() hands out, as `feed` says, then ends
 // its input and waits for it; the files they write are added to *files.
 ChildProcess::Result feed_pictures(std::unique_ptr<ChildProcess>& gp, const std::string& dir,
@@ -109,11 +115,8 @@ ChildProcess::Result feed_pictures(std::unique_ptr<ChildProcess>& gp, const std:
 
 PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next, const std::string& what,
                                 Feed feed, StartedGnuplot* started) {
+  if (!on_path("gnuplot")) return no_gnuplot(what);
   PlotResult r;
-  if (!on_path("gnuplot")) {
-    r.warnings.push_back("gnuplot is not on PATH; no " + what);
-    return r;
-  }
   std::error_code ec;
   fs::create_directories(dir + "/plots", ec);
   std::vector<std::string> files;
@@ -124,7 +127,9 @@ PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next,
       r.stop_signal = stop_signal();
     } else if (res == ChildProcess::Result::kFailed) {
       gp->finish();
-      r.warnings.push_back("gnuplot failed (" + gp->how_it_ended() + ")" +
+      const std::string how = gp->how_it_ended();
+      r.warnings.push_back((how == "exit status 0" ? "gnuplot ended before its input did (" + how + ")"
+                                                   : "gnuplot failed (" + how + ")") +
                            (gp->output().empty() ? "" : ": " + gp->output()) + "; the " + what +
                            " may be incomplete");
     }
@@ -190,6 +195,7 @@ void merge(PlotResult& a, const PlotResult& b) {
 
 PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture>& pictures,
                         const std::string& what, int processes, std::vector<StartedGnuplot>* started) {
+  if (!on_path("gnuplot")) return no_gnuplot(what);  // One warning says so; no picture is named.
   std::vector<PlotResult> results(static_cast<size_t>(gnuplot_processes(pictures.size(), processes)));
   const Feed feed = results.size() > 1 ? Feed::kEachWhenDrawn : Feed::kAllAtOnce;
   const std::vector<const GnuplotPicture*> order =
@@ -212,12 +218,16 @@ PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture
   PlotResult result = results[0];
   for (size_t g = 1; g < results.size(); ++g) merge(result, results[g]);
   // run_gnuplot_pictures checks the pictures only when gnuplot succeeded: a failed or stopped one may
-  // leave an empty or cut picture, which must not pass for a whole one.
+  // leave an empty or cut picture, which must not pass for a whole one. After a failure each picture
+  // not there is named (a stop says itself that the pictures are incomplete).
   if (!result.warnings.empty() || result.stop_signal)
     for (const GnuplotPicture& p : pictures)
       for (const std::string& f : p.files) {
+        const std::string path = dir + "/" + f;
         std::error_code ec;
-        if (fs::exists(dir + "/" + f, ec) && !picture_complete(dir + "/" + f)) fs::remove(dir + "/" + f, ec);
+        if (fs::exists(path, ec) && !picture_complete(path)) fs::remove(path, ec);
+        if (!result.stop_signal && !fs::exists(path, ec))
+          merge(result, PlotResult{{"gnuplot did not draw '" + path + "'"}, 0, ""});
       }
   return result;
 }
