@@ -204,8 +204,9 @@ stop_at() {
   echo "stop $name (SIG$sig): ended $took s after the signal"
 }
 # A gnuplot and an ffmpeg that each start a long-lived process of their own, record both, and hang.
-# The gnuplot says when its script has ended ($HB_FAKE_PIDS.fed): a sweep starts its gnuplots as the
-# flights begin, so the maps are being drawn only once one is fed.
+# The gnuplot says when its script has ended ($HB_FAKE_PIDS.fed): a sweep and a run start their
+# gnuplots as the flights begin, so the pictures are being drawn only once one is fed (a run's two
+# are fed at once after the 2 s they are given to answer gnuplot's `print`, which this one never does).
 fake gnuplot 'sleep 300 & echo "$$ $!" >>"$HB_FAKE_PIDS"; cat >/dev/null; echo >"$HB_FAKE_PIDS.fed"; sleep 300'
 # This ffmpeg takes one read of the first frame (so the run is encoding), then reads no more.
 fake ffmpeg 'sleep 300 & echo "$$ $!" >>"$HB_FAKE_PIDS"; head -c 1 >/dev/null; echo >"$HB_FAKE_PIDS.read"; sleep 300'
@@ -241,8 +242,8 @@ for sig in INT TERM HUP; do
     "$hb" run "$tmp/frames.yaml" --out "$tmp/s_render$sig" --no-movie --no-plots --quiet
   stop_at "run, encoding" $sig "while encoding frames" '[ -e "$HB_FAKE_PIDS.read" ]' \
     "$hb" run "$tmp/frames.yaml" --out "$tmp/s_encode$sig" --no-plots --quiet
-  rm -f "$HB_FAKE_PIDS.read"
-  stop_at "run, plotting" $sig "while plotting" '[ -s "$HB_FAKE_PIDS" ]' \
+  rm -f "$HB_FAKE_PIDS.read" "$HB_FAKE_PIDS.fed"
+  stop_at "run, plotting" $sig "while plotting" '[ -e "$HB_FAKE_PIDS.fed" ]' \
     "$hb" run "$hover" --out "$tmp/s_plot$sig" --duration 1 --no-frames --no-movie --quiet
   for d in flight render encode plot; do
     grep -q '"status": "interrupted"' "$tmp/s_$d$sig/summary.json" && ok || fail "stop $d (SIG$sig): summary.json not interrupted"

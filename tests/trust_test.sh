@@ -208,7 +208,9 @@ stop_case rendering TERM rendering "frames/frame_00010.png" "" "$tmp/frames.yaml
 fake ffmpeg 'exec sleep 300'
 stop_case encoding INT encoding "frames/frame_00001.png" "$tmp/bin" "$tmp/frames.yaml" --no-plots
 fake gnuplot 'exec sleep 300'
-stop_case plotting TERM plotting "state.csv" "$tmp/bin" "$hover" --duration 1 --no-frames --no-movie
+# plots/ is made when the plotting begins (the run's gnuplots start with the flight, so a started
+# gnuplot says nothing; state.csv is there from the flight's start).
+stop_case plotting TERM plotting "plots" "$tmp/bin" "$hover" --duration 1 --no-frames --no-movie
 # A controller hanging inside update() with a long time limit: the watchdog ends the run on a stop.
 printf 'controller: {time_limit: 600}\nsimulation: {duration: 2}\n' >"$tmp/hang.yaml"
 stop_case in_controller TERM flight state.csv "" "$tmp/hang.yaml" --controller "$build/tests/faulty_plugins/slow.so" --no-frames --no-movie --no-plots
