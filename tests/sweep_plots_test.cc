@@ -410,6 +410,19 @@ TEST(GnuplotPictures, EveryPictureAFailedGnuplotDidNotDrawIsNamed) {
   }
 }
 
+// If this fails, the comparator's error plot, drawn by a gnuplot that fails, goes missing with only
+// "may be incomplete" said: it drew through a runner of its own that skipped the naming.
+TEST(GnuplotPictures, TheErrorPlotAFailedGnuplotDidNotDrawIsNamed) {
+  const FakeGnuplot fake("head -c 10 >/dev/null; exit 3");
+  const std::string dir = temp_dir("compare_unnamed");
+  const PlotResult r = write_compare_plot(dir, 1e-6);
+  for (const char* ext : {".png", ".pdf"}) {
+    const std::string named = "gnuplot did not draw '" + dir + "/plots/compare_errors" + ext + "'";
+    EXPECT_NE(std::find(r.warnings.begin(), r.warnings.end(), named), r.warnings.end()) << named;
+  }
+  fs::remove_all(dir);
+}
+
 // If this fails, a gnuplot that exits while a process it started still holds its output open is
 // waited for for ever (its output never ends), instead of being reported as failed.
 TEST(GnuplotPictures, AGnuplotThatExitsIsNotWaitedForWhileItsOutputStaysOpen) {

@@ -46,20 +46,6 @@ StartedGnuplot::StartedGnuplot(const std::string& dir) : dir_(dir) {
   }
 }
 
-PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
-                       const std::vector<std::string>& files, StartedGnuplot* started) {
-  bool given = false;
-  return run_gnuplot_pictures(
-      dir,
-      [&](GnuplotPicture* p) {
-        if (given) return false;
-        given = true;
-        *p = {body, files};
-        return true;
-      },
-      what, Feed::kAllAtOnce, started);
-}
-
 namespace {
 
 // What gnuplot prints when it has read what came before: the handshake of a gnuplot that shares the
@@ -252,7 +238,8 @@ PlotResult write_compare_plot(const std::string& dir, double tolerance) {
      << plot.str() << "set terminal pdfcairo size 10in,6in enhanced font 'sans,11'\n"
      << "set output 'plots/compare_errors.pdf'\n"
      << plot.str() << "unset output\n";
-  return run_gnuplot(dir, gp.str(), "error plot", {"plots/compare_errors.png", "plots/compare_errors.pdf"});
+  return run_gnuplots(dir, {{gp.str(), {"plots/compare_errors.png", "plots/compare_errors.pdf"}}},
+                      "error plot", 1);
 }
 
 }  // namespace hummingbird

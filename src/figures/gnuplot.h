@@ -19,9 +19,9 @@ struct PlotResult {
 };
 // A gnuplot started before its script is known, in DIR: while a sweep's flights fly, it loads its
 // libraries and fonts (about 35 ms of each gnuplot's 100 to 200, then off the sweep's serial end)
-// and reads the shared look. It waits on its stdin, costing nothing, until run_gnuplot feeds it; unused, it
-// is ended with its owner. Never throws: one that cannot start is simply not there, and
-// run_gnuplot starts its own (saying why, as ever).
+// and reads the shared look. It waits on its stdin, costing nothing, until run_gnuplots feeds it; unused,
+// it is ended with its owner. Never throws: one that cannot start is simply not there, and
+// run_gnuplots starts its own (saying why, as ever).
 class StartedGnuplot {
  public:
   explicit StartedGnuplot(const std::string& dir);
@@ -34,17 +34,10 @@ class StartedGnuplot {
   std::unique_ptr<ChildProcess> gp_;
 };
 
-// Runs gnuplot in DIR with the look every plot shares (pngcairo 1000x600, sans 11, key outside right,
-// grid, x label 'time t (s)'; body may set others), then body. The script must name files only
-// relative to DIR ('state.csv', 'plots/position.png'), so no user path ever reaches gnuplot's
-// parser; DIR/plots is created. what names the output in the warnings (gnuplot missing or failing:
-// the rest goes on). Every file of files must be a whole PNG (or PDF, by its extension) afterwards:
-// a cut one is removed, and is an error when the disk is full, else a warning. started: a gnuplot
-// started ahead in DIR, fed body alone (it has read the look); else one is started here.
-PlotResult run_gnuplot(const std::string& dir, const std::string& body, const std::string& what,
-                       const std::vector<std::string>& files, StartedGnuplot* started = nullptr);
-
-// One picture for run_gnuplot_pictures: its script (after the shared look) and the files it writes.
+// One picture: its script (after the shared look) and the files it writes. The look every plot shares
+// is pngcairo 1000x600, sans 11, key outside right, grid, x label 'time t (s)'; a script may set
+// others. It names files only relative to the gnuplot's DIR ('state.csv', 'plots/position.png'), so
+// no user path ever reaches gnuplot's parser.
 struct GnuplotPicture {
   std::string script;
   std::vector<std::string> files;
@@ -55,7 +48,11 @@ using NextPicture = std::function<bool(GnuplotPicture*)>;
 // How run_gnuplot_pictures feeds gnuplot: every picture at once (a gnuplot drawing alone), or each
 // once gnuplot has drawn the last (it prints a marker after each: gnuplots sharing one NextPicture).
 enum class Feed { kAllAtOnce, kEachWhenDrawn };
-// As run_gnuplot, for the pictures next() hands out; none is started when there is none to draw.
+// Runs gnuplot in DIR (DIR/plots is created) for the pictures next() hands out; none is started when
+// there is none to draw. what names the output in the warnings (gnuplot missing or failing: the rest
+// goes on). Every file a picture names must be a whole PNG (or PDF, by its extension) afterwards: a
+// cut one is removed, and is an error when the disk is full, else a warning. started: a gnuplot
+// started ahead in DIR, fed the pictures alone (it has read the look); else one is started here.
 PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next, const std::string& what,
                                 Feed feed, StartedGnuplot* started = nullptr);
 // The start of a picture that stands alone, drawn in any gnuplot after any other: every setting back

@@ -298,8 +298,8 @@ std::vector<GnuplotPicture> plots_pictures(const Scene& scene, const std::string
   c.subtitle = " — " + enhanced_literal(scene.name) + ", " + enhanced_literal(controller);
   c.target = plot_target(scene, controller);
   c.col_odes = odes_column(scene);
-  std::ostringstream common;
-  common << standalone_picture_start() << "dt = " << num(scene.simulation.dt)
+  std::ostringstream preamble;
+  preamble << standalone_picture_start() << "dt = " << num(scene.simulation.dt)
          << "\nsmax = " << num(scene.vehicle.sigma_max) << "\n"
          << "wrap(d) = d - 2*pi*floor((d + pi)/(2*pi))\n"
          << "min(a, b) = a < b ? a : b\nmax(a, b) = a > b ? a : b\n"
@@ -312,6 +312,7 @@ std::vector<GnuplotPicture> plots_pictures(const Scene& scene, const std::string
          << "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
          << "ucolor1 = '#A00072B2'\nucolor2 = '#A0D55E00'\nucolor3 = '#A0009E73'\nucolor4 = '#A0CC79A7'\n"
          << "set border lw 1.2 lc 'black'\nset grid lc rgb '#D8D8D8' lw 1 dt 1\n";
+  const std::string common = preamble.str();
   auto one = [&](const Named& f, const Region& r) {
     std::ostringstream s;
     s << "first1 = 1; first2 = 1; first3 = 1\n";
@@ -325,14 +326,14 @@ std::vector<GnuplotPicture> plots_pictures(const Scene& scene, const std::string
   for (const Named& f : figs)
     for (const auto& [terminal, ext] : {std::pair{kPng, ".png"}, std::pair{kPdf, ".pdf"}}) {
       const std::string file = std::string("plots/") + f.file + ext;
-      pictures.push_back({common.str() + terminal + "set output '" + file + "'\nset multiplot\n" +
+      pictures.push_back({common + terminal + "set output '" + file + "'\nset multiplot\n" +
                               one(f, {0, 0, 1, 1}) + "unset multiplot\nunset output\n",
                           {file}});
     }
   for (const char* ext : {".png", ".pdf"}) {
     std::ostringstream out;
     overview(out, ext, figs, c, one);
-    pictures.push_back({common.str() + out.str(), {std::string("plots/overview") + ext}});
+    pictures.push_back({common + out.str(), {std::string("plots/overview") + ext}});
   }
   return pictures;
 }
