@@ -300,18 +300,18 @@ std::vector<GnuplotPicture> plots_pictures(const Scene& scene, const std::string
   c.col_odes = odes_column(scene);
   std::ostringstream preamble;
   preamble << standalone_picture_start() << "dt = " << num(scene.simulation.dt)
-         << "\nsmax = " << num(scene.vehicle.sigma_max) << "\n"
-         << "wrap(d) = d - 2*pi*floor((d + pi)/(2*pi))\n"
-         << "min(a, b) = a < b ? a : b\nmax(a, b) = a > b ? a : b\n"
-         << "limit(s) = (s >= smax*(1 - 1e-9) || s <= 0)\n"
-         << "saturated(t) = limit(column(" << kColSigma << ")) || limit(column(" << kColSigma + 1
-         << ")) || limit(column(" << kColSigma + 2 << ")) || limit(column(" << kColSigma + 3 << "))\n"
-         << "first1 = 1\nfirst2 = 1\nfirst3 = 1\n"
-         // A colour-blind-safe palette (Okabe and Ito), one colour per index i of o_i, u_i, sigma_i.
-         << "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
-         << "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
-         << "ucolor1 = '#A00072B2'\nucolor2 = '#A0D55E00'\nucolor3 = '#A0009E73'\nucolor4 = '#A0CC79A7'\n"
-         << "set border lw 1.2 lc 'black'\nset grid lc rgb '#D8D8D8' lw 1 dt 1\n";
+           << "\nsmax = " << num(scene.vehicle.sigma_max) << "\n"
+           << "wrap(d) = d - 2*pi*floor((d + pi)/(2*pi))\n"
+           << "min(a, b) = a < b ? a : b\nmax(a, b) = a > b ? a : b\n"
+           << "limit(s) = (s >= smax*(1 - 1e-9) || s <= 0)\n"
+           << "saturated(t) = limit(column(" << kColSigma << ")) || limit(column(" << kColSigma + 1
+           << ")) || limit(column(" << kColSigma + 2 << ")) || limit(column(" << kColSigma + 3 << "))\n"
+           << "first1 = 1\nfirst2 = 1\nfirst3 = 1\n"
+           // A colour-blind-safe palette (Okabe and Ito), one colour per index i of o_i, u_i, sigma_i.
+           << "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
+           << "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
+           << "ucolor1 = '#A00072B2'\nucolor2 = '#A0D55E00'\nucolor3 = '#A0009E73'\nucolor4 = '#A0CC79A7'\n"
+           << "set border lw 1.2 lc 'black'\nset grid lc rgb '#D8D8D8' lw 1 dt 1\n";
   const std::string common = preamble.str();
   auto one = [&](const Named& f, const Region& r) {
     std::ostringstream s;
