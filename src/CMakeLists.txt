@@ -196,8 +196,8 @@ target_compile_options(hb_blas_threads PRIVATE ${HB_WARNINGS})
 # Processes and descriptors: child processes without a shell (ffmpeg, gnuplot), a fork-watched child
 # for a run or a sweep flight, descriptors 0-2. Used by the CLI, and by figures and media for their
 # child programs; never by a room that flies.
-add_library(hb_platform STATIC platform/child_process.cc platform/progress_bar.cc platform/signals.cc
-  platform/std_streams.cc platform/supervise.cc)
+add_library(hb_platform STATIC platform/child_process.cc platform/cores.cc platform/progress_bar.cc
+  platform/signals.cc platform/std_streams.cc platform/supervise.cc)
 target_link_libraries(hb_platform PUBLIC hb_flight hb_blas_threads)
 target_compile_options(hb_platform PRIVATE ${HB_WARNINGS})
 

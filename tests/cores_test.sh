@@ -8,7 +8,7 @@
 # thread busy, as a spinning BLAS worker would be) must measure above 1.05 cores, or, on a machine
 # too busy to give it a second core, at least 1.2 times the cores of --jobs 1. (The test runs alone,
 # RUN_SERIAL.) OpenBLAS's own thread count, as summary.json records it, is checked too: 1, and the
-# user's OPENBLAS_NUM_THREADS kept.
+# user's OPENBLAS_NUM_THREADS kept. A sweep's default --jobs counts the cores the process may use (taskset).
 # Usage: cores_test.sh BUILD_DIR SOURCE_DIR
 set -u
 build=$(cd "$1" && pwd); src=$(cd "$2" && pwd)
@@ -61,6 +61,14 @@ hover
 [ "$(threads_of "$tmp/hover0/summary.json")" = 1 ] && ok || fail "OpenBLAS ran $(threads_of "$tmp/hover0/summary.json") threads, not 1"
 hover OPENBLAS_NUM_THREADS=2
 [ "$(threads_of "$tmp/hover1/summary.json")" = 2 ] && ok || fail "the user's OPENBLAS_NUM_THREADS=2 was not kept: $(threads_of "$tmp/hover1/summary.json")"
+
+# A sweep's default --jobs is the cores this process may use, not the machine's: under `taskset -c 0`
+# one; unpinned, as many as nproc counts (the control: more than one on a machine of several).
+jobs_of() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["jobs"])' "$1"; }
+taskset -c 0 "$hb" sweep "$src/sweeps/tiny.yaml" --out "$tmp/pinned" --quiet >/dev/null 2>"$tmp/err" || fail "pinned sweep: $(cat "$tmp/err")"
+[ "$(jobs_of "$tmp/pinned/sweep.json")" = 1 ] && ok || fail "under taskset -c 0 the sweep ran $(jobs_of "$tmp/pinned/sweep.json") jobs, not 1"
+"$hb" sweep "$src/sweeps/tiny.yaml" --out "$tmp/unpinned" --quiet >/dev/null 2>"$tmp/err" || fail "unpinned sweep: $(cat "$tmp/err")"
+[ "$(jobs_of "$tmp/unpinned/sweep.json")" = "$(nproc)" ] && ok || fail "unpinned, the sweep ran $(jobs_of "$tmp/unpinned/sweep.json") jobs, not $(nproc)"
 
 echo "cores: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -5,6 +5,7 @@
 #include "figures/sweep_plots.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 
 #include "flight/stop.h"
 #include "output/picture_files.h"
+#include "platform/cores.h"
 
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb_image.h>
@@ -408,6 +410,28 @@ TEST(GnuplotPictures, EveryPictureAFailedGnuplotDidNotDrawIsNamed) {
     }
     fs::remove_all(dir);
   }
+}
+
+// If this fails, the gnuplots (and a sweep's default --jobs, which counts the same way) count the
+// machine's cores, not those this process may use: under `taskset -c 0` on two cores, two gnuplots
+// took turns on the one. This thread is kept to one of its CPUs, then given its mask back.
+TEST(GnuplotProcesses, NoMoreThanTheCoresThisProcessMayUse) {
+  cpu_set_t all;
+  ASSERT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
+  const int cores = CPU_COUNT(&all);
+  EXPECT_EQ(usable_cores(), cores);
+  EXPECT_EQ(gnuplot_processes(14, 0), std::min(cores, 14));
+  int first = 0;
+  while (!CPU_ISSET(first, &all)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  const int usable = usable_cores(), processes = gnuplot_processes(14, 0), asked = gnuplot_processes(14, 4);
+  ASSERT_EQ(sched_setaffinity(0, sizeof all, &all), 0);
+  EXPECT_EQ(usable, 1);
+  EXPECT_EQ(processes, 1);
+  EXPECT_EQ(asked, 1);  // More than the cores would only queue.
 }
 
 // If this fails, the comparator's error plot, drawn by a gnuplot that fails, goes missing with only

@@ -49,7 +49,7 @@ int cmd_compare(const CompareArgs& args, const std::string& exe_dir);
 
 struct SweepArgs {
   std::string sweep;
-  int jobs = 0;     // 0: std::thread::hardware_concurrency().
+  int jobs = 0;     // 0: the cores this process may use.
   std::string out;  // Default output/<sweep name>.
   bool resume = false;
   std::string keep = "failures";  // failures | all | none: which flights get flights/<index>/.

@@ -11,6 +11,7 @@
 #include "flight/stop.h"
 #include "output/picture_files.h"
 #include "platform/child_process.h"
+#include "platform/cores.h"
 
 namespace hummingbird {
 namespace fs = std::filesystem;
@@ -145,7 +146,7 @@ PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next,
 std::string standalone_picture_start() { return std::string("reset\n") + kTerminal + kLook; }
 
 int gnuplot_processes(size_t pictures, int asked) {
-  const size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const size_t cores = static_cast<size_t>(usable_cores());
   return static_cast<int>(
       std::max<size_t>(1, std::min({asked > 0 ? static_cast<size_t>(asked) : cores, cores, pictures})));
 }

@@ -58,8 +58,8 @@ PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next,
 // The start of a picture that stands alone, drawn in any gnuplot after any other: every setting back
 // to gnuplot's defaults (`reset`; variables, functions and line types stay), then the shared look.
 std::string standalone_picture_start();
-// How many gnuplots draw n pictures when `asked` may (0: one per core): at most the cores (more
-// would only queue) and the pictures, at least 1.
+// How many gnuplots draw n pictures when `asked` may (0: one per core this process may use,
+// platform/cores.h): at most those cores (more would only queue) and the pictures, at least 1.
 int gnuplot_processes(size_t pictures, int asked);
 // Draws the pictures (each standing alone) with gnuplot_processes(pictures, processes) gnuplots in
 // DIR. One gnuplot is fed them all at once, in order. Several take them the costliest first (by

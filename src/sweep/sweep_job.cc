@@ -9,6 +9,7 @@
 
 #include "flight/stop.h"
 #include "platform/blas_threads.h"
+#include "platform/cores.h"
 #include "sweep/job.h"
 
 namespace hummingbird {
@@ -101,8 +102,7 @@ SweepReport fly(std::unique_ptr<SweepJob> owned) {
   SweepJob& job = *owned;
   for (const auto& [i, r] : job.rows) job.failures += r.failure();
   job.start = std::chrono::steady_clock::now();
-  job.jobs =
-      job.req.jobs > 0 ? job.req.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  job.jobs = job.req.jobs > 0 ? job.req.jobs : usable_cores();
   if (job.root) salvage_kept(job);
   make_scratch(job);
   set_up_pool(job);

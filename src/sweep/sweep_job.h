@@ -16,7 +16,7 @@ namespace hummingbird {
 
 struct SweepRequest {
   std::string sweep;              // The sweep file (already resolved to the installed copy if wanted).
-  int jobs = 0;                   // Threads of flights; 0: std::thread::hardware_concurrency().
+  int jobs = 0;                   // Threads of flights; 0: usable_cores() (platform/cores.h).
   std::string out;                // The output folder; default output/<sweep name>.
   bool resume = false;            // Fly only the flights the folder's results (or journals) lack.
   std::string keep = "failures";  // failures | all | none: which flights get flights/<index>/.
