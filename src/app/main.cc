@@ -134,7 +134,8 @@ void add_plugins_sweep(CLI::App& app, Options& o) {
   auto* sw = o.sw =
       app.add_subcommand("sweep", "fly many flights of a scene (a grid or random samples); results.csv");
   sw->add_option("sweep", o.sweep.sweep, "sweep file (YAML)")->required();
-  sw->add_option("--jobs", o.sweep.jobs, "threads (default: every core this process may use)")->check(job_count);
+  sw->add_option("--jobs", o.sweep.jobs, "threads (default: every core this process may use)")
+      ->check(job_count);
   sw->add_option("--out", o.sweep.out, "output folder (default output/<sweep name>)")->check(folder_name);
   sw->add_flag("--resume", o.sweep.resume, "keep the finished flights of the folder's results; fly the rest");
   sw->add_option("--keep", o.sweep.keep, "which flights get flights/<index>/ (default failures)")
