@@ -31,6 +31,37 @@ Eigen::Vector3d axis_point(const Primitive& p, double x, double y, double z) {
   return p.X_0D * Eigen::Vector3d(x, y, z);
 }
 
+// A round shape's outline: the rims of its ends (its axis is its y; a circle's plane is its xy,
+// drawn as a flat cylinder about its z), and a cone's apex.
+void add_rim_points(const Primitive& p, std::vector<Eigen::Vector3d>* pts) {
+  using K = Primitive::Kind;
+  const Eigen::Vector3d& d = p.size;
+  for (int a = 0; a < 16; ++a) {
+    const double u = std::cos(2 * M_PI * a / 16) * d.x(), v = std::sin(2 * M_PI * a / 16) * d.x();
+    if (p.kind == K::kCircle) {
+      pts->push_back(axis_point(p, u, v, 0));
+    } else if (p.kind == K::kCone) {
+      pts->push_back(axis_point(p, u, 0, v));  // The base; the apex is added below.
+    } else {
+      pts->push_back(axis_point(p, u, d.y(), v));
+      pts->push_back(axis_point(p, u, -d.y(), v));
+    }
+  }
+  if (p.kind == K::kCone) pts->push_back(axis_point(p, 0, d.y(), 0));
+}
+
+// A sphere's or an ellipsoid's six extreme points along its own axes.
+void add_extreme_points(const Primitive& p, std::vector<Eigen::Vector3d>* pts) {
+  const Eigen::Vector3d r =
+      p.kind == Primitive::Kind::kSphere ? Eigen::Vector3d::Constant(p.size.x()) : p.size;
+  for (int k = 0; k < 3; ++k)
+    for (int sgn : {-1, 1}) {
+      Eigen::Vector3d q = Eigen::Vector3d::Zero();
+      q(k) = sgn * r(k);
+      pts->push_back(p.X_0D * q);
+    }
+}
+
 // The running minimum over +-w samples, then the running mean over +-w of that (never above x).
 std::vector<double> min_then_mean(const std::vector<double>& x, int w) {
   const int n = static_cast<int>(x.size());
@@ -72,32 +103,12 @@ std::vector<Eigen::Vector3d> vehicle_points(const std::vector<Primitive>& decora
       case K::kCircle:
       case K::kTorus:
       case K::kCone:
-        // Rims of the ends (the shape's axis is its y; a circle's plane is its xy, drawn as a flat
-        // cylinder about the shape's z).
-        for (int a = 0; a < 16; ++a) {
-          const double u = std::cos(2 * M_PI * a / 16) * d.x(), v = std::sin(2 * M_PI * a / 16) * d.x();
-          if (p.kind == K::kCircle) {
-            pts.push_back(axis_point(p, u, v, 0));
-          } else if (p.kind == K::kCone) {
-            pts.push_back(axis_point(p, u, 0, v));  // The base; the apex is added below.
-          } else {
-            pts.push_back(axis_point(p, u, d.y(), v));
-            pts.push_back(axis_point(p, u, -d.y(), v));
-          }
-        }
-        if (p.kind == K::kCone) pts.push_back(axis_point(p, 0, d.y(), 0));
+        add_rim_points(p, &pts);
         break;
       case K::kSphere:
-      case K::kEllipsoid: {
-        const Eigen::Vector3d r = p.kind == K::kSphere ? Eigen::Vector3d::Constant(d.x()) : d;
-        for (int k = 0; k < 3; ++k)
-          for (int sgn : {-1, 1}) {
-            Eigen::Vector3d q = Eigen::Vector3d::Zero();
-            q(k) = sgn * r(k);
-            pts.push_back(p.X_0D * q);
-          }
+      case K::kEllipsoid:
+        add_extreme_points(p, &pts);
         break;
-      }
       case K::kFrame:
         pts.push_back(p.X_0D.translation());
         for (int k = 0; k < 3; ++k) pts.push_back(p.X_0D.translation() + p.X_0D.linear().col(k) * d.x());
@@ -160,18 +171,11 @@ std::vector<Eigen::Vector3d> framed_points(const Scene& scene, const std::vector
   return points;
 }
 
-}  // namespace
-
-MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
-                     const Eigen::Vector3d& target) {
-  MovieView view;
-  const int W = scene.output.width, H = scene.output.height;
-  const double aspect = double(W) / H;
-  if (scene.reference.moving()) view.reference = make_reference(scene.reference);
-  const std::vector<Eigen::Vector3d> points = framed_points(scene, frames, target, view.reference.get());
-  // The grid lies on the scene's ground when it has one, else on the plane of the lowest point of
-  // the flight (largest z), a little below it; it spans the flight's extent in x and y with a metre
-  // to spare.
+// The grid lies on the scene's ground when it has one, else on the plane of the lowest point of the
+// flight (largest z), a little below it; it spans the flight's extent in x and y with a metre to
+// spare.
+Grid plan_grid(const Scene& scene, const std::vector<Eigen::Vector3d>& points,
+               const Eigen::Vector3d& target) {
   double z_floor = target.z();
   Eigen::Vector3d lo = target, hi = target;
   for (const Eigen::Vector3d& o : points) {
@@ -179,38 +183,29 @@ MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>
     lo = lo.cwiseMin(o);
     hi = hi.cwiseMax(o);
   }
-  Grid& grid = view.grid;
+  Grid grid;
   grid.center = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2,
                                 scene.ground.on ? scene.ground.height : z_floor + 0.3);
   grid.half_extent = std::max(1.0, 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()) + 1.0);
   if (!std::isfinite(grid.half_extent) || !grid.center.allFinite()) grid = Grid{};  // Far beyond any view.
   grid.spacing = grid_spacing(grid.half_extent);
   grid.axes_length = std::max(0.3, grid.spacing);
+  return grid;
+}
 
-  double arm = 0;
-  for (const Rotor& r : scene.vehicle.rotors) arm = std::max(arm, r.position.norm());
-  const Camera fixed = frame_points(points, arm + look::kRotorDiscRadius + 0.1, aspect);
-  const size_t n = frames.size();
-  if (scene.output.camera_position || scene.output.camera_target) {
-    Camera c = fixed;
-    if (scene.output.camera_target) c.target = *scene.output.camera_target;
-    if (scene.output.camera_position) c.eye = *scene.output.camera_position;
-    view.cameras.assign(n, c);
-    return view;
-  }
-  if (scene.output.camera_follow) {
-    for (const auto& f : frames) view.cameras.push_back(centred(fixed, f.x.segment<3>(kO), kFollowDistance));
-    return view;
-  }
-  bool fixed_ok = true;
+// Whether the fixed framing shows the vehicle large enough in every frame.
+bool fixed_shows_the_vehicle(const Camera& fixed, const std::vector<FrameRecorder::Frame>& frames, int W,
+                             int H) {
   for (const auto& f : frames)
-    if (vehicle_pixel_height(fixed, W, H, f.decorations) < kFixedMargin * kMinVehicleShare * H) fixed_ok = false;
-  if (fixed_ok) {
-    view.cameras.assign(n, fixed);
-    return view;
-  }
-  // Follow and zoom: the distance asked for in each frame, smoothed in log-distance.
-  view.following = true;
+    if (vehicle_pixel_height(fixed, W, H, f.decorations) < kFixedMargin * kMinVehicleShare * H) return false;
+  return true;
+}
+
+// Follow and zoom (step 2 above): a camera per frame, centred on the vehicle from the fixed
+// framing's direction, at the distance asked for in each frame, smoothed in log-distance.
+std::vector<Camera> follow_and_zoom(const Camera& fixed, const std::vector<FrameRecorder::Frame>& frames,
+                                    int W, int H, double fps) {
+  const size_t n = frames.size();
   const double d_fixed = (fixed.eye - fixed.target).norm();
   const double goal = kFollowVehicleShare * H;
   std::vector<double> wanted(n);
@@ -221,7 +216,7 @@ MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>
     wanted[k] = std::log(std::clamp(h > 0 ? d_fixed * h / goal : kMinFollowDistance, kMinFollowDistance,
                                     std::max(d_fixed, kMinFollowDistance)));
   }
-  const int w = std::max(1, static_cast<int>(std::lround(kZoomSmoothing * scene.output.fps)));
+  const int w = std::max(1, static_cast<int>(std::lround(kZoomSmoothing * fps)));
   std::vector<double> smooth = min_then_mean(wanted, w);
   for (int round = 0; round < 4; ++round) {
     bool changed = false;
@@ -237,8 +232,38 @@ MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>
     if (!changed) break;
     smooth = min_then_mean(wanted, w);
   }
+  std::vector<Camera> cameras;
   for (size_t k = 0; k < n; ++k)
-    view.cameras.push_back(centred(fixed, frames[k].x.segment<3>(kO), std::exp(smooth[k])));
+    cameras.push_back(centred(fixed, frames[k].x.segment<3>(kO), std::exp(smooth[k])));
+  return cameras;
+}
+
+}  // namespace
+
+MovieView plan_movie(const Scene& scene, const std::vector<FrameRecorder::Frame>& frames,
+                     const Eigen::Vector3d& target) {
+  MovieView view;
+  const int W = scene.output.width, H = scene.output.height;
+  if (scene.reference.moving()) view.reference = make_reference(scene.reference);
+  const std::vector<Eigen::Vector3d> points = framed_points(scene, frames, target, view.reference.get());
+  view.grid = plan_grid(scene, points, target);
+
+  double arm = 0;
+  for (const Rotor& r : scene.vehicle.rotors) arm = std::max(arm, r.position.norm());
+  const Camera fixed = frame_points(points, arm + look::kRotorDiscRadius + 0.1, double(W) / H);
+  if (scene.output.camera_position || scene.output.camera_target) {
+    Camera c = fixed;
+    if (scene.output.camera_target) c.target = *scene.output.camera_target;
+    if (scene.output.camera_position) c.eye = *scene.output.camera_position;
+    view.cameras.assign(frames.size(), c);
+  } else if (scene.output.camera_follow) {
+    for (const auto& f : frames) view.cameras.push_back(centred(fixed, f.x.segment<3>(kO), kFollowDistance));
+  } else if (fixed_shows_the_vehicle(fixed, frames, W, H)) {
+    view.cameras.assign(frames.size(), fixed);
+  } else {
+    view.following = true;
+    view.cameras = follow_and_zoom(fixed, frames, W, H, scene.output.fps);
+  }
   return view;
 }
 
