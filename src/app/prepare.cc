@@ -1,9 +1,7 @@
 // What `run` and `compare` do before they fly (app/prepare.h): the scene with --set applied (by the
 // library, scene/scene_overrides.h), the command line's other overrides, the plugin and its create()
 // held to its time limit, the output folder.
-#include "app/commands.h"
-
-#include <unistd.h>
+#include "app/prepare.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,18 +9,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include "figures/gnuplot.h"
-#include "output/picture_files.h"
-#include "platform/child_process.h"
-#include "render/media.h"
-#include "output/writers.h"
-#include "figures/plots.h"
-#include "app/prepare.h"
-#include "platform/supervise.h"
+#include "app/commands.h"
 #include "flight/flight.h"
 #include "flight/stop.h"
 #include "host/plugin_fault.h"
-#include "provenance/provenance.h"
+#include "render/media.h"  // kMaxFrames
 #include "scene/scene_overrides.h"
 
 namespace hummingbird {
@@ -98,6 +89,55 @@ std::unique_ptr<ControllerPlugin::Instance> guarded_create(const ControllerPlugi
   return instance;
 }
 
+namespace {
+
+// The scene with --set and the command line's other overrides applied, its warnings printed.
+// *scene_plugin is the scene's own controller.plugin; *plugin_key where a plugin problem is blamed:
+// the option that named the plugin, or the scene's key.
+Scene load_prepared_scene(const PrepareArgs& args, const std::string& who, std::string* scene_plugin,
+                          std::string* plugin_key) {
+  Scene scene = load_scene(args.scene, parse_overrides(args.set));
+  for (const auto& w : scene.warnings) std::cerr << who << "warning: " << w << "\n";
+  *scene_plugin = scene.controller.plugin;
+  const bool set_plugin = overlapping(scene.overrides, "controller.plugin") != nullptr;
+  *plugin_key = !args.controller.empty() ? "--controller: "
+                : set_plugin             ? std::string(kSetOption) + ": controller.plugin: "
+                                         : scene.path + ": controller.plugin: ";
+  if (!args.controller.empty()) scene.controller.plugin = args.controller;
+  if (args.duration) apply_duration(&scene, *args.duration);
+  if (args.frames) check_frame_count(scene, args.duration.has_value());
+  return scene;
+}
+
+// create() refuses only its config: the message blames controller.config, at its line (or the
+// --set of it, whose lines would be those of the edited text).
+void report_config_refused(const Scene& scene, const std::string& who, const PluginLoadError& e) {
+  if (const SceneOverride* o = overlapping(scene.overrides, "controller.config")) {
+    std::cerr << who << kSetOption << ": " << o->key << ": " << e.what() << "\n";
+    return;
+  }
+  std::cerr << who << scene.path;
+  if (scene.controller.config_line > 0) std::cerr << ":" << scene.controller.config_line;
+  std::cerr << ": controller.config: " << e.what() << "\n";
+}
+
+// The output folder, opened: args.out, else output/<scene name>, with -<controller> when the command
+// line chose another controller than the scene's (so it never replaces the scene's), and the suffix.
+std::unique_ptr<OutputFolder> open_output_folder(const PrepareArgs& args, const Scene& scene,
+                                                 const std::string& scene_plugin, const ControllerPlugin& plugin) {
+  std::string out = args.out;
+  if (out.empty()) {
+    out = "output/" + scene.name;
+    if (!args.controller.empty() && args.controller != scene_plugin) out += "-" + folder_safe(plugin.name());
+    out += args.out_suffix;
+  }
+  size_t files = 64;
+  if (args.frames) files += static_cast<size_t>(std::floor(scene.simulation.duration * scene.output.fps)) + 1;
+  return std::make_unique<OutputFolder>(out, args.command, args.force, args.writes, files);
+}
+
+}  // namespace
+
 int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
   const std::string who = std::string("hummingbird ") + args.command + ": ";
   // A stop request during preparation ends it: nothing was started, nothing is written. The message
@@ -111,52 +151,23 @@ int prepare(const PrepareArgs& args, const std::string& exe_dir, Prepared* p) {
                 << "\n";
     return sig ? 128 + sig : 0;
   };
-  // Where a plugin problem is blamed: the option that named it, or the scene's key.
   std::string plugin_key;
   try {
-    p->scene = load_scene(args.scene, parse_overrides(args.set));
-    Scene& scene = p->scene;
-    for (const auto& w : scene.warnings) std::cerr << who << "warning: " << w << "\n";
-    const std::string scene_plugin = scene.controller.plugin;
-    const bool set_plugin = overlapping(scene.overrides, "controller.plugin") != nullptr;
-    plugin_key = !args.controller.empty() ? "--controller: "
-                 : set_plugin             ? std::string(kSetOption) + ": controller.plugin: "
-                                          : scene.path + ": controller.plugin: ";
-    if (!args.controller.empty()) scene.controller.plugin = args.controller;
-    if (args.duration) apply_duration(&scene, *args.duration);
-    if (args.frames) check_frame_count(scene, args.duration.has_value());
+    std::string scene_plugin;
+    p->scene = load_prepared_scene(args, who, &scene_plugin, &plugin_key);
     stage = "while loading the controller plugin";
-    p->plugin = std::make_unique<ControllerPlugin>(resolve_plugin(scene.controller.plugin, exe_dir));
+    p->plugin = std::make_unique<ControllerPlugin>(resolve_plugin(p->scene.controller.plugin, exe_dir));
     stage = "inside the controller's create()";
     try {
-      p->controller = guarded_create(*p->plugin, scene, args.command);
+      p->controller = guarded_create(*p->plugin, p->scene, args.command);
     } catch (const PluginLoadError& e) {
       if (const int code = stopped()) return code;
-      // create() refuses only its config: blame controller.config, at its line (or the --set of it,
-      // whose lines would be those of the edited text).
-      if (const SceneOverride* o = overlapping(scene.overrides, "controller.config")) {
-        std::cerr << who << kSetOption << ": " << o->key << ": " << e.what() << "\n";
-        return kExitBadInput;
-      }
-      std::cerr << who << scene.path;
-      if (scene.controller.config_line > 0) std::cerr << ":" << scene.controller.config_line;
-      std::cerr << ": controller.config: " << e.what() << "\n";
+      report_config_refused(p->scene, who, e);
       return kExitBadInput;
     }
     if (const int code = stopped()) return code;
     stage = "while examining the output folder";
-    std::string out = args.out;
-    if (out.empty()) {
-      out = "output/" + scene.name;
-      // Another controller than the scene's gets its own folder, so it never replaces the scene's.
-      if (!args.controller.empty() && args.controller != scene_plugin)
-        out += "-" + folder_safe(p->plugin->name());
-      out += args.out_suffix;
-    }
-    size_t files = 64;
-    if (args.frames)
-      files += static_cast<size_t>(std::floor(scene.simulation.duration * scene.output.fps)) + 1;
-    p->folder = std::make_unique<OutputFolder>(out, args.command, args.force, args.writes, files);
+    p->folder = open_output_folder(args, p->scene, scene_plugin, *p->plugin);
     if (const int code = stopped()) return code;
     return kExitOk;
   } catch (const StopRequested& e) {
