@@ -124,7 +124,8 @@ void report_config_refused(const Scene& scene, const std::string& who, const Plu
 // The output folder, opened: args.out, else output/<scene name>, with -<controller> when the command
 // line chose another controller than the scene's (so it never replaces the scene's), and the suffix.
 std::unique_ptr<OutputFolder> open_output_folder(const PrepareArgs& args, const Scene& scene,
-                                                 const std::string& scene_plugin, const ControllerPlugin& plugin) {
+                                                 const std::string& scene_plugin,
+                                                 const ControllerPlugin& plugin) {
   std::string out = args.out;
   if (out.empty()) {
     out = "output/" + scene.name;
