@@ -49,6 +49,17 @@ awk '/^\$flight1 << EOD/ {on = 1; next} /^EOD/ {on = 0} on {row = $0} END {print
 cp -r "$tmp/ov" "$tmp/ov_copy"
 (cd "$tmp/ov_copy" && rm plots/path.png && gnuplot plot.gp 2>"$tmp/gp.err") && [ -s "$tmp/ov_copy/plots/path.png" ] && ok \
   || fail "plot.gp does not draw again: $(cat "$tmp/gp.err")"
+# gnuplot loads plot.gp, which it reads buffered, rather than being fed the script on its input,
+# which it reads one byte per read(): 700,000 system calls for two 10 s flights' numbers. A gnuplot
+# that records its input, then hands it to the real one, is first on PATH.
+mkdir -p "$tmp/gpbin"
+printf '#!/bin/sh\ntee "%s" | "%s" "$@"\n' "$tmp/gp_input" "$(command -v gnuplot)" >"$tmp/gpbin/gnuplot"
+chmod +x "$tmp/gpbin/gnuplot"
+expect_status 0 "overlay, input recorded" -- env PATH="$tmp/gpbin:$PATH" "$hb" plot "$tmp/lqr" "$tmp/pd" --out "$tmp/ov_in"
+picture_ok "overlay, input recorded" "$tmp/ov_in/plots/path.png"
+in_bytes=$(wc -c <"$tmp/gp_input"); gp_bytes=$(wc -c <"$tmp/ov_in/plot.gp")
+[ "$in_bytes" -lt 2048 ] && [ "$gp_bytes" -gt 100000 ] && grep -q "^load 'plot.gp'$" "$tmp/gp_input" && ok \
+  || fail "gnuplot was fed $in_bytes bytes on its input for a plot.gp of $gp_bytes (expected: load 'plot.gp', under 2 kB)"
 # Default labels are the folders' names; a second plot into the folder replaces the first.
 expect_status 0 "default labels" -- "$hb" plot "$tmp/lqr" "$tmp/pd" --out "$tmp/ov"
 grep -q "title 'lqr'" "$tmp/ov/plot.gp" && grep -q "title 'pd'" "$tmp/ov/plot.gp" && ok || fail "default labels are not the folders' names"

@@ -152,11 +152,13 @@ std::string sweeps_problem(const std::vector<SweepFolder>& s, const std::vector<
   return "";
 }
 
-// gnuplot into the folder's staging; the pictures written.
-PlotReport draw(OutputFolder& out, const std::string& script, const std::vector<std::string>& files) {
+// gnuplot into the folder's staging, drawing plot.gp (written there first); the pictures written.
+// gnuplot is fed `load 'plot.gp'`, not the script: it reads its standard input one byte per read(),
+// 700,000 system calls for two flights' inline numbers (0.6 s of system time), and a file it loads
+// buffered. One script (plot.gp draws them all again), so one gnuplot.
+PlotReport draw(OutputFolder& out, const std::vector<std::string>& files) {
   PlotReport report;
-  // One script (plot.gp beside the pictures draws them all again), so one gnuplot.
-  const PlotResult r = run_gnuplots(out.staging(), {{script, files}}, "plots", 1);
+  const PlotResult r = run_gnuplots(out.staging(), {{"load 'plot.gp'\n", files}}, "plots", 1);
   report.error = out.display(r.error);
   for (const std::string& w : r.warnings) report.warnings.push_back(out.display(w));
   report.stop_signal = r.stop_signal;
@@ -225,14 +227,19 @@ PlotReport plot(const PlotRequest& request) {
   }
   const std::string target = request.out.empty() ? "output/plot" : request.out;
   OutputFolder out(target, "plot", request.force, {"plots/", "plot.json", "plot.gp"}, files.size() + 8);
-  PlotReport report = draw(out, script, files);
+  PlotReport report;
+  try {
+    write_script(out, script);
+  } catch (const OutputError& e) {
+    report.error = out.display(e.what());
+  }
+  if (report.error.empty()) report = draw(out, files);
   report.out = target;
   report.kind = runs ? "flights" : "sweeps";
   report.warnings.insert(report.warnings.begin(), warnings.begin(), warnings.end());
   if (report.stop_signal || !report.error.empty() || report.files.empty()) return report;  // Nothing put in place.
   try {
     write_record(out, request, labels, report);
-    write_script(out, script);
     for (const std::string& w : out.commit()) report.warnings.push_back(w);
   } catch (const OutputError& e) {
     report.error = out.display(e.what());
