@@ -127,6 +127,7 @@ target_compile_options(hb_host PRIVATE ${HB_WARNINGS})
 target_compile_definitions(hb_host PRIVATE
   HB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hummingbird/plugins"
   HB_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/hummingbird"
+  HB_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}" HB_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}"
   HB_BUILD_DIR="${PROJECT_BINARY_DIR}")
 
 # The hand-derived reference simulation (Boost.Odeint), independent of Simbody.

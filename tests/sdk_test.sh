@@ -30,4 +30,23 @@ hummingbird compare scenes/hover.yaml --controller build/my_controller.so --no-p
 hummingbird analyze scenes/hover.yaml >/dev/null 2>&1
 # The installed hummingbird finds the installed plugins by name.
 hummingbird plugins | grep -q "^lqr_hover .*$tmp/prefix"
+# The installed Python and Octave modules, in a prefix other than the configured one, find the
+# installed scenes and plugins from their own files (host/home.h's installed_prefix), from an empty
+# folder. Each is there only when it was built (not in a sanitizer build).
+cd "$(mktemp -d "$tmp/empty.XXXXXX")"
+py_package=$(find "$tmp/prefix" -path '*/hummingbird/__init__.py' -print -quit)
+if [ -n "$py_package" ] && [ -x /usr/bin/python3 ]; then
+  PYTHONPATH=$(dirname "$(dirname "$py_package")") /usr/bin/python3 -c '
+import hummingbird as hb
+f = hb.fly("scenes/hover.yaml", duration=1.0)
+assert f.controller == "lqr_hover" and f.outcome == "completed", f
+f = hb.fly("scenes/hover.yaml", controller="pd_hover", duration=1.0)
+assert f.controller == "pd_hover" and f.outcome == "completed", f'
+fi
+octave_dir=$(find "$tmp/prefix" -name '__hummingbird__.mex' -printf '%h\n' -quit)
+if [ -n "$octave_dir" ] && command -v octave-cli >/dev/null; then
+  octave-cli --no-gui -q --eval "addpath('$octave_dir'); r = hummingbird_fly('scenes/hover.yaml', 'pd_hover', 1);
+    if ~strcmp(r.outcome, 'completed') || ~strcmp(r.controller, 'pd_hover'), exit(1), end" 2>"$tmp/octave.err" \
+    || { cat "$tmp/octave.err" >&2; exit 1; }
+fi
 echo "1 passed, 0 failed"

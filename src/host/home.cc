@@ -42,13 +42,32 @@ std::string library_dir() {
 }
 
 std::string installed_data_dir(const std::string& dir) {
-  const std::filesystem::path beside = (std::filesystem::path(dir) / ".." / "share" / "hummingbird").lexically_normal();
+  namespace fs = std::filesystem;
+  const fs::path beside = (fs::path(dir) / ".." / "share" / "hummingbird").lexically_normal();
   std::error_code ec;
-  if (std::filesystem::is_directory(beside, ec) || !std::filesystem::is_directory(HB_INSTALL_DATA_DIR, ec))
-    return beside.string();
+  if (fs::is_directory(beside, ec)) return beside.string();
   // A library installed away from bin/ (a Python module in <prefix>/lib/python3/dist-packages): the
-  // data of the prefix it was built for, as the plugin search path falls back to that prefix's plugins.
+  // data of the prefix it sits in, else of the prefix it was built for, as the plugin search path
+  // falls back to those prefixes' plugins.
+  if (const std::string prefix = installed_prefix(dir); !prefix.empty()) {
+    const fs::path data = fs::path(prefix) / HB_INSTALL_DATADIR / "hummingbird";
+    if (fs::is_directory(data, ec)) return data.string();
+  }
+  if (!fs::is_directory(HB_INSTALL_DATA_DIR, ec)) return beside.string();
   return HB_INSTALL_DATA_DIR;
+}
+
+std::string installed_prefix(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::path p = fs::path(canonical(dir)); p.has_relative_path(); p = p.parent_path())
+    if (fs::is_directory(p / HB_INSTALL_LIBDIR / "hummingbird" / "plugins", ec)) return p.string();
+  return "";
+}
+
+std::string installed_lib_dir(const std::string& dir) {
+  const std::string prefix = installed_prefix(dir);
+  return prefix.empty() ? "" : prefix + "/" HB_INSTALL_LIBDIR "/hummingbird";
 }
 
 std::string shipped_root() {

@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "host/home.h"
 #include "host/plugin_fault.h"
 #include "host/plugin_file.h"
 
@@ -78,6 +80,12 @@ std::vector<std::string> plugin_search_path(const std::string& exe_dir) {
   dirs.push_back(exe_dir + "/plugins");
   dirs.push_back(exe_dir);
   dirs.push_back(exe_dir + "/../lib/hummingbird/plugins");
+  std::error_code ec;
+  // A library installed away from bin/ to a prefix chosen at install time (host/home.h).
+  const std::string lib = installed_lib_dir(exe_dir);
+  if (!lib.empty() &&
+      !std::filesystem::equivalent(lib + "/plugins", exe_dir + "/../lib/hummingbird/plugins", ec))
+    dirs.push_back(lib + "/plugins");
   dirs.push_back(HB_INSTALL_PLUGIN_DIR);
   return dirs;
 }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <stdexcept>
@@ -86,8 +87,12 @@ std::vector<std::string> render_module_paths(const std::string& program_dir) {
   if (within(dir, build)) return {build + "/" + kModuleName};
   std::vector<std::string> paths{canonical(dir + "/../" HB_INSTALL_LIBDIR "/hummingbird") + "/" +
                                  kModuleName};
+  if (const std::string lib = installed_lib_dir(dir); !lib.empty()) {
+    const std::string there = canonical(lib) + "/" + kModuleName;
+    if (there != paths.front()) paths.push_back(there);
+  }
   const std::string configured = canonical(HB_INSTALL_RENDER_DIR) + "/" + kModuleName;
-  if (configured != paths.front()) paths.push_back(configured);
+  if (std::find(paths.begin(), paths.end(), configured) == paths.end()) paths.push_back(configured);
   return paths;
 }
 
