@@ -129,14 +129,12 @@ void bind_sweep(py::module_& m) {
       py::arg("out") = py::none(), py::arg("resume") = false, py::arg("keep") = "failures",
       py::arg("force") = false, py::arg("controller") = py::none(),
       "Runs a sweep: sweep is a sweep file's path (shipped ones found as load_scene finds scenes) or a dict "
-      "of "
-      "the same keys (name, scene, vary, success, ...). jobs: threads of flights (0: one per core it may "
-      "use). out: the "
-      "output folder (default output/<name>, as `hummingbird sweep`). Writes results.csv, sweep.json and "
-      "the maps there, and returns results.csv's columns as a dict of numpy arrays (a pandas DataFrame when "
-      "pandas is installed). progress: a progress line on stderr. Ctrl-C stops it, keeping every finished "
-      "flight (resume=True flies the rest), and raises KeyboardInterrupt. A Python controller cannot be "
-      "swept (ValueError): loop over fly() instead.");
+      "of the same keys (name, scene, vary, success, ...). jobs: threads of flights (0: one per core it may "
+      "use). out: the output folder (default output/<name>, as `hummingbird sweep`). Writes results.csv, "
+      "sweep.json and the maps there, and returns results.csv's columns as a dict of numpy arrays (a pandas "
+      "DataFrame when pandas is installed). progress: a progress line on stderr. Ctrl-C stops it, keeping "
+      "every finished flight (resume=True flies the rest), and raises KeyboardInterrupt. A Python "
+      "controller cannot be swept (ValueError): loop over fly() instead.");
 }
 
 }  // namespace hummingbird::python
