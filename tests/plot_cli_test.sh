@@ -123,5 +123,29 @@ expect_status 0 "line alone" -- "$hb" plot "$tmp/line" --out "$tmp/ovl"
 for ext in png pdf; do picture_ok "line alone" "$tmp/ovl/plots/sweep.$ext"; done
 [ ! -e "$tmp/bad" ] && ok || fail "a refused plot wrote $tmp/bad"
 
+# 4. A folder read back runs nothing: a label or a controller's name with backquotes (gnuplot runs
+# `...` inside double quotes), and a results.csv edited to end its datablock and run a command.
+expect_status 0 "backquoted label" -- "$hb" plot "$tmp/line" --out "$tmp/ovq" --labels 'x`touch '"$tmp"'/ran1`y'
+[ ! -e "$tmp/ran1" ] && [ ! -e "$tmp/ovq/ran1" ] && ok || fail "a label's backquotes ran a command"
+grep -qF 'x\140touch' "$tmp/ovq/plot.gp" && ok || fail "the label is not in plot.gp with its backquote escaped"
+cp -r "$tmp/line" "$tmp/edited"
+/usr/bin/python3 - "$tmp/edited/sweep.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["sweep"]["controllers"][0]["name"] = "lqr`touch ran2`"
+json.dump(j, open(sys.argv[1], "w"))
+PY
+printf 'EOD\nsystem("touch %s/ran3")\n$junk << EOD\n' "$tmp" >>"$tmp/edited/results.csv"
+(cd "$tmp" && "$hb" plot "$tmp/edited" --out "$tmp/ove" >/dev/null 2>"$tmp/err"); rc=$?
+[ "$rc" -le 1 ] && [ ! -e "$tmp/ran2" ] && [ ! -e "$tmp/ove/ran2" ] && [ ! -e "$tmp/ran3" ] && ok \
+  || fail "an edited sweep folder ran a command (exit $rc): $(ls "$tmp" | grep ran) $(cat "$tmp/err")"
+
+# 5. compare's warnings name the output folder the user asked for, never its staging folder.
+mkdir -p "$tmp/failbin" && printf '#!/bin/sh\nexit 1\n' >"$tmp/failbin/gnuplot" && chmod +x "$tmp/failbin/gnuplot"
+expect_status 0 "compare, gnuplot failing" -- env PATH="$tmp/failbin:$PATH" "$hb" compare "$src/scenes/hover.yaml" \
+  --set simulation.duration=1 --out "$tmp/cmp"
+expect_message "compare, gnuplot failing" "gnuplot did not draw '$tmp/cmp/plots/compare_errors.png'"
+grep -q 'partial' "$tmp/err" && fail "compare named its staging folder: $(cat "$tmp/err")" || ok
+
 echo "plot_cli: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -19,6 +19,7 @@
 #include <set>
 #include <thread>
 
+#include "figures/sweep_sets.h"
 #include "flight/stop.h"
 #include "output/picture_files.h"
 #include "platform/cores.h"
@@ -432,6 +433,63 @@ TEST(GnuplotProcesses, NoMoreThanTheCoresThisProcessMayUse) {
   EXPECT_EQ(usable, 1);
   EXPECT_EQ(processes, 1);
   EXPECT_EQ(asked, 1);  // More than the cores would only queue.
+}
+
+// What gnuplot prints of SCRIPT run in DIR (its stdout and stderr).
+std::string gnuplot_prints(const std::string& dir, const std::string& script) {
+  std::ofstream(dir + "/script.gp") << script;
+  const std::string cmd = "cd '" + dir + "' && gnuplot script.gp 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[256];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  if (p) ::pclose(p);
+  return out;
+}
+
+// If this fails, text from a folder read back (a sweep's label, a controller's name in sweep.json)
+// runs as a shell command: gnuplot runs `...` inside a double-quoted string. Each text must print
+// as it is, and nothing run.
+TEST(GnuplotText, AQuotedStringHoldsAnyTextAndRunsNothing) {
+  const std::string dir = temp_dir("quoted");
+  for (const std::string& text : {std::string("x`touch ran`y"), std::string("a \"b\" \\c `d` $e @f 'g'")}) {
+    fs::remove(dir + "/ran");
+    EXPECT_EQ(quoted(text).find('`'), std::string::npos) << quoted(text);
+    EXPECT_EQ(gnuplot_prints(dir, "print " + quoted(text) + "\n"), text + "\n");
+    EXPECT_FALSE(fs::exists(dir + "/ran")) << text;
+  }
+  fs::remove_all(dir);
+}
+
+// If this fails, a file read back into a datablock (a sweep's results.csv, which anyone may edit)
+// can end the block early with a line beginning "EOD", and gnuplot runs the lines after it as
+// commands. Its lines must all be data, whatever they say.
+TEST(GnuplotText, ADatablockHoldsEveryLineOfItsTextAsData) {
+  const std::string dir = temp_dir("datablock");
+  const std::string text = "1,2\nEOD\nsystem(\"touch ran\")\nEOD1 and more\n$junk << EOD\n3,4";
+  const std::string block = datablock("$d", text);
+  EXPECT_EQ(block.substr(0, 13), "$d << EOD2\n1,");
+  EXPECT_EQ(gnuplot_prints(dir, block + "print |$d|\nprint $d[3]\n"), "6\nsystem(\"touch ran\")\n");
+  EXPECT_FALSE(fs::exists(dir + "/ran"));
+  EXPECT_EQ(datablock("$e", "1,2\n"), "$e << EOD\n1,2\nEOD\n");
+  fs::remove_all(dir);
+}
+
+// If this fails, a picture a gnuplot left cut short is named twice: removed as incomplete, then
+// again as not drawn. Each picture missing is named once.
+TEST(GnuplotPictures, ACutPictureIsNamedOnce) {
+  const FakeGnuplot fake("cat >/dev/null; mkdir -p plots; printf x >plots/c0.png; exit 0");
+  const std::string dir = temp_dir("cut_once");
+  const PlotResult r = run_gnuplots(dir, small_pictures("c", 2), "test pictures", 1);
+  for (const char* name : {"c0", "c1"}) {
+    const std::string path = "'" + dir + "/plots/" + std::string(name) + ".png'";
+    EXPECT_EQ(std::count_if(r.warnings.begin(), r.warnings.end(),
+                            [&](const std::string& w) { return w.find(path) != std::string::npos; }),
+              1)
+        << path;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/plots/c0.png"));
+  fs::remove_all(dir);
 }
 
 // If this fails, the comparator's error plot, drawn by a gnuplot that fails, goes missing with only

@@ -78,9 +78,9 @@ bool CompareCommand::write_csv(CompareResult* c) {
     write_compare_csv(out_ + "/compare.csv", *c);
     return true;
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "hummingbird compare: %s\n", folder_.display(e.what()).c_str());
     c->status = "output_error";
-    c->message = e.what();
+    c->message = folder_.display(e.what());
+    std::fprintf(stderr, "hummingbird compare: %s\n", c->message.c_str());
     return false;
   }
 }
@@ -91,7 +91,9 @@ bool CompareCommand::plot(CompareResult* c) {
   std::error_code ec;
   const bool plotted = p.error.empty() && !p.stop_signal && std::filesystem::is_directory(out_ + "/plots", ec) &&
                        !std::filesystem::is_empty(out_ + "/plots", ec);
-  for (const auto& w : p.warnings) std::fprintf(stderr, "hummingbird compare: warning: %s\n", w.c_str());
+  // Every path as the user will find it: the output folder's, not its staging folder's.
+  for (const auto& w : p.warnings)
+    std::fprintf(stderr, "hummingbird compare: warning: %s\n", folder_.display(w).c_str());
   if (p.stop_signal) {
     c->status = "interrupted";
     c->signal = p.stop_signal;
@@ -99,7 +101,8 @@ bool CompareCommand::plot(CompareResult* c) {
     c->message = stop_message(p.stop_signal, "while plotting");
   } else if (!p.error.empty()) {
     c->status = "output_error";
-    c->message = p.error;
+    c->message = folder_.display(p.error);
+    std::fprintf(stderr, "hummingbird compare: %s\n", c->message.c_str());
   }
   return plotted;
 }

@@ -143,6 +143,19 @@ PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next,
   return r;
 }
 
+std::string datablock(const std::string& name, const std::string& text) {
+  const auto begins_a_line = [&](const std::string& term) {
+    for (size_t at = 0; at < text.size(); at = text.find('\n', at) + 1) {
+      if (text.compare(at, term.size(), term) == 0) return true;
+      if (text.find('\n', at) == std::string::npos) break;
+    }
+    return false;
+  };
+  std::string term = "EOD";
+  for (int k = 1; begins_a_line(term); ++k) term = "EOD" + std::to_string(k);
+  return name + " << " + term + "\n" + text + (text.empty() || text.back() != '\n' ? "\n" : "") + term + "\n";
+}
+
 std::string standalone_picture_start() { return std::string("reset\n") + kTerminal + kLook; }
 
 int gnuplot_processes(size_t pictures, int asked) {
@@ -206,14 +219,19 @@ PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture
   for (size_t g = 1; g < results.size(); ++g) merge(result, results[g]);
   // run_gnuplot_pictures checks the pictures only when gnuplot succeeded: a failed or stopped one may
   // leave an empty or cut picture, which must not pass for a whole one. After a failure each picture
-  // not there is named (a stop says itself that the pictures are incomplete).
+  // not there is named once (one found cut was named when removed; a stop says itself that the
+  // pictures are incomplete).
+  const auto named = [&](const std::string& path) {
+    return std::any_of(result.warnings.begin(), result.warnings.end(),
+                       [&](const std::string& w) { return w.find("'" + path + "'") != std::string::npos; });
+  };
   if (!result.warnings.empty() || result.stop_signal)
     for (const GnuplotPicture& p : pictures)
       for (const std::string& f : p.files) {
         const std::string path = dir + "/" + f;
         std::error_code ec;
         if (fs::exists(path, ec) && !picture_complete(path)) fs::remove(path, ec);
-        if (!result.stop_signal && !fs::exists(path, ec))
+        if (!result.stop_signal && !fs::exists(path, ec) && !named(path))
           merge(result, PlotResult{{"gnuplot did not draw '" + path + "'"}, 0, ""});
       }
   return result;

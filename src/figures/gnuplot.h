@@ -70,6 +70,11 @@ int gnuplot_processes(size_t pictures, int asked);
 PlotResult run_gnuplots(const std::string& dir, const std::vector<GnuplotPicture>& pictures,
                         const std::string& what, int processes,
                         std::vector<StartedGnuplot>* started = nullptr);
+// `NAME << TERM`, TEXT's lines, TERM: a gnuplot datablock holding TEXT as data, whatever its lines
+// say. gnuplot ends a datablock at the first line that begins with its terminator, and reads what
+// follows as commands (`system(...)`), so TERM is the first of EOD, EOD1, EOD2, ... that begins no
+// line of TEXT: a file read back (a sweep's results.csv) cannot end its block early.
+std::string datablock(const std::string& name, const std::string& text);
 // The comparator's four errors on a log scale from DIR/compare.csv into DIR/plots/compare_errors.png.
 PlotResult write_compare_plot(const std::string& dir, double tolerance);
 

@@ -3,6 +3,7 @@
 // (sweep_sets.h) on one page and, for maps, one colour scale.
 #include <sstream>
 
+#include "figures/gnuplot.h"
 #include "figures/sweep_plots.h"
 #include "figures/sweep_sets.h"
 
@@ -35,7 +36,7 @@ std::string sweep_overlay_script(const std::vector<SweepFolder>& folders) {
       s.name = f.label + ": " + s.name;
       s.base_known = false;
     }
-    gp << block << " << EOD\n" << f.results << (f.results.empty() || f.results.back() != '\n' ? "\n" : "") << "EOD\n";
+    gp << datablock(block, f.results);
     names += (k ? ", " : "") + f.label;
   }
   for (const auto& v : sets)

@@ -112,6 +112,9 @@ std::string quoted(const std::string& s) {
       out += c;
     } else if (c == '\n') {
       out += "\\n";
+    } else if (c == '`') {
+      // gnuplot runs `...` inside double quotes as a shell command; \140 is a backquote, run as none.
+      out += "\\140";
     } else if (static_cast<unsigned char>(c) >= 0x20) {
       out += c;
     }

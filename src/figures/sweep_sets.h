@@ -68,8 +68,9 @@ struct VerdictStyle {
 const std::vector<VerdictStyle>& verdict_styles();
 long verdict_count(const SweepSet& s, const std::string& verdict);
 
-// Text helpers of the sweep scripts: a gnuplot double-quoted string (shown with noenhanced), a number
-// as results.csv writes it, one with 6 significant digits (legends), a percentage.
+// Text helpers of the sweep scripts: a gnuplot double-quoted string (shown with noenhanced; its
+// backslashes, double quotes and backquotes escaped, so it holds any text and runs nothing), a
+// number as results.csv writes it, one with 6 significant digits (legends), a percentage.
 std::string quoted(const std::string& s);
 std::string num(double x);
 std::string rounded(double x);
