@@ -140,6 +140,14 @@ printf 'EOD\nsystem("touch %s/ran3")\n$junk << EOD\n' "$tmp" >>"$tmp/edited/resu
 [ "$rc" -le 1 ] && [ ! -e "$tmp/ran2" ] && [ ! -e "$tmp/ove/ran2" ] && [ ! -e "$tmp/ran3" ] && ok \
   || fail "an edited sweep folder ran a command (exit $rc): $(ls "$tmp" | grep ran) $(cat "$tmp/err")"
 
+# A gnuplot that leaves a picture out: exit 1, the picture named, the previous whole plot kept.
+before=$(tree_sum "$tmp/ov")
+printf '#!/bin/sh\n"%s" "$@"; rm -f plots/path.png; exit 0\n' "$(command -v gnuplot)" >"$tmp/gpbin/gnuplot"
+expect_status 1 "a picture left out" -- env PATH="$tmp/gpbin:$PATH" "$hb" plot "$tmp/lqr" "$tmp/pd" --out "$tmp/ov"
+expect_message "a picture left out" "gnuplot did not draw '$tmp/ov/plots/path.png'"
+expect_message "a picture left out" "gnuplot drew 13 of the 14 pictures; '$tmp/ov' is as before"
+[ "$(tree_sum "$tmp/ov")" = "$before" ] && ok || fail "a plot short of a picture replaced the previous one"
+
 # 5. compare's warnings name the output folder the user asked for, never its staging folder.
 mkdir -p "$tmp/failbin" && printf '#!/bin/sh\nexit 1\n' >"$tmp/failbin/gnuplot" && chmod +x "$tmp/failbin/gnuplot"
 expect_status 0 "compare, gnuplot failing" -- env PATH="$tmp/failbin:$PATH" "$hb" compare "$src/scenes/hover.yaml" \

@@ -234,6 +234,12 @@ PlotReport plot(const PlotRequest& request) {
     report.error = out.display(e.what());
   }
   if (report.error.empty()) report = draw(out, files);
+  // The pictures are all a plot makes: short of any (gnuplot failed or was killed midway, each
+  // missing one named in the warnings) it failed, and the folder keeps the previous, whole plot.
+  if (!report.stop_signal && report.error.empty() && !report.files.empty() &&
+      report.files.size() < files.size())
+    report.error = "gnuplot drew " + std::to_string(report.files.size()) + " of the " +
+                   std::to_string(files.size()) + " pictures";
   report.out = target;
   report.kind = runs ? "flights" : "sweeps";
   report.warnings.insert(report.warnings.begin(), warnings.begin(), warnings.end());

@@ -1,7 +1,8 @@
 // `hummingbird plot`: the request from the command line, api::plot (src/api/plot.cc), and what it
 // says printed: each picture written on stdout, warnings and errors on stderr as "hummingbird plot:
-// ...". Bad input is one message and exit status 2; no picture drawn (gnuplot missing or failing, a
-// full disk) exit 1; a stop request 128 + N. The folder is left as it was unless pictures were drawn.
+// ...". Bad input is one message and exit status 2; not every picture drawn (gnuplot missing or
+// failing, a full disk) exit 1; a stop request 128 + N. The folder is left as it was unless every
+// picture was drawn.
 #include <cstdio>
 
 #include "app/commands.h"

@@ -27,7 +27,8 @@ struct PlotReport {
   std::vector<std::string> files;     // The pictures written, relative to out.
   std::vector<std::string> warnings;  // gnuplot missing or failing, a sweep that did not finish.
   int stop_signal = 0;                // A stop request ended gnuplot; nothing was put in place.
-  std::string error;                  // The pictures could not be written or put in place (a full disk).
+  std::string error;                  // Not every picture was drawn (gnuplot failed), or they could not
+                                      // be written or put in place (a full disk).
 };
 
 // Reads the folders, draws them and puts the pictures in place. Throws InputError (bad input, nothing
@@ -36,8 +37,9 @@ struct PlotReport {
 // grid of three axes, random samples of two or more, tracking beside settling), a label count other
 // than the folders'. Throws OutputError when the output folder is refused (it holds files the plot
 // command did not write, it is locked, it cannot be made) and StopRequested when a stop request came
-// while it was examined. A failure after that (a full disk) is PlotReport::error; then, as after a
-// stop request or without gnuplot (no pictures), the output folder is left as it was.
+// while it was examined. A failure after that (a full disk, a picture gnuplot did not draw) is
+// PlotReport::error; then, as after a stop request or without gnuplot (no pictures), the output folder
+// is left as it was.
 PlotReport plot(const PlotRequest& request);
 
 }  // namespace hummingbird::api
