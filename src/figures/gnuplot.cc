@@ -145,9 +145,11 @@ PlotResult run_gnuplot_pictures(const std::string& dir, const NextPicture& next,
 
 std::string datablock(const std::string& name, const std::string& text) {
   const auto begins_a_line = [&](const std::string& term) {
-    for (size_t at = 0; at < text.size(); at = text.find('\n', at) + 1) {
+    for (size_t at = 0; at < text.size();) {
       if (text.compare(at, term.size(), term) == 0) return true;
-      if (text.find('\n', at) == std::string::npos) break;
+      const size_t end = text.find('\n', at);
+      if (end == std::string::npos) break;
+      at = end + 1;
     }
     return false;
   };
