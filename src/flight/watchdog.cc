@@ -81,8 +81,8 @@ class Watcher {
   }
 
   void add(ControllerWatchdog::Impl* e) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    start_locked();
+    std::unique_lock<std::mutex> lock(mutex_);
+    start_locked(lock);
     e->fork_generation = generation_;
     entries_.push_back(e);
     if (e->poll < poll_) wake_.notify_one();  // Its first look comes sooner than the current wait ends.
@@ -97,8 +97,8 @@ class Watcher {
   }
 
   unsigned long keep() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    start_locked();
+    std::unique_lock<std::mutex> lock(mutex_);
+    start_locked(lock);
     ++keeps_;
     return generation_;
   }
@@ -125,6 +125,7 @@ class Watcher {
     mutex_.unlock();  // Locked by this thread before the fork.
     new (&wake_) std::condition_variable;   // The parent's waiters are not in this process.
     new (&fired_) std::condition_variable;
+    new (&started_) std::condition_variable;
     entries_.clear();
     keeps_ = 0;
     running_ = false;
@@ -132,28 +133,26 @@ class Watcher {
     ++generation_;
   }
 
-  void start_locked() {
-    if (running_) return;
-    const unsigned long run = ++run_;
-    struct Start {
-      Watcher* watcher;
-      unsigned long run;
-    };
-    auto* start = new Start{this, run};
-    const int error = ::pthread_create(
-        &thread_, nullptr,
-        [](void* p) -> void* {
-          const Start s = *static_cast<Start*>(p);
-          delete static_cast<Start*>(p);
-          s.watcher->watch(s.run);
-          return nullptr;
-        },
-        start);
-    if (error) {
-      delete start;
-      throw std::system_error(error, std::generic_category(), "starting the controller watchdog's thread");
+  // Starts the watching thread and waits until it has begun watching (under the mutex, so a fork
+  // never catches it in its start-up: inside the sanitizer's thread set-up or the allocator, whose
+  // locks the child would inherit held; a test that forked just after KeepWatching hung so under
+  // ASan). The thread's number travels by value, nothing is allocated for it. The wait lets go of
+  // the mutex: if the last watchdog went meanwhile and ended the new thread, another is started.
+  void start_locked(std::unique_lock<std::mutex>& lock) {
+    while (!running_) {
+      const unsigned long run = ++run_;
+      const int error = ::pthread_create(
+          &thread_, nullptr,
+          [](void* p) -> void* {
+            get().watch(reinterpret_cast<unsigned long>(p));
+            return nullptr;
+          },
+          reinterpret_cast<void*>(run));
+      if (error)
+        throw std::system_error(error, std::generic_category(), "starting the controller watchdog's thread");
+      running_ = true;
+      started_.wait(lock, [&] { return started_run_ >= run; });
     }
-    running_ = true;
   }
 
   // Nothing to watch and nobody keeping the thread: it ends, and this thread waits for it. (Never
@@ -170,6 +169,8 @@ class Watcher {
 
   void watch(unsigned long run) {
     std::unique_lock<std::mutex> lock(mutex_);
+    started_run_ = run;
+    started_.notify_all();
     while (run == run_) {
       poll_ = kLongestPoll;
       for (const auto* e : entries_) poll_ = std::min(poll_, e->poll);
@@ -195,6 +196,8 @@ class Watcher {
   std::mutex mutex_;
   std::condition_variable wake_;   // the thread: a shorter poll, or its end
   std::condition_variable fired_;  // a destructor: on_stuck returned
+  std::condition_variable started_;  // start_locked: the thread is watching
+  unsigned long started_run_ = 0;    // the number of the last thread to begin watching (they grow)
   std::vector<ControllerWatchdog::Impl*> entries_;
   Clock::duration poll_ = kLongestPoll;
   int keeps_ = 0;
