@@ -86,17 +86,20 @@ endif()
 add_test(NAME elf COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elf_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${HB_HARDENED})
 add_test(NAME sdk_out_of_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # Debian's Simbody 3.7 corrupts the heap when its headers see NDEBUG: run a real flight under
-# valgrind so any regression of the build flags shows as an invalid write.
+# valgrind so any regression of the build flags shows as an invalid write. Under valgrind a create()
+# (the dlqr design) runs about 50 times slower, and beside the other tests it once took longer than
+# the default controller.time_limit of 1 s: the limit is raised, the memory checks are not.
 find_program(VALGRIND valgrind)
 if(VALGRIND)
   add_test(NAME simbody_valgrind COMMAND ${VALGRIND} --error-exitcode=99 --quiet
     $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/hover.yaml --duration 0.3
-    --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-movie --no-plots --quiet)
+    --out ${PROJECT_BINARY_DIR}/valgrind_run --no-frames --no-movie --no-plots --quiet --set controller.time_limit=120)
   # The same with every realism effect on (rotor speeds as Measure::Integrate states, two more force
   # kinds).
   add_test(NAME simbody_valgrind_effects COMMAND ${VALGRIND} --error-exitcode=99 --quiet
     $<TARGET_FILE:hummingbird> run ${PROJECT_SOURCE_DIR}/scenes/windy.yaml --duration 0.05
-    --out ${PROJECT_BINARY_DIR}/valgrind_run_effects --no-frames --no-movie --no-plots --quiet)
+    --out ${PROJECT_BINARY_DIR}/valgrind_run_effects --no-frames --no-movie --no-plots --quiet
+    --set controller.time_limit=120)
 endif()
 add_subdirectory(bench)
 # The Python module's pytest suite (tests/python), from a folder of its own so that the module's
