@@ -161,6 +161,52 @@ TEST(ControllerWatchdog, OneThreadWatchesThemAllAndEndsWhenNothingIsLeft) {
 
 // A child forked while the parent's thread watches has no such thread: it starts its own for its
 // own calls, and a stuck call there is still caught.
+// The child's exit status, or -1 when it had not exited within `seconds` (it is then killed): a child
+// hung on a lock it inherited fails the test at once instead of holding it until ctest's timeout.
+int exit_status_within(pid_t child, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (::waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > end) {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// A child forked right after the watching thread was started (the window in which the thread is
+// still being set up: its stack, the sanitizer's or the allocator's state) starts and uses a
+// watching thread of its own. Many times over, each with a thread started afresh, so the window is
+// hit often; before the start waited for the thread to be watching, about 3 % of such forks hung
+// under ASan and load.
+TEST(ControllerWatchdog, AForkJustAfterTheWatchingThreadStartsGivesAWorkingChild) {
+  ASSERT_FALSE(ControllerWatchdog::watching());
+  for (int k = 0; k < 40; ++k) {
+    pid_t child = -1;
+    {
+      const ControllerWatchdog::KeepWatching keep;
+      child = ::fork();
+      ASSERT_GE(child, 0);
+      if (child == 0) {
+        Reports r;
+        int code = 0;
+        {
+          ControllerWatchdog w(0.01, r.handler());
+          w.arm(0);
+          if (!r.wait_for(1, 5)) code |= 1;
+          w.disarm();
+        }
+        ::_exit(code);
+      }
+    }
+    ASSERT_EQ(exit_status_within(child, 20), 0) << "fork " << k << " of 40";
+    ASSERT_FALSE(ControllerWatchdog::watching());
+  }
+}
+
 TEST(ControllerWatchdog, AForkedChildWatchesItsOwnCalls) {
   Reports parent_reports;
   const ControllerWatchdog::KeepWatching keep;
@@ -181,10 +227,7 @@ TEST(ControllerWatchdog, AForkedChildWatchesItsOwnCalls) {
     if (ControllerWatchdog::watching()) code |= 8;  // Ended with its last watchdog.
     ::_exit(code);
   }
-  int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(exit_status_within(child, 20), 0);
   parents.disarm();
   EXPECT_EQ(parent_reports.count, 0);
   EXPECT_TRUE(ControllerWatchdog::watching());
