@@ -191,58 +191,88 @@ void write_script(OutputFolder& out, const std::string& script) {
   ReservedFile(out.staging(), "plot.gp", text.size()).write(text);
 }
 
-}  // namespace
-
-PlotReport plot(const PlotRequest& request) {
+// The folders, checked: one or more, at most kMaxFolders.
+void check_folder_count(const PlotRequest& request) {
   if (request.folders.empty()) throw InputError("", "", 0, 0, "expected one or more folders");
   if (request.folders.size() > kMaxFolders)
     throw InputError("", "", 0, 0, "at most " + std::to_string(kMaxFolders) + " folders");
-  const std::vector<std::string> labels = labels_of(request);
+}
+
+// Whether the folders are runs (else sweeps); all must be of one kind.
+bool folders_of_one_kind(const PlotRequest& request) {
   const bool runs = is_run(request.folders[0]);
   for (const std::string& f : request.folders)
     if (is_run(f) != runs)
       throw InputError(f, "", 0, 0, std::string("is ") + (runs ? "a sweep's" : "a run's") + " folder and " +
                                         request.folders[0] + " " + (runs ? "a run's" : "a sweep's") +
                                         "; expected folders of one kind (runs overlaid, or sweeps)");
+  return runs;
+}
+
+// What plot draws: the script (plot.gp's body), the pictures it writes, and the warnings of reading
+// the folders (a sweep not completed).
+struct Figure {
   std::string script;
   std::vector<std::string> files, warnings;
-  if (runs) {
-    std::vector<OverlayFlight> flights;
-    for (size_t k = 0; k < request.folders.size(); ++k) flights.push_back(overlay_flight(request.folders[k], labels[k]));
-    script = overlay_script(flights);
-    files = overlay_plot_files();
-  } else {
-    std::vector<SweepFolder> sweeps;
-    for (size_t k = 0; k < request.folders.size(); ++k) {
-      sweeps.push_back(sweep_folder(request.folders[k], labels[k]));
-      const nlohmann::json j = nlohmann::json::parse(text_of(fs::path(request.folders[k]) / "sweep.json", kSweepFolder));
-      if (j.value("status", "") != "completed")
-        warnings.push_back(request.folders[k] + ": the sweep is " + j.value("status", "unfinished") +
+};
+
+Figure overlaid_runs(const PlotRequest& request, const std::vector<std::string>& labels) {
+  std::vector<OverlayFlight> flights;
+  for (size_t k = 0; k < request.folders.size(); ++k)
+    flights.push_back(overlay_flight(request.folders[k], labels[k]));
+  return {overlay_script(flights), overlay_plot_files(), {}};
+}
+
+Figure overlaid_sweeps(const PlotRequest& request, const std::vector<std::string>& labels) {
+  Figure f;
+  std::vector<SweepFolder> sweeps;
+  for (size_t k = 0; k < request.folders.size(); ++k) {
+    sweeps.push_back(sweep_folder(request.folders[k], labels[k]));
+    const nlohmann::json j =
+        nlohmann::json::parse(text_of(fs::path(request.folders[k]) / "sweep.json", kSweepFolder));
+    if (j.value("status", "") != "completed")
+      f.warnings.push_back(request.folders[k] + ": the sweep is " + j.value("status", "unfinished") +
                            "; its picture shows the flights done");
-    }
-    const std::string problem = sweeps_problem(sweeps, request.folders);
-    if (!problem.empty()) throw InputError("", "", 0, 0, problem);
-    script = sweep_overlay_script(sweeps);
-    files = sweep_overlay_files(sweeps);
   }
-  const std::string target = request.out.empty() ? "output/plot" : request.out;
-  OutputFolder out(target, "plot", request.force, {"plots/", "plot.json", "plot.gp"}, files.size() + 8);
+  const std::string problem = sweeps_problem(sweeps, request.folders);
+  if (!problem.empty()) throw InputError("", "", 0, 0, problem);
+  f.script = sweep_overlay_script(sweeps);
+  f.files = sweep_overlay_files(sweeps);
+  return f;
+}
+
+// plot.gp, then the pictures, into the folder's staging. The pictures are all a plot makes: short of
+// any (gnuplot failed or was killed midway, each missing one named in the warnings) it failed, and the
+// folder keeps the previous, whole plot.
+PlotReport staged(OutputFolder& out, const Figure& figure) {
   PlotReport report;
   try {
-    write_script(out, script);
+    write_script(out, figure.script);
   } catch (const OutputError& e) {
     report.error = out.display(e.what());
   }
-  if (report.error.empty()) report = draw(out, files);
-  // The pictures are all a plot makes: short of any (gnuplot failed or was killed midway, each
-  // missing one named in the warnings) it failed, and the folder keeps the previous, whole plot.
+  if (report.error.empty()) report = draw(out, figure.files);
   if (!report.stop_signal && report.error.empty() && !report.files.empty() &&
-      report.files.size() < files.size())
+      report.files.size() < figure.files.size())
     report.error = "gnuplot drew " + std::to_string(report.files.size()) + " of the " +
-                   std::to_string(files.size()) + " pictures";
+                   std::to_string(figure.files.size()) + " pictures";
+  return report;
+}
+
+}  // namespace
+
+PlotReport plot(const PlotRequest& request) {
+  check_folder_count(request);
+  const std::vector<std::string> labels = labels_of(request);
+  const bool runs = folders_of_one_kind(request);
+  const Figure figure = runs ? overlaid_runs(request, labels) : overlaid_sweeps(request, labels);
+  const std::string target = request.out.empty() ? "output/plot" : request.out;
+  OutputFolder out(target, "plot", request.force, {"plots/", "plot.json", "plot.gp"},
+                   figure.files.size() + 8);
+  PlotReport report = staged(out, figure);
   report.out = target;
   report.kind = runs ? "flights" : "sweeps";
-  report.warnings.insert(report.warnings.begin(), warnings.begin(), warnings.end());
+  report.warnings.insert(report.warnings.begin(), figure.warnings.begin(), figure.warnings.end());
   if (report.stop_signal || !report.error.empty() || report.files.empty()) return report;  // Nothing put in place.
   try {
     write_record(out, request, labels, report);
