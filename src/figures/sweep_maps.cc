@@ -138,6 +138,41 @@ std::string at(double v) {
   return b;
 }
 
+// The side-by-side page's legend, in the band below the panels: every shade that some panel shows,
+// what it means, and the marks (crosses, numbers, the base scene) that some panel draws.
+void page_legend(std::ostream& gp, const std::vector<const SweepSet*>& sets, int w, int h) {
+  std::vector<std::string> entries;
+  bool crosses = false, numbers = false, base = false;
+  for (const VerdictStyle& v : verdict_styles()) {
+    long count = 0;
+    for (const SweepSet* s : sets) count += verdict_count(*s, v.verdict);
+    const bool success = std::string(v.verdict) == "success";
+    if (count)
+      entries.push_back("keyentry with boxes fs solid 1.0 noborder fc " +
+                        (success ? std::string("palette frac 0.5") : "rgb '" + std::string(v.colour) + "'") +
+                        " title " +
+                        quoted(std::string(v.meaning) +
+                               (success ? ", coloured by its " + std::string(sets[0]->measure()) : "")));
+  }
+  for (const SweepSet* s : sets) {
+    double bx, by;
+    crosses |= s->successes() < static_cast<long>(s->rows.size()) && !labelled(*s);
+    numbers |= labelled(*s);
+    base |= base_point(*s, &bx, &by);
+  }
+  if (crosses)
+    entries.push_back("keyentry with points pt 2 ps 1.5 lc rgb 'black' title 'a cross: not a success'");
+  if (numbers)
+    entries.push_back("keyentry with points pt 0 title 'numbers: tracking RMS (cm) of a completed flight'");
+  if (base) entries.push_back("keyentry with points pt 6 ps 2 lw 3 lc rgb 'red' title 'the base scene'");
+  gp << "unset colorbox\nunset title\nunset border\nunset tics\nunset grid\nunset xlabel\nunset ylabel\n"
+     << "set xrange [0:1]\nset yrange [0:1]\nset key at screen " << at(95.0 / w) << ", screen "
+     << at((kLegendBand - 15.0) / h) << " left top vertical maxrows 3 Left reverse width 2 noenhanced\n"
+     << "plot 2 notitle";
+  for (const std::string& e : entries) gp << ", \\\n     " << e;
+  gp << "\n";
+}
+
 }  // namespace
 
 void map_page_size(size_t sets, int* width, int* height) {
@@ -175,33 +210,8 @@ void maps_script(std::ostream& gp, const std::vector<const SweepSet*>& sets, con
     if (k == boxed + 1) gp << "unset colorbox\n";
     map_layers(gp, s, scale, false, static_cast<int>(k));
   }
-  // The legend: every shade that some panel shows, what it means, and the marks.
-  std::vector<std::string> entries;
-  bool crosses = false, numbers = false, base = false;
-  for (const VerdictStyle& v : verdict_styles()) {
-    long count = 0;
-    for (const SweepSet* s : sets) count += verdict_count(*s, v.verdict);
-    const bool success = std::string(v.verdict) == "success";
-    if (count)
-      entries.push_back("keyentry with boxes fs solid 1.0 noborder fc " +
-                        (success ? std::string("palette frac 0.5") : "rgb '" + std::string(v.colour) + "'") +
-                        " title " + quoted(std::string(v.meaning) + (success ? ", coloured by its " + std::string(sets[0]->measure()) : "")));
-  }
-  for (const SweepSet* s : sets) {
-    double bx, by;
-    crosses |= s->successes() < static_cast<long>(s->rows.size()) && !labelled(*s);
-    numbers |= labelled(*s);
-    base |= base_point(*s, &bx, &by);
-  }
-  if (crosses) entries.push_back("keyentry with points pt 2 ps 1.5 lc rgb 'black' title 'a cross: not a success'");
-  if (numbers) entries.push_back("keyentry with points pt 0 title 'numbers: tracking RMS (cm) of a completed flight'");
-  if (base) entries.push_back("keyentry with points pt 6 ps 2 lw 3 lc rgb 'red' title 'the base scene'");
-  gp << "unset colorbox\nunset title\nunset border\nunset tics\nunset grid\nunset xlabel\nunset ylabel\n"
-     << "set xrange [0:1]\nset yrange [0:1]\nset key at screen " << at(95.0 / w) << ", screen " << at((kLegendBand - 15.0) / h)
-     << " left top vertical maxrows 3 Left reverse width 2 noenhanced\n"
-     << "plot 2 notitle";
-  for (const std::string& e : entries) gp << ", \\\n     " << e;
-  gp << "\nunset multiplot\n";
+  page_legend(gp, sets, w, h);
+  gp << "unset multiplot\n";
 }
 
 }  // namespace hummingbird
