@@ -77,19 +77,54 @@ void draw_labels(Canvas& canvas, const std::vector<Label>& labels) {
   }
 }
 
-Eigen::Vector4i draw_panel(Canvas& canvas, const FrameContent& content, int frame_width, int frame_height) {
-  if (content.overlay.empty() && content.gauges.empty() && content.legend.empty()) return Eigen::Vector4i::Zero();
-  double w = 0;
-  for (const std::string& line : content.overlay) w = std::max(w, Canvas::text_width(line, kTextScale));
+namespace {
+
+// The widest gauge label (the bars start after it), and the panel's text width: the widest line, gauge
+// row or legend row.
+double gauge_label_width(const FrameContent& content) {
   double label_w = 0;
   for (const Gauge& g : content.gauges) label_w = std::max(label_w, Canvas::text_width(g.label, kTextScale));
+  return label_w;
+}
+
+double panel_text_width(const FrameContent& content) {
+  double w = 0;
+  for (const std::string& line : content.overlay) w = std::max(w, Canvas::text_width(line, kTextScale));
   if (!content.gauges.empty())
-    w = std::max(w, label_w + 8 + kGaugeWidth + 8 + Canvas::text_width("1000 SAT", kTextScale));
+    w = std::max(
+        w, gauge_label_width(content) + 8 + kGaugeWidth + 8 + Canvas::text_width("1000 SAT", kTextScale));
   double legend_w = 0;
   for (const auto& [name, c] : content.legend) legend_w += 22 + Canvas::text_width(name, kTextScale) + 14;
-  w = std::max(w, legend_w);
+  return std::max(w, legend_w);
+}
+
+// One gauge row at (x, y): its label, the bar from 0 to max, and its value.
+void draw_gauge(Canvas& canvas, const Gauge& g, double x, double y, double label_w) {
+  canvas.text(g.label, x, y + 1, kTextScale, kTextColor);
+  const double bx = std::round(x + label_w + 8);
+  const double share = g.max > 0 ? std::clamp(g.value / g.max, 0.0, 1.0) : 0;
+  canvas.fill(bx, y, bx + kGaugeWidth, y + kGaugeHeight, kTrackColor);
+  canvas.fill(bx, y, bx + share * kGaugeWidth, y + kGaugeHeight, g.color);
+  // The limits 0 and max as ticks; red, wider at the limit reached, and "SAT" while held at one.
+  const bool held = at_limit(g);
+  canvas.fill(bx - 2, y - 3, bx, y + kGaugeHeight + 3, held && share < 0.5 ? kSaturatedColor : kTextColor);
+  canvas.fill(bx + kGaugeWidth, y - 3, bx + kGaugeWidth + 2, y + kGaugeHeight + 3,
+              held && share >= 0.5 ? kSaturatedColor : kTextColor);
+  if (held) {
+    const double edge = share >= 0.5 ? bx + kGaugeWidth : bx;
+    canvas.fill(edge - 3, y - 3, edge + 3, y + kGaugeHeight + 3, kSaturatedColor);
+  }
+  canvas.text(gauge_value(g), bx + kGaugeWidth + 8, y + 1, kTextScale, held ? kSaturatedColor : kTextColor);
+}
+
+}  // namespace
+
+Eigen::Vector4i draw_panel(Canvas& canvas, const FrameContent& content, int frame_width, int frame_height) {
+  if (content.overlay.empty() && content.gauges.empty() && content.legend.empty())
+    return Eigen::Vector4i::Zero();
   const int x0 = kPanelMargin, y0 = kPanelMargin;
-  const int pw = static_cast<int>(std::ceil(std::min(w + 2 * kPanelPad, kPanelMaxWidth * frame_width)));
+  const int pw = static_cast<int>(
+      std::ceil(std::min(panel_text_width(content) + 2 * kPanelPad, kPanelMaxWidth * frame_width)));
   const double ph = 2 * kPanelPad + content.overlay.size() * kLineHeight +
                     (content.gauges.empty() ? 0 : 4 + content.gauges.size() * kGaugeRow) +
                     (content.legend.empty() ? 0 : 4 + kLineHeight);
@@ -104,22 +139,9 @@ Eigen::Vector4i draw_panel(Canvas& canvas, const FrameContent& content, int fram
     y += kLineHeight;
   }
   if (!content.gauges.empty()) y += 4;
+  const double label_w = gauge_label_width(content);
   for (const Gauge& g : content.gauges) {
-    canvas.text(g.label, x, y + 1, kTextScale, kTextColor);
-    const double bx = std::round(x + label_w + 8);
-    const double share = g.max > 0 ? std::clamp(g.value / g.max, 0.0, 1.0) : 0;
-    canvas.fill(bx, y, bx + kGaugeWidth, y + kGaugeHeight, kTrackColor);
-    canvas.fill(bx, y, bx + share * kGaugeWidth, y + kGaugeHeight, g.color);
-    // The limits 0 and max as ticks; red, wider at the limit reached, and "SAT" while held at one.
-    const bool held = at_limit(g);
-    canvas.fill(bx - 2, y - 3, bx, y + kGaugeHeight + 3, held && share < 0.5 ? kSaturatedColor : kTextColor);
-    canvas.fill(bx + kGaugeWidth, y - 3, bx + kGaugeWidth + 2, y + kGaugeHeight + 3,
-                held && share >= 0.5 ? kSaturatedColor : kTextColor);
-    if (held) {
-      const double edge = share >= 0.5 ? bx + kGaugeWidth : bx;
-      canvas.fill(edge - 3, y - 3, edge + 3, y + kGaugeHeight + 3, kSaturatedColor);
-    }
-    canvas.text(gauge_value(g), bx + kGaugeWidth + 8, y + 1, kTextScale, held ? kSaturatedColor : kTextColor);
+    draw_gauge(canvas, g, x, y, label_w);
     y += kGaugeRow;
   }
   if (!content.legend.empty()) {
