@@ -175,6 +175,51 @@ struct SimbodyModel::Impl {
   std::vector<Primitive> decorations_of(const SimTK::State& s) const;
 };
 
+namespace {
+
+// What the rotor forces read: the held spin rates, or with motor lag the integrated ones,
+// sigma' = (sigma_cmd - sigma) / tau (the derivative measure refers to the integral itself, so it
+// is set after both exist). With motor lag, *sigma_initial and *sigma_lagged are made here.
+SimTK::Measure_<Vec4> turning_rates(SimTK::GeneralForceSubsystem& forces,
+                                    const SimTK::Measure_<Vec4>::Variable& sigma, const Effects& effects,
+                                    SimTK::Measure_<Vec4>::Variable* sigma_initial,
+                                    SimTK::Measure_<Vec4>::Integrate* sigma_lagged) {
+  if (!effects.motors.on()) return sigma;
+  *sigma_initial = SimTK::Measure_<Vec4>::Variable(forces, SimTK::Stage::Dynamics, Vec4(0));
+  *sigma_lagged =
+      SimTK::Measure_<Vec4>::Integrate(forces, SimTK::Measure_<Vec4>::Zero(forces), *sigma_initial, Vec4(0));
+  const SimTK::Measure_<Vec4>::Minus error(forces, sigma, *sigma_lagged);
+  sigma_lagged->setDerivativeMeasure(
+      SimTK::Measure_<Vec4>::Scale(forces, 1 / effects.motors.time_constant, error));
+  return *sigma_lagged;
+}
+
+// The vehicle's look: a hub, an arm to each rotor (rotor 1's, the front, in its own colour), each
+// rotor's number beside its disc, and the body axes (x red, y green, z blue) longer than the hub.
+void add_vehicle_look(SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBody::Free& body,
+                      const Vehicle& v) {
+  matter.setShowDefaultGeometry(false);
+  body.addBodyDecoration(SimTK::Transform(),
+                         SimTK::DecorativeBrick(Vec3(0.07, 0.07, 0.025)).setColor(kHubColor));
+  double arm = 0;
+  for (size_t i = 0; i < v.rotors.size(); ++i) {
+    const Vec3 p = to_simtk(v.rotors[i].position);
+    if (p.norm() < 1e-9) continue;
+    arm = std::max(arm, p.norm());
+    body.addBodyDecoration(SimTK::Transform(y_onto(p), p / 2),
+                           SimTK::DecorativeCylinder(i == 0 ? 0.018 : 0.012, p.norm() / 2)
+                               .setColor(i == 0 ? kFrontArmColor : kArmColor));
+    // The number just outside the disc, along the arm.
+    const Vec3 label_at = p + (kRotorDiscRadius + 0.07) * p.normalize();
+    body.addBodyDecoration(SimTK::Transform(label_at),
+                           SimTK::DecorativeText(std::to_string(i + 1)).setColor(kRotorLabelColor));
+  }
+  body.addBodyDecoration(SimTK::Transform(),
+                         SimTK::DecorativeFrame(arm > 0 ? look::kBodyAxesShare * arm : 0.25));
+}
+
+}  // namespace
+
 SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, double accuracy,
                            const Effects& effects)
     : impl_(std::make_unique<Impl>()) {
@@ -188,46 +233,16 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
   m.body = SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), rigid, SimTK::Transform());
   // Changing sigma invalidates Dynamics: forces are recomputed, positions and velocities are not.
   m.sigma = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
-  // What the rotor forces read: the held spin rates, or with motor lag the integrated ones,
-  // sigma' = (sigma_cmd - sigma) / tau (the derivative measure refers to the integral itself, so it
-  // is set after both exist).
-  SimTK::Measure_<Vec4> turning = m.sigma;
   m.lag = effects.motors.on();
-  if (m.lag) {
-    m.sigma_initial = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
-    m.sigma_lagged = SimTK::Measure_<Vec4>::Integrate(m.forces, SimTK::Measure_<Vec4>::Zero(m.forces),
-                                                      m.sigma_initial, Vec4(0));
-    const SimTK::Measure_<Vec4>::Minus error(m.forces, m.sigma, m.sigma_lagged);
-    m.sigma_lagged.setDerivativeMeasure(
-        SimTK::Measure_<Vec4>::Scale(m.forces, 1 / effects.motors.time_constant, error));
-    turning = m.sigma_lagged;
-  }
+  const SimTK::Measure_<Vec4> turning =
+      turning_rates(m.forces, m.sigma, effects, &m.sigma_initial, &m.sigma_lagged);
   const auto wind = std::make_shared<const WindField>(effects.wind);
   for (int i = 0; i < 4; ++i)
     SimTK::Force::Custom(m.forces, new RotorForce(m.body, turning, i, v.rotors[i], v.kF, v.kM, v.sigma_max,
                                                   effects.aero.rotor_drag, wind));
   if ((effects.aero.body_drag.array() > 0).any())
     SimTK::Force::Custom(m.forces, new BodyDrag(m.body, effects.aero.body_drag, wind));
-  // The vehicle's look: a hub, an arm to each rotor (rotor 1's, the front, in its own colour), each
-  // rotor's number beside its disc, and the body axes (x red, y green, z blue) longer than the hub.
-  m.matter.setShowDefaultGeometry(false);
-  m.body.addBodyDecoration(SimTK::Transform(),
-                           SimTK::DecorativeBrick(Vec3(0.07, 0.07, 0.025)).setColor(kHubColor));
-  double arm = 0;
-  for (size_t i = 0; i < v.rotors.size(); ++i) {
-    const Vec3 p = to_simtk(v.rotors[i].position);
-    if (p.norm() < 1e-9) continue;
-    arm = std::max(arm, p.norm());
-    m.body.addBodyDecoration(
-        SimTK::Transform(y_onto(p), p / 2),
-        SimTK::DecorativeCylinder(i == 0 ? 0.018 : 0.012, p.norm() / 2).setColor(i == 0 ? kFrontArmColor : kArmColor));
-    // The number just outside the disc, along the arm.
-    const Vec3 label_at = p + (kRotorDiscRadius + 0.07) * p.normalize();
-    m.body.addBodyDecoration(SimTK::Transform(label_at),
-                             SimTK::DecorativeText(std::to_string(i + 1)).setColor(kRotorLabelColor));
-  }
-  m.body.addBodyDecoration(SimTK::Transform(),
-                           SimTK::DecorativeFrame(arm > 0 ? look::kBodyAxesShare * arm : 0.25));
+  add_vehicle_look(m.matter, m.body, v);
   m.system.realizeTopology();
   m.integ = make_integrator(integrator, m.system);
   m.probe = make_integrator(integrator, m.system);
