@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -113,57 +114,64 @@ std::string resolve_plugin(const std::string& name_or_path, const std::string& e
                         "\n(run `hummingbird plugins` to list the plugins found, or give a path)");
 }
 
+namespace {
+
+using SkipNote = std::function<void(const std::string& path, const std::string& reason)>;
+
+// The .so files of folder d, sorted; false when it cannot be listed (a folder of the search path that
+// is not there is normal, the install prefix's say, and not noted).
+bool so_files(const std::string& d, const SkipNote& skip, std::vector<std::string>* files) {
+  DIR* dir = ::opendir(d.c_str());
+  if (!dir) {
+    if (errno != ENOENT && errno != ENOTDIR)
+      skip(d, std::string("cannot be listed: ") + std::strerror(errno));
+    return false;
+  }
+  while (dirent* e = ::readdir(dir)) {
+    const std::string f = e->d_name;
+    if (f.size() > 3 && ends_with(f, ".so")) files->push_back(f);
+  }
+  ::closedir(dir);
+  std::sort(files->begin(), files->end());
+  return true;
+}
+
+// The plugin at path, listed in *out when resolve_plugin would pick it for its name (stem) and it
+// loads; else skipped, saying why. taken: name -> the file picked for it so far.
+void list_one(const std::string& path, const std::string& stem, std::map<std::string, std::string>& taken,
+              std::vector<PluginInfo>* out, const SkipNote& skip) {
+  // As resolve_plugin: only a regular file is a candidate for its name, and the first one wins.
+  const PluginFileCheck where = check_plugin_path(path);
+  if (!where.ok()) return skip(path, problem_reason(where, HB_CONTROLLER_ENTRY_SYMBOL));
+  const auto first = taken.find(stem);
+  if (first != taken.end())
+    return skip(path, "hidden by " + first->second + ", found first for the name '" + stem + "'");
+  taken[stem] = path;
+  const PluginFileCheck c = check_plugin_file(path, HB_CONTROLLER_ENTRY_SYMBOL);
+  if (!c.ok()) return skip(path, problem_reason(c, HB_CONTROLLER_ENTRY_SYMBOL));
+  try {
+    const ControllerPlugin p(path);
+    out->push_back({p.name(), p.path(), p.description(), p.abi_version()});
+  } catch (const PluginLoadError& e) {
+    // Exports the entry point but cannot be loaded or is of another ABI: not usable by `run`.
+    const std::string what = e.what(), lead = "controller plugin '" + path + "' ";
+    skip(path, what.compare(0, lead.size(), lead) == 0 ? what.substr(lead.size()) : what);
+  }
+}
+
+}  // namespace
+
 std::vector<PluginInfo> list_plugins(const std::string& exe_dir, std::vector<SkippedPlugin>* skipped) {
   std::vector<PluginInfo> out;
   std::map<std::string, std::string> taken;  // Name -> the file resolve_plugin would pick for it.
   std::set<std::string> visited;
-  auto skip = [&](const std::string& path, const std::string& reason) {
+  const SkipNote skip = [&](const std::string& path, const std::string& reason) {
     if (skipped) skipped->push_back({path, reason});
   };
   for (const auto& d : plugin_search_path(exe_dir)) {
-    if (!visited.insert(canonical_dir(d)).second) continue;
-    DIR* dir = ::opendir(d.c_str());
-    if (!dir) {
-      // A directory of the search path that is not there is normal (the install prefix's, say).
-      if (errno != ENOENT && errno != ENOTDIR)
-        skip(d, std::string("cannot be listed: ") + std::strerror(errno));
-      continue;
-    }
     std::vector<std::string> files;
-    while (dirent* e = ::readdir(dir)) {
-      const std::string f = e->d_name;
-      if (f.size() > 3 && ends_with(f, ".so")) files.push_back(f);
-    }
-    ::closedir(dir);
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-      const std::string stem = f.substr(0, f.size() - 3), path = d + "/" + f;
-      // As resolve_plugin: only a regular file is a candidate for its name, and the first one wins.
-      const PluginFileCheck where = check_plugin_path(path);
-      if (!where.ok()) {
-        skip(path, problem_reason(where, HB_CONTROLLER_ENTRY_SYMBOL));
-        continue;
-      }
-      const auto first = taken.find(stem);
-      if (first != taken.end()) {
-        skip(path, "hidden by " + first->second + ", found first for the name '" + stem + "'");
-        continue;
-      }
-      taken[stem] = path;
-      const PluginFileCheck c = check_plugin_file(path, HB_CONTROLLER_ENTRY_SYMBOL);
-      if (!c.ok()) {
-        skip(path, problem_reason(c, HB_CONTROLLER_ENTRY_SYMBOL));
-        continue;
-      }
-      try {
-        const ControllerPlugin p(path);
-        out.push_back({p.name(), p.path(), p.description(), p.abi_version()});
-      } catch (const PluginLoadError& e) {
-        // Exports the entry point but cannot be loaded or is of another ABI: not usable by `run`.
-        const std::string what = e.what(), lead = "controller plugin '" + path + "' ";
-        skip(path, what.compare(0, lead.size(), lead) == 0 ? what.substr(lead.size()) : what);
-      }
-    }
+    if (!visited.insert(canonical_dir(d)).second || !so_files(d, skip, &files)) continue;
+    for (const auto& f : files) list_one(d + "/" + f, f.substr(0, f.size() - 3), taken, &out, skip);
   }
   return out;
 }
