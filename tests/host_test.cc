@@ -127,6 +127,23 @@ TEST(ExportsSymbol, FalseForEverythingElse) {
   EXPECT_TRUE(exports_symbol(kFaulty + "no_entry.so", "some_other_function"));
 }
 
+// An entry of the wanted name that does not count says why: a reference only, or data where code is
+// wanted (the messages a user reads for a .so that names hummingbird_controller without defining it).
+TEST(ExportsSymbol, SaysWhyAnEntryOfTheNameDoesNotCount) {
+  std::string why;
+  // libstdc++ calls malloc, which libc defines.
+  EXPECT_FALSE(exports_symbol("/lib/x86_64-linux-gnu/libstdc++.so.6", "malloc", &why));
+  EXPECT_TRUE(contains(why, "has no entry point 'malloc': it only refers to 'malloc' (undefined there)"))
+      << why;
+  why.clear();
+  EXPECT_FALSE(exports_symbol(kLibc, "stdout", &why));  // FILE* stdout: an object in libc.
+  EXPECT_TRUE(contains(why, "has no entry point 'stdout': its 'stdout' is a data symbol, not a function"))
+      << why;
+  why.clear();
+  EXPECT_TRUE(exports_symbol(kLibc, "fputs", &why));
+  EXPECT_EQ(why, "");
+}
+
 // If this fails, some truncation of a real plugin makes the ELF reader crash or claim the symbol is
 // there (a prefix too short to hold the .dynsym must not pass, whatever libelf makes of it).
 TEST(ExportsSymbol, EveryTruncationIsHandled) {

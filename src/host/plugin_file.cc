@@ -173,6 +173,20 @@ PluginFileCheck check_extent(const OpenElf& f) {
 // What a symbol must be: code (a plugin's entry point) or data (a module's version string).
 enum class SymbolKind { kCode, kData };
 
+// Why a dynamic symbol table's entry named `symbol` does not count as one defined as `kind`; "" when
+// it does.
+std::string why_not_defined(const GElf_Sym& sym, const char* symbol, SymbolKind kind) {
+  const int bind = GELF_ST_BIND(sym.st_info), type = GELF_ST_TYPE(sym.st_info);
+  if (sym.st_shndx == SHN_UNDEF) return "it only refers to '" + std::string(symbol) + "' (undefined there)";
+  if (sym.st_shndx == SHN_ABS) return "its '" + std::string(symbol) + "' is an absolute symbol, not code";
+  if (bind == STB_LOCAL) return "its '" + std::string(symbol) + "' is local, not exported";
+  if (kind == SymbolKind::kCode && type != STT_FUNC && type != STT_GNU_IFUNC && type != STT_NOTYPE)
+    return "its '" + std::string(symbol) + "' is a data symbol, not a function";
+  if (kind == SymbolKind::kData && type != STT_OBJECT)
+    return "its '" + std::string(symbol) + "' is not a data symbol";
+  return "";
+}
+
 // Looks `symbol` up in every SHT_DYNSYM section. kOk when defined as `kind` (the entry in *found when
 // given); kNoEntry or kNotLoadable otherwise.
 PluginFileCheck find_defined_symbol(const OpenElf& f, const char* symbol, SymbolKind kind = SymbolKind::kCode,
@@ -207,22 +221,12 @@ PluginFileCheck find_defined_symbol(const OpenElf& f, const char* symbol, Symbol
       if (!gelf_getsym(data, static_cast<int>(i), &sym)) break;
       const char* name = elf_strptr(elf, sh.sh_link, sym.st_name);
       if (!name || std::strcmp(name, symbol) != 0) continue;
-      const int bind = GELF_ST_BIND(sym.st_info), type = GELF_ST_TYPE(sym.st_info);
-      if (sym.st_shndx == SHN_UNDEF) {
-        found_but = "it only refers to '" + std::string(symbol) + "' (undefined there)";
-      } else if (sym.st_shndx == SHN_ABS) {
-        found_but = "its '" + std::string(symbol) + "' is an absolute symbol, not code";
-      } else if (bind == STB_LOCAL) {
-        found_but = "its '" + std::string(symbol) + "' is local, not exported";
-      } else if (kind == SymbolKind::kCode && type != STT_FUNC && type != STT_GNU_IFUNC &&
-                 type != STT_NOTYPE) {
-        found_but = "its '" + std::string(symbol) + "' is a data symbol, not a function";
-      } else if (kind == SymbolKind::kData && type != STT_OBJECT) {
-        found_but = "its '" + std::string(symbol) + "' is not a data symbol";
-      } else {
+      const std::string why = why_not_defined(sym, symbol, kind);
+      if (why.empty()) {
         if (found) *found = sym;
         return {};
       }
+      found_but = why;
     }
   }
   if (!have_dynsym) return problem(PluginFileStatus::kNoEntry, "it has no dynamic symbol table");
