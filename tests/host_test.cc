@@ -123,7 +123,7 @@ TEST(ExportsSymbol, FalseForEverythingElse) {
   }
   // libc does define its own functions, so a false above is not a reader that finds nothing.
   EXPECT_TRUE(exports_symbol(kLibc, "malloc"));
-  EXPECT_FALSE(exports_symbol(kFaulty + "no_entry.so", "malloc"));  // Only referenced there.
+  EXPECT_FALSE(exports_symbol(kFaulty + "no_entry.so", "malloc"));  // Not defined there.
   EXPECT_TRUE(exports_symbol(kFaulty + "no_entry.so", "some_other_function"));
 }
 
