@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -116,15 +115,18 @@ std::string resolve_plugin(const std::string& name_or_path, const std::string& e
 
 namespace {
 
-using SkipNote = std::function<void(const std::string& path, const std::string& reason)>;
+// Notes a file or folder the listing passed over, and why, when the caller asked (skipped not null).
+void skip(std::vector<SkippedPlugin>* skipped, const std::string& path, const std::string& reason) {
+  if (skipped) skipped->push_back({path, reason});
+}
 
 // The .so files of folder d, sorted; false when it cannot be listed (a folder of the search path that
 // is not there is normal, the install prefix's say, and not noted).
-bool so_files(const std::string& d, const SkipNote& skip, std::vector<std::string>* files) {
+bool so_files(const std::string& d, std::vector<SkippedPlugin>* skipped, std::vector<std::string>* files) {
   DIR* dir = ::opendir(d.c_str());
   if (!dir) {
     if (errno != ENOENT && errno != ENOTDIR)
-      skip(d, std::string("cannot be listed: ") + std::strerror(errno));
+      skip(skipped, d, std::string("cannot be listed: ") + std::strerror(errno));
     return false;
   }
   while (dirent* e = ::readdir(dir)) {
@@ -139,23 +141,23 @@ bool so_files(const std::string& d, const SkipNote& skip, std::vector<std::strin
 // The plugin at path, listed in *out when resolve_plugin would pick it for its name (stem) and it
 // loads; else skipped, saying why. taken: name -> the file picked for it so far.
 void list_one(const std::string& path, const std::string& stem, std::map<std::string, std::string>& taken,
-              std::vector<PluginInfo>* out, const SkipNote& skip) {
+              std::vector<PluginInfo>* out, std::vector<SkippedPlugin>* skipped) {
   // As resolve_plugin: only a regular file is a candidate for its name, and the first one wins.
   const PluginFileCheck where = check_plugin_path(path);
-  if (!where.ok()) return skip(path, problem_reason(where, HB_CONTROLLER_ENTRY_SYMBOL));
+  if (!where.ok()) return skip(skipped, path, problem_reason(where, HB_CONTROLLER_ENTRY_SYMBOL));
   const auto first = taken.find(stem);
   if (first != taken.end())
-    return skip(path, "hidden by " + first->second + ", found first for the name '" + stem + "'");
+    return skip(skipped, path, "hidden by " + first->second + ", found first for the name '" + stem + "'");
   taken[stem] = path;
   const PluginFileCheck c = check_plugin_file(path, HB_CONTROLLER_ENTRY_SYMBOL);
-  if (!c.ok()) return skip(path, problem_reason(c, HB_CONTROLLER_ENTRY_SYMBOL));
+  if (!c.ok()) return skip(skipped, path, problem_reason(c, HB_CONTROLLER_ENTRY_SYMBOL));
   try {
     const ControllerPlugin p(path);
     out->push_back({p.name(), p.path(), p.description(), p.abi_version()});
   } catch (const PluginLoadError& e) {
     // Exports the entry point but cannot be loaded or is of another ABI: not usable by `run`.
     const std::string what = e.what(), lead = "controller plugin '" + path + "' ";
-    skip(path, what.compare(0, lead.size(), lead) == 0 ? what.substr(lead.size()) : what);
+    skip(skipped, path, what.compare(0, lead.size(), lead) == 0 ? what.substr(lead.size()) : what);
   }
 }
 
@@ -165,13 +167,10 @@ std::vector<PluginInfo> list_plugins(const std::string& exe_dir, std::vector<Ski
   std::vector<PluginInfo> out;
   std::map<std::string, std::string> taken;  // Name -> the file resolve_plugin would pick for it.
   std::set<std::string> visited;
-  const SkipNote skip = [&](const std::string& path, const std::string& reason) {
-    if (skipped) skipped->push_back({path, reason});
-  };
   for (const auto& d : plugin_search_path(exe_dir)) {
     std::vector<std::string> files;
-    if (!visited.insert(canonical_dir(d)).second || !so_files(d, skip, &files)) continue;
-    for (const auto& f : files) list_one(d + "/" + f, f.substr(0, f.size() - 3), taken, &out, skip);
+    if (!visited.insert(canonical_dir(d)).second || !so_files(d, skipped, &files)) continue;
+    for (const auto& f : files) list_one(d + "/" + f, f.substr(0, f.size() - 3), taken, &out, skipped);
   }
   return out;
 }

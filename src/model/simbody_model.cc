@@ -177,20 +177,17 @@ struct SimbodyModel::Impl {
 
 namespace {
 
-// What the rotor forces read: the held spin rates, or with motor lag the integrated ones,
-// sigma' = (sigma_cmd - sigma) / tau (the derivative measure refers to the integral itself, so it
-// is set after both exist). With motor lag, *sigma_initial and *sigma_lagged are made here.
-SimTK::Measure_<Vec4> turning_rates(SimTK::GeneralForceSubsystem& forces,
-                                    const SimTK::Measure_<Vec4>::Variable& sigma, const Effects& effects,
-                                    SimTK::Measure_<Vec4>::Variable* sigma_initial,
-                                    SimTK::Measure_<Vec4>::Integrate* sigma_lagged) {
-  if (!effects.motors.on()) return sigma;
+// With motor lag, what the rotor forces read: the spin rates integrated from the held command sigma,
+// sigma' = (sigma_cmd - sigma) / tau, from *sigma_initial (the derivative measure refers to the
+// integral itself, so it is set after both exist). Both measures are made here.
+SimTK::Measure_<Vec4> lagged_rates(SimTK::GeneralForceSubsystem& forces, const SimTK::Measure_<Vec4>& sigma,
+                                   double time_constant, SimTK::Measure_<Vec4>::Variable* sigma_initial,
+                                   SimTK::Measure_<Vec4>::Integrate* sigma_lagged) {
   *sigma_initial = SimTK::Measure_<Vec4>::Variable(forces, SimTK::Stage::Dynamics, Vec4(0));
   *sigma_lagged =
       SimTK::Measure_<Vec4>::Integrate(forces, SimTK::Measure_<Vec4>::Zero(forces), *sigma_initial, Vec4(0));
   const SimTK::Measure_<Vec4>::Minus error(forces, sigma, *sigma_lagged);
-  sigma_lagged->setDerivativeMeasure(
-      SimTK::Measure_<Vec4>::Scale(forces, 1 / effects.motors.time_constant, error));
+  sigma_lagged->setDerivativeMeasure(SimTK::Measure_<Vec4>::Scale(forces, 1 / time_constant, error));
   return *sigma_lagged;
 }
 
@@ -233,9 +230,11 @@ SimbodyModel::SimbodyModel(const Vehicle& v, const std::string& integrator, doub
   m.body = SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), rigid, SimTK::Transform());
   // Changing sigma invalidates Dynamics: forces are recomputed, positions and velocities are not.
   m.sigma = SimTK::Measure_<Vec4>::Variable(m.forces, SimTK::Stage::Dynamics, Vec4(0));
+  // What the rotor forces read: the held spin rates, or with motor lag the integrated ones.
   m.lag = effects.motors.on();
   const SimTK::Measure_<Vec4> turning =
-      turning_rates(m.forces, m.sigma, effects, &m.sigma_initial, &m.sigma_lagged);
+      m.lag ? lagged_rates(m.forces, m.sigma, effects.motors.time_constant, &m.sigma_initial, &m.sigma_lagged)
+            : m.sigma;
   const auto wind = std::make_shared<const WindField>(effects.wind);
   for (int i = 0; i < 4; ++i)
     SimTK::Force::Custom(m.forces, new RotorForce(m.body, turning, i, v.rotors[i], v.kF, v.kM, v.sigma_max,
