@@ -159,8 +159,6 @@ TEST(ControllerWatchdog, OneThreadWatchesThemAllAndEndsWhenNothingIsLeft) {
   EXPECT_FALSE(ControllerWatchdog::watching());
 }
 
-// A child forked while the parent's thread watches has no such thread: it starts its own for its
-// own calls, and a stuck call there is still caught.
 // The child's exit status, or -1 when it had not exited within `seconds` (it is then killed): a child
 // hung on a lock it inherited fails the test at once instead of holding it until ctest's timeout.
 int exit_status_within(pid_t child, double seconds) {
@@ -207,6 +205,8 @@ TEST(ControllerWatchdog, AForkJustAfterTheWatchingThreadStartsGivesAWorkingChild
   }
 }
 
+// A child forked while the parent's thread watches has no such thread: it starts its own for its
+// own calls, and a stuck call there is still caught.
 TEST(ControllerWatchdog, AForkedChildWatchesItsOwnCalls) {
   Reports parent_reports;
   const ControllerWatchdog::KeepWatching keep;
